@@ -1,0 +1,161 @@
+//! The dimensionless gear-pair equation of MODEL.md §3 and its parameters.
+//!
+//! ```text
+//! x″ + 2ζ c x′ + c [1 + k1 cos(ωτ + φ)] f(x) = f_n + f_e ω² cos(ωτ)
+//! f(x) = x − β_b (x > β_b),  0 (|x| ≤ β_b),  x + β_b (x < −β_b)
+//! ```
+//!
+//! τ = ω_n t is dimensionless time, x = X / b_c the relative displacement along
+//! the line of action scaled by the characteristic length b_c, β_b = b / b_c the
+//! half flank clearance. One mesh period is `2π/ω` in τ.
+
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the dimensionless equation (MODEL.md §3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DimensionlessParams {
+    /// Damping ratio ζ.
+    pub zeta: f64,
+    /// Helix-angle factor c = cos β_w + cos β_g.
+    pub c: f64,
+    /// Relative stiffness fluctuation k1 (first harmonic amplitude / k_m).
+    pub k1: f64,
+    /// Stiffness phase φ, rad.
+    pub phi: f64,
+    /// Mean load f_n = F_m / (k_m b_c).
+    #[serde(rename = "fn")]
+    pub fn_: f64,
+    /// Error amplitude f_e = e_a / b_c.
+    pub fe: f64,
+    /// Mesh frequency ratio ω = Ω_h / ω_n.
+    pub omega: f64,
+    /// Half clearance β_b = b / b_c (≥ 0; 0 is the linear case).
+    pub backlash: f64,
+}
+
+impl DimensionlessParams {
+    /// Names of the fields, in the order of the `[dimensionless]` preset table.
+    pub const FIELDS: [&'static str; 8] = ["zeta", "c", "k1", "phi", "fn", "fe", "omega", "backlash"];
+
+    /// Mesh period in τ: `2π/ω`.
+    pub fn period(&self) -> f64 {
+        std::f64::consts::TAU / self.omega
+    }
+
+    /// The field named `name` (one of [`Self::FIELDS`]).
+    pub fn get(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "zeta" => self.zeta,
+            "c" => self.c,
+            "k1" => self.k1,
+            "phi" => self.phi,
+            "fn" => self.fn_,
+            "fe" => self.fe,
+            "omega" => self.omega,
+            "backlash" => self.backlash,
+            _ => return None,
+        })
+    }
+
+    /// Mutable access to the field named `name`.
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
+        Some(match name {
+            "zeta" => &mut self.zeta,
+            "c" => &mut self.c,
+            "k1" => &mut self.k1,
+            "phi" => &mut self.phi,
+            "fn" => &mut self.fn_,
+            "fe" => &mut self.fe,
+            "omega" => &mut self.omega,
+            "backlash" => &mut self.backlash,
+            _ => return None,
+        })
+    }
+
+    /// Allowed range of each field (inclusive), as used by validation.
+    pub fn range(name: &str) -> Option<(f64, f64)> {
+        Some(match name {
+            "zeta" => (0.0, 10.0),
+            "c" => (1e-6, 2.0),
+            "k1" => (0.0, 0.99),
+            "phi" => (-std::f64::consts::TAU, std::f64::consts::TAU),
+            "fn" => (-1e3, 1e3),
+            "fe" => (0.0, 1e3),
+            "omega" => (1e-4, 1e3),
+            "backlash" => (0.0, 1e3),
+            _ => return None,
+        })
+    }
+
+    /// Check every field is finite and inside [`Self::range`].
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for name in Self::FIELDS {
+            let value = self.get(name).unwrap_or(f64::NAN);
+            let (lo, hi) = Self::range(name).unwrap_or((f64::NAN, f64::NAN));
+            if !value.is_finite() || value < lo || value > hi {
+                return Err(ParamError {
+                    field: name,
+                    value,
+                    min: lo,
+                    max: hi,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Time-varying stiffness factor `c [1 + k1 cos(ωτ + φ)]`.
+    #[inline(always)]
+    pub fn stiffness(&self, tau: f64) -> f64 {
+        self.c * (1.0 + self.k1 * (self.omega * tau + self.phi).cos())
+    }
+
+    /// Right-hand side forcing `f_n + f_e ω² cos(ωτ)`.
+    #[inline(always)]
+    pub fn forcing(&self, tau: f64) -> f64 {
+        self.fn_ + self.fe * self.omega * self.omega * (self.omega * tau).cos()
+    }
+}
+
+/// A dimensionless parameter outside its allowed range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("dimensionless.{field} = {value} is outside the allowed range [{min}, {max}]")]
+pub struct ParamError {
+    /// Field name.
+    pub field: &'static str,
+    /// Offending value.
+    pub value: f64,
+    /// Lower bound.
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+}
+
+/// The dead-zone (backlash) function f(x) with half clearance `b ≥ 0`.
+#[inline(always)]
+pub fn dead_zone(x: f64, b: f64) -> f64 {
+    if x > b {
+        x - b
+    } else if x < -b {
+        x + b
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dead_zone_is_continuous_and_odd() {
+        let b = 0.7;
+        for &x in &[-2.0, -0.7, -0.3, 0.0, 0.3, 0.7, 2.0] {
+            assert_eq!(dead_zone(x, b), -dead_zone(-x, b));
+        }
+        assert_eq!(dead_zone(0.7, b), 0.0);
+        assert!((dead_zone(0.7 + 1e-12, b) - 1e-12).abs() < 1e-15);
+        assert_eq!(dead_zone(1.5, 0.0), 1.5);
+    }
+}
