@@ -36,7 +36,8 @@ pub struct DimensionlessParams {
 
 impl DimensionlessParams {
     /// Names of the fields, in the order of the `[dimensionless]` preset table.
-    pub const FIELDS: [&'static str; 8] = ["zeta", "c", "k1", "phi", "fn", "fe", "omega", "backlash"];
+    pub const FIELDS: [&'static str; 8] =
+        ["zeta", "c", "k1", "phi", "fn", "fe", "omega", "backlash"];
 
     /// Mesh period in τ: `2π/ω`.
     pub fn period(&self) -> f64 {

@@ -118,17 +118,20 @@ pub struct MeshSection {
     pub positions: i64,
     /// Hertz contact model: `yang-sun`, `source` or `point`.
     pub hertz: String,
-    /// How the worm tooth is modelled: `virtual-spur` or `rack`.
+    /// How the worm tooth is modelled: `rack` or `virtual-spur`.
     pub worm_model: String,
+    /// Loaded width of the crossed pair: `dispersed`, `ellipse` or `full-face`.
+    pub load_width: String,
 }
 
 impl Default for MeshSection {
     fn default() -> Self {
         MeshSection {
             slices: 40,
-            positions: 128,
+            positions: 256,
             hertz: "yang-sun".into(),
-            worm_model: "virtual-spur".into(),
+            worm_model: "rack".into(),
+            load_width: "dispersed".into(),
         }
     }
 }
@@ -292,8 +295,16 @@ impl Range {
     /// Whether `v` is finite and inside the range.
     pub fn contains(&self, v: f64) -> bool {
         v.is_finite()
-            && (if self.min_open { v > self.min } else { v >= self.min })
-            && (if self.max_open { v < self.max } else { v <= self.max })
+            && (if self.min_open {
+                v > self.min
+            } else {
+                v >= self.min
+            })
+            && (if self.max_open {
+                v < self.max
+            } else {
+                v <= self.max
+            })
     }
 }
 
@@ -355,27 +366,107 @@ fn unit_suffix(unit: &str) -> String {
 }
 
 const MEMBER_KEYS: [(&str, KeyKind, &str, &str); 8] = [
-    ("module_mm", KeyKind::Float(Range::open(0.0, 100.0)), "mm", "normal module"),
-    ("pressure_angle_deg", KeyKind::Float(Range::closed(5.0, 45.0)), "deg", "normal pressure angle"),
-    ("teeth", KeyKind::Int(Range::closed(1.0, 10_000.0)), "", "number of teeth (starts)"),
-    ("face_width_mm", KeyKind::Float(Range::left_open(0.0, 10_000.0)), "mm", "face width"),
-    ("helix_angle_deg", KeyKind::Float(Range { min: 0.0, max: 90.0, min_open: false, max_open: true }), "deg", "reference helix angle"),
-    ("profile_shift", KeyKind::Float(Range::closed(-1.0, 2.0)), "", "profile shift coefficient"),
-    ("bore_radius_mm", KeyKind::Float(Range::left_open(0.0, 10_000.0)), "mm", "bore (shaft) radius"),
+    (
+        "module_mm",
+        KeyKind::Float(Range::open(0.0, 100.0)),
+        "mm",
+        "normal module",
+    ),
+    (
+        "pressure_angle_deg",
+        KeyKind::Float(Range::closed(5.0, 45.0)),
+        "deg",
+        "normal pressure angle",
+    ),
+    (
+        "teeth",
+        KeyKind::Int(Range::closed(1.0, 10_000.0)),
+        "",
+        "number of teeth (starts)",
+    ),
+    (
+        "face_width_mm",
+        KeyKind::Float(Range::left_open(0.0, 10_000.0)),
+        "mm",
+        "face width",
+    ),
+    (
+        "helix_angle_deg",
+        KeyKind::Float(Range {
+            min: 0.0,
+            max: 90.0,
+            min_open: false,
+            max_open: true,
+        }),
+        "deg",
+        "reference helix angle",
+    ),
+    (
+        "profile_shift",
+        KeyKind::Float(Range::closed(-1.0, 2.0)),
+        "",
+        "profile shift coefficient",
+    ),
+    (
+        "bore_radius_mm",
+        KeyKind::Float(Range::left_open(0.0, 10_000.0)),
+        "mm",
+        "bore (shaft) radius",
+    ),
     ("material", KeyKind::Text, "", "name of a [materials] entry"),
 ];
 
 macro_rules! member_keys {
     ($m:literal) => {
         [
-            KeySpec { path: concat!($m, ".module_mm"), kind: MEMBER_KEYS[0].1, unit: MEMBER_KEYS[0].2, help: MEMBER_KEYS[0].3 },
-            KeySpec { path: concat!($m, ".pressure_angle_deg"), kind: MEMBER_KEYS[1].1, unit: MEMBER_KEYS[1].2, help: MEMBER_KEYS[1].3 },
-            KeySpec { path: concat!($m, ".teeth"), kind: MEMBER_KEYS[2].1, unit: MEMBER_KEYS[2].2, help: MEMBER_KEYS[2].3 },
-            KeySpec { path: concat!($m, ".face_width_mm"), kind: MEMBER_KEYS[3].1, unit: MEMBER_KEYS[3].2, help: MEMBER_KEYS[3].3 },
-            KeySpec { path: concat!($m, ".helix_angle_deg"), kind: MEMBER_KEYS[4].1, unit: MEMBER_KEYS[4].2, help: MEMBER_KEYS[4].3 },
-            KeySpec { path: concat!($m, ".profile_shift"), kind: MEMBER_KEYS[5].1, unit: MEMBER_KEYS[5].2, help: MEMBER_KEYS[5].3 },
-            KeySpec { path: concat!($m, ".bore_radius_mm"), kind: MEMBER_KEYS[6].1, unit: MEMBER_KEYS[6].2, help: MEMBER_KEYS[6].3 },
-            KeySpec { path: concat!($m, ".material"), kind: MEMBER_KEYS[7].1, unit: MEMBER_KEYS[7].2, help: MEMBER_KEYS[7].3 },
+            KeySpec {
+                path: concat!($m, ".module_mm"),
+                kind: MEMBER_KEYS[0].1,
+                unit: MEMBER_KEYS[0].2,
+                help: MEMBER_KEYS[0].3,
+            },
+            KeySpec {
+                path: concat!($m, ".pressure_angle_deg"),
+                kind: MEMBER_KEYS[1].1,
+                unit: MEMBER_KEYS[1].2,
+                help: MEMBER_KEYS[1].3,
+            },
+            KeySpec {
+                path: concat!($m, ".teeth"),
+                kind: MEMBER_KEYS[2].1,
+                unit: MEMBER_KEYS[2].2,
+                help: MEMBER_KEYS[2].3,
+            },
+            KeySpec {
+                path: concat!($m, ".face_width_mm"),
+                kind: MEMBER_KEYS[3].1,
+                unit: MEMBER_KEYS[3].2,
+                help: MEMBER_KEYS[3].3,
+            },
+            KeySpec {
+                path: concat!($m, ".helix_angle_deg"),
+                kind: MEMBER_KEYS[4].1,
+                unit: MEMBER_KEYS[4].2,
+                help: MEMBER_KEYS[4].3,
+            },
+            KeySpec {
+                path: concat!($m, ".profile_shift"),
+                kind: MEMBER_KEYS[5].1,
+                unit: MEMBER_KEYS[5].2,
+                help: MEMBER_KEYS[5].3,
+            },
+            KeySpec {
+                path: concat!($m, ".bore_radius_mm"),
+                kind: MEMBER_KEYS[6].1,
+                unit: MEMBER_KEYS[6].2,
+                help: MEMBER_KEYS[6].3,
+            },
+            KeySpec {
+                path: concat!($m, ".material"),
+                kind: MEMBER_KEYS[7].1,
+                unit: MEMBER_KEYS[7].2,
+                help: MEMBER_KEYS[7].3,
+            },
         ]
     };
 }
@@ -392,47 +483,243 @@ const fn key(path: &'static str, kind: KeyKind, unit: &'static str, help: &'stat
 const TAU: f64 = std::f64::consts::TAU;
 const DRIVER_KEYS: [KeySpec; 8] = member_keys!("driver");
 const DRIVEN_KEYS: [KeySpec; 8] = member_keys!("driven");
-const OTHER_KEYS: [KeySpec; 40] = [
-    key("version", KeyKind::Int(Range::closed(1.0, 1.0)), "", "preset format version"),
+const OTHER_KEYS: [KeySpec; 41] = [
+    key(
+        "version",
+        KeyKind::Int(Range::closed(1.0, 1.0)),
+        "",
+        "preset format version",
+    ),
     key("name", KeyKind::Text, "", "short name"),
     key("description", KeyKind::Text, "", "one-line description"),
-    key("pair.kind", KeyKind::Choice(&["worm-helical", "spur", "helical"]), "", "kind of gear pair"),
-    key("materials.*.youngs_modulus_mpa", KeyKind::Float(Range::left_open(0.0, 1e7)), "MPa", "Young's modulus"),
-    key("materials.*.poisson_ratio", KeyKind::Float(Range::open(0.0, 0.5)), "", "Poisson's ratio"),
-    key("materials.*.density_g_cm3", KeyKind::Float(Range::left_open(0.0, 30.0)), "g/cm³", "density"),
-    key("tooth_form.addendum_coefficient", KeyKind::Float(Range::closed(0.5, 2.0)), "", "addendum h_a* (× m_n)"),
-    key("tooth_form.dedendum_coefficient", KeyKind::Float(Range::closed(0.6, 2.5)), "", "dedendum h_f* (× m_n)"),
-    key("tooth_form.tip_radius_coefficient", KeyKind::Float(Range::closed(0.0, 0.6)), "", "rack tip radius ρ* (× m_n)"),
-    key("inertia.driver_kg_m2", KeyKind::Float(Range::closed(0.0, 1e3)), "kg·m²", "attached inertia on the driver shaft"),
-    key("inertia.driven_kg_m2", KeyKind::Float(Range::closed(0.0, 1e3)), "kg·m²", "attached inertia on the driven shaft"),
-    key("inertia.include_blanks", KeyKind::Bool, "", "add the gear blanks' own inertia"),
-    key("operating.backlash_mm", KeyKind::Float(Range::closed(0.0, 10.0)), "mm", "half flank clearance b"),
-    key("operating.error_amplitude", KeyKind::Float(Range::closed(0.0, 10.0)), "", "error amplitude f_e = e_a/b_c"),
-    key("operating.speed_rpm", KeyKind::Float(Range::left_open(0.0, 100_000.0)), "rpm", "driver speed"),
-    key("operating.damping_ratio", KeyKind::Float(Range::closed(0.0, 2.0)), "", "damping ratio ζ"),
-    key("operating.torque_nm", KeyKind::Float(Range::closed(0.0, 10_000.0)), "N·m", "load torque on the driven shaft"),
-    key("operating.characteristic_length_mm", KeyKind::Float(Range::left_open(0.0, 100.0)), "mm", "scaling length b_c"),
-    key("mesh.slices", KeyKind::Int(Range::closed(1.0, 2000.0)), "", "slices along the face width"),
-    key("mesh.positions", KeyKind::Int(Range::closed(8.0, 8192.0)), "", "positions per mesh cycle"),
-    key("mesh.hertz", KeyKind::Choice(&["yang-sun", "source", "point"]), "", "Hertz contact model"),
-    key("mesh.worm_model", KeyKind::Choice(&["virtual-spur", "rack"]), "", "how the worm tooth is modelled"),
-    key("stiffness.km_n_per_m", KeyKind::Float(Range::left_open(0.0, 1e13)), "N/m", "explicit mean mesh stiffness"),
-    key("stiffness.k1", KeyKind::Float(Range::closed(0.0, 0.99)), "", "explicit relative amplitude k1/k_m"),
-    key("stiffness.phi_rad", KeyKind::Float(Range::closed(-TAU, TAU)), "rad", "explicit stiffness phase"),
-    key("solver.rtol", KeyKind::Float(Range::closed(1e-13, 1e-2)), "", "relative tolerance"),
-    key("solver.atol", KeyKind::Float(Range::closed(1e-16, 1e-2)), "", "absolute tolerance"),
-    key("solver.transient_periods", KeyKind::Int(Range::closed(0.0, 1e6)), "", "discarded mesh periods"),
-    key("solver.recorded_periods", KeyKind::Int(Range::closed(16.0, 1e6)), "", "recorded mesh periods"),
-    key("solver.trace_periods", KeyKind::Int(Range::closed(1.0, 1e4)), "", "mesh periods in the time trace"),
-    key("solver.samples_per_period", KeyKind::Int(Range::closed(8.0, 4096.0)), "", "samples per mesh period"),
-    key("dimensionless.zeta", KeyKind::Float(Range::closed(0.0, 10.0)), "", "ζ"),
-    key("dimensionless.c", KeyKind::Float(Range::left_open(0.0, 2.0)), "", "c = cos β_w + cos β_g"),
-    key("dimensionless.k1", KeyKind::Float(Range::closed(0.0, 0.99)), "", "relative stiffness fluctuation"),
-    key("dimensionless.phi", KeyKind::Float(Range::closed(-TAU, TAU)), "rad", "stiffness phase"),
-    key("dimensionless.fn", KeyKind::Float(Range::closed(-1e3, 1e3)), "", "mean load f_n"),
-    key("dimensionless.fe", KeyKind::Float(Range::closed(0.0, 1e3)), "", "error amplitude f_e"),
-    key("dimensionless.omega", KeyKind::Float(Range::closed(1e-4, 1e3)), "", "mesh frequency ratio ω"),
-    key("dimensionless.backlash", KeyKind::Float(Range::closed(0.0, 1e3)), "", "half clearance β_b"),
+    key(
+        "pair.kind",
+        KeyKind::Choice(&["worm-helical", "spur", "helical"]),
+        "",
+        "kind of gear pair",
+    ),
+    key(
+        "materials.*.youngs_modulus_mpa",
+        KeyKind::Float(Range::left_open(0.0, 1e7)),
+        "MPa",
+        "Young's modulus",
+    ),
+    key(
+        "materials.*.poisson_ratio",
+        KeyKind::Float(Range::open(0.0, 0.5)),
+        "",
+        "Poisson's ratio",
+    ),
+    key(
+        "materials.*.density_g_cm3",
+        KeyKind::Float(Range::left_open(0.0, 30.0)),
+        "g/cm³",
+        "density",
+    ),
+    key(
+        "tooth_form.addendum_coefficient",
+        KeyKind::Float(Range::closed(0.5, 2.0)),
+        "",
+        "addendum h_a* (× m_n)",
+    ),
+    key(
+        "tooth_form.dedendum_coefficient",
+        KeyKind::Float(Range::closed(0.6, 2.5)),
+        "",
+        "dedendum h_f* (× m_n)",
+    ),
+    key(
+        "tooth_form.tip_radius_coefficient",
+        KeyKind::Float(Range::closed(0.0, 0.6)),
+        "",
+        "rack tip radius ρ* (× m_n)",
+    ),
+    key(
+        "inertia.driver_kg_m2",
+        KeyKind::Float(Range::closed(0.0, 1e3)),
+        "kg·m²",
+        "attached inertia on the driver shaft",
+    ),
+    key(
+        "inertia.driven_kg_m2",
+        KeyKind::Float(Range::closed(0.0, 1e3)),
+        "kg·m²",
+        "attached inertia on the driven shaft",
+    ),
+    key(
+        "inertia.include_blanks",
+        KeyKind::Bool,
+        "",
+        "add the gear blanks' own inertia",
+    ),
+    key(
+        "operating.backlash_mm",
+        KeyKind::Float(Range::closed(0.0, 10.0)),
+        "mm",
+        "half flank clearance b",
+    ),
+    key(
+        "operating.error_amplitude",
+        KeyKind::Float(Range::closed(0.0, 10.0)),
+        "",
+        "error amplitude f_e = e_a/b_c",
+    ),
+    key(
+        "operating.speed_rpm",
+        KeyKind::Float(Range::left_open(0.0, 100_000.0)),
+        "rpm",
+        "driver speed",
+    ),
+    key(
+        "operating.damping_ratio",
+        KeyKind::Float(Range::closed(0.0, 2.0)),
+        "",
+        "damping ratio ζ",
+    ),
+    key(
+        "operating.torque_nm",
+        KeyKind::Float(Range::closed(0.0, 10_000.0)),
+        "N·m",
+        "load torque on the driven shaft",
+    ),
+    key(
+        "operating.characteristic_length_mm",
+        KeyKind::Float(Range::left_open(0.0, 100.0)),
+        "mm",
+        "scaling length b_c",
+    ),
+    key(
+        "mesh.slices",
+        KeyKind::Int(Range::closed(1.0, 2000.0)),
+        "",
+        "slices along the face width",
+    ),
+    key(
+        "mesh.positions",
+        KeyKind::Int(Range::closed(8.0, 8192.0)),
+        "",
+        "positions per mesh cycle",
+    ),
+    key(
+        "mesh.hertz",
+        KeyKind::Choice(&["yang-sun", "source", "point"]),
+        "",
+        "Hertz contact model",
+    ),
+    key(
+        "mesh.worm_model",
+        KeyKind::Choice(&["rack", "virtual-spur"]),
+        "",
+        "how the worm tooth is modelled",
+    ),
+    key(
+        "mesh.load_width",
+        KeyKind::Choice(&["dispersed", "ellipse", "full-face"]),
+        "",
+        "loaded width of the crossed pair",
+    ),
+    key(
+        "stiffness.km_n_per_m",
+        KeyKind::Float(Range::left_open(0.0, 1e13)),
+        "N/m",
+        "explicit mean mesh stiffness",
+    ),
+    key(
+        "stiffness.k1",
+        KeyKind::Float(Range::closed(0.0, 0.99)),
+        "",
+        "explicit relative amplitude k1/k_m",
+    ),
+    key(
+        "stiffness.phi_rad",
+        KeyKind::Float(Range::closed(-TAU, TAU)),
+        "rad",
+        "explicit stiffness phase",
+    ),
+    key(
+        "solver.rtol",
+        KeyKind::Float(Range::closed(1e-13, 1e-2)),
+        "",
+        "relative tolerance",
+    ),
+    key(
+        "solver.atol",
+        KeyKind::Float(Range::closed(1e-16, 1e-2)),
+        "",
+        "absolute tolerance",
+    ),
+    key(
+        "solver.transient_periods",
+        KeyKind::Int(Range::closed(0.0, 1e6)),
+        "",
+        "discarded mesh periods",
+    ),
+    key(
+        "solver.recorded_periods",
+        KeyKind::Int(Range::closed(16.0, 1e6)),
+        "",
+        "recorded mesh periods",
+    ),
+    key(
+        "solver.trace_periods",
+        KeyKind::Int(Range::closed(1.0, 1e4)),
+        "",
+        "mesh periods in the time trace",
+    ),
+    key(
+        "solver.samples_per_period",
+        KeyKind::Int(Range::closed(8.0, 4096.0)),
+        "",
+        "samples per mesh period",
+    ),
+    key(
+        "dimensionless.zeta",
+        KeyKind::Float(Range::closed(0.0, 10.0)),
+        "",
+        "ζ",
+    ),
+    key(
+        "dimensionless.c",
+        KeyKind::Float(Range::left_open(0.0, 2.0)),
+        "",
+        "c = cos β_w + cos β_g",
+    ),
+    key(
+        "dimensionless.k1",
+        KeyKind::Float(Range::closed(0.0, 0.99)),
+        "",
+        "relative stiffness fluctuation",
+    ),
+    key(
+        "dimensionless.phi",
+        KeyKind::Float(Range::closed(-TAU, TAU)),
+        "rad",
+        "stiffness phase",
+    ),
+    key(
+        "dimensionless.fn",
+        KeyKind::Float(Range::closed(-1e3, 1e3)),
+        "",
+        "mean load f_n",
+    ),
+    key(
+        "dimensionless.fe",
+        KeyKind::Float(Range::closed(0.0, 1e3)),
+        "",
+        "error amplitude f_e",
+    ),
+    key(
+        "dimensionless.omega",
+        KeyKind::Float(Range::closed(1e-4, 1e3)),
+        "",
+        "mesh frequency ratio ω",
+    ),
+    key(
+        "dimensionless.backlash",
+        KeyKind::Float(Range::closed(0.0, 1e3)),
+        "",
+        "half clearance β_b",
+    ),
 ];
 
 /// Every settable key of the schema.
@@ -533,8 +820,14 @@ fn line_suffix(line: Option<usize>) -> String {
 /// Built-in presets: (name, TOML text).
 pub const BUILTIN: &[(&str, &str)] = &[
     ("default", include_str!("../presets/default.toml")),
-    ("linear-textbook", include_str!("../presets/linear-textbook.toml")),
-    ("jump-hysteresis", include_str!("../presets/jump-hysteresis.toml")),
+    (
+        "linear-textbook",
+        include_str!("../presets/linear-textbook.toml"),
+    ),
+    (
+        "jump-hysteresis",
+        include_str!("../presets/jump-hysteresis.toml"),
+    ),
 ];
 
 /// Names of the built-in presets.
@@ -553,13 +846,14 @@ impl Default for Preset {
 impl Preset {
     /// A built-in preset by name.
     pub fn builtin(name: &str) -> Result<Preset, PresetError> {
-        let (_, text) = BUILTIN
-            .iter()
-            .find(|(n, _)| *n == name)
-            .ok_or_else(|| PresetError::UnknownPreset {
-                name: name.into(),
-                available: builtin_names().join(", "),
-            })?;
+        let (_, text) =
+            BUILTIN
+                .iter()
+                .find(|(n, _)| *n == name)
+                .ok_or_else(|| PresetError::UnknownPreset {
+                    name: name.into(),
+                    available: builtin_names().join(", "),
+                })?;
         Preset::from_toml_str(text, &Origin::Builtin(name.into()))
     }
 
@@ -708,11 +1002,15 @@ impl Preset {
             .ok()
             .and_then(|mut t| t.remove("v"));
         let value = match (spec.kind, literal) {
-            (KeyKind::Float(r), Some(toml::Value::Float(f))) if r.contains(f) => toml::Value::Float(f),
+            (KeyKind::Float(r), Some(toml::Value::Float(f))) if r.contains(f) => {
+                toml::Value::Float(f)
+            }
             (KeyKind::Float(r), Some(toml::Value::Integer(i))) if r.contains(i as f64) => {
                 toml::Value::Float(i as f64)
             }
-            (KeyKind::Int(r), Some(toml::Value::Integer(i))) if r.contains(i as f64) => toml::Value::Integer(i),
+            (KeyKind::Int(r), Some(toml::Value::Integer(i))) if r.contains(i as f64) => {
+                toml::Value::Integer(i)
+            }
             (KeyKind::Bool, Some(toml::Value::Boolean(b))) => toml::Value::Boolean(b),
             (KeyKind::Choice(c), lit) => {
                 let word = match lit {
@@ -741,21 +1039,29 @@ impl Preset {
                 .ok_or_else(|| bad(spec.allowed()))?;
         }
         table.insert(parts[parts.len() - 1].to_string(), value);
-        let next: Preset = tree.try_into().map_err(|e: toml::de::Error| PresetError::Parse {
-            origin: "--set".into(),
-            line: None,
-            message: format!("{key}: {}", e.message().trim()),
-        })?;
-        next.validate_with(&Origin::Memory, None).map_err(|e| match e {
-            PresetError::Value { key, value, allowed, .. } => PresetError::Value {
+        let next: Preset = tree
+            .try_into()
+            .map_err(|e: toml::de::Error| PresetError::Parse {
                 origin: "--set".into(),
                 line: None,
-                key,
-                value,
-                allowed,
-            },
-            other => other,
-        })?;
+                message: format!("{key}: {}", e.message().trim()),
+            })?;
+        next.validate_with(&Origin::Memory, None)
+            .map_err(|e| match e {
+                PresetError::Value {
+                    key,
+                    value,
+                    allowed,
+                    ..
+                } => PresetError::Value {
+                    origin: "--set".into(),
+                    line: None,
+                    key,
+                    value,
+                    allowed,
+                },
+                other => other,
+            })?;
         *self = next;
         Ok(())
     }
@@ -786,7 +1092,10 @@ impl Preset {
             path: path.to_path_buf(),
             source,
         };
-        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
         std::fs::create_dir_all(dir).map_err(io)?;
         let file_name = path
             .file_name()
@@ -810,7 +1119,11 @@ impl Preset {
 
 /// Format a float for messages (no trailing noise, NaN spelled out).
 fn fmt_float(v: f64) -> String {
-    if v.is_nan() { "nan".into() } else { format!("{v}") }
+    if v.is_nan() {
+        "nan".into()
+    } else {
+        format!("{v}")
+    }
 }
 
 /// Every leaf of a value tree as (dotted key, value).
@@ -893,29 +1206,49 @@ mod tests {
 
     #[test]
     fn out_of_range_names_file_line_key_value_and_range() {
-        let text = Preset::builtin_text("default").unwrap().replace("speed_rpm = 1000.0", "speed_rpm = -5.0");
+        let text = Preset::builtin_text("default")
+            .unwrap()
+            .replace("speed_rpm = 1000.0", "speed_rpm = -5.0");
         let err = Preset::from_toml_str(&text, &Origin::File("x.toml".into())).unwrap_err();
         let msg = err.to_string();
         let line = text.lines().position(|l| l.contains("speed_rpm")).unwrap() + 1;
-        assert!(msg.starts_with(&format!("x.toml:{line}: operating.speed_rpm = -5")), "{msg}");
+        assert!(
+            msg.starts_with(&format!("x.toml:{line}: operating.speed_rpm = -5")),
+            "{msg}"
+        );
         assert!(msg.contains("(0, 100000] rpm"), "{msg}");
     }
 
     #[test]
     fn unknown_key_and_bad_type_are_refused_with_line() {
-        let text = Preset::builtin_text("default").unwrap().replace("speed_rpm =", "sped_rpm =");
-        let msg = Preset::from_toml_str(&text, &Origin::File("x.toml".into())).unwrap_err().to_string();
+        let text = Preset::builtin_text("default")
+            .unwrap()
+            .replace("speed_rpm =", "sped_rpm =");
+        let msg = Preset::from_toml_str(&text, &Origin::File("x.toml".into()))
+            .unwrap_err()
+            .to_string();
         assert!(msg.contains("x.toml:") && msg.contains("sped_rpm"), "{msg}");
-        let text = Preset::builtin_text("default").unwrap().replace("teeth = 30", "teeth = \"thirty\"");
-        let msg = Preset::from_toml_str(&text, &Origin::Memory).unwrap_err().to_string();
+        let text = Preset::builtin_text("default")
+            .unwrap()
+            .replace("teeth = 30", "teeth = \"thirty\"");
+        let msg = Preset::from_toml_str(&text, &Origin::Memory)
+            .unwrap_err()
+            .to_string();
         let line = text.lines().position(|l| l.contains("thirty")).unwrap() + 1;
-        assert!(msg.starts_with(&format!("preset:{line}: driven.teeth: invalid type")), "{msg}");
+        assert!(
+            msg.starts_with(&format!("preset:{line}: driven.teeth: invalid type")),
+            "{msg}"
+        );
     }
 
     #[test]
     fn nan_is_refused() {
-        let text = Preset::builtin_text("default").unwrap().replace("damping_ratio = 0.1", "damping_ratio = nan");
-        let msg = Preset::from_toml_str(&text, &Origin::Memory).unwrap_err().to_string();
+        let text = Preset::builtin_text("default")
+            .unwrap()
+            .replace("damping_ratio = 0.1", "damping_ratio = nan");
+        let msg = Preset::from_toml_str(&text, &Origin::Memory)
+            .unwrap_err()
+            .to_string();
         assert!(msg.contains("operating.damping_ratio = nan"), "{msg}");
     }
 
@@ -930,8 +1263,14 @@ mod tests {
         assert_eq!(p.mesh.hertz, "point");
         let before = p.clone();
         let e = p.set("operating.sped_rpm", "1").unwrap_err().to_string();
-        assert!(e.contains("unknown key") && e.contains("operating.speed_rpm"), "{e}");
-        let e = p.set("operating.damping_ratio", "3").unwrap_err().to_string();
+        assert!(
+            e.contains("unknown key") && e.contains("operating.speed_rpm"),
+            "{e}"
+        );
+        let e = p
+            .set("operating.damping_ratio", "3")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("[0, 2]"), "{e}");
         let e = p.set("driver.teeth", "-3").unwrap_err().to_string();
         assert!(e.contains("driver.teeth = -3"), "{e}");
@@ -939,9 +1278,15 @@ mod tests {
         assert!(e.contains("an integer"), "{e}");
         let e = p.set("mesh.hertz", "bogus").unwrap_err().to_string();
         assert!(e.contains("yang-sun"), "{e}");
-        let e = p.set("driver.material", "unobtainium").unwrap_err().to_string();
+        let e = p
+            .set("driver.material", "unobtainium")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("steel"), "{e}");
-        assert_eq!(p, before, "a refused assignment leaves the preset unchanged");
+        assert_eq!(
+            p, before,
+            "a refused assignment leaves the preset unchanged"
+        );
     }
 
     #[test]

@@ -1,0 +1,267 @@
+//! Bifurcation sweeps: one preset key stepped over a range, each value seeded
+//! from the previous value's final state (continuation), up, down or both.
+//!
+//! Conventions:
+//! - `key` is any numeric preset key (`operating.speed_rpm`,
+//!   `dimensionless.omega`, …); values are `from + i (to − from)/(steps − 1)`.
+//! - `up` runs from the smaller to the larger value, `down` the reverse; `both`
+//!   runs each direction on its own continuation, so hysteresis shows up as
+//!   different branches.
+//! - Work is split over the rayon pool: with `both`, the two directions run in
+//!   parallel; a single direction is cut into contiguous segments (one per
+//!   thread, at least [`MIN_SEGMENT`] values), each a continuation of its own
+//!   that starts from the static equilibrium. The points are returned in
+//!   sweep order (all `up` points ascending, then all `down` points descending).
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::analysis::Regime;
+use crate::physical::{Model, ModelError};
+use crate::preset::{KeyKind, Preset, PresetError, key_spec};
+use crate::simulate::{Control, SimulationError, SimulationSettings, simulate};
+
+/// Smallest number of values one parallel segment continues over.
+pub const MIN_SEGMENT: usize = 16;
+
+/// Sweep direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    /// Increasing parameter.
+    Up,
+    /// Decreasing parameter.
+    Down,
+    /// Both, each its own continuation.
+    Both,
+}
+
+impl Direction {
+    /// `up`, `down` or `both`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Direction::Up => "up",
+            Direction::Down => "down",
+            Direction::Both => "both",
+        }
+    }
+}
+
+/// What to sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSpec {
+    /// Dotted preset key.
+    pub key: String,
+    /// First value.
+    pub from: f64,
+    /// Last value.
+    pub to: f64,
+    /// Number of values (≥ 2).
+    pub steps: usize,
+    /// Direction(s).
+    pub direction: Direction,
+    /// Split a single-direction sweep over the thread pool.
+    pub parallel: bool,
+}
+
+/// One value of the sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepPoint {
+    /// Parameter value.
+    pub value: f64,
+    /// `up` or `down`.
+    pub direction: Direction,
+    /// Regime at this value.
+    pub regime: Regime,
+    /// x of the Poincaré points.
+    pub poincare_x: Vec<f64>,
+}
+
+/// A finished sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sweep {
+    /// The swept key.
+    pub param: String,
+    /// Points in sweep order.
+    pub points: Vec<SweepPoint>,
+    /// Total accepted solver steps.
+    pub steps: u64,
+    /// Total right-hand-side evaluations.
+    pub rhs_evaluations: u64,
+}
+
+/// Why a sweep failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// The key or a value is not allowed.
+    #[error(transparent)]
+    Preset(#[from] PresetError),
+    /// `steps` too small.
+    #[error("--steps = {0} is not allowed: expected an integer >= 2")]
+    Steps(usize),
+    /// The key is not a number.
+    #[error("--param {0} is not a numeric preset key")]
+    NotNumeric(String),
+    /// The physical model could not be built.
+    #[error("{key} = {value}: {source}")]
+    Model {
+        /// Key.
+        key: String,
+        /// Value.
+        value: f64,
+        /// Cause.
+        #[source]
+        source: ModelError,
+    },
+    /// A simulation failed.
+    #[error("{key} = {value}: {source}")]
+    Simulation {
+        /// Key.
+        key: String,
+        /// Value.
+        value: f64,
+        /// Cause.
+        #[source]
+        source: SimulationError,
+    },
+}
+
+impl SweepError {
+    /// Whether the sweep was cancelled.
+    pub fn is_cancelled(&self) -> bool {
+        matches!(self, SweepError::Simulation { source, .. } if source.is_cancelled())
+    }
+}
+
+/// The values of a sweep, ascending.
+pub fn values(from: f64, to: f64, steps: usize) -> Vec<f64> {
+    let (lo, hi) = if from <= to { (from, to) } else { (to, from) };
+    (0..steps)
+        .map(|i| {
+            if i + 1 == steps {
+                hi
+            } else {
+                lo + (hi - lo) * i as f64 / (steps - 1) as f64
+            }
+        })
+        .collect()
+}
+
+/// Run a sweep of `spec` on `preset`.
+pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Sweep, SweepError> {
+    if spec.steps < 2 {
+        return Err(SweepError::Steps(spec.steps));
+    }
+    match key_spec(&spec.key).map(|k| k.kind) {
+        Some(KeyKind::Float(_)) | Some(KeyKind::Int(_)) => {}
+        Some(_) => return Err(SweepError::NotNumeric(spec.key.clone())),
+        None => {
+            // Let `set` produce the unknown-key error with the allowed keys.
+            preset.clone().set(&spec.key, &spec.from.to_string())?;
+            return Err(SweepError::NotNumeric(spec.key.clone()));
+        }
+    }
+    for v in [spec.from, spec.to] {
+        preset.clone().set(&spec.key, &fmt_value(v))?;
+    }
+    let vals = values(spec.from, spec.to, spec.steps);
+    let threads = rayon::current_num_threads().max(1);
+    let mut jobs: Vec<(Direction, Vec<f64>)> = Vec::new();
+    let dirs: &[Direction] = match spec.direction {
+        Direction::Up => &[Direction::Up],
+        Direction::Down => &[Direction::Down],
+        Direction::Both => &[Direction::Up, Direction::Down],
+    };
+    let per_dir = if spec.parallel {
+        (threads / dirs.len())
+            .max(1)
+            .min(vals.len().div_ceil(MIN_SEGMENT))
+            .max(1)
+    } else {
+        1
+    };
+    for &d in dirs {
+        let ordered: Vec<f64> = match d {
+            Direction::Down => vals.iter().rev().copied().collect(),
+            _ => vals.clone(),
+        };
+        let len = ordered.len().div_ceil(per_dir);
+        for chunk in ordered.chunks(len) {
+            jobs.push((d, chunk.to_vec()));
+        }
+    }
+    let total = (vals.len() * dirs.len()) as f64;
+    let done = AtomicUsize::new(0);
+    let run =
+        |(dir, values): &(Direction, Vec<f64>)| -> Result<(Vec<SweepPoint>, u64, u64), SweepError> {
+            let mut out = Vec::with_capacity(values.len());
+            let mut state: Option<[f64; 2]> = None;
+            let (mut steps, mut rhs) = (0, 0);
+            for &value in values {
+                let mut p = preset.clone();
+                p.set(&spec.key, &fmt_value(value))?;
+                let model = Model::from_preset(&p).map_err(|source| SweepError::Model {
+                    key: spec.key.clone(),
+                    value,
+                    source,
+                })?;
+                let mut settings = SimulationSettings::from_preset(&p);
+                settings.initial = state;
+                settings.trace_periods = 1;
+                let inner = Control {
+                    cancel: control.cancel,
+                    progress: None,
+                };
+                let sim = simulate(&model.params, &settings, &inner).map_err(|source| {
+                    SweepError::Simulation {
+                        key: spec.key.clone(),
+                        value,
+                        source,
+                    }
+                })?;
+                state = Some(sim.final_state);
+                steps += sim.stats.steps;
+                rhs += sim.stats.rhs_evaluations;
+                out.push(SweepPoint {
+                    value,
+                    direction: *dir,
+                    regime: sim.regime,
+                    poincare_x: sim.poincare.iter().map(|q| q[0]).collect(),
+                });
+                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                if let Some(f) = control.progress {
+                    f(n as f64 / total);
+                }
+            }
+            Ok((out, steps, rhs))
+        };
+    let results: Vec<_> = if jobs.len() > 1 {
+        jobs.par_iter().map(run).collect()
+    } else {
+        jobs.iter().map(run).collect()
+    };
+    let mut sweep = Sweep {
+        param: spec.key.clone(),
+        points: Vec::with_capacity(vals.len() * dirs.len()),
+        steps: 0,
+        rhs_evaluations: 0,
+    };
+    for r in results {
+        let (pts, s, e) = r?;
+        sweep.points.extend(pts);
+        sweep.steps += s;
+        sweep.rhs_evaluations += e;
+    }
+    Ok(sweep)
+}
+
+/// A value as `--set` text that round-trips exactly and suits integer keys.
+fn fmt_value(v: f64) -> String {
+    if v.fract() == 0.0 && v.abs() < 1e15 {
+        format!("{}", v as i64)
+    } else {
+        format!("{v:?}")
+    }
+}

@@ -1,0 +1,435 @@
+//! Stiffness components of one tooth pair: Hertz contact, tooth bending, shear,
+//! axial compression (improved potential energy method) and fillet foundation.
+//!
+//! Units and conventions:
+//! - Tooth compliances are returned **dimensionless**, as `E·L·(1/k)`: divide by
+//!   `E [Pa] · L [m]` to get a compliance in m/N (see [`to_stiffness`]). This
+//!   keeps every formula free of unit factors and makes the 1/(E L) scaling
+//!   explicit (tested).
+//! - Angles in radians; lengths entering ratios (radii, heights) in mm.
+//! - Tooth model (Tian 2004; Wu, Zuo & Parey 2008): a cantilever on the base
+//!   circle, parametrised by the angle α of the base-circle tangent point; the
+//!   contact point is at α = −α1, the base circle at α = α2. When the root circle
+//!   lies below the base circle a constant-section block (half-thickness
+//!   r_b sin α2) is added between r_f and r_b; when it lies above, the integral
+//!   starts at α5 = α2 − √(r_f²/r_b² − 1) and there is no block.
+//! - Hertz stiffnesses are returned in N/m directly (they need E* and L anyway).
+
+use super::quadrature::{REL_TOL, integrate};
+
+/// Dimensionless compliances `E·L/k` of one tooth (bending, shear, axial).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ToothCompliance {
+    /// Bending.
+    pub bending: f64,
+    /// Shear.
+    pub shear: f64,
+    /// Axial compression.
+    pub axial: f64,
+}
+
+impl ToothCompliance {
+    fn add(self, o: ToothCompliance) -> ToothCompliance {
+        ToothCompliance {
+            bending: self.bending + o.bending,
+            shear: self.shear + o.shear,
+            axial: self.axial + o.axial,
+        }
+    }
+}
+
+/// Convert a dimensionless compliance `E·L/k` to a stiffness in N/m
+/// (E in MPa, L in mm). The integrals are strictly positive; a non-positive
+/// compliance (impossible in practice) maps to `f64::MAX`, never to ∞ or NaN.
+pub fn to_stiffness(compliance: f64, e_mpa: f64, width_mm: f64) -> f64 {
+    let el = e_mpa * 1e6 * width_mm * 1e-3; // N/m
+    if compliance > 0.0 {
+        el / compliance
+    } else {
+        f64::MAX
+    }
+}
+
+/// Effective modulus E* with 1/E* = (1−ν1²)/E1 + (1−ν2²)/E2 (same unit as E).
+pub fn effective_modulus(e1: f64, nu1: f64, e2: f64, nu2: f64) -> f64 {
+    1.0 / ((1.0 - nu1 * nu1) / e1 + (1.0 - nu2 * nu2) / e2)
+}
+
+/// Hertz line-contact stiffness, Yang & Sun (1985) generalised to two
+/// materials: k_h = π L E*/2 (N/m for E* in MPa, L in mm). For one material it
+/// is πEL/[4(1−ν²)].
+pub fn hertz_yang_sun(e_star_mpa: f64, length_mm: f64) -> f64 {
+    std::f64::consts::PI * e_star_mpa * 1e6 * length_mm * 1e-3 / 2.0
+}
+
+/// The source's literal reading, k_h = π L E*/8 (a quarter of Yang–Sun).
+pub fn hertz_source(e_star_mpa: f64, length_mm: f64) -> f64 {
+    hertz_yang_sun(e_star_mpa, length_mm) / 4.0
+}
+
+/// Hertz elliptical point contact (Hamrock & Brewe 1983 approximations).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointContact {
+    /// Semi-major axis a, mm (along the direction of the smaller relative curvature).
+    pub semi_major_mm: f64,
+    /// Semi-minor axis b, mm.
+    pub semi_minor_mm: f64,
+    /// Approach δ, mm.
+    pub approach_mm: f64,
+    /// Tangent stiffness dF/dδ = 3F/(2δ), N/m.
+    pub stiffness: f64,
+}
+
+/// Point contact of two bodies whose relative curvature has principal values
+/// `kappa_max ≥ kappa_min > 0` (1/mm), loaded by `load_n` (N), with E* in MPa.
+/// Hamrock–Brewe: α_r = R_y/R_x, k = α_r^{2/π}, Ɛ = 1 + (π/2−1)/α_r,
+/// F = π/2 + (π/2−1) ln α_r, 1/R = 1/R_x + 1/R_y, E' = 2E*;
+/// a = (6k²ƐWR/(πE'))^{1/3}, b = (6ƐWR/(πkE'))^{1/3},
+/// δ = F[(9/(2ƐR))(W/(πkE'))²]^{1/3}. Exact for circular contact.
+pub fn hertz_point(load_n: f64, kappa_max: f64, kappa_min: f64, e_star_mpa: f64) -> PointContact {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let rx = 1.0 / kappa_max;
+    let ry = 1.0 / kappa_min.max(1e-12 * kappa_max);
+    let ar = (ry / rx).max(1.0);
+    let k = ar.powf(2.0 / PI);
+    let e_int = 1.0 + (FRAC_PI_2 - 1.0) / ar;
+    let f_int = FRAC_PI_2 + (FRAC_PI_2 - 1.0) * ar.ln();
+    let r = 1.0 / (kappa_max + 1.0 / ry);
+    let ep = 2.0 * e_star_mpa;
+    let w = load_n.max(0.0);
+    let a = (6.0 * k * k * e_int * w * r / (PI * ep)).cbrt();
+    let b = (6.0 * e_int * w * r / (PI * k * ep)).cbrt();
+    let delta = f_int * ((9.0 / (2.0 * e_int * r)) * (w / (PI * k * ep)).powi(2)).cbrt();
+    let stiffness = if delta > 0.0 {
+        1.5 * w / delta * 1e3
+    } else {
+        0.0
+    };
+    PointContact {
+        semi_major_mm: a,
+        semi_minor_mm: b,
+        approach_mm: delta,
+        stiffness,
+    }
+}
+
+/// Half tooth angle on the base circle, α2 = π/(2z) + 2x tan α0 / z + inv α0
+/// (z may be a virtual, non-integer tooth count).
+pub fn alpha2(z: f64, alpha0: f64, x: f64) -> f64 {
+    std::f64::consts::PI / (2.0 * z) + 2.0 * x * alpha0.tan() / z + (alpha0.tan() - alpha0)
+}
+
+/// α1 = tan α_r − α2 for a contact at radius r (α_r = arccos(r_b/r)).
+pub fn alpha1(r_b: f64, r: f64, alpha2: f64) -> f64 {
+    let c = (r_b / r).clamp(-1.0, 1.0);
+    c.acos().tan() - alpha2
+}
+
+/// The base-circle cantilever integrals from α = `lower` (= −α1) to `upper`
+/// (α2, or α5 when the root lies above the base circle).
+pub fn involute_integrals(alpha1: f64, alpha2: f64, upper: f64, nu: f64) -> ToothCompliance {
+    let (s1, c1) = alpha1.sin_cos();
+    let v = integrate(
+        |a: f64| {
+            let p = alpha2 - a;
+            let (sa, ca) = a.sin_cos();
+            let d = sa + p * ca;
+            let m = 1.0 + c1 * (p * sa - ca);
+            let pc = p * ca;
+            [
+                3.0 * m * m * pc / (2.0 * d * d * d),
+                1.2 * (1.0 + nu) * pc * c1 * c1 / d,
+                pc * s1 * s1 / (2.0 * d),
+            ]
+        },
+        -alpha1,
+        upper,
+        REL_TOL,
+    );
+    ToothCompliance {
+        bending: v[0],
+        shear: v[1],
+        axial: v[2],
+    }
+}
+
+/// Block between the root circle r_f and the base circle r_b (r_f < r_b),
+/// half-thickness r_b sin α2, α3 = arcsin(r_b sin α2 / r_f):
+/// bending [(1 − (r_f/r_b) cos α1 cos α3)³ − (1 − cos α1 cos α2)³]/(2 cos α1 sin³α2),
+/// shear 1.2(1+ν) cos²α1 (cos α2 − (r_f/r_b) cos α3)/sin α2,
+/// axial sin²α1 (cos α2 − (r_f/r_b) cos α3)/(2 sin α2) — all × 1/(E L).
+/// The ratio r_f/r_b carries the 1/r_b that one public code forgets.
+pub fn block_terms(r_b: f64, r_f: f64, alpha1: f64, alpha2: f64, nu: f64) -> ToothCompliance {
+    if r_f >= r_b {
+        return ToothCompliance::default();
+    }
+    let ratio = r_f / r_b;
+    let a3 = (alpha2.sin() / ratio).clamp(-1.0, 1.0).asin();
+    let (s1, c1) = alpha1.sin_cos();
+    let (s2, c2) = alpha2.sin_cos();
+    let uf = 1.0 - ratio * c1 * a3.cos();
+    let ub = 1.0 - c1 * c2;
+    let len = c2 - ratio * a3.cos();
+    ToothCompliance {
+        bending: (uf.powi(3) - ub.powi(3)) / (2.0 * c1 * s2.powi(3)),
+        shear: 1.2 * (1.0 + nu) * c1 * c1 * len / s2,
+        axial: s1 * s1 * len / (2.0 * s2),
+    }
+}
+
+/// Full tooth compliance of an involute tooth (cantilever + block or α5 start).
+pub fn involute_tooth(r_b: f64, r_f: f64, alpha1: f64, alpha2: f64, nu: f64) -> ToothCompliance {
+    if r_f <= r_b {
+        involute_integrals(alpha1, alpha2, alpha2, nu)
+            .add(block_terms(r_b, r_f, alpha1, alpha2, nu))
+    } else {
+        let a5 = alpha2 - ((r_f / r_b).powi(2) - 1.0).sqrt();
+        if -alpha1 >= a5 {
+            return ToothCompliance::default();
+        }
+        involute_integrals(alpha1, alpha2, a5, nu)
+    }
+}
+
+/// Straight-sided rack tooth (the worm thread in its normal section) loaded at
+/// height `y_c` above the pitch line; `y_root` < `y_c` is the root line,
+/// `h0` the half thickness on the pitch line, α the flank angle:
+/// h(y) = h0 − y tan α, M(y) = F[(y_c − y) cos α − h_c sin α];
+/// bending ∫ M²/(F²·(2/3)h³) dy, shear ∫ 1.2(1+ν) cos²α/h dy, axial ∫ sin²α/(2h) dy.
+pub fn rack_tooth(y_c: f64, y_root: f64, h0: f64, alpha: f64, nu: f64) -> ToothCompliance {
+    let (sa, ca) = alpha.sin_cos();
+    let t = alpha.tan();
+    let hc = h0 - y_c * t;
+    let v = integrate(
+        |y: f64| {
+            let h = h0 - y * t;
+            let m = (y_c - y) * ca - hc * sa;
+            [
+                1.5 * m * m / (h * h * h),
+                1.2 * (1.0 + nu) * ca * ca / h,
+                sa * sa / (2.0 * h),
+            ]
+        },
+        y_root,
+        y_c,
+        REL_TOL,
+    );
+    ToothCompliance {
+        bending: v[0],
+        shear: v[1],
+        axial: v[2],
+    }
+}
+
+/// Sainsot, Velex & Duverger (2004) coefficient table rows (A, B, C, D, E, F)
+/// for L*, M*, P*, Q*.
+const SAINSOT: [[f64; 6]; 4] = [
+    [-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045],
+    [60.111e-5, 28.100e-3, -83.431e-4, -9.9256e-3, 0.1624, 0.9086],
+    [-50.952e-5, 185.50e-3, 0.0538e-4, 53.300e-3, 0.2895, 0.9236],
+    [
+        -6.2042e-5, 9.0889e-3, -4.0964e-4, 7.8297e-3, -0.1472, 0.6904,
+    ],
+];
+
+/// Validity box of the Sainsot fit.
+pub const SAINSOT_HF: (f64, f64) = (1.4, 7.0);
+/// Validity box of the Sainsot fit (θ_f, rad).
+pub const SAINSOT_THETA: (f64, f64) = (0.01, 0.12);
+
+/// X* = A/θ_f² + B h_f² + C h_f/θ_f + D/θ_f + E h_f + F for the four rows.
+pub fn sainsot_coefficients(h_f: f64, theta_f: f64) -> [f64; 4] {
+    let mut out = [0.0; 4];
+    for (o, r) in out.iter_mut().zip(SAINSOT.iter()) {
+        *o = r[0] / (theta_f * theta_f)
+            + r[1] * h_f * h_f
+            + r[2] * h_f / theta_f
+            + r[3] / theta_f
+            + r[4] * h_f
+            + r[5];
+    }
+    out
+}
+
+/// Fillet-foundation compliance (dimensionless, × 1/(E L)):
+/// cos²α1 {L*(u_f/S_f)² + M*(u_f/S_f) + P*(1 + Q* tan²α1)}.
+/// `h_f`, `theta_f` must already be inside the validity box (the caller clamps
+/// and warns).
+pub fn foundation(alpha1: f64, u_f: f64, s_f: f64, h_f: f64, theta_f: f64) -> f64 {
+    let [l, m, p, q] = sainsot_coefficients(h_f, theta_f);
+    let r = u_f / s_f;
+    let c = alpha1.cos();
+    c * c * (l * r * r + m * r + p * (1.0 + q * alpha1.tan().powi(2)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn hertz_one_material_is_yang_sun() {
+        let (e, nu, l) = (2.068e5, 0.3, 20.0);
+        let es = effective_modulus(e, nu, e, nu);
+        let expect = PI * e * 1e6 * l * 1e-3 / (4.0 * (1.0 - nu * nu));
+        assert_relative_eq!(hertz_yang_sun(es, l), expect, max_relative = 1e-14);
+        assert_relative_eq!(hertz_source(es, l), expect / 4.0, max_relative = 1e-14);
+    }
+
+    #[test]
+    fn hertz_two_materials() {
+        // Steel / PEEK of the source.
+        let es = effective_modulus(2.09e5, 0.269, 3.8e3, 0.4);
+        let hand = 1.0 / ((1.0 - 0.269f64.powi(2)) / 2.09e5 + (1.0 - 0.16) / 3.8e3);
+        assert_relative_eq!(es, hand, max_relative = 1e-14);
+        assert_relative_eq!(es, 4435.0, max_relative = 1e-3);
+        // k = π L E*/2 for L = 1 mm: π·4435e6·1e-3/2.
+        assert_relative_eq!(
+            hertz_yang_sun(es, 1.0),
+            PI * es * 1e3 / 2.0,
+            max_relative = 1e-14
+        );
+    }
+
+    #[test]
+    fn point_contact_circular_is_exact_hertz() {
+        // Two equal spheres R1 = R2 = 10 mm: R_hertz = 5 mm, curvatures 0.2 + ... sum 0.2 each direction.
+        let (w, es) = (100.0, 1.0e5);
+        let kappa = 1.0 / 10.0 + 1.0 / 10.0;
+        let pc = hertz_point(w, kappa, kappa, es);
+        let rh = 1.0 / kappa;
+        let a = (3.0 * w * rh / (4.0 * es)).cbrt();
+        let d = (9.0 * w * w / (16.0 * rh * es * es)).cbrt();
+        assert_relative_eq!(pc.semi_major_mm, a, max_relative = 1e-12);
+        assert_relative_eq!(pc.semi_minor_mm, a, max_relative = 1e-12);
+        assert_relative_eq!(pc.approach_mm, d, max_relative = 1e-12);
+        // Tangent stiffness is the derivative of the load-approach law.
+        let h = 1e-3;
+        let d1 = hertz_point(w * (1.0 + h), kappa, kappa, es).approach_mm;
+        let d0 = hertz_point(w * (1.0 - h), kappa, kappa, es).approach_mm;
+        let kt = 2.0 * h * w / ((d1 - d0) * 1e-3);
+        assert_relative_eq!(pc.stiffness, kt, max_relative = 1e-5);
+    }
+
+    #[test]
+    fn point_contact_elliptic_load_scaling() {
+        let p1 = hertz_point(10.0, 0.7, 0.17, 4435.0);
+        let p8 = hertz_point(80.0, 0.7, 0.17, 4435.0);
+        assert!(p1.semi_major_mm > p1.semi_minor_mm);
+        assert_relative_eq!(p8.approach_mm / p1.approach_mm, 4.0, max_relative = 1e-12);
+        assert_relative_eq!(p8.stiffness / p1.stiffness, 2.0, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn alpha_geometry_hand_values() {
+        // z = 20, α0 = 20°, x = 0: α2 = π/40 + inv 20° = 0.0785398 + 0.0149044.
+        let a0 = 20f64.to_radians();
+        let a2 = alpha2(20.0, a0, 0.0);
+        assert_relative_eq!(a2, 0.093_444_2, max_relative = 1e-6);
+        // At the pitch circle α_r = α0 so α1 = tan α0 − α2 = 0.3639702 − 0.0934442.
+        let r = 20.0;
+        let rb = r * a0.cos();
+        assert_relative_eq!(alpha1(rb, r, a2), 0.270_526_0, max_relative = 1e-6);
+        // At the base circle α1 = −α2.
+        assert_relative_eq!(alpha1(rb, rb, a2), -a2, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn block_terms_match_beam_quadrature() {
+        // Constant section h = r_b sin α2 between x = r_f cos α3 and r_b cos α2 along the
+        // centreline: bending ∫ 3 r_b²(1 − x cos α1/r_b)²/(2 h³) dx etc. (units: mm cancel).
+        let (rb, rf, a1, a2, nu) = (18.79, 17.5, 0.27, 0.0934, 0.3);
+        let b = block_terms(rb, rf, a1, a2, nu);
+        let h = rb * a2.sin();
+        let a3 = (rb * a2.sin() / rf).asin();
+        let (x0, x1) = (rf * a3.cos(), rb * a2.cos());
+        let q = integrate(
+            |x: f64| {
+                let m = rb - x * a1.cos();
+                [
+                    1.5 * m * m / h.powi(3),
+                    1.2 * (1.0 + nu) * a1.cos().powi(2) / h,
+                    a1.sin().powi(2) / (2.0 * h),
+                ]
+            },
+            x0,
+            x1,
+            1e-12,
+        );
+        assert_relative_eq!(b.bending, q[0], max_relative = 1e-10);
+        assert_relative_eq!(b.shear, q[1], max_relative = 1e-10);
+        assert_relative_eq!(b.axial, q[2], max_relative = 1e-10);
+        // Dimension check: scaling every length by 10 leaves the dimensionless
+        // compliances unchanged, so k = E L / c scales with L (and with E).
+        let b10 = block_terms(10.0 * rb, 10.0 * rf, a1, a2, nu);
+        assert_relative_eq!(b10.shear, b.shear, max_relative = 1e-12);
+        assert_relative_eq!(b10.bending, b.bending, max_relative = 1e-12);
+        let k1 = to_stiffness(b.shear, 2e5, 20.0);
+        assert_relative_eq!(
+            to_stiffness(b.shear, 4e5, 20.0),
+            2.0 * k1,
+            max_relative = 1e-14
+        );
+        assert_relative_eq!(
+            to_stiffness(b.shear, 2e5, 60.0),
+            3.0 * k1,
+            max_relative = 1e-14
+        );
+        // No block when the root is above the base circle.
+        assert_eq!(
+            block_terms(10.0, 10.5, a1, a2, nu),
+            ToothCompliance::default()
+        );
+    }
+
+    #[test]
+    fn involute_integrals_converge_and_match_fixed_panels() {
+        let (a1, a2, nu) = (0.27, 0.0934, 0.3);
+        let c = involute_integrals(a1, a2, a2, nu);
+        let f = |a: f64| {
+            let p = a2 - a;
+            let d = a.sin() + p * a.cos();
+            let m = 1.0 + a1.cos() * (p * a.sin() - a.cos());
+            [3.0 * m * m * p * a.cos() / (2.0 * d.powi(3))]
+        };
+        let n8 = super::super::quadrature::fixed_panels(&f, -a1, a2, 8)[0];
+        let n16 = super::super::quadrature::fixed_panels(&f, -a1, a2, 16)[0];
+        assert!(((n8 - n16) / n16).abs() < 1e-10);
+        assert_relative_eq!(c.bending, n16, max_relative = 1e-9);
+        assert!(c.bending > 0.0 && c.shear > 0.0 && c.axial > 0.0);
+    }
+
+    #[test]
+    fn rack_shear_axial_closed_form() {
+        // ∫ dy/(h0 − y t) = ln(h(y_root)/h(y_c))/t.
+        let (h0, al, nu) = (0.4712, 20f64.to_radians(), 0.3);
+        let (yc, yr) = (0.5, -1.25);
+        let t = al.tan();
+        let lnr = ((h0 - yr * t) / (h0 - yc * t)).ln() / t;
+        let c = rack_tooth(yc, yr, h0, al, nu);
+        assert_relative_eq!(
+            c.shear,
+            1.2 * (1.0 + nu) * al.cos().powi(2) * lnr,
+            max_relative = 1e-10
+        );
+        assert_relative_eq!(c.axial, al.sin().powi(2) * lnr / 2.0, max_relative = 1e-10);
+        // Straight beam limit (α → 0): bending = ∫ 1.5 (y_c−y)²/h0³ = 0.5 (y_c−y_r)³/h0³.
+        let c0 = rack_tooth(yc, yr, h0, 0.0, nu);
+        assert_relative_eq!(
+            c0.bending,
+            0.5 * (yc - yr).powi(3) / h0.powi(3),
+            max_relative = 1e-10
+        );
+    }
+
+    #[test]
+    fn sainsot_hand_value() {
+        // h_f = 2, θ_f = 0.1: L* = −5.574e-3 − 7.9944e-3 − 4.603e-3 + 0.047702 + 0.0542 + 6.8045.
+        let [l, ..] = sainsot_coefficients(2.0, 0.1);
+        assert_relative_eq!(l, 6.888_23, max_relative = 1e-5);
+        let kf = foundation(0.0, 0.0, 1.0, 2.0, 0.1);
+        let [_, _, p, _] = sainsot_coefficients(2.0, 0.1);
+        assert_relative_eq!(kf, p, max_relative = 1e-14);
+    }
+}

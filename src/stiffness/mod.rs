@@ -1,0 +1,220 @@
+//! Time-varying mesh stiffness by the improved potential-energy method, with an
+//! ISO 6336-1 Method B cross-check.
+//!
+//! Units and conventions (see MODEL.md §2):
+//! - Inputs follow [`crate::gear`]: mm, degrees, MPa. Stiffnesses are in **N/m**
+//!   (SI), ISO values in N/(mm·µm), radii in mm, angles in rad unless a field
+//!   name says `_deg`.
+//! - Member 1 = driver (the worm of the source), member 2 = driven gear.
+//! - One mesh cycle = one base pitch of the contact along the path; `position`
+//!   is the fraction of that cycle, 0 when a tooth pair enters contact at the
+//!   start of the active path (driven tip). k(t) ≈ k_m[1 + k1 cos(2π·position + φ)].
+//! - Parallel pairs are evaluated in the transverse section and k is along the
+//!   transverse line of action (the usual PEM convention). The crossed
+//!   worm–gear pair is evaluated in the normal section (virtual spur gear of the
+//!   gear; worm as rack or virtual spur gear, [`WormModel`]) and k is along the
+//!   common normal (the line of action of the point contact).
+//! - Per pair in contact, slices act in parallel and each slice is its own
+//!   series chain (Hertz + both teeth); the per-pair component values reported
+//!   in [`PairContact`] are the sums over the contacting slices of each
+//!   component (equivalent per-pair component stiffness).
+//!
+//! The library never prints: warnings are collected in [`MeshStiffness::warnings`].
+
+pub mod components;
+pub mod geometry;
+pub mod iso6336;
+pub mod mesh;
+pub mod quadrature;
+
+pub use geometry::{MemberGeometry, PairGeometry, SectionGeometry, SectionKind};
+pub use iso6336::Iso6336;
+pub use mesh::{Breakdown, CurvePoint, Harmonic, MeshStiffness, PairContact};
+
+use crate::gear::GearPair;
+use serde::{Deserialize, Serialize};
+
+/// Hertz contact model (named in every report through `settings.hertz`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HertzModel {
+    /// k_h = π L E*/2 (Yang & Sun 1985 for one material). Default.
+    #[default]
+    YangSun,
+    /// The source's literal π L E*/8.
+    Source,
+    /// Hertz elliptical point contact (crossed flanks), tangent stiffness 3F/(2δ)
+    /// at the pair load `load_n / pairs in contact`. Falls back to `yang-sun`
+    /// (with a warning) for parallel pairs, whose contact is a line.
+    Point,
+}
+
+/// How the worm tooth is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WormModel {
+    /// The worm thread as a straight-sided rack tooth in the normal section,
+    /// consistent with the contact-ratio model (worm as rack). Default.
+    #[default]
+    Rack,
+    /// The worm as its virtual spur gear in the normal section
+    /// (z_n = z/(cos²β_b cos β) ≈ 65.8); contact radius clamped at its tip.
+    VirtualSpur,
+}
+
+/// How the contact ellipse limits the loaded tooth width of the crossed pair.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LoadWidth {
+    /// Projection of the contact ellipse on the tooth's generator, widened by
+    /// 45° load dispersion down to the root on both sides (+2·height of the
+    /// contact above the root), capped at the tooth length b/cos β. Default.
+    #[default]
+    Dispersed,
+    /// The bare projection of the contact ellipse on the generator (the source's Δ_b).
+    Ellipse,
+    /// The whole tooth length b/cos β (upper bound, line-contact-like).
+    FullFace,
+}
+
+/// Settings of the mesh computation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MeshSettings {
+    /// Slices along the face width (parallel helical pairs; see [`mesh`]).
+    pub slices: usize,
+    /// Positions per mesh cycle.
+    pub positions: usize,
+    /// Hertz model.
+    pub hertz: HertzModel,
+    /// Normal force per mesh, N (Point Hertz, contact ellipse, ISO low-load factor).
+    /// Default: the source's T = 0.059 N·m on the gear shaft,
+    /// F_n = T/(r cos α_n cos β) = 13.95 N.
+    pub load_n: f64,
+    /// Worm model.
+    pub worm_model: WormModel,
+    /// Loaded width model of the crossed pair.
+    pub load_width: LoadWidth,
+}
+
+impl Default for MeshSettings {
+    fn default() -> Self {
+        MeshSettings {
+            slices: 40,
+            positions: 720,
+            hertz: HertzModel::YangSun,
+            load_n: 13.95,
+            worm_model: WormModel::Rack,
+            load_width: LoadWidth::Dispersed,
+        }
+    }
+}
+
+/// Invalid geometry or settings. `field` names the offending input
+/// (`driver.teeth`, `driven.helix_angle_deg`, `settings.slices`, …).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GeometryError {
+    /// A non-finite number.
+    #[error("{field} = {value} is not a finite number")]
+    NonFinite {
+        /// Field.
+        field: String,
+        /// Value.
+        value: f64,
+    },
+    /// A value outside its allowed range.
+    #[error("{field} = {value} is out of range (allowed: {allowed})")]
+    OutOfRange {
+        /// Field.
+        field: String,
+        /// Value.
+        value: f64,
+        /// Allowed range.
+        allowed: String,
+    },
+    /// Too few teeth for the profile shift: the generating rack undercuts the root.
+    #[error(
+        "{field} = {teeth} is undercut at profile shift {profile_shift}: at least {min_teeth:.3} teeth are needed (or a larger shift)"
+    )]
+    Undercut {
+        /// Field.
+        field: String,
+        /// Teeth given.
+        teeth: i64,
+        /// Profile shift.
+        profile_shift: f64,
+        /// Minimum teeth without undercut.
+        min_teeth: f64,
+    },
+    /// Bore not inside the root circle.
+    #[error("{field} = {bore_mm} mm must be smaller than the root radius {root_radius_mm:.4} mm")]
+    BoreTooLarge {
+        /// Field.
+        field: String,
+        /// Bore radius.
+        bore_mm: f64,
+        /// Root radius.
+        root_radius_mm: f64,
+    },
+    /// Contact ratio below one.
+    #[error("{field} = {value:.4} is out of range (allowed: {allowed})")]
+    ContactRatio {
+        /// Field.
+        field: String,
+        /// Value.
+        value: f64,
+        /// Allowed range.
+        allowed: String,
+    },
+    /// Crossed pair whose helix angles don't sum to 90°.
+    #[error(
+        "{field}: worm-helical pairs need |β1| + |β2| = 90° (got {driver_deg}° + {driven_deg}° = {sum_deg}°); other shaft angles are not supported"
+    )]
+    ShaftAngle {
+        /// Field.
+        field: String,
+        /// Driver helix angle.
+        driver_deg: f64,
+        /// Driven helix angle.
+        driven_deg: f64,
+        /// Sum.
+        sum_deg: f64,
+    },
+    /// Mating members disagree.
+    #[error("{field} = {value} must equal the mating member's {expected}")]
+    Mismatch {
+        /// Field.
+        field: String,
+        /// Value.
+        value: f64,
+        /// Expected.
+        expected: f64,
+    },
+    /// The path of contact reaches below a base or root circle.
+    #[error("{field}: interference, roll length {value:.4} mm ({allowed})")]
+    Interference {
+        /// Field.
+        field: String,
+        /// Roll length at the start/end of contact, mm.
+        value: f64,
+        /// Condition.
+        allowed: String,
+    },
+}
+
+/// Normal force per mesh from a torque on the driven (gear) shaft:
+/// F_n = T/(r₂ cos α_n cos β₂) (T in N·m, r₂ in mm → N).
+pub fn normal_force_from_gear_torque(pair: &GearPair, torque_nm: f64) -> f64 {
+    let m = &pair.driven;
+    let b = m.helix_angle_deg.to_radians();
+    let r = m.teeth as f64 * m.module_mm / b.cos() / 2.0;
+    torque_nm * 1e3 / (r * m.pressure_angle_deg.to_radians().cos() * b.cos())
+}
+
+/// Compute the time-varying mesh stiffness of `pair`.
+pub fn mesh_stiffness(
+    pair: &GearPair,
+    settings: &MeshSettings,
+) -> Result<MeshStiffness, GeometryError> {
+    mesh::compute(pair, settings)
+}
