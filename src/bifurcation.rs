@@ -8,9 +8,10 @@
 //!   runs each direction on its own continuation, so hysteresis shows up as
 //!   different branches.
 //! - Work is split over the rayon pool: with `both`, the two directions run in
-//!   parallel; a single direction is cut into contiguous segments (one per
-//!   thread, at least [`MIN_SEGMENT`] values), each a continuation of its own
-//!   that starts from the static equilibrium. The points are returned in
+//!   parallel, each one unbroken continuation; a single direction (unless
+//!   `parallel` is false) is cut into contiguous segments (up to four per
+//!   thread, at least [`MIN_SEGMENT`] values each), each a continuation of its
+//!   own that starts from the static equilibrium. The points are returned in
 //!   sweep order (all `up` points ascending, then all `down` points descending).
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -174,11 +175,11 @@ pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Swe
         Direction::Down => &[Direction::Down],
         Direction::Both => &[Direction::Up, Direction::Down],
     };
-    let per_dir = if spec.parallel {
-        (threads / dirs.len())
-            .max(1)
-            .min(vals.len().div_ceil(MIN_SEGMENT))
-            .max(1)
+    // `both`: one unbroken continuation per direction (hysteresis needs it).
+    // One direction: up to 4 segments per thread, so that rayon's work stealing
+    // evens out cheap periodic and expensive chaotic stretches.
+    let per_dir = if spec.parallel && dirs.len() == 1 {
+        (4 * threads).min(vals.len().div_ceil(MIN_SEGMENT)).max(1)
     } else {
         1
     };

@@ -1,0 +1,213 @@
+//! `gearscope bifurcate`: sweep one preset key, up, down or both, and record
+//! the Poincaré x and the regime of each value.
+
+use std::io::{IsTerminal, Write};
+use std::time::Instant;
+
+use clap::{Args, ValueEnum};
+use gearscope::bifurcation::{Direction, Sweep, SweepSpec, sweep};
+use gearscope::simulate::Control;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+
+use super::{CliError, Common, Format, Sink, figures, opt};
+
+#[derive(Debug, Args)]
+pub struct BifurcateArgs {
+    /// The preset key to sweep, e.g. `operating.speed_rpm` or `dimensionless.omega`.
+    #[arg(long, value_name = "KEY")]
+    pub param: String,
+    /// First value.
+    #[arg(long, allow_negative_numbers = true)]
+    pub from: f64,
+    /// Last value.
+    #[arg(long, allow_negative_numbers = true)]
+    pub to: f64,
+    /// Number of values.
+    #[arg(long, default_value_t = 100)]
+    pub steps: usize,
+    /// Sweep direction.
+    #[arg(long, value_enum, default_value_t = DirectionArg::Up)]
+    pub direction: DirectionArg,
+    /// One continuation per direction, on one thread (no parallel segments).
+    #[arg(long)]
+    pub sequential: bool,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DirectionArg {
+    Up,
+    Down,
+    Both,
+}
+
+impl From<DirectionArg> for Direction {
+    fn from(d: DirectionArg) -> Self {
+        match d {
+            DirectionArg::Up => Direction::Up,
+            DirectionArg::Down => Direction::Down,
+            DirectionArg::Both => Direction::Both,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct Report<'a> {
+    param: &'a str,
+    points: &'a [gearscope::bifurcation::SweepPoint],
+    steps: u64,
+    rhs_evaluations: u64,
+    seconds: f64,
+}
+
+pub fn run(args: &BifurcateArgs) -> Result<(), CliError> {
+    let preset = args.common.preset()?;
+    let spec = SweepSpec {
+        key: args.param.clone(),
+        from: args.from,
+        to: args.to,
+        steps: args.steps,
+        direction: args.direction.into(),
+        parallel: !args.sequential,
+    };
+    if !(args.from.is_finite() && args.to.is_finite()) {
+        return Err(CliError::input("--from and --to must be finite numbers"));
+    }
+    let total = (args.steps
+        * if spec.direction == Direction::Both {
+            2
+        } else {
+            1
+        }) as u64;
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let b = ProgressBar::new(total);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{spinner} {msg} [{bar:40}] {pos}/{len} {elapsed} (eta {eta})",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        b.set_message(format!("sweeping {}", args.param));
+        b
+    });
+    let progress = |f: f64| {
+        if let Some(b) = &bar {
+            b.set_position((f * total as f64).round() as u64);
+        }
+    };
+    let control = Control {
+        cancel: None,
+        progress: Some(&progress),
+    };
+    let start = Instant::now();
+    let result = sweep(&preset, &spec, &control);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let sw = result.map_err(|e| match e {
+        gearscope::bifurcation::SweepError::Simulation { .. } => CliError::failure(e),
+        other => CliError::input(other),
+    })?;
+    let seconds = start.elapsed().as_secs_f64();
+    let mut out = Sink::new(args.common.output.as_deref());
+    match args.common.format {
+        Format::Json => {
+            let r = Report {
+                param: &sw.param,
+                points: &sw.points,
+                steps: sw.steps,
+                rhs_evaluations: sw.rhs_evaluations,
+                seconds,
+            };
+            serde_json::to_writer_pretty(&mut out, &r).map_err(CliError::failure)?;
+            writeln!(out)?;
+        }
+        Format::Csv => {
+            writeln!(
+                out,
+                "value,direction,regime,period,lyapunov,zero_one_k,poincare_x"
+            )?;
+            for p in &sw.points {
+                let period = p.regime.period.map_or(String::new(), |v| v.to_string());
+                let l = p.regime.lyapunov.map_or(String::new(), |v| v.to_string());
+                let k = p.regime.zero_one_k.map_or(String::new(), |v| v.to_string());
+                for x in &p.poincare_x {
+                    writeln!(
+                        out,
+                        "{},{},{},{period},{l},{k},{x}",
+                        p.value,
+                        p.direction.as_str(),
+                        p.regime.kind.as_str()
+                    )?;
+                }
+            }
+        }
+        Format::Table => write_table(&mut out, &sw, seconds)?,
+    }
+    out.finish()?;
+    if let Some(path) = &args.common.svg {
+        let svg = figures::bifurcation(&sw, &preset.name, None);
+        super::output::write_atomic(path, svg.as_bytes())?;
+    }
+    Ok(())
+}
+
+fn write_table(out: &mut Sink, sw: &Sweep, seconds: f64) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "{:>14}  {:<4}  {:<15}  {:>6}  {:>10}  {:>6}  {:>8}  distinct x",
+        sw.param.rsplit('.').next().unwrap_or(&sw.param),
+        "dir",
+        "regime",
+        "period",
+        "lambda1",
+        "K",
+        "impact"
+    )?;
+    for p in &sw.points {
+        let r = &p.regime;
+        writeln!(
+            out,
+            "{:>14}  {:<4}  {:<15}  {:>6}  {:>10}  {:>6}  {:>8}  {}",
+            super::num(p.value, 6),
+            p.direction.as_str(),
+            r.kind.as_str(),
+            r.period.map_or("—".to_string(), |v| v.to_string()),
+            opt(r.lyapunov, 3),
+            opt(r.zero_one_k, 2),
+            r.impact.as_str(),
+            distinct(&p.poincare_x)
+        )?;
+    }
+    writeln!(
+        out,
+        "{} points, {} steps, {} rhs evaluations, {:.2} s",
+        sw.points.len(),
+        sw.steps,
+        sw.rhs_evaluations,
+        seconds
+    )
+}
+
+/// Number of distinct Poincaré x values (relative tolerance 1e-5 of the spread).
+fn distinct(xs: &[f64]) -> usize {
+    let mut v: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
+    v.sort_by(f64::total_cmp);
+    let spread = v.last().zip(v.first()).map_or(0.0, |(a, b)| a - b);
+    let tol = 1e-5
+        * spread
+            .max(v.iter().fold(0.0f64, |m, x| m.max(x.abs())))
+            .max(1e-12);
+    let mut n = 0;
+    let mut last = f64::NEG_INFINITY;
+    for x in v {
+        if x - last > tol {
+            n += 1;
+            last = x;
+        }
+    }
+    n
+}

@@ -1,0 +1,203 @@
+//! `gearscope simulate`: one operating point — regime with its evidence,
+//! Poincaré map, spectrum and time trace, as table, CSV or JSON, plus an SVG.
+
+use std::io::Write;
+
+use clap::{Args, ValueEnum};
+use gearscope::physical::Model;
+use gearscope::simulate::{Control, Simulation, SimulationError, SimulationSettings, simulate};
+use serde::Serialize;
+
+use super::{CliError, Common, Format, Sink, figures, num, opt};
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub common: Common,
+    /// Which series `--format csv` writes.
+    #[arg(long, value_enum, default_value_t = CsvData::Trace)]
+    pub data: CsvData,
+}
+
+/// The series of the CSV output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CsvData {
+    /// tau,x,v of the last periods.
+    Trace,
+    /// x,v of the Poincaré points.
+    Poincare,
+    /// frequency,amplitude.
+    Spectrum,
+}
+
+#[derive(Serialize)]
+struct Report<'a> {
+    preset: &'a str,
+    dimensionless: &'a gearscope::model::DimensionlessParams,
+    derived: &'a gearscope::physical::Derived,
+    regime: &'a gearscope::analysis::Regime,
+    lyapunov_exponents: Option<[f64; 2]>,
+    x_range: [f64; 2],
+    poincare: &'a [[f64; 2]],
+    trace: &'a gearscope::simulate::Trace,
+    spectrum: &'a gearscope::analysis::Spectrum,
+    stats: &'a gearscope::solver::SolverStats,
+    settings: &'a SimulationSettings,
+    warnings: &'a [String],
+}
+
+/// Run the model of a preset; bad parameters are input errors.
+pub fn run_model(model: &Model, settings: &SimulationSettings) -> Result<Simulation, CliError> {
+    simulate(&model.params, settings, &Control::default()).map_err(|e| match e {
+        SimulationError::Param(_) | SimulationError::Setting { .. } => CliError::input(e),
+        other => CliError::failure(other),
+    })
+}
+
+pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
+    let preset = args.common.preset()?;
+    let model = Model::from_preset(&preset).map_err(CliError::input)?;
+    let settings = SimulationSettings::from_preset(&preset);
+    let sim = run_model(&model, &settings)?;
+    let mut out = Sink::new(args.common.output.as_deref());
+    match args.common.format {
+        Format::Json => {
+            let report = Report {
+                preset: &preset.name,
+                dimensionless: &sim.params,
+                derived: &model.derived,
+                regime: &sim.regime,
+                lyapunov_exponents: sim.lyapunov_exponents,
+                x_range: sim.x_range,
+                poincare: &sim.poincare,
+                trace: &sim.trace,
+                spectrum: &sim.spectrum,
+                stats: &sim.stats,
+                settings: &settings,
+                warnings: &model.warnings,
+            };
+            serde_json::to_writer_pretty(&mut out, &report).map_err(CliError::failure)?;
+            writeln!(out)?;
+        }
+        Format::Csv => match args.data {
+            CsvData::Trace => {
+                writeln!(out, "tau,x,v")?;
+                for i in 0..sim.trace.tau.len() {
+                    writeln!(
+                        out,
+                        "{},{},{}",
+                        sim.trace.tau[i], sim.trace.x[i], sim.trace.v[i]
+                    )?;
+                }
+            }
+            CsvData::Poincare => {
+                writeln!(out, "x,v")?;
+                for q in &sim.poincare {
+                    writeln!(out, "{},{}", q[0], q[1])?;
+                }
+            }
+            CsvData::Spectrum => {
+                writeln!(out, "frequency,amplitude")?;
+                for (f, a) in sim.spectrum.frequency.iter().zip(&sim.spectrum.amplitude) {
+                    writeln!(out, "{f},{a}")?;
+                }
+            }
+        },
+        Format::Table => write_table(&mut out, &preset.name, &model, &sim)?,
+    }
+    out.finish()?;
+    if let Some(path) = &args.common.svg {
+        let svg = figures::simulation(&sim, &preset.name);
+        super::output::write_atomic(path, svg.as_bytes())?;
+    }
+    Ok(())
+}
+
+fn write_table(out: &mut Sink, name: &str, model: &Model, sim: &Simulation) -> std::io::Result<()> {
+    let p = &sim.params;
+    let d = &model.derived;
+    let r = &sim.regime;
+    writeln!(out, "preset            {name}")?;
+    writeln!(
+        out,
+        "dimensionless     zeta {}  c {}  k1 {}  phi {}  fn {}  fe {}  omega {}  backlash {}",
+        num(p.zeta, 4),
+        num(p.c, 5),
+        num(p.k1, 4),
+        num(p.phi, 4),
+        num(p.fn_, 4),
+        num(p.fe, 4),
+        num(p.omega, 5),
+        num(p.backlash, 4)
+    )?;
+    writeln!(
+        out,
+        "physical          km {} N/m ({})  m_e {} kg  omega_n {} rad/s  mesh {} Hz",
+        num(d.km_n_per_m, 5),
+        d.stiffness_source,
+        num(d.equivalent_mass_kg, 4),
+        num(d.natural_frequency_rad_s, 5),
+        num(d.mesh_frequency_hz, 5)
+    )?;
+    let period = r.period.map_or_else(|| "—".to_string(), |p| p.to_string());
+    writeln!(
+        out,
+        "regime            {}  (period {period})",
+        r.kind.as_str()
+    )?;
+    writeln!(out, "evidence          {}", r.reason)?;
+    writeln!(
+        out,
+        "lyapunov          l1 {}  l1+l2 {} (expected -2*zeta*c = {})  0-1 K {}",
+        opt(r.lyapunov, 4),
+        opt(r.lyapunov_sum, 6),
+        num(-2.0 * p.zeta * p.c, 6),
+        opt(r.zero_one_k, 3)
+    )?;
+    writeln!(
+        out,
+        "impact            {}  dead-zone time fraction {}  x in [{}, {}]",
+        r.impact.as_str(),
+        num(r.dead_zone_fraction, 3),
+        num(sim.x_range[0], 5),
+        num(sim.x_range[1], 5)
+    )?;
+    let peaks = spectrum_peaks(sim, 4);
+    writeln!(out, "spectrum peaks    {peaks}")?;
+    let n = sim.poincare.len();
+    let shown: Vec<String> = sim.poincare[n.saturating_sub(4)..]
+        .iter()
+        .map(|q| format!("({}, {})", num(q[0], 6), num(q[1], 6)))
+        .collect();
+    writeln!(out, "poincare (last)   {}  of {n}", shown.join(" "))?;
+    let s = &sim.stats;
+    writeln!(
+        out,
+        "solver            {} steps, {} rejected, {} rhs evaluations, {} events",
+        s.steps, s.rejected_steps, s.rhs_evaluations, s.events
+    )?;
+    for w in &model.warnings {
+        writeln!(out, "warning           {w}")?;
+    }
+    Ok(())
+}
+
+/// The `n` largest local maxima of the spectrum as "f×mesh: A" text.
+pub fn spectrum_peaks(sim: &Simulation, n: usize) -> String {
+    let a = &sim.spectrum.amplitude;
+    let f = &sim.spectrum.frequency;
+    let mut peaks: Vec<(f64, f64)> = (1..a.len().saturating_sub(1))
+        .filter(|&i| a[i] > a[i - 1] && a[i] >= a[i + 1])
+        .map(|i| (f[i], a[i]))
+        .collect();
+    peaks.sort_by(|x, y| y.1.total_cmp(&x.1));
+    peaks.truncate(n);
+    if peaks.is_empty() {
+        return "—".into();
+    }
+    peaks
+        .iter()
+        .map(|(f, a)| format!("{}x: {}", num(*f, 3), num(*a, 3)))
+        .collect::<Vec<_>>()
+        .join("  ")
+}

@@ -1,0 +1,247 @@
+//! `gearscope stiffness`: the time-varying mesh stiffness of the preset's pair
+//! (improved potential energy method), its Fourier fit, the breakdown by
+//! component and member, the ISO 6336-1 Method B cross-check, and the change
+//! when slices and positions are doubled.
+
+use std::io::Write;
+
+use clap::Args;
+use gearscope::physical::{hertz_name, mesh_settings};
+use gearscope::stiffness::{MeshStiffness, mesh_stiffness, normal_force_from_gear_torque};
+use serde::Serialize;
+
+use super::{CliError, Common, Format, Sink, figures, num};
+
+#[derive(Debug, Args)]
+pub struct StiffnessArgs {
+    #[command(flatten)]
+    pub common: Common,
+    /// Skip the convergence check (recomputing with 2× slices and 2× positions).
+    #[arg(long)]
+    pub no_convergence: bool,
+}
+
+/// Relative change of the summary when the discretisation is doubled.
+#[derive(Debug, Serialize)]
+struct Convergence {
+    slices: usize,
+    positions: usize,
+    km_relative_change: f64,
+    k1_change: f64,
+    phi_change: f64,
+    single_tooth_relative_change: f64,
+    double_tooth_relative_change: f64,
+}
+
+#[derive(Serialize)]
+struct Report<'a> {
+    preset: &'a str,
+    #[serde(flatten)]
+    stiffness: &'a MeshStiffness,
+    convergence: Option<&'a Convergence>,
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    if b == 0.0 { a - b } else { (a - b) / b }
+}
+
+pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
+    let preset = args.common.preset()?;
+    let pair = preset.gear_pair();
+    let load = normal_force_from_gear_torque(&pair, preset.operating.torque_nm);
+    let settings = mesh_settings(&preset, load);
+    let ms = mesh_stiffness(&pair, &settings).map_err(CliError::input)?;
+    let conv = if args.no_convergence {
+        None
+    } else {
+        let mut fine = settings.clone();
+        fine.slices *= 2;
+        fine.positions *= 2;
+        let f = mesh_stiffness(&pair, &fine).map_err(CliError::failure)?;
+        Some(Convergence {
+            slices: fine.slices,
+            positions: fine.positions,
+            km_relative_change: rel(f.km, ms.km),
+            k1_change: f.k1 - ms.k1,
+            phi_change: f.phi - ms.phi,
+            single_tooth_relative_change: rel(f.single_tooth, ms.single_tooth),
+            double_tooth_relative_change: rel(f.double_tooth, ms.double_tooth),
+        })
+    };
+    let mut out = Sink::new(args.common.output.as_deref());
+    match args.common.format {
+        Format::Json => {
+            let r = Report {
+                preset: &preset.name,
+                stiffness: &ms,
+                convergence: conv.as_ref(),
+            };
+            serde_json::to_writer_pretty(&mut out, &r).map_err(CliError::failure)?;
+            writeln!(out)?;
+        }
+        Format::Csv => {
+            write!(out, "position,k,pairs")?;
+            for i in 1..=2 {
+                write!(
+                    out,
+                    ",radius_1_{i},radius_2_{i},hertz_{i},bending_1_{i},shear_1_{i},axial_1_{i},foundation_1_{i},bending_2_{i},shear_2_{i},axial_2_{i},foundation_2_{i},k_{i}"
+                )?;
+            }
+            writeln!(out)?;
+            for c in &ms.curve {
+                write!(out, "{},{},{}", c.position, c.k, c.pairs.len())?;
+                for i in 0..2 {
+                    match c.pairs.get(i) {
+                        Some(p) => write!(
+                            out,
+                            ",{},{},{},{},{},{},{},{},{},{},{},{}",
+                            p.radius_1,
+                            p.radius_2,
+                            p.hertz,
+                            p.bending_1,
+                            p.shear_1,
+                            p.axial_1,
+                            p.foundation_1,
+                            p.bending_2,
+                            p.shear_2,
+                            p.axial_2,
+                            p.foundation_2,
+                            p.k
+                        )?,
+                        None => write!(out, ",,,,,,,,,,,,")?,
+                    }
+                }
+                writeln!(out)?;
+            }
+        }
+        Format::Table => write_table(&mut out, &preset.name, &ms, conv.as_ref())?,
+    }
+    out.finish()?;
+    if let Some(path) = &args.common.svg {
+        super::output::write_atomic(path, figures::stiffness(&ms, &preset.name).as_bytes())?;
+    }
+    Ok(())
+}
+
+fn pct(v: f64) -> String {
+    format!("{:5.1} %", 100.0 * v)
+}
+
+fn write_table(
+    out: &mut Sink,
+    name: &str,
+    ms: &MeshStiffness,
+    conv: Option<&Convergence>,
+) -> std::io::Result<()> {
+    let g = &ms.geometry;
+    let s = &ms.settings;
+    writeln!(out, "preset              {name} ({})", g.kind.as_str())?;
+    writeln!(
+        out,
+        "settings            hertz {}, {} slices, {} positions, worm {:?}, load width {:?}, load {} N",
+        hertz_name(s.hertz),
+        s.slices,
+        s.positions,
+        s.worm_model,
+        s.load_width,
+        num(s.load_n, 4)
+    )?;
+    for (label, m) in [("driver", &g.driver), ("driven", &g.driven)] {
+        writeln!(
+            out,
+            "{label:<20}z {}  m_t {} mm  alpha_t {} deg  r {}  r_b {}  r_a {}  r_f {} mm  beta_b {} deg  z_n {}",
+            m.teeth,
+            num(m.transverse_module_mm, 5),
+            num(m.transverse_pressure_angle_deg, 5),
+            num(m.pitch_radius_mm, 5),
+            num(m.base_radius_mm, 5),
+            num(m.tip_radius_mm, 5),
+            num(m.root_radius_mm, 5),
+            num(m.base_helix_angle_deg, 5),
+            num(m.virtual_teeth, 4)
+        )?;
+    }
+    let exact = g.contact_ratio_crossed_exact.map_or(String::new(), |e| {
+        format!(" (exact crossed-axes geometry {})", num(e, 5))
+    });
+    writeln!(
+        out,
+        "contact ratio       {}{exact}  overlap {}",
+        num(ms.contact_ratio, 6),
+        num(ms.overlap_ratio, 4)
+    )?;
+    writeln!(
+        out,
+        "mesh stiffness      km {} N/m   k1/km {}   phi {} rad",
+        num(ms.km, 5),
+        num(ms.k1, 4),
+        num(ms.phi, 4)
+    )?;
+    writeln!(
+        out,
+        "zones               single-tooth {} N/m   double-tooth {} N/m   min {}  max {}",
+        num(ms.single_tooth, 5),
+        num(ms.double_tooth, 5),
+        num(ms.k_min, 5),
+        num(ms.k_max, 5)
+    )?;
+    let h: Vec<String> = ms
+        .harmonics
+        .iter()
+        .map(|h| format!("{}: {} @ {}", h.order, num(h.amplitude, 3), num(h.phase, 3)))
+        .collect();
+    writeln!(out, "harmonics (rel)     {}", h.join("  "))?;
+    let b = &ms.breakdown;
+    writeln!(out, "compliance shares   hertz {}", pct(b.hertz))?;
+    writeln!(
+        out,
+        "  driver            bending {}  shear {}  axial {}  foundation {}  total {}",
+        pct(b.bending_1),
+        pct(b.shear_1),
+        pct(b.axial_1),
+        pct(b.foundation_1),
+        pct(b.member_1)
+    )?;
+    writeln!(
+        out,
+        "  driven            bending {}  shear {}  axial {}  foundation {}  total {}",
+        pct(b.bending_2),
+        pct(b.shear_2),
+        pct(b.axial_2),
+        pct(b.foundation_2),
+        pct(b.member_2)
+    )?;
+    let i = &ms.iso6336;
+    writeln!(
+        out,
+        "ISO 6336-1 B        c'_th {}  c' {}  c_gamma_alpha {}  c_gamma_beta {} N/(mm·µm)  -> c'·b {} N/m, c_gamma_alpha·b {} N/m{}",
+        num(i.c_prime_th, 5),
+        num(i.c_prime, 5),
+        num(i.c_gamma_alpha, 5),
+        num(i.c_gamma_beta, 5),
+        num(i.single_stiffness_n_per_m, 4),
+        num(i.mesh_stiffness_n_per_m, 4),
+        if i.applicable {
+            ""
+        } else {
+            "  (outside ISO's scope: order of magnitude only)"
+        }
+    )?;
+    if let Some(c) = conv {
+        writeln!(
+            out,
+            "2x slices/positions ({} / {}): km {:+.2e} rel, k1 {:+.2e}, phi {:+.2e} rad, single {:+.2e} rel, double {:+.2e} rel",
+            c.slices,
+            c.positions,
+            c.km_relative_change,
+            c.k1_change,
+            c.phi_change,
+            c.single_tooth_relative_change,
+            c.double_tooth_relative_change
+        )?;
+    }
+    for w in &ms.warnings {
+        writeln!(out, "warning             {w}")?;
+    }
+    Ok(())
+}

@@ -1,0 +1,281 @@
+//! End-to-end tests of the command-line contract: exit codes, one-line errors
+//! for bad presets and bad `--set` values, the JSON keys others script against.
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn gearscope(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(args)
+        .output()
+        .expect("run gearscope")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Fast solver settings for CLI tests (the contract, not the numerics).
+const FAST: [&str; 6] = [
+    "--set",
+    "solver.transient_periods=50",
+    "--set",
+    "solver.recorded_periods=64",
+    "--set",
+    "solver.rtol=1e-7",
+];
+
+fn assert_input_error(o: &Output, needles: &[&str]) {
+    assert_eq!(o.status.code(), Some(2), "exit code; stderr: {}", stderr(o));
+    let err = stderr(o);
+    assert_eq!(err.trim_end().lines().count(), 1, "one-line message: {err}");
+    for n in needles {
+        assert!(err.contains(n), "stderr {err:?} should contain {n:?}");
+    }
+}
+
+#[test]
+fn simulate_json_has_the_contract_keys() {
+    let mut args = vec!["simulate", "--format", "json"];
+    args.extend(FAST);
+    let o = gearscope(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("valid JSON");
+    for k in ["zeta", "c", "k1", "phi", "fn", "fe", "omega", "backlash"] {
+        assert!(v["dimensionless"][k].is_number(), "dimensionless.{k}");
+    }
+    let kind = v["regime"]["kind"].as_str().unwrap();
+    assert!(["periodic", "quasi-periodic", "chaotic", "unresolved"].contains(&kind));
+    for k in ["period", "lyapunov", "lyapunov_sum", "zero_one_k", "impact"] {
+        assert!(v["regime"].get(k).is_some(), "regime.{k}");
+    }
+    let impact = v["regime"]["impact"].as_str().unwrap();
+    assert!(["none", "single-sided", "double-sided"].contains(&impact));
+    assert_eq!(v["poincare"].as_array().unwrap().len(), 64);
+    assert_eq!(v["poincare"][0].as_array().unwrap().len(), 2);
+    for k in ["tau", "x", "v"] {
+        assert!(!v["trace"][k].as_array().unwrap().is_empty(), "trace.{k}");
+    }
+    assert!(v["spectrum"]["frequency"].as_array().unwrap().len() > 10);
+    assert_eq!(
+        v["spectrum"]["frequency"].as_array().unwrap().len(),
+        v["spectrum"]["amplitude"].as_array().unwrap().len()
+    );
+    for k in ["steps", "rejected_steps", "rhs_evaluations", "events"] {
+        assert!(v["stats"][k].as_u64().is_some(), "stats.{k}");
+    }
+    // λ1 + λ2 = −2ζc, the trace identity, holds on whatever regime this is.
+    let sum = v["regime"]["lyapunov_sum"].as_f64().unwrap();
+    let zeta = v["dimensionless"]["zeta"].as_f64().unwrap();
+    let c = v["dimensionless"]["c"].as_f64().unwrap();
+    assert!(
+        (sum + 2.0 * zeta * c).abs() < 1e-6 * (2.0 * zeta * c),
+        "{sum}"
+    );
+}
+
+#[test]
+fn set_reaches_keys_the_file_leaves_out() {
+    let mut args = vec![
+        "simulate",
+        "--format",
+        "json",
+        "--set",
+        "dimensionless.omega=1.25",
+        "--set",
+        "operating.speed_rpm=3400",
+    ];
+    args.extend(FAST);
+    let o = gearscope(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["dimensionless"]["omega"].as_f64(), Some(1.25));
+}
+
+#[test]
+fn bad_set_values_are_refused_with_the_allowed_range() {
+    let o = gearscope(&["simulate", "--set", "operating.damping_ratio=-1"]);
+    assert_input_error(&o, &["operating.damping_ratio", "-1", "[0, 2]"]);
+    let o = gearscope(&["simulate", "--set", "operating.damping_ratio=nan"]);
+    assert_input_error(&o, &["operating.damping_ratio", "nan"]);
+    let o = gearscope(&["simulate", "--set", "operating.speed=3"]);
+    assert_input_error(
+        &o,
+        &["unknown key 'operating.speed'", "operating.speed_rpm"],
+    );
+    let o = gearscope(&["simulate", "--set", "driver.teeth=-3"]);
+    assert_input_error(&o, &["driver.teeth", "-3", "integer"]);
+    let o = gearscope(&["simulate", "--set", "mesh.hertz=magic"]);
+    assert_input_error(&o, &["mesh.hertz", "yang-sun", "point"]);
+    let o = gearscope(&["simulate", "--set", "speed"]);
+    assert_input_error(&o, &["KEY=VALUE"]);
+}
+
+#[test]
+fn bad_preset_files_name_file_line_and_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = String::from_utf8(gearscope(&["presets", "show", "default"]).stdout).unwrap();
+    let cases = [
+        (
+            "syntax.toml",
+            good.replace("[operating]", "[operating"),
+            vec!["syntax.toml:"],
+        ),
+        (
+            "unknown.toml",
+            good.replace("torque_nm =", "torque_mn ="),
+            vec!["unknown.toml:", "torque_mn"],
+        ),
+        (
+            "type.toml",
+            good.replace("speed_rpm = 1000.0", "speed_rpm = \"fast\""),
+            vec!["type.toml:", "operating.speed_rpm"],
+        ),
+        (
+            "range.toml",
+            good.replace("poisson_ratio = 0.4", "poisson_ratio = 0.7"),
+            vec![
+                "range.toml:",
+                "materials.peek-450g.poisson_ratio = 0.7",
+                "(0, 0.5)",
+            ],
+        ),
+        (
+            "nan.toml",
+            good.replace("backlash_mm = 0.5", "backlash_mm = nan"),
+            vec!["nan.toml:", "operating.backlash_mm = nan"],
+        ),
+        (
+            "material.toml",
+            good.replace("material = \"steel\"", "material = \"brass\""),
+            vec!["material.toml:", "driver.material", "brass"],
+        ),
+    ];
+    for (name, text, needles) in cases {
+        let path = dir.path().join(name);
+        std::fs::write(&path, &text).unwrap();
+        let o = gearscope(&["simulate", "--preset", path.to_str().unwrap()]);
+        assert_input_error(&o, &needles);
+        // The line number is the line of the offending key.
+        let err = stderr(&o);
+        let line: usize = err
+            .split(&format!("{name}:"))
+            .nth(1)
+            .and_then(|s| s.split(':').next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("no line number in {err}"));
+        assert!(line >= 1 && line <= text.lines().count(), "{err}");
+    }
+    let o = gearscope(&["simulate", "--preset", "no-such-preset"]);
+    assert_input_error(&o, &["no-such-preset", "default"]);
+}
+
+#[test]
+fn presets_list_and_show() {
+    let o = gearscope(&["presets"]);
+    assert!(o.status.success());
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(out.lines().any(|l| l.starts_with("default ")), "{out}");
+    let o = gearscope(&["presets", "show", "default"]);
+    assert!(o.status.success());
+    assert!(String::from_utf8(o.stdout).unwrap().contains("[operating]"));
+    assert_input_error(&gearscope(&["presets", "show", "nope"]), &["nope"]);
+}
+
+#[test]
+fn bifurcate_json_contract() {
+    let mut args = vec![
+        "bifurcate",
+        "--param",
+        "dimensionless.omega",
+        "--from",
+        "0.8",
+        "--to",
+        "1.2",
+        "--steps",
+        "3",
+        "--direction",
+        "both",
+        "--preset",
+        "jump-hysteresis",
+        "--format",
+        "json",
+    ];
+    args.extend(FAST);
+    let o = gearscope(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["param"], "dimensionless.omega");
+    let pts = v["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 6);
+    assert_eq!(pts[0]["direction"], "up");
+    assert_eq!(pts[5]["direction"], "down");
+    assert_eq!(pts[3]["value"].as_f64(), Some(1.2));
+    assert!(pts[0]["regime"]["kind"].is_string());
+    assert_eq!(pts[0]["poincare_x"].as_array().unwrap().len(), 64);
+    let o = gearscope(&[
+        "bifurcate",
+        "--param",
+        "pair.kind",
+        "--from",
+        "0",
+        "--to",
+        "1",
+    ]);
+    assert_input_error(&o, &["pair.kind"]);
+    let o = gearscope(&[
+        "bifurcate",
+        "--param",
+        "operating.damping_ratio",
+        "--from",
+        "0",
+        "--to",
+        "5",
+    ]);
+    assert_input_error(&o, &["operating.damping_ratio", "[0, 2]"]);
+}
+
+#[test]
+fn closed_pipe_is_not_an_error() {
+    let mut args = vec!["simulate", "--format", "csv"];
+    args.extend(FAST);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(&args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before anything is written
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+}
+
+#[test]
+fn output_file_and_svg_are_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sim.json");
+    let svg = dir.path().join("sim.svg");
+    let mut args = vec![
+        "simulate".to_string(),
+        "--format".into(),
+        "json".into(),
+        "--output".into(),
+        out.display().to_string(),
+        "--svg".into(),
+        svg.display().to_string(),
+    ];
+    args.extend(FAST.iter().map(|s| s.to_string()));
+    let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(&args)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(o.stdout.is_empty());
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
+    assert!(v["regime"].is_object());
+    let s = std::fs::read_to_string(&svg).unwrap();
+    assert!(s.starts_with("<svg") || s.starts_with("<?xml"));
+    assert!(s.contains("Poincaré"));
+    let _ = std::io::stdout().flush();
+}
