@@ -1,0 +1,307 @@
+//! The main screen: `impl Widget for &App` lays out the panels.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::text::Line;
+use ratatui::widgets::{Paragraph, Widget, Wrap};
+
+use super::app::{App, View};
+use super::bifurcation::BifurcationPanel;
+use super::charts::{PoincarePanel, SpectrumPanel, TracePanel};
+use super::dialog::DialogView;
+use super::help::Help;
+use super::regime::RegimePanel;
+use super::sliders::Sliders;
+use super::status::StatusLine;
+use super::theme;
+
+/// Smallest terminal the explorer draws its screen in.
+pub const MIN_WIDTH: u16 = 80;
+/// Smallest terminal the explorer draws its screen in.
+pub const MIN_HEIGHT: u16 = 24;
+
+impl Widget for &App {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        if area.is_empty() {
+            return;
+        }
+        if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+            let text = vec![
+                Line::styled("gearscope: terminal too small", theme::ERROR),
+                Line::raw(format!(
+                    "needs at least {MIN_WIDTH}×{MIN_HEIGHT}, this one is {}×{}.",
+                    area.width, area.height
+                )),
+                Line::styled("Enlarge the window, or press q to quit.", theme::DIM),
+            ];
+            let h = (text.len() as u16).min(area.height);
+            let y = area.y + (area.height - h) / 2;
+            Paragraph::new(text)
+                .centered()
+                .wrap(Wrap { trim: true })
+                .render(
+                    Rect {
+                        y,
+                        height: area.height - (y - area.y),
+                        ..area
+                    },
+                    buf,
+                );
+            return;
+        }
+        let [body, status] =
+            Layout::vertical([Constraint::Fill(1), Constraint::Length(1)]).areas(area);
+        let left_w = if area.width >= 100 { 38 } else { 36 };
+        let [left, right] =
+            Layout::horizontal([Constraint::Length(left_w), Constraint::Fill(1)]).areas(body);
+        let slider_h = if body.height >= 28 { 16 } else { 15 };
+        let [sliders, regime] =
+            Layout::vertical([Constraint::Length(slider_h), Constraint::Fill(1)]).areas(left);
+        Sliders(self).render(sliders, buf);
+        RegimePanel(self).render(regime, buf);
+        match self.view {
+            View::Charts => {
+                let [top, bottom] =
+                    Layout::vertical([Constraint::Percentage(40), Constraint::Fill(1)])
+                        .areas(right);
+                let [poincare, spectrum] =
+                    Layout::horizontal([Constraint::Percentage(50), Constraint::Fill(1)])
+                        .areas(bottom);
+                let response = self.sim.result.as_ref();
+                TracePanel {
+                    response,
+                    marker: self.marker(),
+                }
+                .render(top, buf);
+                PoincarePanel {
+                    response,
+                    marker: self.marker(),
+                    phase: self.phase_plane,
+                }
+                .render(poincare, buf);
+                SpectrumPanel {
+                    response,
+                    marker: self.marker(),
+                }
+                .render(spectrum, buf);
+            }
+            View::Bifurcation => BifurcationPanel(self).render(right, buf),
+        }
+        StatusLine(self).render(status, buf);
+        if let Some(d) = &self.dialog {
+            DialogView(d).render(body, buf);
+        }
+        if self.help {
+            Help.render(body, buf);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use ratatui::Terminal;
+    use ratatui::backend::TestBackend;
+    use ratatui::buffer::Buffer;
+    use ratatui::layout::Rect;
+    use ratatui::widgets::Widget;
+
+    use crate::tui::app::{App, Dialog, View};
+    use crate::tui::bifurcation::BifurcationPanel;
+    use crate::tui::charts::{PoincarePanel, SpectrumPanel, TracePanel};
+    use crate::tui::data::tests::{fixed_response, fixed_sweep};
+    use crate::tui::dialog::DialogView;
+    use crate::tui::help::Help;
+    use crate::tui::regime::RegimePanel;
+    use crate::tui::sliders::Sliders;
+    use crate::tui::status::StatusLine;
+    use gearscope::preset::Preset;
+
+    /// The app with a fixed, finished result.
+    fn fixed_app() -> App {
+        let mut app = App::new(Preset::default());
+        app.start();
+        app.update(crate::tui::app::Msg::SimDone {
+            gen_: 1,
+            result: Ok(Box::new(fixed_response())),
+            elapsed_ms: 42,
+        });
+        app
+    }
+
+    fn render(app: &App, w: u16, h: u16) -> Terminal<TestBackend> {
+        let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
+        t.draw(|f| f.render_widget(app, f.area())).unwrap();
+        t
+    }
+
+    fn text(t: &Terminal<TestBackend>) -> String {
+        let buf = t.backend().buffer();
+        let mut s = String::new();
+        for y in 0..buf.area.height {
+            for x in 0..buf.area.width {
+                s.push_str(buf[(x, y)].symbol());
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    #[test]
+    fn main_screen_100x30() {
+        insta::assert_snapshot!(render(&fixed_app(), 100, 30).backend());
+    }
+
+    #[test]
+    fn main_screen_80x24() {
+        insta::assert_snapshot!(render(&fixed_app(), 80, 24).backend());
+    }
+
+    #[test]
+    fn bifurcation_view_80x24() {
+        let mut app = fixed_app();
+        app.focus = 1;
+        app.view = View::Bifurcation;
+        app.sweep.result = Some(fixed_sweep());
+        insta::assert_snapshot!(render(&app, 80, 24).backend());
+    }
+
+    #[test]
+    fn main_screen_shows_values_units_ranges_and_evidence() {
+        let s = text(&render(&fixed_app(), 80, 24));
+        for want in [
+            "backlash b",
+            "0.5 mm",
+            "error ampl. fe",
+            "speed n",
+            "1000 rpm",
+            "damping ζ",
+            "torque T",
+            "N·m",
+            "[0, 10] mm",
+            "PERIOD-1",
+            "λ1",
+            "-0.1225",
+            "no impact",
+            "done in 42 ms",
+            "Poincaré",
+            "spectrum",
+            "x(τ)",
+        ] {
+            assert!(s.contains(want), "missing {want:?} in\n{s}");
+        }
+        assert!(!s.contains("NaN") && !s.contains("nan"));
+    }
+
+    #[test]
+    fn a_too_small_terminal_gets_a_clear_message() {
+        for (w, h) in [(79, 24), (80, 23), (40, 10), (20, 3)] {
+            let s = text(&render(&fixed_app(), w, h));
+            assert!(s.contains("too small"), "{w}×{h}:\n{s}");
+        }
+        // One line or less still does not panic.
+        render(&fixed_app(), 10, 1);
+        render(&fixed_app(), 1, 1);
+    }
+
+    #[test]
+    fn widgets_survive_zero_size_and_tiny_areas() {
+        let mut app = fixed_app();
+        app.sweep.result = Some(fixed_sweep());
+        app.phase_plane = true;
+        let r = fixed_response();
+        let marker = app.marker();
+        let dialogs = [
+            Dialog::Edit {
+                index: 0,
+                buffer: "1".into(),
+                error: Some("bad".into()),
+            },
+            Dialog::Save {
+                buffer: "x".into(),
+                error: Some("bad".into()),
+            },
+            Dialog::Open {
+                entries: vec![],
+                selected: 0,
+            },
+        ];
+        for (w, h) in [
+            (0, 0),
+            (0, 5),
+            (5, 0),
+            (1, 1),
+            (3, 2),
+            (10, 4),
+            (13, 6),
+            (30, 8),
+        ] {
+            let area = Rect::new(0, 0, w, h);
+            let mut buf = Buffer::empty(area);
+            Sliders(&app).render(area, &mut buf);
+            RegimePanel(&app).render(area, &mut buf);
+            TracePanel {
+                response: Some(&r),
+                marker,
+            }
+            .render(area, &mut buf);
+            TracePanel {
+                response: None,
+                marker,
+            }
+            .render(area, &mut buf);
+            PoincarePanel {
+                response: Some(&r),
+                marker,
+                phase: true,
+            }
+            .render(area, &mut buf);
+            SpectrumPanel {
+                response: Some(&r),
+                marker,
+            }
+            .render(area, &mut buf);
+            BifurcationPanel(&app).render(area, &mut buf);
+            StatusLine(&app).render(area, &mut buf);
+            Help.render(area, &mut buf);
+            for d in &dialogs {
+                DialogView(d).render(area, &mut buf);
+            }
+            (&app).render(area, &mut buf);
+        }
+    }
+
+    #[test]
+    fn empty_and_non_finite_data_do_not_panic() {
+        let mut app = fixed_app();
+        let r = app.sim.result.as_mut().unwrap();
+        r.trace.clear();
+        r.poincare = vec![(f64::NAN, 1.0)];
+        r.spectrum.clear();
+        r.regime.lyapunov = Some(f64::NAN);
+        r.params.omega = f64::INFINITY;
+        let s = text(&render(&app, 100, 30));
+        assert!(!s.contains("NaN") && !s.contains("inf"), "{s}");
+        assert!(s.contains("—"));
+    }
+
+    #[test]
+    fn dialogs_and_help_draw_over_the_screen() {
+        let mut app = fixed_app();
+        app.dialog = Some(Dialog::Edit {
+            index: 3,
+            buffer: "5".into(),
+            error: Some(
+                "operating.damping_ratio = 5 is not allowed: expected a number in [0, 2]".into(),
+            ),
+        });
+        let s = text(&render(&app, 80, 24));
+        assert!(s.contains("set damping ζ") && s.contains("[0, 2]"), "{s}");
+        app.dialog = None;
+        app.help = true;
+        let s = text(&render(&app, 80, 24));
+        assert!(
+            s.contains("bifurcation view") && s.contains("type a value exactly"),
+            "{s}"
+        );
+    }
+}

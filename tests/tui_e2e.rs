@@ -1,0 +1,255 @@
+//! End to end: the real `gearscope` binary in a tmux pseudo-terminal.
+//!
+//! Opens the explorer with no arguments, waits for the first result, moves a
+//! slider, types a value and sees the regime panel and the charts change,
+//! saves a preset under a temporary `GEARSCOPE_CONFIG_DIR`, opens another
+//! preset and reopens the saved one, then quits and checks that the terminal
+//! is restored (alternate screen left, the shell's earlier output back).
+//!
+//! Skipped (with a note) when tmux is not installed; `.ci/run` installs it.
+
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+const W: usize = 100;
+const H: usize = 30;
+/// Column where the chart area starts at 100 columns (the left panel is 38 wide).
+const CHARTS_X: usize = 38;
+
+struct Session {
+    name: String,
+}
+
+impl Session {
+    fn tmux(&self, args: &[&str]) -> String {
+        let out = Command::new("tmux").args(args).output().expect("run tmux");
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+
+    fn keys(&self, keys: &[&str]) {
+        for k in keys {
+            self.tmux(&["send-keys", "-t", &self.name, k]);
+        }
+    }
+
+    fn type_text(&self, text: &str) {
+        self.tmux(&["send-keys", "-t", &self.name, "-l", text]);
+    }
+
+    fn screen(&self) -> String {
+        self.tmux(&["capture-pane", "-p", "-t", &self.name])
+    }
+
+    /// Poll the screen until `ok` holds, or fail after `secs` with the screen.
+    fn wait(&self, what: &str, secs: u64, ok: impl Fn(&str) -> bool) -> String {
+        let deadline = Instant::now() + Duration::from_secs(secs);
+        loop {
+            let s = self.screen();
+            if ok(&s) {
+                return s;
+            }
+            if Instant::now() > deadline {
+                panic!("timed out waiting for {what}; screen:\n{s}");
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+impl Drop for Session {
+    fn drop(&mut self) {
+        let _ = Command::new("tmux")
+            .args(["kill-session", "-t", &self.name])
+            .output();
+    }
+}
+
+/// The characters of `screen` in columns `x0..x1` of rows `y0..y1`.
+fn region(screen: &str, x0: usize, x1: usize, y0: usize, y1: usize) -> String {
+    screen
+        .lines()
+        .skip(y0)
+        .take(y1 - y0)
+        .map(|l| l.chars().skip(x0).take(x1 - x0).collect::<String>() + "\n")
+        .collect()
+}
+
+#[test]
+fn explore_save_reopen_and_quit_in_a_real_terminal() {
+    if Command::new("tmux")
+        .arg("-V")
+        .output()
+        .map(|o| !o.status.success())
+        .unwrap_or(true)
+    {
+        eprintln!("note: tmux is not installed; skipping the terminal end-to-end test");
+        return;
+    }
+    let config = tempfile::tempdir().unwrap();
+    let bin = env!("CARGO_BIN_EXE_gearscope");
+    let s = Session {
+        name: format!("gearscope-e2e-{}", std::process::id()),
+    };
+    let shell = format!(
+        "env GEARSCOPE_CONFIG_DIR='{}' PS1='$ ' TERM=xterm-256color sh",
+        config.path().display()
+    );
+    let out = Command::new("tmux")
+        .args([
+            "new-session",
+            "-d",
+            "-s",
+            &s.name,
+            "-x",
+            &W.to_string(),
+            "-y",
+            &H.to_string(),
+            &shell,
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "tmux new-session: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    s.tmux(&[
+        "resize-window",
+        "-t",
+        &s.name,
+        "-x",
+        &W.to_string(),
+        "-y",
+        &H.to_string(),
+    ]);
+    s.type_text("echo BEFORE-$((6*7))");
+    s.keys(&["Enter"]);
+    s.wait("the shell", 30, |t| t.contains("BEFORE-42"));
+
+    // The main command opens the explorer on the default preset.
+    s.type_text(&format!("'{bin}'; echo EXIT-CODE=$?"));
+    s.keys(&["Enter"]);
+    let first = s.wait("the first result", 60, |t| {
+        t.contains("done in") && t.contains("x(τ)")
+    });
+    assert_eq!(
+        s.tmux(&["display", "-p", "-t", &s.name, "#{alternate_on}"])
+            .trim(),
+        "1"
+    );
+    for want in [
+        "backlash b",
+        "0.5 mm",
+        "error ampl. fe",
+        "0.04",
+        "1000 rpm",
+        "damping ζ",
+        "regime",
+        "Poincaré",
+        "spectrum",
+    ] {
+        assert!(first.contains(want), "missing {want:?}:\n{first}");
+    }
+
+    // Move a slider: backlash 0.5 → 0.51 mm, recomputed.
+    s.keys(&["l"]);
+    s.wait("the moved slider's result", 60, |t| {
+        t.contains("0.51 mm") && t.contains("done in")
+    });
+
+    // Type a value exactly: error amplitude 0.04 → 0.2; regime and charts change.
+    s.keys(&["j", "Enter"]);
+    s.wait("the value dialog", 30, |t| t.contains("set error ampl. fe"));
+    s.keys(&["BSpace"; 12]);
+    s.type_text("0.2");
+    s.keys(&["Enter"]);
+    let moved = s.wait("the typed value's result", 60, |t| {
+        t.contains(" 0.2 ") && t.contains("done in") && !t.contains("set error ampl")
+    });
+    assert_ne!(
+        region(&first, CHARTS_X, W, 0, H - 1),
+        region(&moved, CHARTS_X, W, 0, H - 1),
+        "the charts changed"
+    );
+    assert_ne!(
+        region(&first, 0, CHARTS_X, 16, H - 1),
+        region(&moved, 0, CHARTS_X, 16, H - 1),
+        "the regime panel changed"
+    );
+
+    // A bad typed value shows a message and keeps running.
+    s.keys(&["Enter"]);
+    s.keys(&["BSpace"; 12]);
+    s.type_text("99");
+    s.keys(&["Enter"]);
+    s.wait("the refusal", 30, |t| t.contains("not allowed"));
+    // (Wait after Escape: Escape followed at once by a key reads as Alt+key.)
+    s.keys(&["Escape"]);
+    s.wait("the dialog to close", 30, |t| !t.contains("set error ampl"));
+
+    // Save under a name (atomic write into the temporary config dir).
+    s.keys(&["s"]);
+    s.wait("the save dialog", 30, |t| t.contains("save preset"));
+    s.keys(&["BSpace"; 30]);
+    s.type_text("e2e-lab");
+    s.keys(&["Enter"]);
+    s.wait("the saved message", 30, |t| t.contains("saved"));
+    let saved = config.path().join("presets").join("e2e-lab.toml");
+    let text = std::fs::read_to_string(&saved).expect("the preset file was written");
+    assert!(
+        text.contains("error_amplitude = 0.2") && text.contains("backlash_mm = 0.51"),
+        "{text}"
+    );
+
+    // Go to another preset, then reopen the saved one.
+    s.keys(&["n"]);
+    s.wait("the next built-in preset", 30, |t| !t.contains(" 0.51 mm"));
+    s.keys(&["o"]);
+    s.wait("the open dialog", 30, |t| {
+        t.contains("open preset") && t.contains("e2e-lab")
+    });
+    s.keys(&["End", "Enter"]);
+    s.wait("the reopened preset", 60, |t| {
+        t.contains("e2e-lab")
+            && t.contains("0.51 mm")
+            && t.contains(" 0.2 ")
+            && !t.contains("open preset")
+    });
+
+    // A broken preset file shows its error and the explorer keeps running.
+    std::fs::write(
+        config.path().join("presets").join("zz-broken.toml"),
+        "version = 1\nspeed_rpm = [\n",
+    )
+    .unwrap();
+    s.keys(&["o"]);
+    s.wait("the open dialog", 30, |t| t.contains("zz-broken"));
+    s.keys(&["End", "Enter"]);
+    s.wait("the broken file's error", 30, |t| {
+        t.contains("zz-broken.toml:")
+    });
+    s.keys(&["Escape"]);
+    s.wait("the open dialog to close", 30, |t| {
+        !t.contains("open preset")
+    });
+
+    // Quit: the terminal is restored.
+    s.keys(&["q"]);
+    let after = s.wait("the shell after quitting", 30, |t| {
+        t.lines().any(|l| l.starts_with("EXIT-CODE="))
+    });
+    assert!(after.lines().any(|l| l == "EXIT-CODE=0"), "{after}");
+    assert!(
+        after.contains("BEFORE-42"),
+        "the pre-launch screen is back:\n{after}"
+    );
+    assert!(
+        !after.contains("regime"),
+        "the explorer's screen is gone:\n{after}"
+    );
+    assert_eq!(
+        s.tmux(&["display", "-p", "-t", &s.name, "#{alternate_on}"])
+            .trim(),
+        "0"
+    );
+}
