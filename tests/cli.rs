@@ -279,3 +279,100 @@ fn output_file_and_svg_are_written() {
     assert!(s.contains("Poincaré"));
     let _ = std::io::stdout().flush();
 }
+
+#[test]
+fn bad_geometry_gets_a_clear_error() {
+    let cases: [(&str, &[&str]); 7] = [
+        ("driven.teeth=-3", &["driven.teeth = -3", "[1, 10000]"]),
+        ("driven.teeth=10", &["driven.teeth = 10", "undercut"]),
+        (
+            "driven.helix_angle_deg=90",
+            &["driven.helix_angle_deg = 90", "[0, 90)"],
+        ),
+        (
+            "driven.face_width_mm=0",
+            &["driven.face_width_mm = 0", "(0, 10000]"],
+        ),
+        (
+            "driven.bore_radius_mm=4.5",
+            &["driven.bore_radius_mm = 4.5", "root radius"],
+        ),
+        (
+            "tooth_form.addendum_coefficient=0.5",
+            &["contact_ratio", ">= 1"],
+        ),
+        (
+            "operating.torque_nm=0",
+            &["operating.torque_nm = 0", "(0, 10000]"],
+        ),
+    ];
+    for (set, needles) in cases {
+        for cmd in ["stiffness", "simulate"] {
+            let o = gearscope(&[cmd, "--set", set]);
+            assert_input_error(&o, needles);
+            assert!(!stderr(&o).contains("NaN"));
+        }
+    }
+}
+
+#[test]
+fn stiffness_json_has_the_contract_keys() {
+    let o = gearscope(&["stiffness", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let km = v["km"].as_f64().unwrap();
+    assert!(km > 1e5 && km < 1e7, "k_m = {km} N/m");
+    assert!(v["k1"].as_f64().unwrap() > 0.0 && v["k1"].as_f64().unwrap() < 1.0);
+    assert!(v["phi"].is_number());
+    assert!(v["harmonics"].as_array().unwrap().len() >= 4);
+    let eps = v["contact_ratio"].as_f64().unwrap();
+    assert!((1.8..1.86).contains(&eps), "ε = {eps}");
+    assert!(v["single_tooth"].as_f64().unwrap() < v["double_tooth"].as_f64().unwrap());
+    for k in ["c_prime", "c_gamma_alpha", "c_gamma_beta"] {
+        assert!(v["iso6336"][k].as_f64().unwrap() > 0.0, "iso6336.{k}");
+    }
+    for k in ["slices", "positions"] {
+        assert!(v["settings"][k].as_u64().unwrap() > 0, "settings.{k}");
+    }
+    assert_eq!(v["settings"]["hertz"], "yang-sun");
+    let curve = v["curve"].as_array().unwrap();
+    assert_eq!(
+        curve.len() as u64,
+        v["settings"]["positions"].as_u64().unwrap()
+    );
+    let row = &curve[0];
+    assert!(row["position"].is_number() && row["k"].is_number());
+    let pair = &row["pairs"][0];
+    for k in [
+        "radius_1",
+        "radius_2",
+        "hertz",
+        "bending_1",
+        "shear_1",
+        "axial_1",
+        "foundation_1",
+        "bending_2",
+        "shear_2",
+        "axial_2",
+        "foundation_2",
+    ] {
+        assert!(pair[k].as_f64().unwrap() > 0.0, "pairs[0].{k}");
+    }
+    // Every curve point sums its pairs.
+    for row in curve {
+        let sum: f64 = row["pairs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["k"].as_f64().unwrap())
+            .sum();
+        assert!((sum - row["k"].as_f64().unwrap()).abs() <= 1e-9 * sum);
+    }
+    assert!(
+        v["convergence"]["km_relative_change"]
+            .as_f64()
+            .unwrap()
+            .abs()
+            < 1e-3
+    );
+}

@@ -82,7 +82,7 @@ pub fn bifurcation(sw: &Sweep, name: &str, marker: Option<f64>) -> String {
             continue;
         }
         let mut panel = Panel::new(
-            &format!("{} sweep ({})", sw.param, dir.as_str()),
+            format!("{} sweep ({})", sw.param, dir.as_str()),
             &sw.param,
             "Poincaré x",
         );

@@ -3,7 +3,7 @@
 use std::io::Write;
 
 use clap::Subcommand;
-use gearscope::preset::{BUILTIN, Preset};
+use gearscope::preset::{BUILTIN, Preset, keys};
 
 use super::{CliError, Sink};
 
@@ -14,6 +14,8 @@ pub enum PresetsAction {
         /// Built-in preset name.
         name: String,
     },
+    /// List every preset key with its type, unit and allowed range.
+    Keys,
 }
 
 pub fn run(action: Option<PresetsAction>) -> Result<(), CliError> {
@@ -24,6 +26,11 @@ pub fn run(action: Option<PresetsAction>) -> Result<(), CliError> {
             for (name, _) in BUILTIN {
                 let p = Preset::builtin(name).map_err(CliError::failure)?;
                 writeln!(out, "{name:width$}  {}", p.description)?;
+            }
+        }
+        Some(PresetsAction::Keys) => {
+            for k in keys() {
+                writeln!(out, "{:<36} {:<58} {}", k.path, k.allowed(), k.help)?;
             }
         }
         Some(PresetsAction::Show { name }) => {
