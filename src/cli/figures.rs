@@ -17,6 +17,25 @@ pub fn regime_color(kind: RegimeKind) -> Color {
     }
 }
 
+/// A range around the values with a 5 % margin (scatter points off the frame),
+/// or `None` when there are no finite values.
+fn padded(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if lo > hi {
+        return None;
+    }
+    let pad = if hi > lo {
+        0.05 * (hi - lo)
+    } else {
+        0.1 * lo.abs().max(1e-3)
+    };
+    Some((lo - pad, hi + pad))
+}
+
 /// Trace, phase plane, Poincaré map and spectrum of one simulation.
 pub fn simulation(sim: &Simulation, name: &str) -> String {
     let period = sim.params.period();
@@ -29,6 +48,12 @@ pub fn simulation(sim: &Simulation, name: &str) -> String {
         .collect();
     let phase: Vec<(f64, f64)> = t.x.iter().zip(&t.v).map(|(a, b)| (*a, *b)).collect();
     let poincare: Vec<(f64, f64)> = sim.poincare.iter().map(|q| (q[0], q[1])).collect();
+    // Few distinct points (periodic motion) get big dots, clouds small ones.
+    let radius = if sim.regime.period.is_some() {
+        4.0
+    } else {
+        1.5
+    };
     let spectrum: Vec<(f64, f64)> = sim
         .spectrum
         .frequency
@@ -44,9 +69,11 @@ pub fn simulation(sim: &Simulation, name: &str) -> String {
     phase_panel.series.push(Series::line("orbit", phase));
     phase_panel.markers_x = vec![(b, "+β_b".into()), (-b, "−β_b".into())];
     let mut poincare_panel = Panel::new("Poincaré map (stroboscopic, mesh period)", "x", "x′");
+    poincare_panel.x_range = padded(poincare.iter().map(|p| p.0));
+    poincare_panel.y_range = padded(poincare.iter().map(|p| p.1));
     poincare_panel
         .series
-        .push(Series::scatter("points", poincare).with_style(Style::Scatter { radius: 1.8 }));
+        .push(Series::scatter("points", poincare).with_style(Style::Scatter { radius }));
     let mut spec_panel = Panel::new(
         "Amplitude spectrum of x (Hann)",
         "frequency / mesh frequency",
@@ -158,13 +185,16 @@ pub fn stiffness(ms: &MeshStiffness, name: &str) -> String {
         ("axial_2", |p| p.axial_2),
         ("foundation_2", |p| p.foundation_2),
     ];
-    for (label, get) in comps {
+    for (i, (label, get)) in comps.into_iter().enumerate() {
+        let color = PALETTE.get(i).copied().unwrap_or(Color(128, 128, 128));
         let pts: Vec<(f64, f64)> = ms
             .curve
             .iter()
             .filter_map(|c| c.pairs.first().map(|p| (c.position, get(p))))
             .collect();
-        parts.series.push(Series::line(label, pts));
+        parts
+            .series
+            .push(Series::line(label, pts).with_color(color));
     }
     Figure {
         title: format!(
