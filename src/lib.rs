@@ -12,6 +12,7 @@ pub mod ode;
 pub mod physical;
 pub mod plot;
 pub mod preset;
+pub mod reproduce;
 pub mod simulate;
 pub mod solver;
 pub mod stiffness;

@@ -314,10 +314,20 @@ impl fmt::Display for Range {
             f,
             "{}{}, {}{}",
             if self.min_open { '(' } else { '[' },
-            self.min,
-            self.max,
+            short(self.min),
+            short(self.max),
             if self.max_open { ')' } else { ']' }
         )
+    }
+}
+
+/// A bound for messages: `1e7`, `1e-13`, `6.2832`, `0.5`.
+fn short(v: f64) -> String {
+    if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
+        format!("{v:e}")
+    } else {
+        let r = (v * 1e4).round() / 1e4;
+        format!("{r}")
     }
 }
 
@@ -578,7 +588,7 @@ const OTHER_KEYS: [KeySpec; 41] = [
     ),
     key(
         "operating.torque_nm",
-        KeyKind::Float(Range::closed(0.0, 10_000.0)),
+        KeyKind::Float(Range::left_open(0.0, 10_000.0)),
         "N·m",
         "load torque on the driven shaft",
     ),
@@ -769,7 +779,7 @@ pub enum PresetError {
         source: std::io::Error,
     },
     /// TOML syntax, an unknown key or a wrong type.
-    #[error("{origin}{}: {message}", line_suffix(*line))]
+    #[error("{}{message}", prefix(origin, *line))]
     Parse {
         /// Where.
         origin: String,
@@ -779,7 +789,7 @@ pub enum PresetError {
         message: String,
     },
     /// A value outside its range, or of the wrong kind.
-    #[error("{origin}{}: {key} = {value} is not allowed: expected {allowed}", line_suffix(*line))]
+    #[error("{}{key} = {value} is not allowed: expected {allowed}", prefix(origin, *line))]
     Value {
         /// Where.
         origin: String,
@@ -813,8 +823,13 @@ pub enum PresetError {
     },
 }
 
-fn line_suffix(line: Option<usize>) -> String {
-    line.map(|l| format!(":{l}")).unwrap_or_default()
+/// `origin:line: ` (or `origin: `, or nothing for an assignment).
+fn prefix(origin: &str, line: Option<usize>) -> String {
+    match (origin.is_empty(), line) {
+        (true, _) => String::new(),
+        (false, Some(l)) => format!("{origin}:{l}: "),
+        (false, None) => format!("{origin}: "),
+    }
 }
 
 /// Built-in presets: (name, TOML text).
@@ -827,6 +842,46 @@ pub const BUILTIN: &[(&str, &str)] = &[
     (
         "jump-hysteresis",
         include_str!("../presets/jump-hysteresis.toml"),
+    ),
+    // The source's parameter studies and named points (MODEL.md §5, `gearscope reproduce`).
+    (
+        "study-clearance",
+        include_str!("../presets/study-clearance.toml"),
+    ),
+    (
+        "study-error-amplitude",
+        include_str!("../presets/study-error-amplitude.toml"),
+    ),
+    ("study-speed", include_str!("../presets/study-speed.toml")),
+    (
+        "study-damping",
+        include_str!("../presets/study-damping.toml"),
+    ),
+    (
+        "point-clearance-0.4mm",
+        include_str!("../presets/point-clearance-0.4mm.toml"),
+    ),
+    (
+        "point-fe-0.04",
+        include_str!("../presets/point-fe-0.04.toml"),
+    ),
+    ("point-fe-0.1", include_str!("../presets/point-fe-0.1.toml")),
+    ("point-fe-0.2", include_str!("../presets/point-fe-0.2.toml")),
+    (
+        "point-speed-3400",
+        include_str!("../presets/point-speed-3400.toml"),
+    ),
+    (
+        "point-speed-3500",
+        include_str!("../presets/point-speed-3500.toml"),
+    ),
+    (
+        "point-speed-4400",
+        include_str!("../presets/point-speed-4400.toml"),
+    ),
+    (
+        "point-damping-0.15",
+        include_str!("../presets/point-damping-0.15.toml"),
     ),
 ];
 
@@ -992,7 +1047,7 @@ impl Preset {
             allowed: keys().map(|k| k.path).collect::<Vec<_>>().join(", "),
         })?;
         let bad = |allowed: String| PresetError::Value {
-            origin: "--set".into(),
+            origin: String::new(),
             line: None,
             key: key.into(),
             value: raw.into(),
@@ -1042,7 +1097,7 @@ impl Preset {
         let next: Preset = tree
             .try_into()
             .map_err(|e: toml::de::Error| PresetError::Parse {
-                origin: "--set".into(),
+                origin: String::new(),
                 line: None,
                 message: format!("{key}: {}", e.message().trim()),
             })?;
@@ -1054,7 +1109,7 @@ impl Preset {
                     allowed,
                     ..
                 } => PresetError::Value {
-                    origin: "--set".into(),
+                    origin: String::new(),
                     line: None,
                     key,
                     value,
@@ -1088,33 +1143,38 @@ impl Preset {
 
     /// Write the preset atomically: a temporary file beside `path`, then rename.
     pub fn save(&self, path: &Path) -> Result<(), PresetError> {
-        let io = |source| PresetError::Io {
+        write_atomic(path, self.to_toml_string().as_bytes()).map_err(|source| PresetError::Io {
             path: path.to_path_buf(),
             source,
-        };
-        let dir = path
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        std::fs::create_dir_all(dir).map_err(io)?;
-        let file_name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "preset.toml".into());
-        let tmp = dir.join(format!(".{file_name}.tmp-{}", std::process::id()));
-        let text = self.to_toml_string();
-        let result = (|| {
-            use std::io::Write;
-            let mut f = std::fs::File::create(&tmp)?;
-            f.write_all(text.as_bytes())?;
-            f.sync_all()?;
-            std::fs::rename(&tmp, path)
-        })();
-        if result.is_err() {
-            let _ = std::fs::remove_file(&tmp);
-        }
-        result.map_err(io)
+        })
     }
+}
+
+/// Write `data` to `path` so that `path` is never half-written: the bytes go
+/// to a temporary file in the same directory (created if missing), which is
+/// synced and then renamed over `path`. On error the temporary file is removed.
+pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir)?;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(data)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
 }
 
 /// Format a float for messages (no trailing noise, NaN spelled out).
@@ -1216,7 +1276,7 @@ mod tests {
             msg.starts_with(&format!("x.toml:{line}: operating.speed_rpm = -5")),
             "{msg}"
         );
-        assert!(msg.contains("(0, 100000] rpm"), "{msg}");
+        assert!(msg.contains("(0, 1e5] rpm"), "{msg}");
     }
 
     #[test]
@@ -1293,8 +1353,10 @@ mod tests {
     fn save_is_atomic_and_round_trips() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("sub").join("mine.toml");
-        let mut p = Preset::default();
-        p.name = "mine".into();
+        let p = Preset {
+            name: "mine".into(),
+            ..Preset::default()
+        };
         p.save(&path).unwrap();
         let q = Preset::from_file(&path).unwrap();
         assert_eq!(p, q);

@@ -9,6 +9,7 @@ mod bifurcate;
 mod figures;
 mod output;
 mod presets;
+mod reproduce;
 mod simulate;
 mod stiffness;
 
@@ -42,6 +43,8 @@ enum Command {
     Bifurcate(bifurcate::BifurcateArgs),
     /// Compute the time-varying mesh stiffness of the preset's gear pair.
     Stiffness(stiffness::StiffnessArgs),
+    /// Reproduce the source's four parameter studies: figures and a claims report.
+    Reproduce(reproduce::ReproduceArgs),
     /// List the built-in presets, or print one.
     Presets {
         #[command(subcommand)]
@@ -151,6 +154,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Bifurcate(a)) => bifurcate::run(&a),
         Some(Command::Stiffness(a)) => stiffness::run(&a),
         Some(Command::Presets { action }) => presets::run(action),
+        Some(Command::Reproduce(a)) => reproduce::run(&a),
     }
 }
 

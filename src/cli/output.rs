@@ -45,22 +45,8 @@ impl Write for Sink {
     }
 }
 
-/// Write `data` to `path` through a temporary file and a rename.
+/// Write `data` to `path` atomically (see [`gearscope::preset::write_atomic`]).
 pub fn write_atomic(path: &Path, data: &[u8]) -> Result<(), CliError> {
-    let fail = |e: io::Error| CliError::Failure(format!("{}: {e}", path.display()));
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(fail)?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let res = std::fs::write(&tmp, data).and_then(|_| std::fs::rename(&tmp, path));
-    if res.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    res.map_err(fail)
+    gearscope::preset::write_atomic(path, data)
+        .map_err(|e| CliError::Failure(format!("{}: {e}", path.display())))
 }
