@@ -4,7 +4,10 @@
 //! slider, types a value and sees the regime panel and the charts change,
 //! saves a preset under a temporary `GEARSCOPE_CONFIG_DIR`, opens another
 //! preset and reopens the saved one, then quits and checks that the terminal
-//! is restored (alternate screen left, the shell's earlier output back).
+//! is restored (alternate screen left, the shell's earlier output back). On
+//! the way: the stiffness line, a too-small window and back, the bifurcation
+//! view up and both ways (`d`). A second session presses Ctrl-C during a
+//! two-way sweep.
 //!
 //! Skipped (with a note) when tmux is not installed; `.ci/run` installs it.
 
@@ -147,9 +150,46 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
         "regime",
         "Poincaré",
         "spectrum",
+        "k_m ",
+        " N/m",
+        "k1/k_m ",
+        "f_mesh ",
     ] {
         assert!(first.contains(want), "missing {want:?}:\n{first}");
     }
+    assert!(!first.contains("NaN"), "{first}");
+
+    // Too small a window gets a message, and the screen comes back.
+    s.tmux(&["resize-window", "-t", &s.name, "-x", "60", "-y", "20"]);
+    s.wait("the too-small message", 30, |t| {
+        t.contains("terminal too small")
+    });
+    s.tmux(&[
+        "resize-window",
+        "-t",
+        &s.name,
+        "-x",
+        &W.to_string(),
+        "-y",
+        &H.to_string(),
+    ]);
+    s.wait("the screen after resizing back", 30, |t| {
+        !t.contains("too small") && t.contains("x(τ)") && t.contains("f_mesh")
+    });
+
+    // The bifurcation view sweeps up, then both ways (d) with a down branch.
+    s.keys(&["b"]);
+    s.wait("the upward sweep", 120, |t| {
+        t.contains("bifurcation up ↑") && t.contains("values in")
+    });
+    s.keys(&["d", "d"]);
+    s.wait("the two-way sweep", 120, |t| {
+        t.contains("bifurcation both ↕") && t.contains("• down") && t.contains("d both ↕")
+    });
+    s.keys(&["d"]);
+    s.wait("back to up", 30, |t| t.contains("bifurcation up ↑"));
+    s.keys(&["b"]);
+    s.wait("the charts", 30, |t| t.contains("x(τ)"));
 
     // Move a slider: backlash 0.5 → 0.51 mm, recomputed.
     s.keys(&["l"]);
@@ -247,6 +287,67 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
         !after.contains("regime"),
         "the explorer's screen is gone:\n{after}"
     );
+    assert_eq!(
+        s.tmux(&["display", "-p", "-t", &s.name, "#{alternate_on}"])
+            .trim(),
+        "0"
+    );
+}
+
+#[test]
+fn ctrl_c_during_a_two_way_sweep_restores_the_terminal() {
+    if Command::new("tmux")
+        .arg("-V")
+        .output()
+        .map(|o| !o.status.success())
+        .unwrap_or(true)
+    {
+        eprintln!("note: tmux is not installed; skipping the terminal end-to-end test");
+        return;
+    }
+    let config = tempfile::tempdir().unwrap();
+    let bin = env!("CARGO_BIN_EXE_gearscope");
+    let s = Session {
+        name: format!("gearscope-e2e-ctrlc-{}", std::process::id()),
+    };
+    let shell = format!(
+        "env GEARSCOPE_CONFIG_DIR='{}' PS1='$ ' TERM=xterm-256color sh",
+        config.path().display()
+    );
+    let (w, h) = (W.to_string(), H.to_string());
+    let out = Command::new("tmux")
+        .args([
+            "new-session",
+            "-d",
+            "-s",
+            &s.name,
+            "-x",
+            &w,
+            "-y",
+            &h,
+            &shell,
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    s.tmux(&["resize-window", "-t", &s.name, "-x", &w, "-y", &h]);
+    s.type_text(&format!("'{bin}'; echo EXIT-CODE=$?"));
+    s.keys(&["Enter"]);
+    s.wait("the first result", 60, |t| {
+        t.contains("done in") && t.contains("x(τ)")
+    });
+    // Sweep the speed both ways and interrupt it while it runs.
+    s.keys(&["j", "j", "d", "d", "b"]);
+    // (A fast machine may finish it between two looks; Ctrl-C then still quits.)
+    s.wait("the two-way sweep", 60, |t| {
+        t.contains("sweeping both ↕") || t.contains("• down")
+    });
+    s.keys(&["C-c"]);
+    let after = s.wait("the shell after Ctrl-C", 30, |t| {
+        t.lines().any(|l| l.starts_with("EXIT-CODE="))
+    });
+    assert!(after.lines().any(|l| l == "EXIT-CODE=0"), "{after}");
+    assert!(!after.contains("regime"), "{after}");
     assert_eq!(
         s.tmux(&["display", "-p", "-t", &s.name, "#{alternate_on}"])
             .trim(),

@@ -5,10 +5,11 @@
 use std::path::PathBuf;
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use gearscope::bifurcation::Direction;
 use gearscope::preset::{KeyKind, Preset, Range, builtin_names, key_spec};
 use ratatui::symbols::Marker;
 
-use super::data::{Response, SweepView};
+use super::data::{Response, SweepView, fmt_num};
 
 /// How a slider steps.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -141,6 +142,24 @@ pub const MARKERS: [(Marker, &str); 4] = [
 /// Sweep resolution of the bifurcation view.
 pub const SWEEP_STEPS: usize = 60;
 
+/// The next sweep direction of the `d` key: up → down → both → up.
+pub fn next_direction(d: Direction) -> Direction {
+    match d {
+        Direction::Up => Direction::Down,
+        Direction::Down => Direction::Both,
+        Direction::Both => Direction::Up,
+    }
+}
+
+/// The direction with its arrow, for titles and the status line.
+pub fn direction_label(d: Direction) -> &'static str {
+    match d {
+        Direction::Up => "up ↑",
+        Direction::Down => "down ↓",
+        Direction::Both => "both ↕",
+    }
+}
+
 /// Which main view is on the right.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum View {
@@ -197,6 +216,8 @@ pub enum Dialog {
         entries: Vec<PresetSource>,
         /// Highlighted entry.
         selected: usize,
+        /// Why the last file could not be opened (shown in full in the dialog).
+        error: Option<String>,
     },
 }
 
@@ -237,8 +258,8 @@ pub struct SweepState {
     pub running: bool,
     /// Progress in [0, 1].
     pub progress: f64,
-    /// Key and base preset of the running or shown sweep.
-    pub basis: Option<(String, Preset)>,
+    /// Key, base preset and direction of the running or shown sweep.
+    pub basis: Option<(String, Preset, Direction)>,
     /// The newest finished sweep.
     pub result: Option<SweepView>,
     /// Why the newest sweep failed.
@@ -264,6 +285,8 @@ pub struct App {
     pub phase_plane: bool,
     /// Index into [`MARKERS`].
     pub marker: usize,
+    /// Direction(s) of the bifurcation sweep (`d`).
+    pub sweep_dir: Direction,
     /// Help overlay shown.
     pub help: bool,
     /// Modal dialog.
@@ -315,7 +338,7 @@ pub enum Msg {
         /// Job generation.
         gen_: u64,
         /// The sweep, or the error message.
-        result: Result<SweepView, String>,
+        result: Result<Box<SweepView>, String>,
         /// Wall time of the job.
         elapsed_ms: u128,
     },
@@ -351,6 +374,8 @@ pub enum Effect {
         to: f64,
         /// Number of steps.
         steps: usize,
+        /// Up, down or both (hysteresis).
+        direction: Direction,
     },
     /// Cancel the running sweep.
     CancelSweep,
@@ -412,6 +437,7 @@ impl App {
             view: View::Charts,
             phase_plane: false,
             marker: 0,
+            sweep_dir: Direction::Up,
             help: false,
             dialog: None,
             sim: SimState::default(),
@@ -464,7 +490,9 @@ impl App {
     fn sweep_is_current(&self) -> bool {
         let key = self.focused().key;
         match &self.sweep.basis {
-            Some((k, base)) if k == key => same_except(base, &self.preset, key),
+            Some((k, base, dir)) if k == key && *dir == self.sweep_dir => {
+                same_except(base, &self.preset, key)
+            }
             _ => false,
         }
     }
@@ -475,7 +503,7 @@ impl App {
         self.sweep.running = true;
         self.sweep.progress = 0.0;
         self.sweep.error = None;
-        self.sweep.basis = Some((def.key.to_string(), self.preset.clone()));
+        self.sweep.basis = Some((def.key.to_string(), self.preset.clone(), self.sweep_dir));
         let r = def.range();
         let lo = def.explore.0.max(r.min);
         let hi = def.explore.1.min(r.max);
@@ -486,6 +514,7 @@ impl App {
             from: lo,
             to: hi,
             steps: SWEEP_STEPS,
+            direction: self.sweep_dir,
         }
     }
 
@@ -653,7 +682,7 @@ impl App {
                 self.sweep.elapsed_ms = Some(elapsed_ms);
                 match result {
                     Ok(s) => {
-                        self.sweep.result = Some(s);
+                        self.sweep.result = Some(*s);
                         self.sweep.error = None;
                     }
                     Err(e) => self.sweep.error = Some(e),
@@ -667,7 +696,11 @@ impl App {
                     .iter()
                     .position(|e| e.label() == self.origin)
                     .unwrap_or(0);
-                self.dialog = Some(Dialog::Open { entries, selected });
+                self.dialog = Some(Dialog::Open {
+                    entries,
+                    selected,
+                    error: None,
+                });
                 Vec::new()
             }
             Msg::Loaded(result) => {
@@ -678,6 +711,9 @@ impl App {
                         self.load(preset, label)
                     }
                     Err(e) => {
+                        if let Some(Dialog::Open { error, .. }) = &mut self.dialog {
+                            *error = Some(e.clone());
+                        }
                         self.error(e);
                         Vec::new()
                     }
@@ -771,6 +807,22 @@ impl App {
                     }
                 }
             },
+            KeyCode::Char('d') => {
+                self.sweep_dir = next_direction(self.sweep_dir);
+                let what = direction_label(self.sweep_dir);
+                match self.view {
+                    View::Bifurcation => {
+                        self.info(format!("sweep direction: {what}"));
+                        self.after_change(false)
+                    }
+                    View::Charts => {
+                        self.info(format!(
+                            "sweep direction: {what} (b opens the bifurcation view)"
+                        ));
+                        Vec::new()
+                    }
+                }
+            }
             KeyCode::Char('s') => {
                 let name = if self.preset.name.is_empty()
                     || builtin_names().contains(&self.preset.name.as_str())
@@ -850,21 +902,31 @@ impl App {
                 KeyCode::Enter => {
                     let def = SLIDERS[index];
                     let raw = buffer.trim();
-                    let result = match raw.parse::<f64>() {
-                        Ok(v) if v.is_finite() => self
+                    let allowed = key_spec(def.key).map(|s| s.allowed()).unwrap_or_default();
+                    let result = match parse_number(raw) {
+                        Some(v) if v.is_finite() => self
                             .preset
-                            .set(def.key, raw)
+                            // The shortest round-tripping spelling: "05", ".5",
+                            // "5." and "0,5" are numbers too, even if not TOML.
+                            .set(def.key, &number_text(v))
+                            .map(|()| v)
                             .map_err(|e| e.to_string().trim_start_matches("--set: ").to_string()),
-                        _ => Err(format!(
-                            "'{raw}' is not a number: {} expects {}",
-                            def.key,
-                            key_spec(def.key).map(|s| s.allowed()).unwrap_or_default()
+                        Some(_) => Err(format!(
+                            "'{raw}' is not a finite number: {} expects {allowed}",
+                            def.key
+                        )),
+                        None if raw.is_empty() => {
+                            Err(format!("type a value: {} expects {allowed}", def.key))
+                        }
+                        None => Err(format!(
+                            "'{raw}' is not a number: {} expects {allowed}",
+                            def.key
                         )),
                     };
                     match result {
-                        Ok(()) => {
+                        Ok(v) => {
                             self.focus = index;
-                            self.info(format!("{} = {} {}", def.label, raw, def.unit()));
+                            self.info(format!("{} = {} {}", def.label, fmt_num(v), def.unit()));
                             self.after_change(true)
                         }
                         Err(e) => {
@@ -917,6 +979,7 @@ impl App {
             Dialog::Open {
                 entries,
                 mut selected,
+                error,
             } => match key.code {
                 KeyCode::Esc | KeyCode::Char('q') => Vec::new(),
                 KeyCode::Enter => match entries.get(selected) {
@@ -931,12 +994,17 @@ impl App {
                         let source = source.clone();
                         // Keep the list open until the file is read: on error
                         // the user can pick another one.
-                        self.dialog = Some(Dialog::Open { entries, selected });
+                        self.dialog = Some(Dialog::Open {
+                            entries,
+                            selected,
+                            error,
+                        });
                         vec![Effect::Load(source)]
                     }
                     None => Vec::new(),
                 },
                 code => {
+                    let before = selected;
                     let n = entries.len().max(1);
                     selected = match code {
                         KeyCode::Up | KeyCode::Char('k') => (selected + n - 1) % n,
@@ -945,11 +1013,50 @@ impl App {
                         KeyCode::End | KeyCode::Char('G') => n - 1,
                         _ => selected,
                     };
-                    self.dialog = Some(Dialog::Open { entries, selected });
+                    // The error belongs to the entry it came from.
+                    let error = if selected == before { error } else { None };
+                    self.dialog = Some(Dialog::Open {
+                        entries,
+                        selected,
+                        error,
+                    });
                     Vec::new()
                 }
             },
         }
+    }
+}
+
+/// A typed number: Rust's float syntax (so `1e-5`, `.5`, `5.`, `+2`), with a
+/// decimal comma accepted and `_` digit separators ignored.
+pub fn parse_number(raw: &str) -> Option<f64> {
+    let t: String = raw
+        .trim()
+        .chars()
+        .filter(|c| *c != '_')
+        .map(|c| if c == '−' { '-' } else { c })
+        .collect();
+    let t = if t.contains(',') && !t.contains('.') {
+        t.replacen(',', ".", 1)
+    } else {
+        t
+    };
+    // Rust also reads "inf", "nan" and "infinity"; those are not values.
+    if t.is_empty()
+        || t.chars()
+            .any(|c| c.is_alphabetic() && !matches!(c, 'e' | 'E'))
+    {
+        return None;
+    }
+    t.parse().ok()
+}
+
+/// A finite number as preset (TOML) text that reads back exactly.
+fn number_text(v: f64) -> String {
+    if v.fract() == 0.0 && v.abs() < 1e15 {
+        format!("{}", v as i64)
+    } else {
+        format!("{v:?}")
     }
 }
 
@@ -1191,6 +1298,124 @@ mod tests {
         assert_eq!(app.view, View::Charts);
     }
 
+    fn sweep_dir_of(effects: &[Effect]) -> Option<Direction> {
+        effects.iter().find_map(|e| match e {
+            Effect::Sweep { direction, .. } => Some(*direction),
+            _ => None,
+        })
+    }
+
+    #[test]
+    fn d_cycles_the_sweep_direction_and_resweeps() {
+        let mut app = App::new(Preset::default());
+        app.start();
+        // In the charts view `d` only chooses (no sweep runs there).
+        let fx = app.update(press(KeyCode::Char('d')));
+        assert!(fx.is_empty());
+        assert_eq!(app.sweep_dir, Direction::Down);
+        assert!(app.message.as_ref().unwrap().0.contains("down"));
+        // Opening the view sweeps in the chosen direction.
+        let fx = app.update(press(KeyCode::Char('b')));
+        assert_eq!(sweep_dir_of(&fx), Some(Direction::Down));
+        app.update(Msg::SweepDone {
+            gen_: app.sweep.gen_,
+            result: Ok(Box::new(crate::tui::data::tests::fixed_sweep())),
+            elapsed_ms: 3,
+        });
+        // down → both → up, each a new sweep (and a new generation).
+        let g = app.sweep.gen_;
+        let fx = app.update(press(KeyCode::Char('d')));
+        assert_eq!(sweep_dir_of(&fx), Some(Direction::Both));
+        assert_eq!(app.sweep.gen_, g + 1);
+        assert!(app.sweep.running);
+        assert!(app.message.as_ref().unwrap().0.contains("both"));
+        let fx = app.update(press(KeyCode::Char('d')));
+        assert_eq!(sweep_dir_of(&fx), Some(Direction::Up));
+        assert_eq!(app.sweep_dir, Direction::Up);
+        // The direction sticks across parameters and closing/reopening.
+        app.update(press(KeyCode::Char('d')));
+        let fx = app.update(press(KeyCode::Down));
+        assert_eq!(sweep_dir_of(&fx), Some(Direction::Down));
+        assert_eq!(
+            app.update(press(KeyCode::Char('b'))),
+            vec![Effect::CancelSweep]
+        );
+        let fx = app.update(press(KeyCode::Char('b')));
+        assert_eq!(sweep_dir_of(&fx), Some(Direction::Down));
+        // Moving the swept parameter keeps the sweep (only the marker moves).
+        let fx = app.update(press(KeyCode::Right));
+        assert_eq!(sweep_dir_of(&fx), None);
+        assert_eq!(next_direction(Direction::Both), Direction::Up);
+    }
+
+    #[test]
+    fn garbage_in_the_value_editor_is_refused_and_lenient_numbers_accepted() {
+        let mut app = App::new(Preset::default());
+        app.start();
+        app.focus = 3; // damping ratio in [0, 2]
+        let type_value = |app: &mut App, text: &str| {
+            app.update(press(KeyCode::Enter));
+            for _ in 0..70 {
+                app.update(press(KeyCode::Backspace));
+            }
+            for c in text.chars() {
+                app.update(press(KeyCode::Char(c)));
+            }
+            let fx = app.update(press(KeyCode::Enter));
+            let refusal = match &app.dialog {
+                Some(Dialog::Edit { error: Some(e), .. }) => Some(e.clone()),
+                Some(other) => panic!("{other:?}"),
+                None => None,
+            };
+            app.dialog = None;
+            (fx, refusal)
+        };
+        for (text, why) in [
+            ("abc", "not a number"),
+            ("", "type a value"),
+            ("   ", "type a value"),
+            ("nan", "not a number"),
+            ("inf", "not a number"),
+            ("-infinity", "not a number"),
+            ("1e400", "not a finite number"),
+            ("0x10", "not a number"),
+            ("1.2.3", "not a number"),
+            ("1e", "not a number"),
+            ("--1", "not a number"),
+            ("0.1; rm -rf /", "not a number"),
+            ("ζ=0.1", "not a number"),
+            ("5", "[0, 2]"),
+            ("05", "[0, 2]"),
+            ("-0.5", "[0, 2]"),
+            (&"9".repeat(64), "[0, 2]"),
+        ] {
+            let (fx, refusal) = type_value(&mut app, text);
+            let e = refusal.unwrap_or_else(|| panic!("{text:?} was accepted"));
+            assert!(e.contains(why), "{text:?}: {e}");
+            assert!(fx.is_empty(), "{text:?}");
+            assert_eq!(app.preset.operating.damping_ratio, 0.1, "{text:?}");
+            app.preset.validate().unwrap();
+        }
+        // Numbers that are not TOML literals are still numbers.
+        for (text, want) in [
+            (".15", 0.15),
+            ("0,12", 0.12),
+            ("00.1", 0.1),
+            ("1.", 1.0),
+            ("+0.11", 0.11),
+            (" 0.13 ", 0.13),
+            ("−0", 0.0),
+            ("1_0e-2", 0.1),
+        ] {
+            let (fx, refusal) = type_value(&mut app, text);
+            assert_eq!(refusal, None, "{text:?}");
+            assert_eq!(app.preset.operating.damping_ratio, want, "{text:?}");
+            assert!(sim_gen(&fx).is_some(), "{text:?}");
+        }
+        assert_eq!(parse_number("2,5"), Some(2.5));
+        assert_eq!(parse_number("1,000.5"), None);
+    }
+
     #[test]
     fn save_asks_for_a_valid_name() {
         let mut app = App::new(Preset::default());
@@ -1246,9 +1471,11 @@ mod tests {
         ))));
         assert_eq!(app.message.as_ref().unwrap().1, Level::Error);
         assert!(
-            app.dialog.is_some() && !app.quit,
-            "list stays open after an error"
+            matches!(&app.dialog, Some(Dialog::Open { error: Some(e), .. }) if e.ends_with(": bad")),
+            "list stays open after an error, with the whole error: {:?}",
+            app.dialog
         );
+        assert!(!app.quit);
         // pick the built-in: loaded directly
         app.update(press(KeyCode::Home));
         let fx = app.update(press(KeyCode::Enter));

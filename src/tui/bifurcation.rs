@@ -1,31 +1,85 @@
 //! The bifurcation view: Poincaré x against the focused parameter, coloured
-//! by regime, with the current value marked and the sweep's progress.
+//! by regime, with the current value marked and the sweep's progress. The
+//! sweep runs up, down or both ways (`d`); both ways draws the downward
+//! branch with its own marker in the normal (dimmer) colours, and the upward
+//! branch over it in the bright ones, so that the stretches where the
+//! branches differ (hysteresis) show the down branch.
 
+use gearscope::bifurcation::Direction;
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Color, Style};
+use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, LineGauge, Widget};
 
-use super::app::App;
-use super::charts::{bounds, fits, labels, note, panel};
+use super::app::{App, direction_label};
+use super::charts::{bounds, fit_items, fits, labels, note, panel};
 use super::data::{Kind, fmt_num};
 use super::theme;
 
 /// The bifurcation panel of `app`.
 pub struct BifurcationPanel<'a>(pub &'a App);
 
+/// The glyph a marker draws, for the legend.
+fn glyph(m: Marker) -> &'static str {
+    match m {
+        Marker::Dot => "•",
+        Marker::Block => "█",
+        Marker::Braille => "⠿",
+        Marker::Bar => "▄",
+        _ => "▀",
+    }
+}
+
+/// The marker of the down branch when both branches are drawn: a different
+/// one from the up branch's.
+pub fn down_marker(up: Marker) -> Marker {
+    if up == Marker::Dot {
+        Marker::HalfBlock
+    } else {
+        Marker::Dot
+    }
+}
+
+/// The colour of regime `k` on a branch: with both branches drawn, the up
+/// branch is bright and the down branch the normal, dimmer colour (a chart
+/// draws colours only, no modifiers).
+fn branch_color(k: Kind, up_of_two: bool) -> Color {
+    if up_of_two {
+        theme::kind_color_bright(k)
+    } else {
+        theme::kind_color(k)
+    }
+}
+
+/// The first title that fits in `width` cells.
+fn title(app: &App, width: usize) -> String {
+    let def = app.focused();
+    let unit = if def.unit().is_empty() {
+        String::new()
+    } else {
+        format!(" [{}]", def.unit())
+    };
+    let dir = direction_label(app.sweep_dir);
+    let candidates = [
+        format!(" bifurcation {dir}: {}{unit} → Poincaré x ", def.label),
+        format!(" bifurcation {dir}: {} → x ", def.label),
+        format!(" {dir}: {} → x ", def.label),
+        format!(" {dir} "),
+    ];
+    candidates
+        .into_iter()
+        .find(|t| t.chars().count() <= width)
+        .unwrap_or_default()
+}
+
 impl Widget for BifurcationPanel<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let app = self.0;
         let def = app.focused();
         let s = &app.sweep;
-        let unit = if def.unit().is_empty() {
-            String::new()
-        } else {
-            format!(" [{}]", def.unit())
-        };
-        let block = panel(format!(" bifurcation: {}{unit} → Poincaré x ", def.label));
+        let block = panel(title(app, area.width.saturating_sub(2) as usize));
         let inner = block.inner(area);
         block.clone().render(area, buf);
         if inner.is_empty() {
@@ -33,12 +87,21 @@ impl Widget for BifurcationPanel<'_> {
         }
         let [head, body] =
             Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(inner);
+        let up_marker = app.marker();
+        let both = s
+            .result
+            .as_ref()
+            .is_some_and(|v| v.direction == Direction::Both);
         if s.running {
             LineGauge::default()
                 .filled_style(theme::BUSY)
                 .unfilled_style(theme::DIM)
                 .label(Line::styled(
-                    format!("sweeping {:>3.0}% ", 100.0 * s.progress.clamp(0.0, 1.0)),
+                    format!(
+                        "sweeping {} {:>3.0}% ",
+                        direction_label(app.sweep_dir),
+                        100.0 * s.progress.clamp(0.0, 1.0)
+                    ),
                     theme::BUSY,
                 ))
                 .ratio(s.progress.clamp(0.0, 1.0))
@@ -46,24 +109,71 @@ impl Widget for BifurcationPanel<'_> {
         } else if let Some(e) = &s.error {
             Line::styled(format!("sweep failed: {e}"), theme::ERROR).render(head, buf);
         } else {
-            let mut spans = Vec::new();
-            for (k, name) in Kind::ALL
-                .iter()
-                .zip(["periodic", "quasi", "chaotic", "unresolved"])
-            {
-                spans.push(Span::styled("■ ", Style::new().fg(theme::kind_color(*k))));
-                spans.push(Span::styled(format!("{name} "), theme::DIM));
+            // Only the regimes that occur (all of them before the first sweep).
+            let present: Vec<Kind> = match &s.result {
+                Some(v) => Kind::ALL
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| !v.up[*i].is_empty() || !v.down[*i].is_empty())
+                    .map(|(_, k)| *k)
+                    .collect(),
+                None => Kind::ALL.to_vec(),
+            };
+            let kinds = |short: bool| {
+                let mut spans = Vec::new();
+                for k in &present {
+                    let name = match (k, short) {
+                        (Kind::Periodic, true) => "per.",
+                        (Kind::QuasiPeriodic, true) => "q-p",
+                        (Kind::Chaotic, true) => "chaos",
+                        (Kind::Unresolved, true) => "unres.",
+                        (Kind::QuasiPeriodic, false) => "quasi",
+                        (k, false) => k.as_str(),
+                    };
+                    if !spans.is_empty() {
+                        spans.push(Span::raw(" "));
+                    }
+                    spans.push(Span::styled("■ ", Style::new().fg(theme::kind_color(*k))));
+                    spans.push(Span::styled(name, theme::DIM));
+                }
+                spans
+            };
+            let branches = vec![
+                Span::styled(glyph(up_marker), Style::new().fg(Color::White)),
+                Span::styled(" up ", theme::DIM),
+                Span::styled(glyph(down_marker(up_marker)), Style::new().fg(Color::Gray)),
+                Span::styled(" down", theme::DIM),
+            ];
+            let width = |v: &[Span]| v.iter().map(|s| s.width()).sum::<usize>();
+            let long = kinds(false);
+            // Both branches need their legend: shorten the regime names for it.
+            let kinds = if both && width(&long) + 3 + width(&branches) > head.width as usize {
+                kinds(true)
+            } else {
+                long
+            };
+            let mut items = vec![(0, kinds)];
+            if both {
+                items.push((1, branches));
             }
-            if let Some(ms) = s.elapsed_ms {
-                spans.push(Span::styled(
-                    format!(
-                        "· {} values in {ms} ms",
-                        s.result.as_ref().map_or(0, |r| r.values)
-                    ),
-                    theme::DIM,
+            if let (Some(ms), Some(v)) = (s.elapsed_ms, &s.result) {
+                items.push((
+                    3,
+                    vec![Span::styled(
+                        format!("{} values in {ms} ms", v.values),
+                        theme::DIM,
+                    )],
                 ));
             }
-            Line::from(spans).render(head, buf);
+            items.push((
+                4,
+                vec![
+                    Span::styled("d", theme::KEY),
+                    Span::styled(" direction", theme::DIM),
+                ],
+            ));
+            fit_items(items, Span::styled(" · ", theme::DIM), head.width as usize)
+                .render(head, buf);
         }
         let Some(view) = &s.result else {
             if !s.running && s.error.is_none() {
@@ -78,26 +188,35 @@ impl Widget for BifurcationPanel<'_> {
             return;
         }
         let xb = [view.from, view.to.max(view.from + 1e-12)];
-        let yb = bounds(view.by_kind.iter().flatten().map(|p| &p.1), 0.05);
+        let yb = bounds(view.points().map(|p| &p.1), 0.05);
         let now = app.value(app.focus);
         let marker_line = [(now, yb[0]), (now, yb[1])];
-        let mut sets: Vec<Dataset> = Kind::ALL
-            .iter()
-            .zip(&view.by_kind)
-            .filter(|(_, pts)| !pts.is_empty())
-            .map(|(k, pts)| {
-                Dataset::default()
-                    .graph_type(GraphType::Scatter)
-                    .marker(app.marker())
-                    .style(Style::new().fg(theme::kind_color(*k)))
-                    .data(pts)
-            })
-            .collect();
+        // The down branch first, so that the up branch is drawn over it.
+        let down = if both {
+            down_marker(up_marker)
+        } else {
+            up_marker
+        };
+        let branches = [(&view.down, false, down), (&view.up, both, up_marker)];
+        let mut sets: Vec<Dataset> = Vec::new();
+        for (by_kind, bright, marker) in branches {
+            for (k, pts) in Kind::ALL.iter().zip(by_kind.iter()) {
+                if !pts.is_empty() {
+                    sets.push(
+                        Dataset::default()
+                            .graph_type(GraphType::Scatter)
+                            .marker(marker)
+                            .style(Style::new().fg(branch_color(*k, bright)))
+                            .data(pts),
+                    );
+                }
+            }
+        }
         if now.is_finite() && now >= xb[0] && now <= xb[1] {
             sets.push(
                 Dataset::default()
                     .graph_type(GraphType::Line)
-                    .marker(app.marker())
+                    .marker(up_marker)
                     .style(Style::new().fg(Color::Yellow))
                     .data(&marker_line),
             );

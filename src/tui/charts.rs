@@ -43,6 +43,38 @@ pub fn labels(b: [f64; 2], width: u16) -> Vec<Line<'static>> {
     }
 }
 
+/// One line of `items` (priority, spans) that fits in `width` cells: the
+/// items are taken by priority (0 first) while they fit whole, then shown in
+/// their original order joined by `sep`. Nothing is cut in the middle.
+pub fn fit_items(
+    items: Vec<(u8, Vec<Span<'static>>)>,
+    sep: Span<'static>,
+    width: usize,
+) -> Line<'static> {
+    let w = |spans: &[Span]| spans.iter().map(|s| s.width()).sum::<usize>();
+    let mut order: Vec<usize> = (0..items.len()).collect();
+    order.sort_by_key(|&i| items[i].0);
+    let mut keep = vec![false; items.len()];
+    let mut used = 0;
+    for i in order {
+        let extra = w(&items[i].1) + if used == 0 { 0 } else { sep.width() };
+        if used + extra <= width {
+            used += extra;
+            keep[i] = true;
+        }
+    }
+    let mut out = Vec::new();
+    for (i, (_, spans)) in items.into_iter().enumerate() {
+        if keep[i] {
+            if !out.is_empty() {
+                out.push(sep.clone());
+            }
+            out.extend(spans);
+        }
+    }
+    Line::from(out)
+}
+
 /// The panel block of a chart.
 pub fn panel(title: String) -> Block<'static> {
     Block::bordered()

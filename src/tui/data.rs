@@ -3,8 +3,9 @@
 //! internal types.
 
 use gearscope::analysis::{ImpactClass, Regime, RegimeKind};
-use gearscope::bifurcation::Sweep;
+use gearscope::bifurcation::{Direction, Sweep};
 use gearscope::model::DimensionlessParams;
+use gearscope::physical::{Model, hertz_name};
 use gearscope::simulate::Simulation;
 
 /// Regime kind, for colours and the badge.
@@ -119,13 +120,63 @@ impl RegimeView {
     }
 }
 
+/// The mesh stiffness and the physical quantities behind the equation.
+/// Non-finite numbers are kept as they are and drawn as "—".
+#[derive(Debug, Clone, PartialEq)]
+pub struct Physics {
+    /// Mean mesh stiffness k_m used, N/m.
+    pub km: f64,
+    /// First-harmonic amplitude relative to k_m.
+    pub k1: f64,
+    /// First-harmonic phase φ, rad.
+    pub phi: f64,
+    /// Transverse contact ratio ε_α (None without the stiffness engine).
+    pub contact_ratio: Option<f64>,
+    /// Hertz contact model of the stiffness engine (None when overridden).
+    pub hertz: Option<&'static str>,
+    /// Where k_m, k1, φ came from.
+    pub source: String,
+    /// Mean stiffness with one pair in contact, N/m (None if never).
+    pub single_tooth: Option<f64>,
+    /// Mean stiffness with two pairs in contact, N/m (None if never).
+    pub double_tooth: Option<f64>,
+    /// Natural frequency ω_n, rad/s.
+    pub omega_n: f64,
+    /// Mesh frequency, Hz.
+    pub mesh_hz: f64,
+    /// Equivalent mass m_e, kg.
+    pub mass_kg: f64,
+}
+
+impl Physics {
+    /// The physics of a model.
+    pub fn from_model(m: &Model) -> Self {
+        let d = &m.derived;
+        let s = m.stiffness.as_deref();
+        let positive = |v: f64| (v.is_finite() && v > 0.0).then_some(v);
+        Physics {
+            km: d.km_n_per_m,
+            k1: d.k1,
+            phi: d.phi,
+            contact_ratio: s.and_then(|s| positive(s.contact_ratio)),
+            hertz: s.map(|s| hertz_name(s.settings.hertz)),
+            source: d.stiffness_source.clone(),
+            single_tooth: s.and_then(|s| positive(s.single_tooth)),
+            double_tooth: s.and_then(|s| positive(s.double_tooth)),
+            omega_n: d.natural_frequency_rad_s,
+            mesh_hz: d.mesh_frequency_hz,
+            mass_kg: d.equivalent_mass_kg,
+        }
+    }
+}
+
 /// One simulated operating point, ready to draw.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Response {
     /// The dimensionless parameters the sliders produced.
     pub params: DimensionlessParams,
-    /// Mesh frequency in Hz, when known.
-    pub mesh_hz: Option<f64>,
+    /// Stiffness and physical quantities, when known.
+    pub physics: Option<Physics>,
     /// Regime and evidence.
     pub regime: RegimeView,
     /// (τ in mesh periods from the trace start, x).
@@ -158,7 +209,7 @@ fn finite(p: &(f64, f64)) -> bool {
 
 impl Response {
     /// Chart-ready copy of a simulation.
-    pub fn from_simulation(sim: &Simulation, mesh_hz: Option<f64>) -> Self {
+    pub fn from_simulation(sim: &Simulation, physics: Option<Physics>) -> Self {
         let period = sim.params.period();
         // The last TRACE_PERIODS periods of the trace: enough to see period-5
         // and few enough to stay legible in 40 columns.
@@ -217,7 +268,7 @@ impl Response {
         .collect();
         Response {
             params: sim.params,
-            mesh_hz,
+            physics,
             regime: RegimeView::from_lib(&sim.regime),
             trace,
             phase,
@@ -237,23 +288,37 @@ pub struct SweepView {
     pub from: f64,
     /// Swept range.
     pub to: f64,
-    /// (value, Poincaré x) points, one list per [`Kind::ALL`] entry.
-    pub by_kind: [Vec<(f64, f64)>; 4],
-    /// Number of parameter values.
+    /// The direction(s) swept.
+    pub direction: Direction,
+    /// (value, Poincaré x) points of the upward sweep, one list per
+    /// [`Kind::ALL`] entry.
+    pub up: [Vec<(f64, f64)>; 4],
+    /// The same for the downward sweep.
+    pub down: [Vec<(f64, f64)>; 4],
+    /// Number of parameter values (per direction).
     pub values: usize,
 }
 
 impl SweepView {
     /// Chart-ready copy of a sweep.
-    pub fn from_sweep(s: &Sweep, from: f64, to: f64) -> Self {
-        let mut by_kind: [Vec<(f64, f64)>; 4] = Default::default();
+    pub fn from_sweep(s: &Sweep, from: f64, to: f64, direction: Direction) -> Self {
+        let mut up: [Vec<(f64, f64)>; 4] = Default::default();
+        let mut down: [Vec<(f64, f64)>; 4] = Default::default();
+        let (mut n_up, mut n_down) = (0, 0);
         for p in &s.points {
             let k = Kind::from_lib(p.regime.kind);
             let i = Kind::ALL.iter().position(|x| *x == k).unwrap_or(3);
+            let branch = if p.direction == Direction::Down {
+                n_down += 1;
+                &mut down
+            } else {
+                n_up += 1;
+                &mut up
+            };
             // At most 64 points per value: enough to see the structure.
             let n = p.poincare_x.len();
             let skip = n.saturating_sub(64);
-            by_kind[i].extend(
+            branch[i].extend(
                 p.poincare_x[skip..]
                     .iter()
                     .filter(|x| x.is_finite())
@@ -264,9 +329,16 @@ impl SweepView {
             key: s.param.clone(),
             from,
             to,
-            by_kind,
-            values: s.points.len(),
+            direction,
+            up,
+            down,
+            values: n_up.max(n_down),
         }
+    }
+
+    /// Every point of both branches.
+    pub fn points(&self) -> impl Iterator<Item = &(f64, f64)> {
+        self.up.iter().chain(&self.down).flatten()
     }
 }
 
@@ -340,7 +412,7 @@ pub(crate) mod tests {
             .collect();
         Response {
             params,
-            mesh_hz: Some(50.0),
+            physics: Some(fixed_physics()),
             regime: RegimeView {
                 kind: Kind::Periodic,
                 period: Some(1),
@@ -359,16 +431,33 @@ pub(crate) mod tests {
         }
     }
 
-    /// A deterministic, hand-made sweep.
+    /// Deterministic, hand-made physics.
+    pub(crate) fn fixed_physics() -> Physics {
+        Physics {
+            km: 2.134e8,
+            k1: 0.21,
+            phi: 0.35,
+            contact_ratio: Some(1.934),
+            hertz: Some("yang-sun"),
+            source: "potential energy (yang-sun)".into(),
+            single_tooth: Some(1.6e8),
+            double_tooth: Some(2.6e8),
+            omega_n: 2856.0,
+            mesh_hz: 50.0,
+            mass_kg: 0.02617,
+        }
+    }
+
+    /// A deterministic, hand-made sweep (upward).
     pub(crate) fn fixed_sweep() -> SweepView {
-        let mut by_kind: [Vec<(f64, f64)>; 4] = Default::default();
+        let mut up: [Vec<(f64, f64)>; 4] = Default::default();
         for i in 0..=60 {
             let v = 0.3 * i as f64 / 60.0;
             if v < 0.065 {
-                by_kind[0].push((v, 1.0 + v));
+                up[0].push((v, 1.0 + v));
             } else {
                 for j in 0..8 {
-                    by_kind[2].push((v, 1.0 + v * (0.5 + 0.1 * j as f64)));
+                    up[2].push((v, 1.0 + v * (0.5 + 0.1 * j as f64)));
                 }
             }
         }
@@ -376,9 +465,29 @@ pub(crate) mod tests {
             key: "operating.error_amplitude".into(),
             from: 0.0,
             to: 0.3,
-            by_kind,
+            direction: Direction::Up,
+            up,
+            down: Default::default(),
             values: 61,
         }
+    }
+
+    /// A deterministic sweep both ways with a hysteresis loop: the down
+    /// branch stays periodic down to 0.15, the up branch jumps at 0.065.
+    pub(crate) fn fixed_sweep_both() -> SweepView {
+        let mut s = fixed_sweep();
+        s.direction = Direction::Both;
+        for i in 0..=60 {
+            let v = 0.3 * i as f64 / 60.0;
+            if v < 0.15 {
+                s.down[0].push((v, 1.2 - v));
+            } else {
+                for j in 0..8 {
+                    s.down[2].push((v, 1.0 + v * (0.5 + 0.1 * j as f64)));
+                }
+            }
+        }
+        s
     }
 
     #[test]

@@ -70,10 +70,24 @@ impl Widget for DialogView<'_> {
                     .block(frame("save preset"))
                     .render(rect, buf);
             }
-            Dialog::Open { entries, selected } => {
-                let rows = (area.height.saturating_sub(6)).max(1) as usize;
-                let h = entries.len().min(rows) as u16 + 2;
-                let rect = centered(area, 50, h.max(3));
+            Dialog::Open {
+                entries,
+                selected,
+                error,
+            } => {
+                let width = 50u16.min(area.width);
+                // The whole error, wrapped, under the list.
+                let error_lines: Vec<Line> = error
+                    .iter()
+                    .map(|e| Line::styled(e.clone(), theme::ERROR))
+                    .collect();
+                let error_h = error.as_ref().map_or(0, |e| {
+                    let w = width.saturating_sub(2).max(1) as usize;
+                    (e.chars().count().div_ceil(w) + 2) as u16 // a blank line, and slack for word wrap
+                });
+                let rows = (area.height.saturating_sub(6 + error_h)).max(1) as usize;
+                let h = entries.len().min(rows) as u16 + 2 + error_h;
+                let rect = centered(area, width, h.max(3));
                 Clear.render(rect, buf);
                 let first = selected.saturating_sub(rows.saturating_sub(1));
                 let lines: Vec<Line> = entries
@@ -97,12 +111,17 @@ impl Widget for DialogView<'_> {
                         ])
                     })
                     .collect();
-                let lines = if lines.is_empty() {
+                let mut lines = if lines.is_empty() {
                     vec![Line::styled("no presets", theme::DIM)]
                 } else {
                     lines
                 };
+                if !error_lines.is_empty() {
+                    lines.push(Line::raw(""));
+                    lines.extend(error_lines);
+                }
                 Paragraph::new(lines)
+                    .wrap(Wrap { trim: false })
                     .block(frame("open preset"))
                     .render(rect, buf);
             }

@@ -24,6 +24,7 @@ mod charts;
 mod data;
 mod dialog;
 mod help;
+mod physics;
 mod regime;
 mod sliders;
 mod status;
@@ -46,7 +47,7 @@ use gearscope::preset::{Preset, builtin_names};
 use gearscope::simulate::{Control, SimulationSettings, simulate};
 
 use app::{App, Effect, Msg, PresetSource};
-use data::{Response, SweepView};
+use data::{Physics, Response, SweepView};
 use worker::Worker;
 
 /// Open the explorer on `preset`; returns when the user quits.
@@ -121,9 +122,9 @@ fn compute_response(
         cancel: Some(cancel),
         progress: Some(progress),
     };
-    let mesh_hz = model.derived.mesh_frequency_hz;
+    let physics = Physics::from_model(&model);
     match simulate(&model.params, &settings, &control) {
-        Ok(sim) => Ok(Some(Response::from_simulation(&sim, Some(mesh_hz)))),
+        Ok(sim) => Ok(Some(Response::from_simulation(&sim, Some(physics)))),
         Err(e) if e.is_cancelled() => Ok(None),
         Err(e) => Err(e.to_string()),
     }
@@ -139,6 +140,7 @@ struct SweepJob {
     from: f64,
     to: f64,
     steps: usize,
+    direction: Direction,
 }
 
 fn compute_sweep(
@@ -154,7 +156,7 @@ fn compute_sweep(
         from: job.from,
         to: job.to,
         steps: job.steps,
-        direction: Direction::Up,
+        direction: job.direction,
         parallel: true,
     };
     let control = Control {
@@ -162,7 +164,12 @@ fn compute_sweep(
         progress: Some(progress),
     };
     match sweep(&preset, &spec, &control) {
-        Ok(s) => Ok(Some(SweepView::from_sweep(&s, job.from, job.to))),
+        Ok(s) => Ok(Some(SweepView::from_sweep(
+            &s,
+            job.from,
+            job.to,
+            job.direction,
+        ))),
         Err(e) if e.is_cancelled() => Ok(None),
         Err(e) => Err(e.to_string()),
     }
@@ -216,7 +223,7 @@ fn spawn_sweep_worker(tx: Sender<Msg>) -> Worker<SweepJob> {
         let out = catch_unwind(AssertUnwindSafe(|| compute_sweep(&job, cancel, &progress)))
             .unwrap_or_else(|p| Err(panic_text(p)));
         let result = match out {
-            Ok(Some(r)) => Ok(r),
+            Ok(Some(r)) => Ok(Box::new(r)),
             Ok(None) => return,
             Err(e) => Err(e),
         };
@@ -329,6 +336,7 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, preset: Preset) -> anyhow
                     from,
                     to,
                     steps,
+                    direction,
                 } => sweeper.submit(
                     gen_,
                     SweepJob {
@@ -337,6 +345,7 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, preset: Preset) -> anyhow
                         from,
                         to,
                         steps,
+                        direction,
                     },
                 ),
                 Effect::CancelSweep => sweeper.cancel(),

@@ -54,6 +54,8 @@ impl Widget for RegimePanel<'_> {
         }
         let p = &r.params;
         let tall = inner.height >= 10;
+        // 80×24: five rows for badge, evidence and the parameters.
+        let cramped = !tall && inner.height < 6;
         let mut lines = vec![Line::from(badge_line)];
         if tall {
             lines.push(Line::from(
@@ -99,13 +101,20 @@ impl Widget for RegimePanel<'_> {
                 ]
                 .concat(),
             ));
-            lines.push(Line::from(vec![
+            let mut impact = vec![
                 Span::styled(g.impact.as_str(), theme::VALUE),
                 Span::styled(
                     format!(" · gap {:.0}%", 100.0 * g.dead_zone_fraction),
                     theme::DIM,
                 ),
-            ]));
+            ];
+            if cramped {
+                // No row for β and φ: β joins this line; φ is on the physics
+                // line when it is wide enough.
+                impact.push(Span::styled(" · β ", theme::DIM));
+                impact.push(Span::styled(fmt_num(p.backlash), theme::VALUE));
+            }
+            lines.push(Line::from(impact));
         }
         lines.push(Line::from(
             [
@@ -123,11 +132,11 @@ impl Widget for RegimePanel<'_> {
             ]
             .concat(),
         ));
-        let mut last = [pair("β ", fmt_num(p.backlash)), pair("φ ", fmt_num(p.phi))].concat();
-        if tall && let Some(hz) = r.mesh_hz {
-            last.extend(pair("f_m", format!("{} Hz", fmt_num(hz))));
+        if !cramped {
+            lines.push(Line::from(
+                [pair("β ", fmt_num(p.backlash)), pair("φ ", fmt_num(p.phi))].concat(),
+            ));
         }
-        lines.push(Line::from(last));
         // The badge on its own row (a wrapped paragraph would trim its padding).
         let badge_row = lines.remove(0);
         badge_row.render(Rect { height: 1, ..inner }, buf);

@@ -1,12 +1,13 @@
 //! The status line: computing / done in N ms / the last error, the last
-//! message, and a reminder of the help key.
+//! message, and a reminder of the keys (with the sweep direction `d` in the
+//! bifurcation view).
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
-use super::app::{App, Level};
+use super::app::{App, Level, View, direction_label};
 use super::theme;
 
 /// The status line of `app`.
@@ -34,7 +35,8 @@ impl Widget for StatusLine<'_> {
         if app.sweep.running {
             spans.push(Span::styled(
                 format!(
-                    " · sweep {:.0}%",
+                    " · sweep {} {:.0}%",
+                    direction_label(app.sweep_dir),
                     100.0 * app.sweep.progress.clamp(0.0, 1.0)
                 ),
                 theme::BUSY,
@@ -51,12 +53,20 @@ impl Widget for StatusLine<'_> {
                 },
             ));
         }
-        let hint = vec![
+        let mut hint = Vec::new();
+        if app.view == View::Bifurcation {
+            hint.push(Span::styled("d", theme::KEY));
+            hint.push(Span::styled(
+                format!(" {} ", direction_label(app.sweep_dir)),
+                theme::DIM,
+            ));
+        }
+        hint.extend([
             Span::styled("?", theme::KEY),
             Span::styled(" help ", theme::DIM),
             Span::styled("q", theme::KEY),
             Span::styled(" quit", theme::DIM),
-        ];
+        ]);
         let hint_w: usize = hint.iter().map(|s| s.width()).sum();
         let left_w = (area.width as usize).saturating_sub(hint_w + 1);
         // Truncate the left part so the hint always shows.

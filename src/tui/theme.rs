@@ -33,3 +33,14 @@ pub fn kind_color(k: Kind) -> Color {
         Kind::Unresolved => Color::Magenta,
     }
 }
+
+/// The bright variant of a regime's colour: the up branch of a two-way sweep,
+/// drawn over the down branch in the normal (dimmer) colour.
+pub fn kind_color_bright(k: Kind) -> Color {
+    match k {
+        Kind::Periodic => Color::LightGreen,
+        Kind::QuasiPeriodic => Color::LightCyan,
+        Kind::Chaotic => Color::LightRed,
+        Kind::Unresolved => Color::LightMagenta,
+    }
+}

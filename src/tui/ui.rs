@@ -10,6 +10,7 @@ use super::bifurcation::BifurcationPanel;
 use super::charts::{PoincarePanel, SpectrumPanel, TracePanel};
 use super::dialog::DialogView;
 use super::help::Help;
+use super::physics::PhysicsLine;
 use super::regime::RegimePanel;
 use super::sliders::Sliders;
 use super::status::StatusLine;
@@ -49,8 +50,12 @@ impl Widget for &App {
                 );
             return;
         }
-        let [body, status] =
-            Layout::vertical([Constraint::Fill(1), Constraint::Length(1)]).areas(area);
+        let [body, physics, status] = Layout::vertical([
+            Constraint::Fill(1),
+            Constraint::Length(1),
+            Constraint::Length(1),
+        ])
+        .areas(area);
         let left_w = if area.width >= 100 { 38 } else { 36 };
         let [left, right] =
             Layout::horizontal([Constraint::Length(left_w), Constraint::Fill(1)]).areas(body);
@@ -87,6 +92,7 @@ impl Widget for &App {
             }
             View::Bifurcation => BifurcationPanel(self).render(right, buf),
         }
+        PhysicsLine(self).render(physics, buf);
         StatusLine(self).render(status, buf);
         if let Some(d) = &self.dialog {
             DialogView(d).render(body, buf);
@@ -108,13 +114,16 @@ mod tests {
     use crate::tui::app::{App, Dialog, View};
     use crate::tui::bifurcation::BifurcationPanel;
     use crate::tui::charts::{PoincarePanel, SpectrumPanel, TracePanel};
-    use crate::tui::data::tests::{fixed_response, fixed_sweep};
+    use crate::tui::data::tests::{fixed_response, fixed_sweep, fixed_sweep_both};
     use crate::tui::dialog::DialogView;
     use crate::tui::help::Help;
+    use crate::tui::physics::{self, PhysicsLine};
     use crate::tui::regime::RegimePanel;
     use crate::tui::sliders::Sliders;
     use crate::tui::status::StatusLine;
+    use gearscope::bifurcation::Direction;
     use gearscope::preset::Preset;
+    use ratatui::style::Color;
 
     /// The app with a fixed, finished result.
     fn fixed_app() -> App {
@@ -163,6 +172,125 @@ mod tests {
         app.view = View::Bifurcation;
         app.sweep.result = Some(fixed_sweep());
         insta::assert_snapshot!(render(&app, 80, 24).backend());
+    }
+
+    #[test]
+    fn bifurcation_both_ways_100x30() {
+        let mut app = fixed_app();
+        app.focus = 1;
+        app.view = View::Bifurcation;
+        app.sweep_dir = Direction::Both;
+        app.sweep.result = Some(fixed_sweep_both());
+        app.sweep.elapsed_ms = Some(1234);
+        insta::assert_snapshot!(render(&app, 100, 30).backend());
+    }
+
+    #[test]
+    fn both_ways_marks_the_down_branch_at_both_sizes() {
+        let mut app = fixed_app();
+        app.focus = 1;
+        app.view = View::Bifurcation;
+        app.sweep_dir = Direction::Both;
+        app.sweep.result = Some(fixed_sweep_both());
+        app.sweep.elapsed_ms = Some(1234);
+        for (w, h) in [(100, 30), (80, 24)] {
+            let t = render(&app, w, h);
+            let s = text(&t);
+            for want in ["both ↕", "▀ up", "• down", "now 0.04", "d both"] {
+                assert!(s.contains(want), "{w}×{h}: missing {want:?} in\n{s}");
+            }
+            // The down branch is drawn with dots in the normal colour where it
+            // differs, the up branch in the bright colour.
+            let buf = t.backend().buffer();
+            let count = |glyph: &str, fg: Color| {
+                buf.content()
+                    .iter()
+                    .filter(|c| c.symbol() == glyph && c.fg == fg)
+                    .count()
+            };
+            assert!(count("•", Color::Green) > 3, "{w}×{h}: down periodic\n{s}");
+            let up: usize = ["▀", "▄", "█"]
+                .iter()
+                .map(|g| count(g, Color::LightGreen))
+                .sum();
+            assert!(up > 3, "{w}×{h}: up\n{s}");
+        }
+        // One way: no branch legend, no dimmed points.
+        app.sweep_dir = Direction::Up;
+        app.sweep.result = Some(fixed_sweep());
+        let s = text(&render(&app, 80, 24));
+        assert!(s.contains("up ↑") && !s.contains("• down"), "{s}");
+        // While sweeping, the gauge names the direction.
+        app.sweep_dir = Direction::Down;
+        app.sweep.running = true;
+        app.sweep.progress = 0.25;
+        let s = text(&render(&app, 80, 24));
+        assert!(s.contains("sweeping down ↓  25%"), "{s}");
+        assert!(s.contains("sweep down ↓ 25%"), "{s}");
+    }
+
+    #[test]
+    fn the_stiffness_line_fits_whole_items_and_never_shows_nan() {
+        let s = text(&render(&fixed_app(), 100, 30));
+        let line = s.lines().nth(28).unwrap();
+        for want in [
+            "k_m 2.13e8 N/m",
+            "k1/k_m 0.21",
+            "ε 1.934",
+            "Hertz yang-sun",
+            "ω_n 2856 rad/s",
+            "f_mesh 50 Hz",
+        ] {
+            assert!(line.contains(want), "missing {want:?} in {line:?}");
+        }
+        let s = text(&render(&fixed_app(), 80, 24));
+        let line = s.lines().nth(22).unwrap();
+        for want in ["k_m 2.13e8 N/m", "k1/k_m 0.21", "ε 1.934", "f_mesh 50 Hz"] {
+            assert!(line.contains(want), "missing {want:?} in {line:?}");
+        }
+        // At any width, only whole items (or nothing).
+        let mut app = fixed_app();
+        let p = app.sim.result.as_mut().unwrap().physics.as_mut().unwrap();
+        p.km = f64::NAN;
+        p.omega_n = f64::INFINITY;
+        p.contact_ratio = None;
+        p.hertz = None;
+        let whole: Vec<String> = physics::items(p, false)
+            .into_iter()
+            .map(|(_, spans)| spans.iter().map(|s| s.content.as_ref()).collect())
+            .chain(["stiffness".to_string()])
+            .collect();
+        for w in 0..=130u16 {
+            let area = Rect::new(0, 0, w, 1);
+            let mut buf = Buffer::empty(area);
+            PhysicsLine(&app).render(area, &mut buf);
+            let got: String = (0..w).map(|x| buf[(x, 0)].symbol().to_string()).collect();
+            assert!(!got.contains("NaN") && !got.contains("inf"), "{got}");
+            for piece in got.trim_end().split(" · ").filter(|p| !p.is_empty()) {
+                assert!(
+                    whole.iter().any(|x| x == piece),
+                    "{w}: cut {piece:?} in {got:?}"
+                );
+            }
+            if w >= 40 {
+                assert!(got.contains("k_m — N/m"), "{w}: {got:?}");
+            }
+        }
+        // No result yet, or a model error: a dash, not a stale number.
+        let mut app = App::new(Preset::default());
+        app.start();
+        let s = text(&render(&app, 80, 24));
+        assert!(s.contains("stiffness: computing…"), "{s}");
+        app.update(crate::tui::app::Msg::SimDone {
+            gen_: 1,
+            result: Err("bad geometry".into()),
+            elapsed_ms: 1,
+        });
+        let s = text(&render(&app, 80, 24));
+        assert!(
+            s.contains("stiffness: —") && s.contains("bad geometry"),
+            "{s}"
+        );
     }
 
     #[test]
@@ -223,6 +351,7 @@ mod tests {
             Dialog::Open {
                 entries: vec![],
                 selected: 0,
+                error: Some("x.toml:1: bad".into()),
             },
         ];
         for (w, h) in [
@@ -261,6 +390,7 @@ mod tests {
             }
             .render(area, &mut buf);
             BifurcationPanel(&app).render(area, &mut buf);
+            PhysicsLine(&app).render(area, &mut buf);
             StatusLine(&app).render(area, &mut buf);
             Help.render(area, &mut buf);
             for d in &dialogs {
@@ -300,7 +430,9 @@ mod tests {
         app.help = true;
         let s = text(&render(&app, 80, 24));
         assert!(
-            s.contains("bifurcation view") && s.contains("type a value exactly"),
+            s.contains("bifurcation view")
+                && s.contains("type a value exactly")
+                && s.contains("sweep direction: up → down → both"),
             "{s}"
         );
     }
