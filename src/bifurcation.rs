@@ -9,9 +9,10 @@
 //!   different branches.
 //! - Work is split over the rayon pool: with `both`, the two directions run in
 //!   parallel, each one unbroken continuation; a single direction (unless
-//!   `parallel` is false) is cut into contiguous segments (up to four per
-//!   thread, at least [`MIN_SEGMENT`] values each), each a continuation of its
-//!   own that starts from the static equilibrium. The points are returned in
+//!   `parallel` is false: `--sequential`) is cut into contiguous segments of
+//!   [`SEGMENT`] values, each a continuation of its own that starts from the
+//!   static equilibrium. The segmentation depends only on the number of
+//!   values, so results are the same on any number of cores. The points are returned in
 //!   sweep order (all `up` points ascending, then all `down` points descending).
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -24,8 +25,11 @@ use crate::physical::{Model, ModelError};
 use crate::preset::{KeyKind, Preset, PresetError, key_spec};
 use crate::simulate::{Control, SimulationError, SimulationSettings, simulate};
 
-/// Smallest number of values one parallel segment continues over.
-pub const MIN_SEGMENT: usize = 16;
+/// Values per continuation segment of a single-direction parallel sweep.
+pub const SEGMENT: usize = 25;
+
+/// Largest number of values of one sweep.
+pub const MAX_STEPS: usize = 100_000;
 
 /// Sweep direction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -100,7 +104,7 @@ pub enum SweepError {
     #[error(transparent)]
     Preset(#[from] PresetError),
     /// `steps` too small.
-    #[error("--steps = {0} is not allowed: expected an integer >= 2")]
+    #[error("--steps = {0} is not allowed: expected an integer in [2, 100000]")]
     Steps(usize),
     /// The key is not a number.
     #[error("--param {0} is not a numeric preset key")]
@@ -152,7 +156,7 @@ pub fn values(from: f64, to: f64, steps: usize) -> Vec<f64> {
 
 /// Run a sweep of `spec` on `preset`.
 pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Sweep, SweepError> {
-    if spec.steps < 2 {
+    if spec.steps < 2 || spec.steps > MAX_STEPS {
         return Err(SweepError::Steps(spec.steps));
     }
     match key_spec(&spec.key).map(|k| k.kind) {
@@ -168,7 +172,6 @@ pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Swe
         preset.clone().set(&spec.key, &fmt_value(v))?;
     }
     let vals = values(spec.from, spec.to, spec.steps);
-    let threads = rayon::current_num_threads().max(1);
     let mut jobs: Vec<(Direction, Vec<f64>)> = Vec::new();
     let dirs: &[Direction] = match spec.direction {
         Direction::Up => &[Direction::Up],
@@ -176,10 +179,12 @@ pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Swe
         Direction::Both => &[Direction::Up, Direction::Down],
     };
     // `both`: one unbroken continuation per direction (hysteresis needs it).
-    // One direction: up to 4 segments per thread, so that rayon's work stealing
-    // evens out cheap periodic and expensive chaotic stretches.
+    // One direction: contiguous segments of SEGMENT values, so that rayon's
+    // work stealing evens out cheap periodic and expensive chaotic stretches;
+    // the segmentation does not depend on the number of threads, so neither
+    // do the results.
     let per_dir = if spec.parallel && dirs.len() == 1 {
-        (4 * threads).min(vals.len().div_ceil(MIN_SEGMENT)).max(1)
+        vals.len().div_ceil(SEGMENT).max(1)
     } else {
         1
     };

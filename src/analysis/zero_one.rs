@@ -17,7 +17,11 @@
 //!   per `c`);
 //! * modified MSD `D_c(n) = M_c(n) − (Eφ)² (1 − cos nc)/(1 − cos c)`, with
 //!   `Eφ` the sample mean (the paper's eq. 3.4: removes the bounded
-//!   oscillatory term that the mean of φ contributes);
+//!   oscillatory term that the mean of φ contributes). It is computed as the
+//!   MSD of the mean-free series `φ − Eφ`, where that term is zero: this is
+//!   the same quantity up to end effects, without the cancellation of large
+//!   prefix sums that the raw series (mean ≫ spread, e.g. Poincaré x ≈ 0.9
+//!   with a spread of 1e-8) would suffer;
 //! * `K_c = corr(n, D_c(n))` (Pearson, over `n = 1..=n_cut`);
 //! * `K = median of K_c` over [`N_FREQUENCIES`] values of `c` drawn uniformly
 //!   from `(π/5, 4π/5)` by a SplitMix64 generator with the fixed seed
@@ -93,6 +97,14 @@ pub fn test_frequencies() -> Vec<f64> {
 /// [module docs](self). `None` if `series.len() < MIN_LEN` or any value is
 /// non-finite; `Some(0.0)` for a constant series.
 pub fn zero_one_k(series: &[f64]) -> Option<f64> {
+    zero_one_k_tol(series, CONSTANT_REL_SPREAD)
+}
+
+/// [`zero_one_k`] for a series known only to relative accuracy `rel_tol` (e.g.
+/// stroboscopic points of an ODE solved at some tolerance): a series whose
+/// spread is within `rel_tol · max|φ|` is constant to that accuracy, a
+/// period-1 orbit, and gets `Some(0.0)` instead of a K of round-off noise.
+pub fn zero_one_k_tol(series: &[f64], rel_tol: f64) -> Option<f64> {
     let n = series.len();
     if n < MIN_LEN || series.iter().any(|v| !v.is_finite()) {
         return None;
@@ -103,7 +115,7 @@ pub fn zero_one_k(series: &[f64]) -> Option<f64> {
             (l.min(v), h.max(v))
         });
     let mag = lo.abs().max(hi.abs()).max(1e-300);
-    if hi - lo <= CONSTANT_REL_SPREAD * mag {
+    if hi - lo <= rel_tol.max(CONSTANT_REL_SPREAD) * mag {
         return Some(0.0);
     }
 
@@ -161,9 +173,11 @@ impl Workspace {
     fn modified_msd(&mut self, series: &[f64], c: f64) {
         let n = series.len();
         let mean = series.iter().sum::<f64>() / n as f64;
-        // Translation variables z(j) = p_c(j) + i q_c(j), j = 1..N (stored at j−1).
+        // Translation variables z(j) = p_c(j) + i q_c(j), j = 1..N (stored at
+        // j−1), of the mean-free series (see the module docs).
         let mut z = Complex::new(0.0, 0.0);
-        for (j, &phi) in series.iter().enumerate() {
+        for (j, &raw) in series.iter().enumerate() {
+            let phi = raw - mean;
             let arg = (j + 1) as f64 * c;
             z += Complex::new(phi * arg.cos(), phi * arg.sin());
             self.buf[j] = z;
@@ -177,15 +191,15 @@ impl Workspace {
         }
         self.inv.process(&mut self.buf);
         let scale = 1.0 / self.buf.len() as f64;
-        let one_minus_cos_c = 1.0 - c.cos();
         let sq = &self.sq_prefix;
         for (idx, dm) in self.d.iter_mut().enumerate() {
             let m = idx + 1;
             // Σ_{j<N−m} |z(j+m) − z(j)|² = Σ_{j≥m}|z|² + Σ_{j<N−m}|z|² − 2 Re R(m)
             let sum = (sq[n] - sq[m]) + sq[n - m] - 2.0 * self.buf[m].re * scale;
             let msd = sum / (n - m) as f64;
-            let v_osc = mean * mean * (1.0 - (m as f64 * c).cos()) / one_minus_cos_c;
-            *dm = msd - v_osc;
+            // The (Eφ)² (1 − cos mc)/(1 − cos c) term of the 2009 paper is zero
+            // for the mean-free series.
+            *dm = msd;
         }
     }
 
@@ -290,9 +304,10 @@ mod tests {
         for c in [0.7, 1.9, 2.4] {
             let (mut p, mut q) = (vec![0.0; n], vec![0.0; n]);
             let (mut ps, mut qs) = (0.0, 0.0);
+            // The direct sums of the mean-free series (see `modified_msd`).
             for j in 0..n {
-                ps += s[j] * ((j + 1) as f64 * c).cos();
-                qs += s[j] * ((j + 1) as f64 * c).sin();
+                ps += (s[j] - mean) * ((j + 1) as f64 * c).cos();
+                qs += (s[j] - mean) * ((j + 1) as f64 * c).sin();
                 p[j] = ps;
                 q[j] = qs;
             }
@@ -302,7 +317,7 @@ mod tests {
                         .map(|j| (p[j + m] - p[j]).powi(2) + (q[j + m] - q[j]).powi(2))
                         .sum::<f64>()
                         / (n - m) as f64;
-                    msd - mean * mean * (1.0 - (m as f64 * c).cos()) / (1.0 - c.cos())
+                    msd
                 })
                 .collect();
             let mut ws = Workspace::new(n);

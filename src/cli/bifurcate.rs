@@ -23,9 +23,9 @@ pub struct BifurcateArgs {
     /// Last value.
     #[arg(long, allow_negative_numbers = true)]
     pub to: f64,
-    /// Number of values.
-    #[arg(long, default_value_t = 100)]
-    pub steps: usize,
+    /// Number of values, in [2, 100000].
+    #[arg(long, default_value_t = 100, allow_negative_numbers = true)]
+    pub steps: i64,
     /// Sweep direction.
     #[arg(long, value_enum, default_value_t = DirectionArg::Up)]
     pub direction: DirectionArg,
@@ -63,12 +63,20 @@ struct Report<'a> {
 }
 
 pub fn run(args: &BifurcateArgs) -> Result<(), CliError> {
+    let max = gearscope::bifurcation::MAX_STEPS as i64;
+    if !(2..=max).contains(&args.steps) {
+        return Err(CliError::input(format!(
+            "--steps = {} is not allowed: expected an integer in [2, {max}]",
+            args.steps
+        )));
+    }
+    let steps = args.steps as usize;
     let preset = args.common.preset()?;
     let spec = SweepSpec {
         key: args.param.clone(),
         from: args.from,
         to: args.to,
-        steps: args.steps,
+        steps,
         direction: args.direction.into(),
         parallel: !args.sequential,
     };

@@ -55,7 +55,7 @@ enum Command {
 /// Options shared by the batch commands.
 #[derive(Debug, Clone, Args)]
 pub struct Common {
-    /// Preset file or built-in name (see `gearscope presets`).
+    /// Preset file, built-in name (see `gearscope presets`) or saved preset name.
     #[arg(long, default_value = "default")]
     pub preset: String,
     /// Override a preset key, e.g. `--set operating.speed_rpm=3400` (repeatable).
@@ -75,7 +75,9 @@ pub struct Common {
 impl Common {
     /// The preset with every `--set` applied.
     pub fn preset(&self) -> Result<Preset, CliError> {
-        let mut p = Preset::load(&self.preset).map_err(CliError::input)?;
+        check_output(self.output.as_deref(), "--output")?;
+        check_output(self.svg.as_deref(), "--svg")?;
+        let mut p = load_preset(&self.preset)?;
         for a in &self.set {
             p.apply_assignment(a).map_err(CliError::input)?;
         }
@@ -145,6 +147,86 @@ impl From<std::io::Error> for CliError {
     }
 }
 
+/// A clap error as one line: its message and, when clap knows them, the
+/// possible values (`--help` has the rest).
+pub fn one_line(e: &clap::Error) -> String {
+    use clap::error::{ContextKind, ContextValue};
+    let rendered = e.render().to_string();
+    let first = rendered
+        .lines()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("invalid arguments")
+        .trim()
+        .trim_start_matches("error: ")
+        .to_string();
+    let valid = match e.get(ContextKind::ValidValue) {
+        Some(ContextValue::Strings(v)) if !first.contains("possible values") => {
+            format!("; possible values: {}", v.join(", "))
+        }
+        _ => String::new(),
+    };
+    format!("{first}{valid} (see --help)")
+}
+
+/// Where `gearscope tui` saves presets and `--preset NAME` also looks:
+/// `<config dir>/gearscope/presets`, or `$GEARSCOPE_CONFIG_DIR/presets`.
+pub fn saved_presets_dir() -> Option<PathBuf> {
+    let base = match std::env::var_os("GEARSCOPE_CONFIG_DIR") {
+        Some(d) if !d.is_empty() => PathBuf::from(d),
+        _ => dirs::config_dir()?.join("gearscope"),
+    };
+    Some(base.join("presets"))
+}
+
+/// Load `--preset SPEC`: a file, a built-in name, or the name of a saved preset.
+pub fn load_preset(spec: &str) -> Result<Preset, CliError> {
+    match Preset::load(spec) {
+        Err(gearscope::preset::PresetError::UnknownPreset { .. })
+            if !spec.contains('/') && !spec.is_empty() =>
+        {
+            let saved = saved_presets_dir().map(|d| d.join(format!("{spec}.toml")));
+            match saved {
+                Some(path) if path.is_file() => Preset::from_file(&path).map_err(CliError::input),
+                _ => Preset::load(spec).map_err(CliError::input),
+            }
+        }
+        other => other.map_err(CliError::input),
+    }
+}
+
+/// Refuse an output path that cannot be written, before any computation.
+pub fn check_output(path: Option<&std::path::Path>, flag: &str) -> Result<(), CliError> {
+    let Some(path) = path else { return Ok(()) };
+    if path.is_dir() {
+        return Err(CliError::Input(format!(
+            "{flag} {}: is a directory",
+            path.display()
+        )));
+    }
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    if !dir.is_dir() {
+        return Err(CliError::Input(format!(
+            "{flag} {}: the directory {} does not exist",
+            path.display(),
+            dir.display()
+        )));
+    }
+    let probe = dir.join(format!(".gearscope-write-test-{}", std::process::id()));
+    match std::fs::File::create(&probe) {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => Err(CliError::Input(format!(
+            "{flag} {}: cannot write there: {e}",
+            path.display()
+        ))),
+    }
+}
+
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
@@ -159,7 +241,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
 }
 
 fn run_tui(preset: &str) -> Result<(), CliError> {
-    let preset = Preset::load(preset).map_err(CliError::input)?;
+    let preset = load_preset(preset)?;
     crate::tui::run(preset).map_err(|e| CliError::Failure(format!("{e:#}")))
 }
 

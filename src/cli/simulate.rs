@@ -14,9 +14,9 @@ use super::{CliError, Common, Format, Sink, figures, num, opt};
 pub struct SimulateArgs {
     #[command(flatten)]
     pub common: Common,
-    /// Which series `--format csv` writes.
-    #[arg(long, value_enum, default_value_t = CsvData::Trace)]
-    pub data: CsvData,
+    /// Which series `--format csv` writes (default: trace).
+    #[arg(long, value_enum)]
+    pub data: Option<CsvData>,
 }
 
 /// The series of the CSV output.
@@ -55,6 +55,11 @@ pub fn run_model(model: &Model, settings: &SimulationSettings) -> Result<Simulat
 }
 
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
+    if args.data.is_some() && args.common.format != Format::Csv {
+        return Err(CliError::input(
+            "--data selects the series of --format csv; add --format csv",
+        ));
+    }
     let preset = args.common.preset()?;
     let model = Model::from_preset(&preset).map_err(CliError::input)?;
     let settings = SimulationSettings::from_preset(&preset);
@@ -79,7 +84,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
             serde_json::to_writer_pretty(&mut out, &report).map_err(CliError::failure)?;
             writeln!(out)?;
         }
-        Format::Csv => match args.data {
+        Format::Csv => match args.data.unwrap_or(CsvData::Trace) {
             CsvData::Trace => {
                 writeln!(out, "tau,x,v")?;
                 for i in 0..sim.trace.tau.len() {

@@ -734,6 +734,19 @@ impl App {
         }
     }
 
+    /// Back from the bifurcation view to the charts, cancelling a running sweep.
+    fn close_bifurcation(&mut self) -> Vec<Effect> {
+        self.view = View::Charts;
+        if self.sweep.running {
+            self.sweep.running = false;
+            self.sweep.gen_ += 1; // drop its result
+            self.sweep.basis = None;
+            vec![Effect::CancelSweep]
+        } else {
+            Vec::new()
+        }
+    }
+
     fn key(&mut self, key: KeyEvent) -> Vec<Effect> {
         let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
         if ctrl && matches!(key.code, KeyCode::Char('c') | KeyCode::Char('q')) {
@@ -753,6 +766,7 @@ impl App {
         }
         let shift = key.modifiers.contains(KeyModifiers::SHIFT);
         match key.code {
+            KeyCode::Esc if self.view == View::Bifurcation => self.close_bifurcation(),
             KeyCode::Char('q') | KeyCode::Esc => {
                 self.quit = true;
                 Vec::new()
@@ -795,17 +809,7 @@ impl App {
                         vec![self.start_sweep()]
                     }
                 }
-                View::Bifurcation => {
-                    self.view = View::Charts;
-                    if self.sweep.running {
-                        self.sweep.running = false;
-                        self.sweep.gen_ += 1; // drop its result
-                        self.sweep.basis = None;
-                        vec![Effect::CancelSweep]
-                    } else {
-                        Vec::new()
-                    }
-                }
+                View::Bifurcation => self.close_bifurcation(),
             },
             KeyCode::Char('d') => {
                 self.sweep_dir = next_direction(self.sweep_dir);
@@ -941,7 +945,7 @@ impl App {
                     }
                 }
                 code => {
-                    edit_buffer(&mut buffer, code);
+                    edit_buffer(&mut buffer, code, key.modifiers);
                     self.dialog = Some(Dialog::Edit {
                         index,
                         buffer,
@@ -971,7 +975,7 @@ impl App {
                     }
                 },
                 code => {
-                    edit_buffer(&mut buffer, code);
+                    edit_buffer(&mut buffer, code, key.modifiers);
                     self.dialog = Some(Dialog::Save { buffer, error });
                     Vec::new()
                 }
@@ -1060,11 +1064,20 @@ fn number_text(v: f64) -> String {
     }
 }
 
-fn edit_buffer(buffer: &mut String, code: KeyCode) {
+/// Line editing of a text field: Backspace, Ctrl-U (clear), Ctrl-W (delete
+/// the last word); other Ctrl/Alt chords are ignored rather than typed.
+fn edit_buffer(buffer: &mut String, code: KeyCode, modifiers: KeyModifiers) {
+    let chord = modifiers.intersects(KeyModifiers::CONTROL | KeyModifiers::ALT);
     match code {
         KeyCode::Backspace => {
             buffer.pop();
         }
+        KeyCode::Char('u') if chord => buffer.clear(),
+        KeyCode::Char('w') if chord => {
+            let keep = buffer.trim_end().rfind(' ').map_or(0, |i| i + 1);
+            buffer.truncate(keep);
+        }
+        KeyCode::Char(_) if chord => {}
         KeyCode::Char(c) if buffer.chars().count() < 64 && !c.is_control() => buffer.push(c),
         _ => {}
     }
@@ -1508,5 +1521,31 @@ mod tests {
             KeyModifiers::CONTROL,
         )));
         assert!(app.quit);
+    }
+
+    #[test]
+    fn esc_closes_the_bifurcation_view_instead_of_quitting() {
+        let mut app = App::new(Preset::default());
+        app.update(press(KeyCode::Char('b')));
+        assert_eq!(app.view, View::Bifurcation);
+        let effects = app.update(press(KeyCode::Esc));
+        assert_eq!(app.view, View::Charts);
+        assert!(!app.quit);
+        assert!(effects.iter().any(|e| matches!(e, Effect::CancelSweep)));
+        app.update(press(KeyCode::Esc));
+        assert!(app.quit);
+    }
+
+    #[test]
+    fn ctrl_chords_edit_the_value_instead_of_typing_letters() {
+        let mut buffer = String::from("0.055 abc");
+        edit_buffer(&mut buffer, KeyCode::Char('w'), KeyModifiers::CONTROL);
+        assert_eq!(buffer, "0.055 ");
+        edit_buffer(&mut buffer, KeyCode::Char('x'), KeyModifiers::ALT);
+        assert_eq!(buffer, "0.055 ");
+        edit_buffer(&mut buffer, KeyCode::Char('u'), KeyModifiers::CONTROL);
+        assert_eq!(buffer, "");
+        edit_buffer(&mut buffer, KeyCode::Char('7'), KeyModifiers::NONE);
+        assert_eq!(buffer, "7");
     }
 }

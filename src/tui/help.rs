@@ -22,7 +22,10 @@ pub const KEYS: &[(&str, &str)] = &[
     ("n  p", "next / previous built-in preset"),
     ("r", "reset to the opened preset"),
     ("?  F1", "this help"),
-    ("q  Esc  Ctrl-C", "quit (Esc closes a dialog first)"),
+    (
+        "q  Esc  Ctrl-C",
+        "quit (Esc closes a dialog or the sweep first)",
+    ),
 ];
 
 /// The help overlay.
