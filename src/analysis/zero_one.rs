@@ -313,11 +313,10 @@ mod tests {
             }
             let direct: Vec<f64> = (1..=n / 10)
                 .map(|m| {
-                    let msd = (0..n - m)
+                    (0..n - m)
                         .map(|j| (p[j + m] - p[j]).powi(2) + (q[j + m] - q[j]).powi(2))
                         .sum::<f64>()
-                        / (n - m) as f64;
-                    msd
+                        / (n - m) as f64
                 })
                 .collect();
             let mut ws = Workspace::new(n);
