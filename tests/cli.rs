@@ -376,3 +376,74 @@ fn stiffness_json_has_the_contract_keys() {
             < 1e-3
     );
 }
+
+#[test]
+fn argument_and_output_errors_are_one_line_exit_2() {
+    let o = gearscope(&["simulate", "--format", "xml"]);
+    assert_input_error(&o, &["xml", "table, csv, json"]);
+    let o = gearscope(&["simulate", "--bogus"]);
+    assert_input_error(&o, &["--bogus"]);
+    let o = gearscope(&[
+        "bifurcate",
+        "--param",
+        "operating.error_amplitude",
+        "--from",
+        "0",
+        "--to",
+        "0.3",
+        "--steps",
+        "-5",
+    ]);
+    assert_input_error(&o, &["--steps = -5", "[2, 100000]"]);
+    let o = gearscope(&[
+        "bifurcate",
+        "--param",
+        "operating.error_amplitude",
+        "--from",
+        "0",
+        "--to",
+        "0.3",
+        "--steps",
+        "100000000",
+    ]);
+    assert_input_error(&o, &["--steps = 100000000", "[2, 100000]"]);
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    let o = gearscope(&["simulate", "--output", d]);
+    assert_input_error(&o, &["--output", "is a directory"]);
+    assert!(
+        o.stdout.is_empty(),
+        "nothing computed or printed before the error"
+    );
+    let missing = dir.path().join("no/such/dir/x.svg");
+    let o = gearscope(&["simulate", "--svg", missing.to_str().unwrap()]);
+    assert_input_error(&o, &["--svg", "does not exist"]);
+    assert!(o.stdout.is_empty());
+    let o = gearscope(&["simulate", "--data", "poincare"]);
+    assert_input_error(&o, &["--format csv"]);
+    let o = gearscope(&["--version"]);
+    assert!(o.status.success());
+}
+
+#[test]
+fn saved_presets_open_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let presets = dir.path().join("presets");
+    std::fs::create_dir_all(&presets).unwrap();
+    let text = String::from_utf8(gearscope(&["presets", "show", "default"]).stdout)
+        .unwrap()
+        .replace("speed_rpm = 1000.0", "speed_rpm = 2500.0");
+    std::fs::write(presets.join("mine.toml"), text).unwrap();
+    let mut args = vec!["simulate", "--preset", "mine", "--format", "json"];
+    args.extend(FAST);
+    let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(&args)
+        .env("GEARSCOPE_CONFIG_DIR", dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // 2.5× the default speed gives 2.5× the default ω (calibrated to 1 at 1000 rpm).
+    let omega = v["dimensionless"]["omega"].as_f64().unwrap();
+    assert!((omega - 2.5).abs() < 0.01, "ω = {omega}");
+}
