@@ -12,11 +12,18 @@
 //! `Φ′ = J Φ`, `J = [[0, 1], [−c(1 + k1 cos(ωτ+φ))·𝟙(|x| > β_b), −2ζc]]`, stored
 //! column-major after the state: `y = [x, v, Φ11, Φ21, Φ12, Φ22]`. The field is
 //! continuous across `x = ±β_b`, so the saltation matrix is the identity and Φ
-//! needs no jump at an event. **Choice:** Φ is part of the solver's error norm
-//! (every component is; this is the standard treatment of variational
-//! equations and keeps the Lyapunov exponent estimates as accurate as the
-//! trajectory). Callers renormalise Φ (e.g. once per period), which keeps its
-//! entries O(1) so that the relative tolerance means the same for Φ and x.
+//! needs no jump at an event; J itself (so `Φ′`) jumps, and the contact
+//! indicator of J is frozen per solver step to the side the step starts on
+//! ([`OdeSystem::rhs_in_mode`]), so Φ is smooth inside every step.
+//! **Choice:** Φ is part of the solver's error norm (every component is; this
+//! is the standard treatment of variational equations and keeps the Lyapunov
+//! exponent estimates as accurate as the trajectory). Callers renormalise Φ
+//! (e.g. once per period), which keeps its entries O(1) so that the relative
+//! tolerance means the same for Φ and x. Measured alternative (Φ out of the
+//! norm): 11 % fewer steps on the default preset (16 % of the recording),
+//! λ1 unchanged in the linear limit (4.6e-5 relative, averaging-limited),
+//! but the trace identity λ1 + λ2 = −2ζc held 17× less tightly (2.4e-7
+//! instead of 1.4e-8 relative at rtol 1e-8).
 
 use crate::model::{DimensionlessParams, dead_zone};
 use crate::solver::{MAX_EVENTS, OdeSystem};
@@ -73,20 +80,27 @@ impl GearTangentOde {
     }
 }
 
-impl OdeSystem<6> for GearTangentOde {
-    #[inline]
-    fn rhs(&self, t: f64, y: &[f64; 6], dydt: &mut [f64; 6]) {
+impl GearTangentOde {
+    #[inline(always)]
+    fn tangent_rhs(&self, t: f64, y: &[f64; 6], contact: bool, dydt: &mut [f64; 6]) {
         let p = &self.p;
         let (a, k) = gear_accel(p, t, y[0], y[1]);
         dydt[0] = y[1];
         dydt[1] = a;
-        let j21 = if y[0].abs() > p.backlash { -k } else { 0.0 };
+        let j21 = if contact { -k } else { 0.0 };
         let j22 = -2.0 * p.zeta * p.c;
         // Columns (Φ11, Φ21) and (Φ12, Φ22).
         dydt[2] = y[3];
         dydt[3] = j21 * y[2] + j22 * y[3];
         dydt[4] = y[5];
         dydt[5] = j21 * y[4] + j22 * y[5];
+    }
+}
+
+impl OdeSystem<6> for GearTangentOde {
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64; 6], dydt: &mut [f64; 6]) {
+        self.tangent_rhs(t, y, y[0].abs() > self.p.backlash, dydt);
     }
 
     fn event_count(&self) -> usize {
@@ -96,6 +110,27 @@ impl OdeSystem<6> for GearTangentOde {
     #[inline]
     fn events(&self, _t: f64, y: &[f64; 6], g: &mut [f64; MAX_EVENTS]) {
         gear_events(self.p.backlash, y[0], g);
+    }
+
+    /// J jumps on `x = ±β_b`, so `Φ′` jumps there (`x′` only has a kink): the
+    /// contact indicator of J is frozen per step to the side the step starts on.
+    const MODE_LOCKED: bool = true;
+
+    #[inline]
+    fn rhs_in_mode(&self, t: f64, y: &[f64; 6], mode: &[f64; MAX_EVENTS], dydt: &mut [f64; 6]) {
+        let b = self.p.backlash;
+        // mode[0]: side of g0 = x − β_b (> 0: front contact); mode[1]: g1 = x + β_b (< 0: back).
+        let front = if mode[0] != 0.0 {
+            mode[0] > 0.0
+        } else {
+            y[0] > b
+        };
+        let back = if mode[1] != 0.0 {
+            mode[1] < 0.0
+        } else {
+            y[0] < -b
+        };
+        self.tangent_rhs(t, y, front || back, dydt);
     }
 }
 

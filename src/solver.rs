@@ -45,6 +45,18 @@
 //!   After an event the step size proposed before it is tried again. Every
 //!   located crossing is counted once and reported to the `on_event` callback
 //!   of [`Dopri5::advance_to_with_events`].
+//! * **Modes.** Every stage of a step is evaluated with
+//!   [`OdeSystem::rhs_in_mode`] and the *mode* of the step start (the side of
+//!   each switching surface it starts on; right after a crossing, the side
+//!   being entered). A system whose field *jumps* across a surface (the
+//!   tangent system: `Φ′ = J Φ` with J discontinuous) freezes that part per
+//!   step, so it is smooth inside every step, including trial steps that
+//!   cross and steps that end on the surface within rounding (state-based
+//!   switching there made the error estimate O(h·jump): ~6 retakes and ~19
+//!   rejected trials per event on the default preset). Such systems set
+//!   [`OdeSystem::MODE_LOCKED`]; the solver then recomputes the step-start
+//!   derivative in the new mode after every crossing (one evaluation) and
+//!   retries a trial that turns out to start on the new side.
 //! * **Statistics** ([`SolverStats`]): `steps` accepted steps, `rejected_steps`
 //!   discarded trial steps (failed error test, non-finite trial, or retaken
 //!   because an event lay inside), `rhs_evaluations` calls of
@@ -78,6 +90,22 @@ pub trait OdeSystem<const N: usize> {
 
     /// Evaluate the switching functions `g[0..event_count()]` at `(t, y)`.
     fn events(&self, _t: f64, _y: &[f64; N], _g: &mut [f64; MAX_EVENTS]) {}
+
+    /// `true` when [`Self::rhs_in_mode`] freezes a part of the field that is
+    /// discontinuous across a switching surface (the solver then recomputes
+    /// the step-start derivative in the new mode after each crossing).
+    const MODE_LOCKED: bool = false;
+
+    /// The right-hand side with the discrete mode frozen for the current step:
+    /// `mode[k]` is the sign of `g_k` on the side the step starts on (the side
+    /// being entered right after a crossing), 0 when unknown (then decide from
+    /// `y`). The solver evaluates every stage of a step with the mode of its
+    /// start, so a field that *jumps* across `g_k = 0` (not just kinks) is
+    /// smooth inside each step. Default: [`Self::rhs`].
+    #[inline]
+    fn rhs_in_mode(&self, t: f64, y: &[f64; N], _mode: &[f64; MAX_EVENTS], dydt: &mut [f64; N]) {
+        self.rhs(t, y, dydt);
+    }
 }
 
 /// Solver settings. See the module docs for the meaning of the tolerances.
@@ -466,11 +494,6 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
 
     /// Recompute FSAL derivative and switching functions at the current point.
     fn refresh(&mut self) -> Result<(), SolverError> {
-        self.system.rhs(self.t, &self.y, &mut self.f);
-        self.stats.rhs_evaluations += 1;
-        if self.f.iter().any(|v| !v.is_finite()) {
-            return Err(SolverError::NonFinite { t: self.t });
-        }
         self.n_ev = if self.events_enabled {
             self.system.event_count().min(MAX_EVENTS)
         } else {
@@ -480,6 +503,10 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
         self.side = [0.0; MAX_EVENTS];
         if self.n_ev > 0 {
             self.system.events(self.t, &self.y, &mut self.g);
+        }
+        self.refresh_derivative();
+        if self.f.iter().any(|v| !v.is_finite()) {
+            return Err(SolverError::NonFinite { t: self.t });
         }
         self.stale = false;
         Ok(())
@@ -531,25 +558,27 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
     #[inline]
     fn trial(&self, h: f64, t1: f64) -> Trial<N> {
         let (t, y, sys) = (self.t, &self.y, &self.system);
+        let mode = self.mode();
+        let mode = &mode;
         let mut k = [[0.0; N]; 7];
         k[0] = self.f;
         let mut ys = [0.0; N];
         for i in 0..N {
             ys[i] = y[i] + h * A21 * k[0][i];
         }
-        sys.rhs(t + C2 * h, &ys, &mut k[1]);
+        sys.rhs_in_mode(t + C2 * h, &ys, mode, &mut k[1]);
         for i in 0..N {
             ys[i] = y[i] + h * (A31 * k[0][i] + A32 * k[1][i]);
         }
-        sys.rhs(t + C3 * h, &ys, &mut k[2]);
+        sys.rhs_in_mode(t + C3 * h, &ys, mode, &mut k[2]);
         for i in 0..N {
             ys[i] = y[i] + h * (A41 * k[0][i] + A42 * k[1][i] + A43 * k[2][i]);
         }
-        sys.rhs(t + C4 * h, &ys, &mut k[3]);
+        sys.rhs_in_mode(t + C4 * h, &ys, mode, &mut k[3]);
         for i in 0..N {
             ys[i] = y[i] + h * (A51 * k[0][i] + A52 * k[1][i] + A53 * k[2][i] + A54 * k[3][i]);
         }
-        sys.rhs(t + C5 * h, &ys, &mut k[4]);
+        sys.rhs_in_mode(t + C5 * h, &ys, mode, &mut k[4]);
         for i in 0..N {
             ys[i] = y[i]
                 + h * (A61 * k[0][i]
@@ -558,7 +587,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
                     + A64 * k[3][i]
                     + A65 * k[4][i]);
         }
-        sys.rhs(t1, &ys, &mut k[5]);
+        sys.rhs_in_mode(t1, &ys, mode, &mut k[5]);
         let mut y1 = [0.0; N];
         for i in 0..N {
             y1[i] = y[i]
@@ -568,7 +597,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
                     + A75 * k[4][i]
                     + A76 * k[5][i]);
         }
-        sys.rhs(t1, &y1, &mut k[6]);
+        sys.rhs_in_mode(t1, &y1, mode, &mut k[6]);
         let (rtol, atol) = (self.opts.rtol, self.opts.atol);
         let mut err = 0.0;
         for i in 0..N {
@@ -587,6 +616,27 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
             err = f64::NAN;
         }
         Trial { h, t1, y1, k, err }
+    }
+
+    /// The side of every switching surface the current step starts on (0 = unknown).
+    #[inline]
+    fn mode(&self) -> [f64; MAX_EVENTS] {
+        let mut m = [0.0; MAX_EVENTS];
+        for k in 0..self.n_ev {
+            m[k] = if self.g[k] != 0.0 {
+                self.g[k].signum()
+            } else {
+                self.side[k]
+            };
+        }
+        m
+    }
+
+    /// FSAL derivative at the current point in the current mode.
+    fn refresh_derivative(&mut self) {
+        let mode = self.mode();
+        self.system.rhs_in_mode(self.t, &self.y, &mode, &mut self.f);
+        self.stats.rhs_evaluations += 1;
     }
 
     #[inline]
@@ -808,6 +858,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
                 g1 = self.g_at(t1, &tr.y1);
                 let mut at_start = [0.0; MAX_EVENTS];
                 let cross = self.find_crossing(&tr, &g1, &mut rcoef, &mut at_start);
+                let mut mode_changed = false;
                 for k in 0..self.n_ev {
                     if at_start[k] != 0.0 {
                         // Crossed within rounding of the start: the start is on the new side.
@@ -816,7 +867,17 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
                         self.stats.events += 1;
                         self.last_event = Some((self.t, k));
                         on_event(self.t, k, &self.y);
+                        mode_changed = true;
                     }
+                }
+                if S::MODE_LOCKED && mode_changed {
+                    // The trial ran in the old mode: retry the same step in the new one.
+                    self.refresh_derivative();
+                    self.stats.rejected_steps += 1;
+                    if shortened && t1 != t_end {
+                        forced = Some(h);
+                    }
+                    continue;
                 }
                 if let Some((theta, k, new_sign)) = cross {
                     let tiny = 100.0 * (4.0 * f64::EPSILON * tr.t1.abs() + 1e-13 * h) / h;
@@ -905,11 +966,6 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
             self.t = t_new;
             self.y = y_new;
             if end_theta < 1.0 {
-                self.system.rhs(t_new, &y_new, &mut self.f);
-                self.stats.rhs_evaluations += 1;
-                if self.f.iter().any(|v| !v.is_finite()) {
-                    return Err(SolverError::NonFinite { t: t_new });
-                }
                 self.g = self.g_at(t_new, &y_new);
             } else {
                 self.f = tr.k[6];
@@ -920,6 +976,15 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
                     self.g[k] = 0.0;
                     self.side[k] = new_sign;
                 }
+            }
+            if end_theta < 1.0 || (S::MODE_LOCKED && end_event.is_some()) {
+                // New start point (dense value) or new mode: fresh FSAL derivative.
+                self.refresh_derivative();
+                if self.f.iter().any(|v| !v.is_finite()) {
+                    return Err(SolverError::NonFinite { t: t_new });
+                }
+            }
+            if let Some((k, _)) = end_event {
                 self.stats.events += 1;
                 self.last_event = Some((t_new, k));
                 on_event(t_new, k, &self.y);
