@@ -15,6 +15,7 @@
 //!   values, so results are the same on any number of cores. The points are returned in
 //!   sweep order (all `up` points ascending, then all `down` points descending).
 
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
@@ -154,6 +155,9 @@ pub fn values(from: f64, to: f64, steps: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Points, accepted steps and RHS evaluations of one continuation segment.
+type SegmentResult = Result<(Vec<SweepPoint>, u64, u64), SweepError>;
+
 /// Run a sweep of `spec` on `preset`.
 pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Sweep, SweepError> {
     if spec.steps < 2 || spec.steps > MAX_STEPS {
@@ -243,8 +247,35 @@ pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Swe
             }
             Ok((out, steps, rhs))
         };
+    // Each worker takes the next segment in sweep order: a greedy schedule
+    // that keeps both cores busy to the end (rayon's halving split of the
+    // list leaves one thread idle when the halves cost differently).
     let results: Vec<_> = if jobs.len() > 1 {
-        jobs.par_iter().map(run).collect()
+        let next = AtomicUsize::new(0);
+        let slots: Vec<Mutex<Option<SegmentResult>>> =
+            jobs.iter().map(|_| Mutex::new(None)).collect();
+        let workers = rayon::current_num_threads().clamp(1, jobs.len());
+        (0..workers).into_par_iter().for_each(|_| {
+            loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= jobs.len() {
+                    break;
+                }
+                let r = run(&jobs[i]);
+                if let Ok(mut slot) = slots[i].lock() {
+                    *slot = Some(r);
+                }
+            }
+        });
+        slots
+            .into_iter()
+            .map(|m| {
+                m.into_inner()
+                    .ok()
+                    .flatten()
+                    .expect("every segment is run exactly once")
+            })
+            .collect()
     } else {
         jobs.iter().map(run).collect()
     };

@@ -20,7 +20,7 @@ use serde::Serialize;
 
 use crate::analysis::{
     ImpactClass, LyapunovAccumulator, Regime, RegimeEvidence, Spectrum, amplitude_spectrum,
-    classify, detect_period, impact_class, lyapunov_threshold, zero_one_k,
+    classify, detect_period, impact_class, lyapunov_threshold, zero_one_k_tol,
 };
 use crate::model::{DimensionlessParams, ParamError};
 use crate::ode::{GearOde, GearTangentOde};
@@ -36,7 +36,8 @@ pub struct SimulationSettings {
     pub rtol: f64,
     /// Absolute tolerance of the solver.
     pub atol: f64,
-    /// Mesh periods discarded before recording.
+    /// Mesh periods discarded before recording (a minimum: extended to five
+    /// decay times 1/(ζc) when that is longer).
     pub transient_periods: usize,
     /// Mesh periods recorded.
     pub recorded_periods: usize,
@@ -116,7 +117,15 @@ pub struct Simulation {
     pub stats: SolverStats,
     /// State at the end, to seed a continuation.
     pub final_state: [f64; 2],
+    /// Mesh periods of transient actually discarded (the setting, or five
+    /// decay times 1/(ζc) when that is longer).
+    pub transient_periods: usize,
+    /// Things the user should know about this run.
+    pub warnings: Vec<String>,
 }
+
+/// Upper bound of the automatic transient extension, mesh periods.
+pub const MAX_TRANSIENT: usize = 100_000;
 
 /// Why a simulation stopped without a result.
 #[derive(Debug, thiserror::Error)]
@@ -166,7 +175,16 @@ pub fn simulate(
     let p = *params;
     let period = p.period();
     let spp = settings.samples_per_period;
-    let n_tr = settings.transient_periods;
+    // At least five decay times 1/(ζc) of transient (MODEL.md §3), capped.
+    let decay_periods = if p.zeta > 0.0 {
+        (5.0 / (p.zeta * p.c * period))
+            .ceil()
+            .min(MAX_TRANSIENT as f64) as usize
+    } else {
+        0
+    };
+    let n_tr = settings.transient_periods.max(decay_periods);
+    let transient_extended = n_tr > settings.transient_periods;
     let n_rec = settings.recorded_periods;
     let n_trace = settings.trace_periods.min(n_rec);
     let total = (n_tr + n_rec) as f64;
@@ -217,39 +235,55 @@ pub fn simulate(
     // Located crossings of x = +β_b (0) and x = −β_b (1) while recording.
     let mut crossings = [0u64; 2];
     let dt = period / spp as f64;
+    // Renormalise the tangent basis often enough that the contracting
+    // direction (e^{−2ζc·Δτ} at most) stays far above the tolerance floor:
+    // at most e^{−8} between renormalisations.
+    let renorm = if settings.lyapunov {
+        ((2.0 * p.zeta * p.c * period / 8.0).ceil() as usize).clamp(1, 256)
+    } else {
+        1
+    };
     for k in 0..n_rec {
         let t_start = tau0 + k as f64 * period;
         let t_end = tau0 + (k + 1) as f64 * period;
         let keep_trace = k >= trace_from;
-        rec.advance_to_with_events(
-            t_end,
-            Some(SampleGrid {
-                first: t_start + dt,
-                step: dt,
-            }),
-            |t, y| {
-                xs.push(y[0]);
-                xmin = xmin.min(y[0]);
-                xmax = xmax.max(y[0]);
-                if y[0].abs() <= p.backlash {
-                    in_gap += 1;
-                }
-                if keep_trace {
-                    trace.tau.push(t);
-                    trace.x.push(y[0]);
-                    trace.v.push(y[1]);
-                }
-            },
-            |_, k, _| crossings[k.min(1)] += 1,
-            &mut ctl,
-        )?;
+        for j in 1..=renorm {
+            let t_sub = if j == renorm {
+                t_end
+            } else {
+                t_start + period * j as f64 / renorm as f64
+            };
+            rec.advance_to_with_events(
+                t_sub,
+                Some(SampleGrid {
+                    first: t_start + dt,
+                    step: dt,
+                }),
+                |t, y| {
+                    xs.push(y[0]);
+                    xmin = xmin.min(y[0]);
+                    xmax = xmax.max(y[0]);
+                    if y[0].abs() <= p.backlash {
+                        in_gap += 1;
+                    }
+                    if keep_trace {
+                        trace.tau.push(t);
+                        trace.x.push(y[0]);
+                        trace.v.push(y[1]);
+                    }
+                },
+                |_, k, _| crossings[k.min(1)] += 1,
+                &mut ctl,
+            )?;
+            if settings.lyapunov {
+                let y = *rec.y();
+                let phi = [[y[2], y[4]], [y[3], y[5]]];
+                let q = lyap.push(phi, period / renorm as f64);
+                rec.set_state(t_sub, [y[0], y[1], q[0][0], q[1][0], q[0][1], q[1][1]])?;
+            }
+        }
         let y = *rec.y();
         poincare.push([y[0], y[1]]);
-        if settings.lyapunov {
-            let phi = [[y[2], y[4]], [y[3], y[5]]];
-            let q = lyap.push(phi, period);
-            rec.set_state(t_end, [y[0], y[1], q[0][0], q[1][0], q[0][1], q[1][1]])?;
-        }
         if k % 32 == 31 {
             report(n_tr + k + 1);
         }
@@ -266,12 +300,34 @@ pub fn simulate(
     } else {
         None
     };
+    let mut warnings = Vec::new();
+    if settings.lyapunov && exponents.is_none() {
+        warnings.push(match lyap.error() {
+            Some(e) => format!("Lyapunov exponents not available: {e}"),
+            None => "Lyapunov exponents not available".to_string(),
+        });
+    }
+    if transient_extended {
+        warnings.push(format!(
+            "transient extended from {} to {n_tr} mesh periods (5 decay times 1/(ζc) of the damping)",
+            settings.transient_periods
+        ));
+    }
+    if p.zeta == 0.0 {
+        warnings.push(
+            "ζ = 0: nothing decays, the recorded motion depends on transient_periods and the start"
+                .into(),
+        );
+    }
     let scale_tol = (1e3 * settings.rtol).max(1e-9);
     let evidence = RegimeEvidence {
         period: detect_period(&poincare, settings.max_period, scale_tol),
         lyapunov: exponents.map(|e| e[0]),
         lyapunov_sum: exponents.map(|e| e[0] + e[1]),
-        zero_one_k: zero_one_k(&poincare.iter().map(|q| q[0]).collect::<Vec<_>>()),
+        zero_one_k: zero_one_k_tol(
+            &poincare.iter().map(|q| q[0]).collect::<Vec<_>>(),
+            scale_tol,
+        ),
         impact: impact(xmin, xmax, p.backlash, crossings),
         dead_zone_fraction: in_gap as f64 / xs.len().max(1) as f64,
     };
@@ -288,6 +344,8 @@ pub fn simulate(
         x_range: [xmin, xmax],
         stats,
         final_state: [fin[0], fin[1]],
+        transient_periods: n_tr,
+        warnings,
     })
 }
 

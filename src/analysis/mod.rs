@@ -30,4 +30,4 @@ pub use regime::{
     ImpactClass, Regime, RegimeEvidence, RegimeKind, classify, impact_class, lyapunov_threshold,
 };
 pub use spectrum::{Spectrum, amplitude_spectrum};
-pub use zero_one::zero_one_k;
+pub use zero_one::{zero_one_k, zero_one_k_tol};

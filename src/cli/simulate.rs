@@ -64,6 +64,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let model = Model::from_preset(&preset).map_err(CliError::input)?;
     let settings = SimulationSettings::from_preset(&preset);
     let sim = run_model(&model, &settings)?;
+    let warnings: Vec<String> = model
+        .warnings
+        .iter()
+        .chain(&sim.warnings)
+        .cloned()
+        .collect();
     let mut out = Sink::new(args.common.output.as_deref());
     match args.common.format {
         Format::Json => {
@@ -79,7 +85,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
                 spectrum: &sim.spectrum,
                 stats: &sim.stats,
                 settings: &settings,
-                warnings: &model.warnings,
+                warnings: &warnings,
             };
             serde_json::to_writer_pretty(&mut out, &report).map_err(CliError::failure)?;
             writeln!(out)?;
@@ -108,7 +114,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
                 }
             }
         },
-        Format::Table => write_table(&mut out, &preset.name, &model, &sim)?,
+        Format::Table => write_table(&mut out, &preset.name, &model, &sim, &warnings)?,
     }
     out.finish()?;
     if let Some(path) = &args.common.svg {
@@ -118,7 +124,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-fn write_table(out: &mut Sink, name: &str, model: &Model, sim: &Simulation) -> std::io::Result<()> {
+fn write_table(
+    out: &mut Sink,
+    name: &str,
+    model: &Model,
+    sim: &Simulation,
+    warnings: &[String],
+) -> std::io::Result<()> {
     let p = &sim.params;
     let d = &model.derived;
     let r = &sim.regime;
@@ -181,7 +193,7 @@ fn write_table(out: &mut Sink, name: &str, model: &Model, sim: &Simulation) -> s
         "solver            {} steps, {} rejected, {} rhs evaluations, {} events",
         s.steps, s.rejected_steps, s.rhs_evaluations, s.events
     )?;
-    for w in &model.warnings {
+    for w in warnings {
         writeln!(out, "warning           {w}")?;
     }
     Ok(())
