@@ -27,7 +27,7 @@ use crate::preset::{KeyKind, Preset, PresetError, key_spec};
 use crate::simulate::{Control, SimulationError, SimulationSettings, simulate};
 
 /// Values per continuation segment of a single-direction parallel sweep.
-pub const SEGMENT: usize = 25;
+pub const SEGMENT: usize = 20;
 
 /// Largest number of values of one sweep.
 pub const MAX_STEPS: usize = 100_000;
