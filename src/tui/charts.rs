@@ -30,6 +30,32 @@ pub fn bounds<'a>(values: impl IntoIterator<Item = &'a f64>, pad: f64) -> [f64; 
     [lo - pad * span, hi + pad * span]
 }
 
+/// A chart with dim numeric axes over `xb` × `yb`, labels sized to the area.
+fn render_chart(
+    sets: Vec<Dataset<'_>>,
+    block: Block<'_>,
+    xb: [f64; 2],
+    yb: [f64; 2],
+    area: Rect,
+    buf: &mut Buffer,
+) {
+    Chart::new(sets)
+        .block(block)
+        .x_axis(
+            Axis::default()
+                .bounds(xb)
+                .labels(labels(xb, area.width))
+                .style(theme::DIM),
+        )
+        .y_axis(
+            Axis::default()
+                .bounds(yb)
+                .labels(labels(yb, area.height * 3))
+                .style(theme::DIM),
+        )
+        .render(area, buf);
+}
+
 /// Axis labels: min, middle and max, or only min and max when narrow.
 pub fn labels(b: [f64; 2], width: u16) -> Vec<Line<'static>> {
     if width < 36 {
@@ -152,21 +178,7 @@ impl Widget for TracePanel<'_> {
                 .style(Style::new().fg(Color::Yellow))
                 .data(&r.trace),
         );
-        Chart::new(sets)
-            .block(block)
-            .x_axis(
-                Axis::default()
-                    .bounds(xb)
-                    .labels(labels(xb, area.width))
-                    .style(theme::DIM),
-            )
-            .y_axis(
-                Axis::default()
-                    .bounds(yb)
-                    .labels(labels(yb, area.height * 3))
-                    .style(theme::DIM),
-            )
-            .render(area, buf);
+        render_chart(sets, block, xb, yb, area, buf);
     }
 }
 
@@ -221,21 +233,7 @@ impl Widget for PoincarePanel<'_> {
                 .style(Style::new().fg(theme::kind_color(r.regime.kind)))
                 .data(&r.poincare),
         );
-        Chart::new(sets)
-            .block(block)
-            .x_axis(
-                Axis::default()
-                    .bounds(xb)
-                    .labels(labels(xb, area.width))
-                    .style(theme::DIM),
-            )
-            .y_axis(
-                Axis::default()
-                    .bounds(yb)
-                    .labels(labels(yb, area.height * 3))
-                    .style(theme::DIM),
-            )
-            .render(area, buf);
+        render_chart(sets, block, xb, yb, area, buf);
     }
 }
 
