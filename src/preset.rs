@@ -843,6 +843,15 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "jump-hysteresis",
         include_str!("../presets/jump-hysteresis.toml"),
     ),
+    // Check cases for the stiffness engine on gears people know.
+    (
+        "spur-steel-20-20",
+        include_str!("../presets/spur-steel-20-20.toml"),
+    ),
+    (
+        "helical-steel-19-41",
+        include_str!("../presets/helical-steel-19-41.toml"),
+    ),
     // The source's parameter studies and named points (MODEL.md §5, `gearscope reproduce`).
     (
         "study-clearance",
