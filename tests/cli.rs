@@ -447,3 +447,33 @@ fn saved_presets_open_by_name() {
     let omega = v["dimensionless"]["omega"].as_f64().unwrap();
     assert!((omega - 2.5).abs() < 0.01, "ω = {omega}");
 }
+
+#[test]
+fn reproduce_writes_the_report_and_figures() {
+    if cfg!(debug_assertions) {
+        eprintln!(
+            "skipped in debug builds (the studies take minutes there); run cargo test --release"
+        );
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("repro");
+    std::fs::create_dir_all(&out).unwrap();
+    let o = gearscope(&["reproduce", "--quick", "--output", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let md = std::fs::read_to_string(out.join("REPRODUCTION.md")).unwrap();
+    assert!(
+        md.contains("## Claims") && md.contains("| 2.2 |"),
+        "claims table"
+    );
+    for study in [
+        "study-clearance",
+        "study-error-amplitude",
+        "study-speed",
+        "study-damping",
+    ] {
+        let svg =
+            std::fs::read_to_string(out.join("figures").join(format!("{study}.svg"))).unwrap();
+        assert!(svg.contains("<svg"), "{study}.svg");
+    }
+}
