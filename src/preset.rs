@@ -384,7 +384,12 @@ const MEMBER_KEYS: [(&str, KeyKind, &str, &str); 8] = [
     ),
     (
         "pressure_angle_deg",
-        KeyKind::Float(Range::closed(5.0, 45.0)),
+        KeyKind::Float(Range {
+            min: 5.0,
+            max: 45.0,
+            min_open: false,
+            max_open: true,
+        }),
         "deg",
         "normal pressure angle",
     ),
