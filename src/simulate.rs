@@ -20,7 +20,7 @@ use serde::Serialize;
 
 use crate::analysis::{
     ImpactClass, LyapunovAccumulator, Regime, RegimeEvidence, Spectrum, amplitude_spectrum,
-    classify, detect_period, impact_class, lyapunov_threshold, zero_one_k_tol,
+    classify, converging_period, detect_period, impact_class, lyapunov_threshold, zero_one_k_tol,
 };
 use crate::model::{DimensionlessParams, ParamError};
 use crate::ode::{GearOde, GearTangentOde};
@@ -322,6 +322,7 @@ pub fn simulate(
     let scale_tol = (1e3 * settings.rtol).max(1e-9);
     let evidence = RegimeEvidence {
         period: detect_period(&poincare, settings.max_period, scale_tol),
+        converging: converging_period(&poincare, settings.max_period),
         lyapunov: exponents.map(|e| e[0]),
         lyapunov_sum: exponents.map(|e| e[0] + e[1]),
         zero_one_k: zero_one_k_tol(

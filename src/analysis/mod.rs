@@ -25,7 +25,7 @@ pub mod spectrum;
 pub mod zero_one;
 
 pub use lyapunov::{LyapunovAccumulator, LyapunovError};
-pub use period::detect_period;
+pub use period::{converging_period, detect_period};
 pub use regime::{
     ImpactClass, Regime, RegimeEvidence, RegimeKind, classify, impact_class, lyapunov_threshold,
 };

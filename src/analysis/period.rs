@@ -57,6 +57,48 @@ pub fn point_scale(points: &[[f64; 2]]) -> f64 {
     spread.max(magnitude).max(SCALE_FLOOR)
 }
 
+/// Smallest `p ≤ max_period` toward which the Poincaré points are still
+/// converging: the RMS of `|P_{i+p} − P_i|` over the last quarter of the
+/// record is below [`CONVERGING_RATIO`] times its value over the first quarter,
+/// and below `1e-2 · scale` (nearly closed). Returns `(p, ratio)`. This is the
+/// slow approach to a periodic orbit near a bifurcation, where λ1 < 0 is tiny
+/// and [`detect_period`]'s tolerance is not yet met; a torus or chaos does not
+/// contract like this.
+pub fn converging_period(points: &[[f64; 2]], max_period: usize) -> Option<(usize, f64)> {
+    let n = points.len();
+    if points
+        .iter()
+        .any(|q| !(q[0].is_finite() && q[1].is_finite()))
+    {
+        return None;
+    }
+    let scale = point_scale(points);
+    (1..=max_period).find_map(|p| {
+        if n < 8 * p {
+            return None;
+        }
+        let m = n - p;
+        let q = m / 4;
+        let rms = |range: std::ops::Range<usize>| {
+            let len = range.len().max(1) as f64;
+            (range
+                .map(|i| {
+                    let (a, b) = (points[i], points[i + p]);
+                    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
+                })
+                .sum::<f64>()
+                / len)
+                .sqrt()
+        };
+        let (first, last) = (rms(0..q), rms(m - q..m));
+        let ratio = last / first;
+        (first > 0.0 && ratio < CONVERGING_RATIO && last < 1e-2 * scale).then_some((p, ratio))
+    })
+}
+
+/// Contraction (last quarter / first quarter) that counts as converging.
+pub const CONVERGING_RATIO: f64 = 0.05;
+
 /// Smallest period `p ≤ max_period` of the Poincaré points within
 /// `rel_tol · scale`; see the [module docs](self) for the exact rule.
 pub fn detect_period(points: &[[f64; 2]], max_period: usize, rel_tol: f64) -> Option<usize> {
@@ -149,5 +191,35 @@ mod tests {
         assert_eq!(detect_period(&bad, 4, 1e-6), None);
         // Smallest period wins.
         assert_eq!(detect_period(&orbit(2, 64, 0.0), 16, 0.0), Some(2));
+    }
+
+    #[test]
+    fn slow_convergence_to_a_period_is_recognised() {
+        // A period-3 orbit approached at a contraction of 0.99 per period.
+        let orbit = [[0.2, 0.1], [0.7, -0.3], [-0.4, 0.5]];
+        let pts: Vec<[f64; 2]> = (0..600)
+            .map(|i| {
+                let e = 0.3 * 0.99f64.powi(i as i32);
+                let o = orbit[i % 3];
+                [o[0] + e * (i as f64).cos(), o[1] + e]
+            })
+            .collect();
+        assert_eq!(
+            detect_period(&pts, 32, 1e-5),
+            None,
+            "not yet within tolerance"
+        );
+        let (p, ratio) = converging_period(&pts, 32).unwrap();
+        assert_eq!(p, 3);
+        assert!(ratio < 0.05, "{ratio}");
+        // A quasi-periodic circle never contracts.
+        let g = (5f64.sqrt() - 1.0) / 2.0;
+        let qp: Vec<[f64; 2]> = (0..600)
+            .map(|i| {
+                let a = std::f64::consts::TAU * g * i as f64;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        assert_eq!(converging_period(&qp, 32), None);
     }
 }

@@ -177,6 +177,9 @@ pub struct RegimeEvidence {
     pub impact: ImpactClass,
     /// Fraction of time spent in the dead zone `|x| ≤ β_b`, in `[0, 1]`.
     pub dead_zone_fraction: f64,
+    /// A period the Poincaré points are still converging to, with the
+    /// contraction over the record (see `period::converging_period`).
+    pub converging: Option<(usize, f64)>,
 }
 
 /// A regime label with its evidence and a one-sentence justification.
@@ -244,7 +247,20 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
     };
     let d = num(delta);
 
+    let mut label_period = evidence.period;
     let (kind, reason) = match (period, lam) {
+        (None, Some(l)) if l < 0.0 && evidence.converging.is_some() => {
+            let (p, ratio) = evidence.converging.unwrap_or((0, 1.0));
+            label_period = Some(p);
+            (
+                RegimeKind::Periodic,
+                format!(
+                    "period-{p}, still converging: |P(i+{p}) − P(i)| shrinks ×{} over the record; λ1 = {} < 0",
+                    num(1.0 / ratio),
+                    num(l)
+                ),
+            )
+        }
         (Some(p), None) => (
             RegimeKind::Periodic,
             format!("period-{p}: Poincaré points repeat every {p} periods; λ1 not available"),
@@ -307,7 +323,7 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
     };
     Regime {
         kind,
-        period: evidence.period,
+        period: label_period,
         lyapunov: evidence.lyapunov,
         lyapunov_sum: evidence.lyapunov_sum,
         zero_one_k: evidence.zero_one_k,
@@ -328,6 +344,7 @@ mod tests {
             lyapunov,
             lyapunov_sum: Some(-0.245),
             zero_one_k: k,
+            converging: None,
             impact: ImpactClass::SingleSided,
             dead_zone_fraction: 0.3,
         }
@@ -485,5 +502,22 @@ mod tests {
         assert_eq!(j["kind"], "periodic");
         assert_eq!(j["impact"], "single-sided");
         assert_eq!(j["period"], 1);
+    }
+
+    #[test]
+    fn slow_convergence_with_negative_lambda_is_periodic() {
+        let mut e = ev(None, Some(-0.0019), Some(-0.02));
+        e.converging = Some((4, 0.006));
+        let r = classify(&e, 0.00245);
+        assert_eq!(r.kind, RegimeKind::Periodic);
+        assert_eq!(r.period, Some(4));
+        assert!(r.reason.contains("still converging"), "{}", r.reason);
+        // Without the contraction the same numbers read as quasi-periodic.
+        e.converging = None;
+        assert_eq!(classify(&e, 0.00245).kind, RegimeKind::QuasiPeriodic);
+        // A positive λ1 is never overruled by a contraction.
+        let mut e = ev(None, Some(0.05), Some(0.9));
+        e.converging = Some((2, 0.01));
+        assert_eq!(classify(&e, 0.00245).kind, RegimeKind::Chaotic);
     }
 }
