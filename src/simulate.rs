@@ -143,6 +143,19 @@ pub enum SimulationError {
         /// What is allowed.
         allowed: &'static str,
     },
+    /// The response grows without bound (parametric instability, no damping).
+    #[error(
+        "the response grows without bound (|x| = {x:.3e} at τ = {tau:.6e}, more than {bound:.1e}): \
+         parametric instability; add damping (zeta) or reduce the stiffness fluctuation (k1)"
+    )]
+    Unbounded {
+        /// τ where the bound was passed.
+        tau: f64,
+        /// |x| there.
+        x: f64,
+        /// The bound.
+        bound: f64,
+    },
     /// The solver stopped (step-size underflow, step limit, non-finite state, cancelled).
     #[error(transparent)]
     Solver(#[from] SolverError),
@@ -194,6 +207,20 @@ pub fn simulate(
         ..SolverOptions::default()
     };
     let y0 = settings.initial.unwrap_or([p.backlash + p.fn_ / p.c, 0.0]);
+    // Far beyond any bounded response of this forcing: the static load, the
+    // clearance and the excitation amplitude, times 1e8.
+    let bound = 1e8 * (1.0 + p.backlash + p.fn_.abs() / p.c + p.fe * p.omega * p.omega.max(1.0));
+    let check = |tau: f64, y: &[f64]| {
+        if y[0].abs() > bound || y[1].abs() > bound * p.omega.max(1.0) {
+            Err(SimulationError::Unbounded {
+                tau,
+                x: y[0].abs(),
+                bound,
+            })
+        } else {
+            Ok(())
+        }
+    };
     let report = |k: usize| {
         if let Some(f) = control.progress {
             f(k as f64 / total);
@@ -212,6 +239,7 @@ pub fn simulate(
         let next = (k + chunk).min(n_tr);
         solver.advance_to(next as f64 * period, None, |_, _| {}, &mut ctl)?;
         k = next;
+        check(solver.t(), solver.y())?;
         report(k);
     }
     let mut stats = solver.stats();
@@ -239,7 +267,7 @@ pub fn simulate(
     // direction (e^{−2ζc·Δτ} at most) stays far above the tolerance floor:
     // at most e^{−8} between renormalisations.
     let renorm = if settings.lyapunov {
-        ((2.0 * p.zeta * p.c * period / 8.0).ceil() as usize).clamp(1, 256)
+        ((2.0 * p.zeta * p.c * period / 8.0).ceil() as usize).clamp(1, 1 << 20)
     } else {
         1
     };
@@ -283,6 +311,7 @@ pub fn simulate(
             }
         }
         let y = *rec.y();
+        check(t_end, &y)?;
         poincare.push([y[0], y[1]]);
         if k % 32 == 31 {
             report(n_tr + k + 1);

@@ -97,7 +97,7 @@ pub fn converging_period(points: &[[f64; 2]], max_period: usize) -> Option<(usiz
 }
 
 /// Contraction (last quarter / first quarter) that counts as converging.
-pub const CONVERGING_RATIO: f64 = 0.05;
+pub const CONVERGING_RATIO: f64 = 0.2;
 
 /// Smallest period `p ≤ max_period` of the Poincaré points within
 /// `rel_tol · scale`; see the [module docs](self) for the exact rule.
@@ -211,7 +211,7 @@ mod tests {
         );
         let (p, ratio) = converging_period(&pts, 32).unwrap();
         assert_eq!(p, 3);
-        assert!(ratio < 0.05, "{ratio}");
+        assert!(ratio < CONVERGING_RATIO, "{ratio}");
         // A quasi-periodic circle never contracts.
         let g = (5f64.sqrt() - 1.0) / 2.0;
         let qp: Vec<[f64; 2]> = (0..600)

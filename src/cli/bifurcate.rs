@@ -155,11 +155,11 @@ pub fn run(args: &BifurcateArgs) -> Result<(), CliError> {
         }
         Format::Table => write_table(&mut out, &sw, seconds)?,
     }
-    out.finish()?;
     if let Some(path) = &args.common.svg {
         let svg = figures::bifurcation(&sw, &preset.name, None);
         super::output::write_atomic(path, svg.as_bytes())?;
     }
+    out.finish()?;
     Ok(())
 }
 

@@ -18,7 +18,8 @@ pub fn regime_color(kind: RegimeKind) -> Color {
 }
 
 /// A range around the values with a 5 % margin (scatter points off the frame),
-/// or `None` when there are no finite values.
+/// a fixed window for values constant to within 1e-4, or `None` when there
+/// are no finite values.
 fn padded(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = values
         .filter(|v| v.is_finite())

@@ -152,20 +152,28 @@ impl From<std::io::Error> for CliError {
 pub fn one_line(e: &clap::Error) -> String {
     use clap::error::{ContextKind, ContextValue};
     let rendered = e.render().to_string();
-    let first = rendered
+    // clap's message up to the usage line, joined: a missing argument's
+    // names stand on the lines after the first.
+    let message = rendered
         .lines()
-        .find(|l| !l.trim().is_empty())
-        .unwrap_or("invalid arguments")
-        .trim()
-        .trim_start_matches("error: ")
-        .to_string();
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("tip:"))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let message = message.trim_start_matches("error: ").to_string();
     let valid = match e.get(ContextKind::ValidValue) {
-        Some(ContextValue::Strings(v)) if !first.contains("possible values") => {
+        Some(ContextValue::Strings(v)) if !v.is_empty() && !message.contains("possible values") => {
             format!("; possible values: {}", v.join(", "))
         }
         _ => String::new(),
     };
-    format!("{first}{valid} (see --help)")
+    let message = if message.is_empty() {
+        "invalid arguments".to_string()
+    } else {
+        message
+    };
+    format!("{message}{valid} (see --help)")
 }
 
 /// Where `gearscope tui` saves presets and `--preset NAME` also looks:

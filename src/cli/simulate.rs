@@ -116,11 +116,11 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         },
         Format::Table => write_table(&mut out, &preset.name, &model, &sim, &warnings)?,
     }
-    out.finish()?;
     if let Some(path) = &args.common.svg {
         let svg = figures::simulation(&sim, &preset.name);
         super::output::write_atomic(path, svg.as_bytes())?;
     }
+    out.finish()?;
     Ok(())
 }
 

@@ -116,10 +116,10 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
         }
         Format::Table => write_table(&mut out, &preset.name, &ms, conv.as_ref())?,
     }
-    out.finish()?;
     if let Some(path) = &args.common.svg {
         super::output::write_atomic(path, figures::stiffness(&ms, &preset.name).as_bytes())?;
     }
+    out.finish()?;
     Ok(())
 }
 

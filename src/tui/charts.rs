@@ -22,8 +22,9 @@ pub fn bounds<'a>(values: impl IntoIterator<Item = &'a f64>, pad: f64) -> [f64; 
         return [-1.0, 1.0];
     }
     let span = hi - lo;
-    if span <= 1e-6 * lo.abs().max(hi.abs()) + 1e-12 {
-        // Flat data (a period-1 Poincaré set): centre it in a small window.
+    if span <= 1e-4 * lo.abs().max(hi.abs()) + 1e-9 {
+        // Flat data (a period-1 Poincaré set, whose spread is the solver's
+        // tolerance): centre it in a small window instead of zooming into noise.
         let half = (0.05 * lo.abs()).max(5e-3);
         return [lo - half, hi + half];
     }
