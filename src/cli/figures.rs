@@ -29,12 +29,14 @@ fn padded(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     if lo > hi {
         return None;
     }
-    let pad = if hi > lo {
-        0.05 * (hi - lo)
-    } else {
-        0.1 * lo.abs().max(1e-3)
-    };
-    Some((lo - pad, hi + pad))
+    let span = hi - lo;
+    if span <= 1e-4 * lo.abs().max(hi.abs()) + 1e-9 {
+        // Constant to the solver's tolerance (a period-1 set): a window
+        // around it, not a zoom into round-off.
+        let half = (0.05 * lo.abs()).max(5e-3);
+        return Some((lo - half, hi + half));
+    }
+    Some((lo - 0.05 * span, hi + 0.05 * span))
 }
 
 /// Trace, phase plane, Poincaré map and spectrum of one simulation.
