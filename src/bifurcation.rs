@@ -173,7 +173,7 @@ pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Swe
         }
     }
     for v in [spec.from, spec.to] {
-        preset.clone().set(&spec.key, &fmt_value(v))?;
+        preset.clone().set_f64(&spec.key, v)?;
     }
     let vals = values(spec.from, spec.to, spec.steps);
     let mut jobs: Vec<(Direction, Vec<f64>)> = Vec::new();
@@ -211,7 +211,7 @@ pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Swe
             let (mut steps, mut rhs) = (0, 0);
             for &value in values {
                 let mut p = preset.clone();
-                p.set(&spec.key, &fmt_value(value))?;
+                p.set_f64(&spec.key, value)?;
                 let model = Model::from_preset(&p).map_err(|source| SweepError::Model {
                     key: spec.key.clone(),
                     value,
@@ -292,13 +292,4 @@ pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Swe
         sweep.rhs_evaluations += e;
     }
     Ok(sweep)
-}
-
-/// A value as `--set` text that round-trips exactly and suits integer keys.
-fn fmt_value(v: f64) -> String {
-    if v.fract() == 0.0 && v.abs() < 1e15 {
-        format!("{}", v as i64)
-    } else {
-        format!("{v:?}")
-    }
 }

@@ -1135,6 +1135,12 @@ impl Preset {
         Ok(())
     }
 
+    /// Set the numeric `key` to `v` (see [`Preset::set`]); integral values are
+    /// written as integers so that integer keys accept them.
+    pub fn set_f64(&mut self, key: &str, v: f64) -> Result<(), PresetError> {
+        self.set(key, &number_literal(v))
+    }
+
     /// The material-resolved gear pair for the stiffness engine.
     pub fn gear_pair(&self) -> GearPair {
         let member = |m: &MemberSpec| Member {
@@ -1189,6 +1195,16 @@ pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+/// `v` as TOML text that reads back exactly: integral values as integers,
+/// others in the shortest round-tripping form.
+pub fn number_literal(v: f64) -> String {
+    if v.fract() == 0.0 && v.abs() < 1e15 {
+        format!("{}", v as i64)
+    } else {
+        format!("{v:?}")
+    }
 }
 
 /// Format a float for messages (no trailing noise, NaN spelled out).

@@ -176,26 +176,17 @@ pub fn one_line(e: &clap::Error) -> String {
     format!("{message}{valid} (see --help)")
 }
 
-/// Where `gearscope tui` saves presets and `--preset NAME` also looks:
-/// `<config dir>/gearscope/presets`, or `$GEARSCOPE_CONFIG_DIR/presets`.
-pub fn saved_presets_dir() -> Option<PathBuf> {
-    let base = match std::env::var_os("GEARSCOPE_CONFIG_DIR") {
-        Some(d) if !d.is_empty() => PathBuf::from(d),
-        _ => dirs::config_dir()?.join("gearscope"),
-    };
-    Some(base.join("presets"))
-}
-
 /// Load `--preset SPEC`: a file, a built-in name, or the name of a saved preset.
 pub fn load_preset(spec: &str) -> Result<Preset, CliError> {
     match Preset::load(spec) {
-        Err(gearscope::preset::PresetError::UnknownPreset { .. })
+        Err(e @ gearscope::preset::PresetError::UnknownPreset { .. })
             if !spec.contains('/') && !spec.is_empty() =>
         {
-            let saved = saved_presets_dir().map(|d| d.join(format!("{spec}.toml")));
+            // A preset saved by the explorer, by name.
+            let saved = crate::tui::presets_dir().map(|d| d.join(format!("{spec}.toml")));
             match saved {
                 Some(path) if path.is_file() => Preset::from_file(&path).map_err(CliError::input),
-                _ => Preset::load(spec).map_err(CliError::input),
+                _ => Err(CliError::input(e)),
             }
         }
         other => other.map_err(CliError::input),

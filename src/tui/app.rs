@@ -912,9 +912,9 @@ impl App {
                             .preset
                             // The shortest round-tripping spelling: "05", ".5",
                             // "5." and "0,5" are numbers too, even if not TOML.
-                            .set(def.key, &number_text(v))
+                            .set_f64(def.key, v)
                             .map(|()| v)
-                            .map_err(|e| e.to_string().trim_start_matches("--set: ").to_string()),
+                            .map_err(|e| e.to_string()),
                         Some(_) => Err(format!(
                             "'{raw}' is not a finite number: {} expects {allowed}",
                             def.key
@@ -1053,15 +1053,6 @@ pub fn parse_number(raw: &str) -> Option<f64> {
         return None;
     }
     t.parse().ok()
-}
-
-/// A finite number as preset (TOML) text that reads back exactly.
-fn number_text(v: f64) -> String {
-    if v.fract() == 0.0 && v.abs() < 1e15 {
-        format!("{}", v as i64)
-    } else {
-        format!("{v:?}")
-    }
 }
 
 /// Line editing of a text field: Backspace, Ctrl-U (clear), Ctrl-W (delete
