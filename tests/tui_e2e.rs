@@ -77,15 +77,30 @@ fn region(screen: &str, x0: usize, x1: usize, y0: usize, y1: usize) -> String {
         .collect()
 }
 
-#[test]
-fn explore_save_reopen_and_quit_in_a_real_terminal() {
-    if Command::new("tmux")
+/// Whether tmux runs here; prints a note when the test must be skipped.
+fn tmux_available() -> bool {
+    let ok = Command::new("tmux")
         .arg("-V")
         .output()
-        .map(|o| !o.status.success())
-        .unwrap_or(true)
-    {
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !ok {
         eprintln!("note: tmux is not installed; skipping the terminal end-to-end test");
+    }
+    ok
+}
+
+/// The shell the session starts: a plain prompt and the test's config dir.
+fn shell_command(config: &std::path::Path) -> String {
+    format!(
+        "env GEARSCOPE_CONFIG_DIR='{}' PS1='$ ' TERM=xterm-256color sh",
+        config.display()
+    )
+}
+
+#[test]
+fn explore_save_reopen_and_quit_in_a_real_terminal() {
+    if !tmux_available() {
         return;
     }
     let config = tempfile::tempdir().unwrap();
@@ -93,10 +108,7 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
     let s = Session {
         name: format!("gearscope-e2e-{}", std::process::id()),
     };
-    let shell = format!(
-        "env GEARSCOPE_CONFIG_DIR='{}' PS1='$ ' TERM=xterm-256color sh",
-        config.path().display()
-    );
+    let shell = shell_command(config.path());
     let out = Command::new("tmux")
         .args([
             "new-session",
@@ -296,13 +308,7 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
 
 #[test]
 fn ctrl_c_during_a_two_way_sweep_restores_the_terminal() {
-    if Command::new("tmux")
-        .arg("-V")
-        .output()
-        .map(|o| !o.status.success())
-        .unwrap_or(true)
-    {
-        eprintln!("note: tmux is not installed; skipping the terminal end-to-end test");
+    if !tmux_available() {
         return;
     }
     let config = tempfile::tempdir().unwrap();
@@ -310,10 +316,7 @@ fn ctrl_c_during_a_two_way_sweep_restores_the_terminal() {
     let s = Session {
         name: format!("gearscope-e2e-ctrlc-{}", std::process::id()),
     };
-    let shell = format!(
-        "env GEARSCOPE_CONFIG_DIR='{}' PS1='$ ' TERM=xterm-256color sh",
-        config.path().display()
-    );
+    let shell = shell_command(config.path());
     let (w, h) = (W.to_string(), H.to_string());
     let out = Command::new("tmux")
         .args([
