@@ -542,90 +542,124 @@ fn decade_ticks(axis: &Axis) -> Ticks {
     Ticks { major, minor }
 }
 
-fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w: f64, h: f64) {
-    let x_fixed = valid_range(panel.x_range);
-    let (x_data, y_data) = data_extent(panel, x_fixed);
-    let has_data = x_data.is_some() && y_data.is_some();
+/// The plot area of one panel inside its cell: both axes, their ticks and the
+/// frame rectangle (cell-local px).
+struct PanelLayout {
+    x_axis: Axis,
+    y_axis: Axis,
+    x_ticks: Ticks,
+    y_ticks: Ticks,
+    left: f64,
+    top: f64,
+    plot_w: f64,
+    plot_h: f64,
+}
 
-    // Ranges in axis units.
-    let (x_lo, x_hi) = x_fixed
-        .or(x_data.map(|(a, b)| pad_range(a, b)))
-        .unwrap_or((0.0, 1.0));
-    let (y_lo, y_hi) = if panel.log_y {
-        let fixed = panel
-            .y_range
-            .filter(|(a, b)| a.is_finite() && b.is_finite())
-            .map(|(a, b)| (a.min(b), a.max(b)));
-        let lo = fixed
-            .map(|r| r.0)
-            .filter(|&v| v > 0.0)
-            .or(y_data.map(|r| r.0))
-            .unwrap_or(1.0);
-        let hi = fixed
-            .map(|r| r.1)
-            .filter(|&v| v > 0.0 && v > lo)
-            .or(y_data.map(|r| r.1).filter(|&v| v >= lo))
-            .unwrap_or(lo * 10.0);
-        let a = lo.log10().floor();
-        let mut b = hi.log10().ceil();
-        if b <= a {
-            b = a + 1.0;
-        }
-        (a, b)
-    } else {
-        valid_range(panel.y_range)
+fn no_ticks() -> Ticks {
+    Ticks {
+        major: Vec::new(),
+        minor: Vec::new(),
+    }
+}
+
+/// The y range in axis units: whole decades (as exponents) on a log panel,
+/// otherwise the fixed range or the data padded by 4 % on each side.
+fn y_axis_range(panel: &Panel, y_data: Option<Range>) -> (f64, f64) {
+    if !panel.log_y {
+        return valid_range(panel.y_range)
             .or(y_data.map(|(a, b)| {
                 let (a, b) = pad_range(a, b);
                 let m = 0.04 * (b - a);
                 (a - m, b + m)
             }))
-            .unwrap_or((0.0, 1.0))
-    };
+            .unwrap_or((0.0, 1.0));
+    }
+    let fixed = panel
+        .y_range
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(|(a, b)| (a.min(b), a.max(b)));
+    let lo = fixed
+        .map(|r| r.0)
+        .filter(|&v| v > 0.0)
+        .or(y_data.map(|r| r.0))
+        .unwrap_or(1.0);
+    let hi = fixed
+        .map(|r| r.1)
+        .filter(|&v| v > 0.0 && v > lo)
+        .or(y_data.map(|r| r.1).filter(|&v| v >= lo))
+        .unwrap_or(lo * 10.0);
+    let a = lo.log10().floor();
+    let mut b = hi.log10().ceil();
+    if b <= a {
+        b = a + 1.0;
+    }
+    (a, b)
+}
 
-    // Vertical layout first, so y ticks (and their label widths) are known.
-    let top = if panel.title.is_empty() { 12.0 } else { 30.0 };
-    let bottom = if panel.x_label.is_empty() { 28.0 } else { 46.0 };
-    let plot_h = (h - top - bottom).max(20.0);
-    let y_axis = Axis {
-        lo: y_lo,
-        hi: y_hi,
-        log: panel.log_y,
-        p_lo: top + plot_h,
-        p_hi: top,
-    };
-    let y_ticks = if !has_data {
-        Ticks {
-            major: Vec::new(),
-            minor: Vec::new(),
+impl PanelLayout {
+    /// Lays out a panel in a `w × h` cell: the vertical layout first, so the
+    /// y ticks (and so the width of their labels) are known before the left
+    /// margin is.
+    fn new(panel: &Panel, w: f64, h: f64, has_data: bool, x: (f64, f64), y: (f64, f64)) -> Self {
+        let top = if panel.title.is_empty() { 12.0 } else { 30.0 };
+        let bottom = if panel.x_label.is_empty() { 28.0 } else { 46.0 };
+        let plot_h = (h - top - bottom).max(20.0);
+        let y_axis = Axis {
+            lo: y.0,
+            hi: y.1,
+            log: panel.log_y,
+            p_lo: top + plot_h,
+            p_hi: top,
+        };
+        let y_ticks = if !has_data {
+            no_ticks()
+        } else if panel.log_y {
+            decade_ticks(&y_axis)
+        } else {
+            linear_ticks(&y_axis, 40.0, false)
+        };
+        let widest_y = y_ticks
+            .major
+            .iter()
+            .map(|(_, l)| l.width())
+            .fold(0.0, f64::max);
+        let left = 10.0 + widest_y + if panel.y_label.is_empty() { 6.0 } else { 24.0 };
+        let right = 16.0;
+        let plot_w = (w - left - right).max(20.0);
+        let x_axis = Axis {
+            lo: x.0,
+            hi: x.1,
+            log: false,
+            p_lo: left,
+            p_hi: left + plot_w,
+        };
+        let x_ticks = if has_data {
+            linear_ticks(&x_axis, 80.0, true)
+        } else {
+            no_ticks()
+        };
+        PanelLayout {
+            x_axis,
+            y_axis,
+            x_ticks,
+            y_ticks,
+            left,
+            top,
+            plot_w,
+            plot_h,
         }
-    } else if panel.log_y {
-        decade_ticks(&y_axis)
-    } else {
-        linear_ticks(&y_axis, 40.0, false)
-    };
-    let widest_y = y_ticks
-        .major
-        .iter()
-        .map(|(_, l)| l.width())
-        .fold(0.0, f64::max);
-    let left = 10.0 + widest_y + if panel.y_label.is_empty() { 6.0 } else { 24.0 };
-    let right = 16.0;
-    let plot_w = (w - left - right).max(20.0);
-    let x_axis = Axis {
-        lo: x_lo,
-        hi: x_hi,
-        log: false,
-        p_lo: left,
-        p_hi: left + plot_w,
-    };
-    let x_ticks = if has_data {
-        linear_ticks(&x_axis, 80.0, true)
-    } else {
-        Ticks {
-            major: Vec::new(),
-            minor: Vec::new(),
-        }
-    };
+    }
+}
+
+fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w: f64, h: f64) {
+    let x_fixed = valid_range(panel.x_range);
+    let (x_data, y_data) = data_extent(panel, x_fixed);
+    let has_data = x_data.is_some() && y_data.is_some();
+    let x_range = x_fixed
+        .or(x_data.map(|(a, b)| pad_range(a, b)))
+        .unwrap_or((0.0, 1.0));
+    let y_range = y_axis_range(panel, y_data);
+    let l = PanelLayout::new(panel, w, h, has_data, x_range, y_range);
 
     let clip = format!("gs-clip-{index}");
     let _ = writeln!(
@@ -637,29 +671,70 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
     let _ = writeln!(
         s,
         "<defs><clipPath id=\"{clip}\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>",
-        num(left),
-        num(top),
-        num(plot_w),
-        num(plot_h)
+        num(l.left),
+        num(l.top),
+        num(l.plot_w),
+        num(l.plot_h)
     );
+    render_grid(s, &l);
+    if has_data {
+        let _ = writeln!(s, "<g clip-path=\"url(#{clip})\">");
+        for (i, series) in panel.series.iter().enumerate() {
+            render_series(s, series, i, &l.x_axis, &l.y_axis);
+        }
+        s.push_str("</g>\n");
+    }
+    render_markers(s, panel, &l);
+    // The frame goes on top of the data so it is never covered.
+    let _ = writeln!(
+        s,
+        "<rect class=\"frame\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"{AXIS_COLOR}\" stroke-width=\"1\"/>",
+        num(l.left),
+        num(l.top),
+        num(l.plot_w),
+        num(l.plot_h)
+    );
+    render_tick_marks(s, &l);
+    render_tick_labels(s, &l);
+    if !has_data {
+        let _ = writeln!(
+            s,
+            "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"{LABEL_FONT}\" fill=\"#888\">no data</text>",
+            num(l.left + l.plot_w / 2.0),
+            num(l.top + l.plot_h / 2.0 + 4.0)
+        );
+    }
+    let named: Vec<(usize, &Series)> = panel
+        .series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.name.is_empty())
+        .collect();
+    if named.len() > 1 && has_data {
+        render_legend(s, panel, &named, &l.x_axis, &l.y_axis);
+    }
+    render_titles(s, panel, &l);
+    s.push_str("</g>\n");
+}
 
-    // Grid lines.
+/// Grid lines at the major ticks of both axes.
+fn render_grid(s: &mut String, l: &PanelLayout) {
     let mut grid = String::new();
-    for (p, _) in &x_ticks.major {
+    for (p, _) in &l.x_ticks.major {
         grid.push('M');
         push_num(&mut grid, *p);
         grid.push(' ');
-        push_num(&mut grid, top);
+        push_num(&mut grid, l.top);
         grid.push('v');
-        push_num(&mut grid, plot_h);
+        push_num(&mut grid, l.plot_h);
     }
-    for (p, _) in &y_ticks.major {
+    for (p, _) in &l.y_ticks.major {
         grid.push('M');
-        push_num(&mut grid, left);
+        push_num(&mut grid, l.left);
         grid.push(' ');
         push_num(&mut grid, *p);
         grid.push('h');
-        push_num(&mut grid, plot_w);
+        push_num(&mut grid, l.plot_w);
     }
     if !grid.is_empty() {
         let _ = writeln!(
@@ -667,19 +742,14 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
             "<path class=\"grid\" d=\"{grid}\" stroke=\"{GRID_COLOR}\" stroke-width=\"1\" fill=\"none\"/>"
         );
     }
+}
 
-    // Series.
-    if has_data {
-        let _ = writeln!(s, "<g clip-path=\"url(#{clip})\">");
-        for (i, series) in panel.series.iter().enumerate() {
-            render_series(s, series, i, &x_axis, &y_axis);
-        }
-        s.push_str("</g>\n");
-    }
-
-    // Markers.
+/// Dashed vertical markers with their labels (kept inside the plot area).
+fn render_markers(s: &mut String, panel: &Panel, l: &PanelLayout) {
+    let (left, top, plot_w, plot_h) = (l.left, l.top, l.plot_w, l.plot_h);
     for (x, label) in &panel.markers_x {
-        let Some(p) = x_axis
+        let Some(p) = l
+            .x_axis
             .px(*x)
             .filter(|p| *p >= left - 0.05 && *p <= left + plot_w + 0.05)
         else {
@@ -692,55 +762,42 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
             num(top),
             num(plot_h)
         );
-        if !label.is_empty() {
-            let near_right = p + 4.0 + text_width(label, 10.0) > left + plot_w;
-            let (tx, anchor) = if near_right {
-                (p - 3.0, "end")
-            } else {
-                (p + 3.0, "start")
-            };
-            let _ = writeln!(
-                s,
-                "<text x=\"{}\" y=\"{}\" font-size=\"10\" fill=\"#555\" text-anchor=\"{anchor}\">{}</text>",
-                num(tx),
-                num(top + 11.0),
-                escape_xml(label)
-            );
+        if label.is_empty() {
+            continue;
         }
+        let near_right = p + 4.0 + text_width(label, 10.0) > left + plot_w;
+        let (tx, anchor) = if near_right {
+            (p - 3.0, "end")
+        } else {
+            (p + 3.0, "start")
+        };
+        let _ = writeln!(
+            s,
+            "<text x=\"{}\" y=\"{}\" font-size=\"10\" fill=\"#555\" text-anchor=\"{anchor}\">{}</text>",
+            num(tx),
+            num(top + 11.0),
+            escape_xml(label)
+        );
     }
+}
 
-    // Frame (on top of the data so it is never covered).
-    let _ = writeln!(
-        s,
-        "<rect class=\"frame\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"{AXIS_COLOR}\" stroke-width=\"1\"/>",
-        num(left),
-        num(top),
-        num(plot_w),
-        num(plot_h)
-    );
-
-    // Tick marks.
+/// Tick marks: major ticks on both axes, minor ones on the y axis.
+fn render_tick_marks(s: &mut String, l: &PanelLayout) {
     let mut marks = String::new();
-    for (p, _) in &x_ticks.major {
+    for (p, _) in &l.x_ticks.major {
         marks.push('M');
         push_num(&mut marks, *p);
         marks.push(' ');
-        push_num(&mut marks, top + plot_h);
+        push_num(&mut marks, l.top + l.plot_h);
         marks.push_str("v5");
     }
-    for (p, _) in &y_ticks.major {
+    let y_marks = l.y_ticks.major.iter().map(|(p, _)| (p, "h-5"));
+    for (p, tail) in y_marks.chain(l.y_ticks.minor.iter().map(|p| (p, "h-3"))) {
         marks.push('M');
-        push_num(&mut marks, left);
+        push_num(&mut marks, l.left);
         marks.push(' ');
         push_num(&mut marks, *p);
-        marks.push_str("h-5");
-    }
-    for p in &y_ticks.minor {
-        marks.push('M');
-        push_num(&mut marks, left);
-        marks.push(' ');
-        push_num(&mut marks, *p);
-        marks.push_str("h-3");
+        marks.push_str(tail);
     }
     if !marks.is_empty() {
         let _ = writeln!(
@@ -748,57 +805,42 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
             "<path class=\"ticks\" d=\"{marks}\" stroke=\"{AXIS_COLOR}\" stroke-width=\"1\" fill=\"none\"/>"
         );
     }
+}
 
-    // Tick labels.
-    if !x_ticks.major.is_empty() || !y_ticks.major.is_empty() {
-        let _ = writeln!(s, "<g fill=\"{AXIS_COLOR}\">");
-        for (p, l) in &x_ticks.major {
-            let _ = writeln!(
-                s,
-                "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
-                num(*p),
-                num(top + plot_h + 18.0),
-                label_xml(l)
-            );
-        }
-        for (p, l) in &y_ticks.major {
-            let _ = writeln!(
-                s,
-                "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{}</text>",
-                num(left - 8.0),
-                num(p + 4.0),
-                label_xml(l)
-            );
-        }
-        s.push_str("</g>\n");
+fn render_tick_labels(s: &mut String, l: &PanelLayout) {
+    if l.x_ticks.major.is_empty() && l.y_ticks.major.is_empty() {
+        return;
     }
-
-    if !has_data {
+    let _ = writeln!(s, "<g fill=\"{AXIS_COLOR}\">");
+    for (p, t) in &l.x_ticks.major {
         let _ = writeln!(
             s,
-            "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"{LABEL_FONT}\" fill=\"#888\">no data</text>",
-            num(left + plot_w / 2.0),
-            num(top + plot_h / 2.0 + 4.0)
+            "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
+            num(*p),
+            num(l.top + l.plot_h + 18.0),
+            label_xml(t)
         );
     }
-
-    // Legend.
-    let named: Vec<(usize, &Series)> = panel
-        .series
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| !s.name.is_empty())
-        .collect();
-    if named.len() > 1 && has_data {
-        render_legend(s, panel, &named, &x_axis, &y_axis);
+    for (p, t) in &l.y_ticks.major {
+        let _ = writeln!(
+            s,
+            "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{}</text>",
+            num(l.left - 8.0),
+            num(p + 4.0),
+            label_xml(t)
+        );
     }
+    s.push_str("</g>\n");
+}
 
-    // Titles and axis labels.
+/// The panel title and the axis labels (the y label rotated).
+fn render_titles(s: &mut String, panel: &Panel, l: &PanelLayout) {
+    let mid_x = l.left + l.plot_w / 2.0;
     if !panel.title.is_empty() {
         let _ = writeln!(
             s,
             "<text x=\"{}\" y=\"20\" text-anchor=\"middle\" font-size=\"{TITLE_FONT}\" font-weight=\"bold\">{}</text>",
-            num(left + plot_w / 2.0),
+            num(mid_x),
             escape_xml(&panel.title)
         );
     }
@@ -806,23 +848,20 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
         let _ = writeln!(
             s,
             "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"{LABEL_FONT}\">{}</text>",
-            num(left + plot_w / 2.0),
-            num(top + plot_h + 36.0),
+            num(mid_x),
+            num(l.top + l.plot_h + 36.0),
             escape_xml(&panel.x_label)
         );
     }
     if !panel.y_label.is_empty() {
-        let cx = 14.0;
-        let cy = top + plot_h / 2.0;
         let _ = writeln!(
             s,
             "<text transform=\"translate({},{}) rotate(-90)\" text-anchor=\"middle\" font-size=\"{LABEL_FONT}\">{}</text>",
-            num(cx),
-            num(cy),
+            num(14.0),
+            num(l.top + l.plot_h / 2.0),
             escape_xml(&panel.y_label)
         );
     }
-    s.push_str("</g>\n");
 }
 
 fn label_xml(l: &TickLabel) -> String {
@@ -841,6 +880,7 @@ fn series_color(series: &Series, index: usize) -> Color {
 
 fn render_series(s: &mut String, series: &Series, index: usize, xa: &Axis, ya: &Axis) {
     let color = series_color(series, index).hex();
+    // Pixel position in tenths of a px; None for a point that is dropped.
     let px = |&(x, y): &(f64, f64)| -> Option<(i64, i64)> {
         if !x.is_finite() || !y.is_finite() {
             return None;
@@ -850,47 +890,11 @@ fn render_series(s: &mut String, series: &Series, index: usize, xa: &Axis, ya: &
         };
         Some(((a * 10.0).round() as i64, (b * 10.0).round() as i64))
     };
-    let mut d = String::new();
+    let tenths = series.points.iter().map(px);
     match series.style {
         Style::Line { width } | Style::Steps { width } => {
             let steps = matches!(series.style, Style::Steps { .. });
-            let mut prev: Option<(i64, i64)> = None;
-            // Inside an `l` command: further pairs need only a separator.
-            let mut in_l = false;
-            for p in &series.points {
-                let Some(q) = px(p) else {
-                    prev = None;
-                    continue;
-                };
-                match prev {
-                    None => {
-                        d.push('M');
-                        push_pair(&mut d, q);
-                        in_l = false;
-                    }
-                    Some(pr) if pr == q => continue,
-                    Some(pr) => {
-                        let delta = (q.0 - pr.0, q.1 - pr.1);
-                        if steps {
-                            if delta.0 != 0 {
-                                d.push('h');
-                                push_tenths(&mut d, delta.0);
-                            }
-                            if delta.1 != 0 {
-                                d.push('v');
-                                push_tenths(&mut d, delta.1);
-                            }
-                        } else {
-                            if !in_l {
-                                d.push('l');
-                            }
-                            push_rel_pair(&mut d, delta, in_l);
-                            in_l = true;
-                        }
-                    }
-                }
-                prev = Some(q);
-            }
+            let d = line_path(tenths, steps);
             if d.is_empty() {
                 return;
             }
@@ -906,28 +910,7 @@ fn render_series(s: &mut String, series: &Series, index: usize, xa: &Axis, ya: &
             );
         }
         Style::Scatter { radius } => {
-            let mut seen: HashSet<(i64, i64)> = HashSet::new();
-            // Each dot is a zero-length round-capped segment, moved to
-            // relative to the previous dot.
-            let mut last: Option<(i64, i64)> = None;
-            for p in &series.points {
-                let Some(q) = px(p) else { continue };
-                if !seen.insert(q) {
-                    continue;
-                }
-                match last {
-                    None => {
-                        d.push('M');
-                        push_pair(&mut d, q);
-                    }
-                    Some(pr) => {
-                        d.push('m');
-                        push_rel_pair(&mut d, (q.0 - pr.0, q.1 - pr.1), false);
-                    }
-                }
-                d.push_str("h0");
-                last = Some(q);
-            }
+            let d = scatter_path(tenths);
             if d.is_empty() {
                 return;
             }
@@ -943,6 +926,75 @@ fn render_series(s: &mut String, series: &Series, index: usize, xa: &Axis, ya: &
             );
         }
     }
+}
+
+/// The path data of a line (or post-step staircase) through points given in
+/// tenths of a px; a `None` point breaks the line, repeated pixels are skipped.
+fn line_path(points: impl Iterator<Item = Option<(i64, i64)>>, steps: bool) -> String {
+    let mut d = String::new();
+    let mut prev: Option<(i64, i64)> = None;
+    // Inside an `l` command: further pairs need only a separator.
+    let mut in_l = false;
+    for q in points {
+        let Some(q) = q else {
+            prev = None;
+            continue;
+        };
+        match prev {
+            None => {
+                d.push('M');
+                push_pair(&mut d, q);
+                in_l = false;
+            }
+            Some(pr) if pr == q => continue,
+            Some(pr) if steps => {
+                let delta = (q.0 - pr.0, q.1 - pr.1);
+                if delta.0 != 0 {
+                    d.push('h');
+                    push_tenths(&mut d, delta.0);
+                }
+                if delta.1 != 0 {
+                    d.push('v');
+                    push_tenths(&mut d, delta.1);
+                }
+            }
+            Some(pr) => {
+                if !in_l {
+                    d.push('l');
+                }
+                push_rel_pair(&mut d, (q.0 - pr.0, q.1 - pr.1), in_l);
+                in_l = true;
+            }
+        }
+        prev = Some(q);
+    }
+    d
+}
+
+/// The path data of a scatter: each dot a zero-length round-capped segment,
+/// moved to relative to the previous dot; a pixel already drawn is skipped.
+fn scatter_path(points: impl Iterator<Item = Option<(i64, i64)>>) -> String {
+    let mut d = String::new();
+    let mut seen: HashSet<(i64, i64)> = HashSet::new();
+    let mut last: Option<(i64, i64)> = None;
+    for q in points.flatten() {
+        if !seen.insert(q) {
+            continue;
+        }
+        match last {
+            None => {
+                d.push('M');
+                push_pair(&mut d, q);
+            }
+            Some(pr) => {
+                d.push('m');
+                push_rel_pair(&mut d, (q.0 - pr.0, q.1 - pr.1), false);
+            }
+        }
+        d.push_str("h0");
+        last = Some(q);
+    }
+    d
 }
 
 /// Writes a relative pair (tenths of a px) as compactly as SVG allows: a
