@@ -4,12 +4,17 @@
 
 use std::path::PathBuf;
 
-use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use crossterm::event::{KeyCode, KeyEvent};
 use gearscope::bifurcation::Direction;
 use gearscope::preset::{KeyKind, Preset, Range, builtin_names, key_spec};
 use ratatui::symbols::Marker;
 
 use super::data::{Response, SweepView, fmt_num};
+use super::dialog::{Dialog, Outcome};
+use super::edit_dialog::EditDialog;
+use super::keys::{self, Action};
+use super::open_dialog::OpenDialog;
+use super::save_dialog::SaveDialog;
 
 /// How a slider steps.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -191,36 +196,6 @@ impl PresetSource {
     }
 }
 
-/// A modal dialog.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Dialog {
-    /// Type a value for the slider `index`.
-    Edit {
-        /// Slider index.
-        index: usize,
-        /// What is typed so far.
-        buffer: String,
-        /// The last refusal.
-        error: Option<String>,
-    },
-    /// Ask for the name to save under.
-    Save {
-        /// What is typed so far.
-        buffer: String,
-        /// The last refusal.
-        error: Option<String>,
-    },
-    /// Pick a preset to open.
-    Open {
-        /// Built-ins first, then saved files.
-        entries: Vec<PresetSource>,
-        /// Highlighted entry.
-        selected: usize,
-        /// Why the last file could not be opened (shown in full in the dialog).
-        error: Option<String>,
-    },
-}
-
 /// Severity of the status message.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Level {
@@ -275,8 +250,10 @@ pub struct App {
     pub preset: Preset,
     /// What `r` returns to (the preset as opened).
     pub reset_to: Preset,
-    /// Where the preset came from.
+    /// Where the preset came from: its name.
     pub origin: String,
+    /// Where the preset came from, when known (a built-in or a file).
+    pub source: Option<PresetSource>,
     /// Index of the focused slider.
     pub focus: usize,
     /// Right-hand view.
@@ -299,6 +276,8 @@ pub struct App {
     pub message: Option<(String, Level)>,
     /// Set when the user asked to quit.
     pub quit: bool,
+    /// The signal that ended the explorer (SIGTERM, SIGINT, SIGHUP, SIGQUIT).
+    pub signal: Option<i32>,
     /// Something changed since the last draw.
     pub dirty: bool,
 }
@@ -310,6 +289,8 @@ pub enum Msg {
     Key(KeyEvent),
     /// The terminal was resized.
     Resize,
+    /// The process got this signal: restore the terminal and exit.
+    Signal(i32),
     /// Progress of simulation job `gen_`.
     SimProgress {
         /// Job generation.
@@ -345,7 +326,7 @@ pub enum Msg {
     /// The presets that can be opened (answer to [`Effect::ListPresets`]).
     PresetList(Vec<PresetSource>),
     /// A preset was read (answer to [`Effect::Load`]).
-    Loaded(Box<Result<(Preset, String), String>>),
+    Loaded(Box<Result<(Preset, PresetSource), String>>),
     /// A preset was written (answer to [`Effect::Save`]).
     Saved(Result<PathBuf, String>),
 }
@@ -389,31 +370,9 @@ pub enum Effect {
         name: String,
         /// The preset to write.
         preset: Box<Preset>,
+        /// Where the preset came from: its layout and comments are kept.
+        template: Option<PresetSource>,
     },
-}
-
-/// Check a preset name typed for saving: a plain file stem.
-pub fn validate_name(name: &str) -> Result<String, String> {
-    let name = name.trim();
-    let name = name.strip_suffix(".toml").unwrap_or(name);
-    if name.is_empty() {
-        return Err("type a name".into());
-    }
-    if name.starts_with('.') {
-        return Err("a name may not start with '.'".into());
-    }
-    if let Some(c) = name
-        .chars()
-        .find(|c| !(c.is_alphanumeric() || matches!(c, '-' | '_' | '.')))
-    {
-        return Err(format!(
-            "'{c}' is not allowed in a name (letters, digits, - _ . only; no path separators)"
-        ));
-    }
-    if name.len() > 64 {
-        return Err("a name has at most 64 characters".into());
-    }
-    Ok(name.to_string())
 }
 
 /// A float as the preset wants it: at most 10 significant digits, no noise.
@@ -429,7 +388,11 @@ impl App {
         } else {
             preset.name.clone()
         };
+        let source = builtin_names()
+            .contains(&preset.name.as_str())
+            .then(|| PresetSource::Builtin(preset.name.clone()));
         App {
+            source,
             reset_to: preset.clone(),
             preset,
             origin,
@@ -444,6 +407,7 @@ impl App {
             sweep: SweepState::default(),
             message: None,
             quit: false,
+            signal: None,
             dirty: true,
         }
     }
@@ -616,10 +580,11 @@ impl App {
         self.set_slider(self.focus, next)
     }
 
-    fn load(&mut self, preset: Preset, label: String) -> Vec<Effect> {
+    fn load(&mut self, preset: Preset, source: PresetSource) -> Vec<Effect> {
         self.reset_to = preset.clone();
         self.preset = preset;
-        self.origin = label;
+        self.origin = source.label();
+        self.source = Some(source);
         self.info(format!("opened {}", self.origin));
         self.after_change(true)
     }
@@ -635,6 +600,11 @@ impl App {
                 self.dirty = true;
                 Vec::new()
             }
+            Msg::Signal(signo) => {
+                self.quit = true;
+                self.signal = Some(signo);
+                Vec::new()
+            }
             Msg::SimProgress { gen_, fraction } => {
                 if gen_ == self.sim.gen_ && self.sim.running {
                     self.sim.progress = fraction;
@@ -646,23 +616,7 @@ impl App {
                 gen_,
                 result,
                 elapsed_ms,
-            } => {
-                if gen_ != self.sim.gen_ {
-                    return Vec::new(); // stale: a newer job was submitted
-                }
-                self.sim.running = false;
-                self.sim.elapsed_ms = Some(elapsed_ms);
-                match result {
-                    Ok(r) => {
-                        self.sim.result = Some(*r);
-                        self.sim.result_gen = gen_;
-                        self.sim.error = None;
-                    }
-                    Err(e) => self.sim.error = Some(e),
-                }
-                self.dirty = true;
-                Vec::new()
-            }
+            } => self.sim_done(gen_, result, elapsed_ms),
             Msg::SweepProgress { gen_, fraction } => {
                 if gen_ == self.sweep.gen_ && self.sweep.running {
                     self.sweep.progress = fraction;
@@ -674,64 +628,87 @@ impl App {
                 gen_,
                 result,
                 elapsed_ms,
-            } => {
-                if gen_ != self.sweep.gen_ {
-                    return Vec::new();
-                }
-                self.sweep.running = false;
-                self.sweep.elapsed_ms = Some(elapsed_ms);
-                match result {
-                    Ok(s) => {
-                        self.sweep.result = Some(*s);
-                        self.sweep.error = None;
-                    }
-                    Err(e) => self.sweep.error = Some(e),
-                }
-                self.dirty = true;
-                Vec::new()
+            } => self.sweep_done(gen_, result, elapsed_ms),
+            Msg::PresetList(entries) => self.preset_list(entries),
+            Msg::Loaded(result) => self.loaded(*result),
+            Msg::Saved(result) => self.saved(result),
+        }
+    }
+
+    fn sim_done(
+        &mut self,
+        gen_: u64,
+        result: Result<Box<Response>, String>,
+        elapsed_ms: u128,
+    ) -> Vec<Effect> {
+        if gen_ != self.sim.gen_ {
+            return Vec::new(); // stale: a newer job was submitted
+        }
+        self.sim.running = false;
+        self.sim.elapsed_ms = Some(elapsed_ms);
+        match result {
+            Ok(r) => {
+                self.sim.result = Some(*r);
+                self.sim.result_gen = gen_;
+                self.sim.error = None;
             }
-            Msg::PresetList(entries) => {
-                self.dirty = true;
-                let selected = entries
-                    .iter()
-                    .position(|e| e.label() == self.origin)
-                    .unwrap_or(0);
-                self.dialog = Some(Dialog::Open {
-                    entries,
-                    selected,
-                    error: None,
-                });
-                Vec::new()
+            Err(e) => self.sim.error = Some(e),
+        }
+        self.dirty = true;
+        Vec::new()
+    }
+
+    fn sweep_done(
+        &mut self,
+        gen_: u64,
+        result: Result<Box<SweepView>, String>,
+        elapsed_ms: u128,
+    ) -> Vec<Effect> {
+        if gen_ != self.sweep.gen_ {
+            return Vec::new();
+        }
+        self.sweep.running = false;
+        self.sweep.elapsed_ms = Some(elapsed_ms);
+        match result {
+            Ok(s) => {
+                self.sweep.result = Some(*s);
+                self.sweep.error = None;
             }
-            Msg::Loaded(result) => {
-                self.dirty = true;
-                match *result {
-                    Ok((preset, label)) => {
-                        self.dialog = None;
-                        self.load(preset, label)
-                    }
-                    Err(e) => {
-                        if let Some(Dialog::Open { error, .. }) = &mut self.dialog {
-                            *error = Some(e.clone());
-                        }
-                        self.error(e);
-                        Vec::new()
-                    }
-                }
+            Err(e) => self.sweep.error = Some(e),
+        }
+        self.dirty = true;
+        Vec::new()
+    }
+
+    fn loaded(&mut self, result: Result<(Preset, PresetSource), String>) -> Vec<Effect> {
+        self.dirty = true;
+        match result {
+            Ok((preset, source)) => {
+                self.dialog = None;
+                self.load(preset, source)
             }
-            Msg::Saved(result) => {
-                self.dirty = true;
-                match result {
-                    Ok(path) => {
-                        self.reset_to = self.preset.clone();
-                        self.origin = PresetSource::File(path.clone()).label();
-                        self.info(format!("saved {}", path.display()));
-                    }
-                    Err(e) => self.error(format!("save failed: {e}")),
+            Err(e) => {
+                if let Some(Dialog::Open(d)) = &mut self.dialog {
+                    d.refuse(e.clone());
                 }
+                self.error(e);
                 Vec::new()
             }
         }
+    }
+
+    fn saved(&mut self, result: Result<PathBuf, String>) -> Vec<Effect> {
+        self.dirty = true;
+        match result {
+            Ok(path) => {
+                self.reset_to = self.preset.clone();
+                self.origin = PresetSource::File(path.clone()).label();
+                self.source = Some(PresetSource::File(path.clone()));
+                self.info(format!("saved {}", path.display()));
+            }
+            Err(e) => self.error(format!("save failed: {e}")),
+        }
+        Vec::new()
     }
 
     /// Back from the bifurcation view to the charts, cancelling a running sweep.
@@ -748,8 +725,7 @@ impl App {
     }
 
     fn key(&mut self, key: KeyEvent) -> Vec<Effect> {
-        let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
-        if ctrl && matches!(key.code, KeyCode::Char('c') | KeyCode::Char('q')) {
+        if keys::is_force_quit(&key) {
             self.quit = true;
             return Vec::new();
         }
@@ -764,313 +740,235 @@ impl App {
         if let Some(dialog) = self.dialog.take() {
             return self.dialog_key(dialog, key);
         }
-        let shift = key.modifiers.contains(KeyModifiers::SHIFT);
-        match key.code {
-            KeyCode::Esc if self.view == View::Bifurcation => self.close_bifurcation(),
-            KeyCode::Char('q') | KeyCode::Esc => {
-                self.quit = true;
-                Vec::new()
-            }
-            KeyCode::Up | KeyCode::Char('k') => {
-                self.focus = (self.focus + SLIDERS.len() - 1) % SLIDERS.len();
-                self.after_change(false)
-            }
-            KeyCode::Down | KeyCode::Char('j') | KeyCode::Tab => {
-                self.focus = (self.focus + 1) % SLIDERS.len();
-                self.after_change(false)
-            }
-            KeyCode::BackTab => {
-                self.focus = (self.focus + SLIDERS.len() - 1) % SLIDERS.len();
-                self.after_change(false)
-            }
-            KeyCode::Left | KeyCode::Char('h') => self.step(shift, false),
-            KeyCode::Right | KeyCode::Char('l') => self.step(shift, true),
-            KeyCode::Char('H') | KeyCode::PageDown => self.step(true, false),
-            KeyCode::Char('L') | KeyCode::PageUp => self.step(true, true),
-            KeyCode::Enter | KeyCode::Char('e') | KeyCode::Char('=') => {
-                let v = self.value(self.focus);
-                self.dialog = Some(Dialog::Edit {
-                    index: self.focus,
-                    buffer: if v.is_finite() {
-                        format!("{v}")
-                    } else {
-                        String::new()
-                    },
-                    error: None,
-                });
-                Vec::new()
-            }
-            KeyCode::Char('b') => match self.view {
-                View::Charts => {
-                    self.view = View::Bifurcation;
-                    if self.sweep_is_current() {
-                        Vec::new()
-                    } else {
-                        vec![self.start_sweep()]
-                    }
-                }
-                View::Bifurcation => self.close_bifurcation(),
-            },
-            KeyCode::Char('d') => {
-                self.sweep_dir = next_direction(self.sweep_dir);
-                let what = direction_label(self.sweep_dir);
-                match self.view {
-                    View::Bifurcation => {
-                        self.info(format!("sweep direction: {what}"));
-                        self.after_change(false)
-                    }
-                    View::Charts => {
-                        self.info(format!(
-                            "sweep direction: {what} (b opens the bifurcation view)"
-                        ));
-                        Vec::new()
-                    }
-                }
-            }
-            KeyCode::Char('s') => {
-                let name = if self.preset.name.is_empty()
-                    || builtin_names().contains(&self.preset.name.as_str())
-                {
-                    format!(
-                        "{}-mine",
-                        if self.preset.name.is_empty() {
-                            "preset"
-                        } else {
-                            &self.preset.name
-                        }
-                    )
-                } else {
-                    self.preset.name.clone()
-                };
-                self.dialog = Some(Dialog::Save {
-                    buffer: name,
-                    error: None,
-                });
-                Vec::new()
-            }
-            KeyCode::Char('o') => vec![Effect::ListPresets],
-            KeyCode::Char('r') => {
-                if self.preset == self.reset_to {
-                    self.info("already at the preset's values");
-                    return Vec::new();
-                }
-                self.preset = self.reset_to.clone();
-                self.info(format!("reset to {}", self.origin));
-                self.after_change(true)
-            }
-            KeyCode::Char('n') | KeyCode::Char('p') => {
-                let names = builtin_names();
-                let here = names.iter().position(|n| *n == self.origin);
-                let next = match (here, key.code == KeyCode::Char('n')) {
-                    (Some(i), true) => (i + 1) % names.len(),
-                    (Some(i), false) => (i + names.len() - 1) % names.len(),
-                    (None, true) => 0,
-                    (None, false) => names.len() - 1,
-                };
-                match Preset::builtin(names[next]) {
-                    Ok(p) => self.load(p, names[next].to_string()),
-                    Err(e) => {
-                        self.error(e.to_string());
-                        Vec::new()
-                    }
-                }
-            }
-            KeyCode::Char('m') => {
-                self.marker = (self.marker + 1) % MARKERS.len();
-                self.info(format!("markers: {}", MARKERS[self.marker].1));
-                Vec::new()
-            }
-            KeyCode::Char('v') => {
-                self.phase_plane = !self.phase_plane;
-                Vec::new()
-            }
-            KeyCode::Char('?') | KeyCode::F(1) => {
-                self.help = true;
-                Vec::new()
-            }
-            _ => {
+        match keys::action_for(&key) {
+            Some(action) => self.act(action),
+            None => {
                 self.dirty = false;
                 Vec::new()
             }
         }
     }
 
+    /// Perform one action of the key table.
+    fn act(&mut self, action: Action) -> Vec<Effect> {
+        let n = SLIDERS.len();
+        match action {
+            Action::Back if self.view == View::Bifurcation => self.close_bifurcation(),
+            Action::Back | Action::Quit | Action::ForceQuit => {
+                self.quit = true;
+                Vec::new()
+            }
+            Action::FocusPrev => {
+                self.focus = (self.focus + n - 1) % n;
+                self.after_change(false)
+            }
+            Action::FocusNext => {
+                self.focus = (self.focus + 1) % n;
+                self.after_change(false)
+            }
+            Action::Fine(up) => self.step(false, up),
+            Action::Coarse(up) => self.step(true, up),
+            Action::Edit => {
+                let v = self.value(self.focus);
+                self.dialog = Some(Dialog::Edit(EditDialog::new(self.focus, v)));
+                Vec::new()
+            }
+            Action::Bifurcation => self.toggle_bifurcation(),
+            Action::Direction => self.cycle_direction(),
+            Action::Save => {
+                self.dialog = Some(Dialog::Save(SaveDialog::new(self.save_name())));
+                Vec::new()
+            }
+            Action::Open => {
+                // Open at once: keys typed before the list arrives go to it.
+                self.dialog = Some(Dialog::Open(OpenDialog::loading()));
+                vec![Effect::ListPresets]
+            }
+            Action::Reset => self.reset(),
+            Action::NextPreset => self.next_builtin(true),
+            Action::PrevPreset => self.next_builtin(false),
+            Action::Markers => {
+                self.marker = (self.marker + 1) % MARKERS.len();
+                self.info(format!("markers: {}", MARKERS[self.marker].1));
+                Vec::new()
+            }
+            Action::PhasePlane => {
+                self.phase_plane = !self.phase_plane;
+                Vec::new()
+            }
+            Action::Help => {
+                self.help = true;
+                Vec::new()
+            }
+        }
+    }
+
+    fn toggle_bifurcation(&mut self) -> Vec<Effect> {
+        match self.view {
+            View::Charts => {
+                self.view = View::Bifurcation;
+                if self.sweep_is_current() {
+                    Vec::new()
+                } else {
+                    vec![self.start_sweep()]
+                }
+            }
+            View::Bifurcation => self.close_bifurcation(),
+        }
+    }
+
+    fn cycle_direction(&mut self) -> Vec<Effect> {
+        self.sweep_dir = next_direction(self.sweep_dir);
+        let what = direction_label(self.sweep_dir);
+        match self.view {
+            View::Bifurcation => {
+                self.info(format!("sweep direction: {what}"));
+                self.after_change(false)
+            }
+            View::Charts => {
+                self.info(format!(
+                    "sweep direction: {what} (b opens the bifurcation view)"
+                ));
+                Vec::new()
+            }
+        }
+    }
+
+    /// The name the save dialog proposes: a built-in's name gets "-mine".
+    fn save_name(&self) -> String {
+        let name = &self.preset.name;
+        if name.is_empty() {
+            "preset-mine".into()
+        } else if builtin_names().contains(&name.as_str()) {
+            format!("{name}-mine")
+        } else {
+            name.clone()
+        }
+    }
+
+    fn reset(&mut self) -> Vec<Effect> {
+        if self.preset == self.reset_to {
+            self.info("already at the preset's values");
+            return Vec::new();
+        }
+        self.preset = self.reset_to.clone();
+        self.info(format!("reset to {}", self.origin));
+        self.after_change(true)
+    }
+
+    fn next_builtin(&mut self, forward: bool) -> Vec<Effect> {
+        let names = builtin_names();
+        let here = names.iter().position(|n| *n == self.origin);
+        let next = match (here, forward) {
+            (Some(i), true) => (i + 1) % names.len(),
+            (Some(i), false) => (i + names.len() - 1) % names.len(),
+            (None, true) => 0,
+            (None, false) => names.len() - 1,
+        };
+        self.load_builtin(names[next])
+    }
+
+    fn load_builtin(&mut self, name: &str) -> Vec<Effect> {
+        match Preset::builtin(name) {
+            Ok(p) => self.load(p, PresetSource::Builtin(name.to_string())),
+            Err(e) => {
+                self.error(e.to_string());
+                Vec::new()
+            }
+        }
+    }
+
+    /// A key for the open dialog: each dialog decides, the app acts on the
+    /// outcome.
     fn dialog_key(&mut self, dialog: Dialog, key: KeyEvent) -> Vec<Effect> {
         match dialog {
-            Dialog::Edit {
-                index,
-                mut buffer,
-                error,
-            } => match key.code {
-                KeyCode::Esc => Vec::new(),
-                KeyCode::Enter => {
-                    let def = SLIDERS[index];
-                    let raw = buffer.trim();
-                    let allowed = key_spec(def.key).map(|s| s.allowed()).unwrap_or_default();
-                    let result = match parse_number(raw) {
-                        Some(v) if v.is_finite() => self
-                            .preset
-                            // The shortest round-tripping spelling: "05", ".5",
-                            // "5." and "0,5" are numbers too, even if not TOML.
-                            .set_f64(def.key, v)
-                            .map(|()| v)
-                            .map_err(|e| e.to_string()),
-                        Some(_) => Err(format!(
-                            "'{raw}' is not a finite number: {} expects {allowed}",
-                            def.key
-                        )),
-                        None if raw.is_empty() => {
-                            Err(format!("type a value: {} expects {allowed}", def.key))
-                        }
-                        None => Err(format!(
-                            "'{raw}' is not a number: {} expects {allowed}",
-                            def.key
-                        )),
-                    };
-                    match result {
-                        Ok(v) => {
-                            self.focus = index;
-                            self.info(format!("{} = {} {}", def.label, fmt_num(v), def.unit()));
-                            self.after_change(true)
-                        }
-                        Err(e) => {
-                            self.error(e.clone());
-                            self.dialog = Some(Dialog::Edit {
-                                index,
-                                buffer,
-                                error: Some(e),
-                            });
-                            Vec::new()
-                        }
-                    }
+            Dialog::Edit(mut d) => match d.key(&key) {
+                Outcome::Submit(v) => self.submit_value(d, v),
+                Outcome::Cancel => Vec::new(),
+                Outcome::Stay => {
+                    self.dialog = Some(Dialog::Edit(d));
+                    Vec::new()
                 }
-                code => {
-                    edit_buffer(&mut buffer, code, key.modifiers);
-                    self.dialog = Some(Dialog::Edit {
-                        index,
-                        buffer,
-                        error,
-                    });
+                Outcome::Refused(e) => {
+                    self.error(e);
+                    self.dialog = Some(Dialog::Edit(d));
                     Vec::new()
                 }
             },
-            Dialog::Save { mut buffer, error } => match key.code {
-                KeyCode::Esc => Vec::new(),
-                KeyCode::Enter => match validate_name(&buffer) {
-                    Ok(name) => {
-                        let mut preset = self.preset.clone();
-                        preset.name = name.clone();
-                        self.preset.name = name.clone();
-                        vec![Effect::Save {
-                            name,
-                            preset: Box::new(preset),
-                        }]
-                    }
-                    Err(e) => {
-                        self.dialog = Some(Dialog::Save {
-                            buffer,
-                            error: Some(e),
-                        });
-                        Vec::new()
-                    }
-                },
-                code => {
-                    edit_buffer(&mut buffer, code, key.modifiers);
-                    self.dialog = Some(Dialog::Save { buffer, error });
+            Dialog::Save(mut d) => match d.key(&key) {
+                Outcome::Submit(name) => {
+                    let mut preset = self.preset.clone();
+                    preset.name = name.clone();
+                    self.preset.name = name.clone();
+                    vec![Effect::Save {
+                        name,
+                        preset: Box::new(preset),
+                        template: self.source.clone(),
+                    }]
+                }
+                Outcome::Cancel => Vec::new(),
+                Outcome::Stay | Outcome::Refused(_) => {
+                    self.dialog = Some(Dialog::Save(d));
                     Vec::new()
                 }
             },
-            Dialog::Open {
-                entries,
-                mut selected,
-                error,
-            } => match key.code {
-                KeyCode::Esc | KeyCode::Char('q') => Vec::new(),
-                KeyCode::Enter => match entries.get(selected) {
-                    Some(PresetSource::Builtin(name)) => match Preset::builtin(name) {
-                        Ok(p) => self.load(p, name.clone()),
-                        Err(e) => {
-                            self.error(e.to_string());
-                            Vec::new()
-                        }
-                    },
-                    Some(source) => {
-                        let source = source.clone();
-                        // Keep the list open until the file is read: on error
-                        // the user can pick another one.
-                        self.dialog = Some(Dialog::Open {
-                            entries,
-                            selected,
-                            error,
-                        });
-                        vec![Effect::Load(source)]
-                    }
-                    None => Vec::new(),
-                },
-                code => {
-                    let before = selected;
-                    let n = entries.len().max(1);
-                    selected = match code {
-                        KeyCode::Up | KeyCode::Char('k') => (selected + n - 1) % n,
-                        KeyCode::Down | KeyCode::Char('j') | KeyCode::Tab => (selected + 1) % n,
-                        KeyCode::Home | KeyCode::Char('g') => 0,
-                        KeyCode::End | KeyCode::Char('G') => n - 1,
-                        _ => selected,
-                    };
-                    // The error belongs to the entry it came from.
-                    let error = if selected == before { error } else { None };
-                    self.dialog = Some(Dialog::Open {
-                        entries,
-                        selected,
-                        error,
-                    });
-                    Vec::new()
-                }
-            },
+            Dialog::Open(mut d) => {
+                let outcome = d.key(&key);
+                self.open_outcome(d, outcome)
+            }
         }
     }
-}
 
-/// A typed number: Rust's float syntax (so `1e-5`, `.5`, `5.`, `+2`), with a
-/// decimal comma accepted and `_` digit separators ignored.
-pub fn parse_number(raw: &str) -> Option<f64> {
-    let t: String = raw
-        .trim()
-        .chars()
-        .filter(|c| *c != '_')
-        .map(|c| if c == '−' { '-' } else { c })
-        .collect();
-    let t = if t.contains(',') && !t.contains('.') {
-        t.replacen(',', ".", 1)
-    } else {
-        t
-    };
-    // Rust also reads "inf", "nan" and "infinity"; those are not values.
-    if t.is_empty()
-        || t.chars()
-            .any(|c| c.is_alphabetic() && !matches!(c, 'e' | 'E'))
-    {
-        return None;
+    /// Set the typed value; a refusal (the schema's range) keeps the dialog.
+    fn submit_value(&mut self, mut d: EditDialog, v: f64) -> Vec<Effect> {
+        let def = SLIDERS[d.index];
+        match self.preset.set_f64(def.key, v) {
+            Ok(()) => {
+                self.focus = d.index;
+                self.info(format!("{} = {} {}", def.label, fmt_num(v), def.unit()));
+                self.after_change(true)
+            }
+            Err(e) => {
+                let e = e.to_string();
+                self.error(e.clone());
+                d.refuse(e);
+                self.dialog = Some(Dialog::Edit(d));
+                Vec::new()
+            }
+        }
     }
-    t.parse().ok()
-}
 
-/// Line editing of a text field: Backspace, Ctrl-U (clear), Ctrl-W (delete
-/// the last word); other Ctrl/Alt chords are ignored rather than typed.
-fn edit_buffer(buffer: &mut String, code: KeyCode, modifiers: KeyModifiers) {
-    let chord = modifiers.intersects(KeyModifiers::CONTROL | KeyModifiers::ALT);
-    match code {
-        KeyCode::Backspace => {
-            buffer.pop();
+    /// Act on what the open dialog made of a key (or of its pending keys).
+    fn open_outcome(&mut self, d: OpenDialog, outcome: Outcome<PresetSource>) -> Vec<Effect> {
+        match outcome {
+            Outcome::Submit(PresetSource::Builtin(name)) => self.load_builtin(&name),
+            Outcome::Submit(source) => {
+                // Keep the list open until the file is read: on error the
+                // user can pick another one.
+                self.dialog = Some(Dialog::Open(d));
+                vec![Effect::Load(source)]
+            }
+            Outcome::Cancel => Vec::new(),
+            Outcome::Stay | Outcome::Refused(_) => {
+                self.dialog = Some(Dialog::Open(d));
+                Vec::new()
+            }
         }
-        KeyCode::Char('u') if chord => buffer.clear(),
-        KeyCode::Char('w') if chord => {
-            let keep = buffer.trim_end().rfind(' ').map_or(0, |i| i + 1);
-            buffer.truncate(keep);
+    }
+
+    /// The list of presets arrived: give it to the open dialog, which applies
+    /// the keys typed meanwhile; keys typed after its Enter go to the screen.
+    fn preset_list(&mut self, entries: Vec<PresetSource>) -> Vec<Effect> {
+        let Some(Dialog::Open(mut d)) = self.dialog.take() else {
+            return Vec::new(); // closed before the list came
+        };
+        let (outcome, rest) = d.listed(entries, &self.origin);
+        let mut effects = self.open_outcome(d, outcome);
+        for k in rest {
+            effects.extend(self.key(k));
         }
-        KeyCode::Char(_) if chord => {}
-        KeyCode::Char(c) if buffer.chars().count() < 64 && !c.is_control() => buffer.push(c),
-        _ => {}
+        self.dirty = true;
+        effects
     }
 }
 
@@ -1097,6 +995,10 @@ pub fn same_except(a: &Preset, b: &Preset, key: &str) -> bool {
 mod tests {
     use super::*;
     use crate::tui::data::tests::fixed_response;
+    use crate::tui::dialog::edit_buffer;
+    use crate::tui::edit_dialog::parse_number;
+    use crate::tui::save_dialog::validate_name;
+    use crossterm::event::KeyModifiers;
 
     fn press(code: KeyCode) -> Msg {
         Msg::Key(KeyEvent::new(code, KeyModifiers::NONE))
@@ -1187,7 +1089,10 @@ mod tests {
         app.start();
         app.focus = 3; // damping ratio in [0, 2]
         app.update(press(KeyCode::Enter));
-        assert!(matches!(app.dialog, Some(Dialog::Edit { index: 3, .. })));
+        assert!(matches!(
+            app.dialog,
+            Some(Dialog::Edit(EditDialog { index: 3, .. }))
+        ));
         for _ in 0..10 {
             app.update(press(KeyCode::Backspace));
         }
@@ -1197,7 +1102,9 @@ mod tests {
         let fx = app.update(press(KeyCode::Enter));
         assert!(fx.is_empty());
         match &app.dialog {
-            Some(Dialog::Edit { error: Some(e), .. }) => assert!(e.contains("[0, 2]"), "{e}"),
+            Some(Dialog::Edit(EditDialog { error: Some(e), .. })) => {
+                assert!(e.contains("[0, 2]"), "{e}")
+            }
             other => panic!("{other:?}"),
         }
         assert_eq!(app.message.as_ref().unwrap().1, Level::Error);
@@ -1207,7 +1114,7 @@ mod tests {
         app.update(press(KeyCode::Char('x')));
         app.update(press(KeyCode::Enter));
         assert!(
-            matches!(&app.dialog, Some(Dialog::Edit { error: Some(e), .. }) if e.contains("not a number"))
+            matches!(&app.dialog, Some(Dialog::Edit(EditDialog { error: Some(e), .. })) if e.contains("not a number"))
         );
         // a good value closes the dialog and emits a job
         app.update(press(KeyCode::Backspace));
@@ -1367,7 +1274,7 @@ mod tests {
             }
             let fx = app.update(press(KeyCode::Enter));
             let refusal = match &app.dialog {
-                Some(Dialog::Edit { error: Some(e), .. }) => Some(e.clone()),
+                Some(Dialog::Edit(EditDialog { error: Some(e), .. })) => Some(e.clone()),
                 Some(other) => panic!("{other:?}"),
                 None => None,
             };
@@ -1425,7 +1332,7 @@ mod tests {
         let mut app = App::new(Preset::default());
         app.update(press(KeyCode::Char('s')));
         assert!(
-            matches!(&app.dialog, Some(Dialog::Save { buffer, .. }) if buffer == "default-mine")
+            matches!(&app.dialog, Some(Dialog::Save(SaveDialog { buffer, .. })) if buffer == "default-mine")
         );
         for _ in 0..20 {
             app.update(press(KeyCode::Backspace));
@@ -1436,7 +1343,7 @@ mod tests {
         assert!(app.update(press(KeyCode::Enter)).is_empty());
         assert!(matches!(
             &app.dialog,
-            Some(Dialog::Save { error: Some(_), .. })
+            Some(Dialog::Save(SaveDialog { error: Some(_), .. }))
         ));
         for _ in 0..20 {
             app.update(press(KeyCode::Backspace));
@@ -1446,7 +1353,7 @@ mod tests {
         }
         let fx = app.update(press(KeyCode::Enter));
         assert!(
-            matches!(&fx[..], [Effect::Save { name, preset }] if name == "lab-1" && preset.name == "lab-1")
+            matches!(&fx[..], [Effect::Save { name, preset, .. }] if name == "lab-1" && preset.name == "lab-1")
         );
         app.update(Msg::Saved(Ok("/x/presets/lab-1.toml".into())));
         assert_eq!(app.origin, "lab-1");
@@ -1475,7 +1382,7 @@ mod tests {
         ))));
         assert_eq!(app.message.as_ref().unwrap().1, Level::Error);
         assert!(
-            matches!(&app.dialog, Some(Dialog::Open { error: Some(e), .. }) if e.ends_with(": bad")),
+            matches!(&app.dialog, Some(Dialog::Open(OpenDialog { error: Some(e), .. })) if e.ends_with(": bad")),
             "list stays open after an error, with the whole error: {:?}",
             app.dialog
         );
@@ -1530,13 +1437,29 @@ mod tests {
     #[test]
     fn ctrl_chords_edit_the_value_instead_of_typing_letters() {
         let mut buffer = String::from("0.055 abc");
-        edit_buffer(&mut buffer, KeyCode::Char('w'), KeyModifiers::CONTROL);
+        edit_buffer(
+            &mut buffer,
+            &KeyEvent::new(KeyCode::Char('w'), KeyModifiers::CONTROL),
+            64,
+        );
         assert_eq!(buffer, "0.055 ");
-        edit_buffer(&mut buffer, KeyCode::Char('x'), KeyModifiers::ALT);
+        edit_buffer(
+            &mut buffer,
+            &KeyEvent::new(KeyCode::Char('x'), KeyModifiers::ALT),
+            64,
+        );
         assert_eq!(buffer, "0.055 ");
-        edit_buffer(&mut buffer, KeyCode::Char('u'), KeyModifiers::CONTROL);
+        edit_buffer(
+            &mut buffer,
+            &KeyEvent::new(KeyCode::Char('u'), KeyModifiers::CONTROL),
+            64,
+        );
         assert_eq!(buffer, "");
-        edit_buffer(&mut buffer, KeyCode::Char('7'), KeyModifiers::NONE);
+        edit_buffer(
+            &mut buffer,
+            &KeyEvent::new(KeyCode::Char('7'), KeyModifiers::NONE),
+            64,
+        );
         assert_eq!(buffer, "7");
     }
 }

@@ -15,7 +15,9 @@ use ratatui::widgets::{Axis, Chart, Dataset, GraphType, LineGauge, Widget};
 
 use super::app::{App, direction_label};
 use super::charts::{bounds, fit_items, fits, labels, note, panel};
-use super::data::{Kind, fmt_num};
+use gearscope::analysis::RegimeKind;
+
+use super::data::{REGIME_KINDS, fmt_num};
 use super::theme;
 
 /// The bifurcation panel of `app`.
@@ -45,7 +47,7 @@ pub fn down_marker(up: Marker) -> Marker {
 /// The colour of regime `k` on a branch: with both branches drawn, the up
 /// branch is bright and the down branch the normal, dimmer colour (a chart
 /// draws colours only, no modifiers).
-fn branch_color(k: Kind, up_of_two: bool) -> Color {
+fn branch_color(k: RegimeKind, up_of_two: bool) -> Color {
     if up_of_two {
         theme::kind_color_bright(k)
     } else {
@@ -110,24 +112,24 @@ impl Widget for BifurcationPanel<'_> {
             Line::styled(format!("sweep failed: {e}"), theme::ERROR).render(head, buf);
         } else {
             // Only the regimes that occur (all of them before the first sweep).
-            let present: Vec<Kind> = match &s.result {
-                Some(v) => Kind::ALL
+            let present: Vec<RegimeKind> = match &s.result {
+                Some(v) => REGIME_KINDS
                     .iter()
                     .enumerate()
                     .filter(|(i, _)| !v.up[*i].is_empty() || !v.down[*i].is_empty())
                     .map(|(_, k)| *k)
                     .collect(),
-                None => Kind::ALL.to_vec(),
+                None => REGIME_KINDS.to_vec(),
             };
             let kinds = |short: bool| {
                 let mut spans = Vec::new();
                 for k in &present {
                     let name = match (k, short) {
-                        (Kind::Periodic, true) => "per.",
-                        (Kind::QuasiPeriodic, true) => "q-p",
-                        (Kind::Chaotic, true) => "chaos",
-                        (Kind::Unresolved, true) => "unres.",
-                        (Kind::QuasiPeriodic, false) => "quasi",
+                        (RegimeKind::Periodic, true) => "per.",
+                        (RegimeKind::QuasiPeriodic, true) => "q-p",
+                        (RegimeKind::Chaotic, true) => "chaos",
+                        (RegimeKind::Unresolved, true) => "unres.",
+                        (RegimeKind::QuasiPeriodic, false) => "quasi",
                         (k, false) => k.as_str(),
                     };
                     if !spans.is_empty() {
@@ -139,9 +141,12 @@ impl Widget for BifurcationPanel<'_> {
                 spans
             };
             let branches = vec![
-                Span::styled(glyph(up_marker), Style::new().fg(Color::White)),
+                Span::styled(glyph(up_marker), Style::new().fg(theme::UP_BRANCH)),
                 Span::styled(" up ", theme::DIM),
-                Span::styled(glyph(down_marker(up_marker)), Style::new().fg(Color::Gray)),
+                Span::styled(
+                    glyph(down_marker(up_marker)),
+                    Style::new().fg(theme::DOWN_BRANCH),
+                ),
                 Span::styled(" down", theme::DIM),
             ];
             let width = |v: &[Span]| v.iter().map(|s| s.width()).sum::<usize>();
@@ -200,7 +205,7 @@ impl Widget for BifurcationPanel<'_> {
         let branches = [(&view.down, false, down), (&view.up, both, up_marker)];
         let mut sets: Vec<Dataset> = Vec::new();
         for (by_kind, bright, marker) in branches {
-            for (k, pts) in Kind::ALL.iter().zip(by_kind.iter()) {
+            for (k, pts) in REGIME_KINDS.iter().zip(by_kind.iter()) {
                 if !pts.is_empty() {
                     sets.push(
                         Dataset::default()
@@ -217,7 +222,7 @@ impl Widget for BifurcationPanel<'_> {
                 Dataset::default()
                     .graph_type(GraphType::Line)
                     .marker(up_marker)
-                    .style(Style::new().fg(Color::Yellow))
+                    .style(Style::new().fg(theme::NOW))
                     .data(&marker_line),
             );
         }

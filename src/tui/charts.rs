@@ -3,7 +3,7 @@
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
-use ratatui::style::{Color, Style};
+use ratatui::style::Style;
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Paragraph, Widget};
@@ -168,7 +168,7 @@ impl Widget for TracePanel<'_> {
                 Dataset::default()
                     .graph_type(GraphType::Line)
                     .marker(self.marker)
-                    .style(Style::new().fg(Color::DarkGray))
+                    .style(Style::new().fg(theme::CLEARANCE))
                     .data(l),
             );
         }
@@ -176,7 +176,7 @@ impl Widget for TracePanel<'_> {
             Dataset::default()
                 .graph_type(GraphType::Line)
                 .marker(self.marker)
-                .style(Style::new().fg(Color::Yellow))
+                .style(Style::new().fg(theme::TRACE))
                 .data(&r.trace),
         );
         render_chart(sets, block, xb, yb, area, buf);
@@ -223,7 +223,7 @@ impl Widget for PoincarePanel<'_> {
                 Dataset::default()
                     .graph_type(GraphType::Line)
                     .marker(self.marker)
-                    .style(Style::new().fg(Color::Blue))
+                    .style(Style::new().fg(theme::PHASE))
                     .data(&r.phase),
             );
         }
@@ -282,7 +282,7 @@ impl Widget for SpectrumPanel<'_> {
             Dataset::default()
                 .graph_type(GraphType::Line)
                 .marker(self.marker)
-                .style(Style::new().fg(Color::Magenta))
+                .style(Style::new().fg(theme::SPECTRUM))
                 .data(&stems),
         ])
         .block(block)

@@ -1,6 +1,6 @@
-//! What the panels draw: plain, chart-ready copies of a simulation and a
-//! sweep, so that the view (and its tests) do not depend on the library's
-//! internal types.
+//! What the panels draw: chart-ready copies of a simulation and a sweep
+//! (thinned, finite points); the regime verdict is the core's own
+//! [`Regime`], shown as computed.
 
 use gearscope::analysis::{ImpactClass, Regime, RegimeKind};
 use gearscope::bifurcation::{Direction, Sweep};
@@ -8,116 +8,37 @@ use gearscope::model::DimensionlessParams;
 use gearscope::physical::{Model, hertz_name};
 use gearscope::simulate::Simulation;
 
-/// Regime kind, for colours and the badge.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    /// Period-p.
-    Periodic,
-    /// No period, λ1 ≈ 0.
-    QuasiPeriodic,
-    /// λ1 > 0 and K ≈ 1.
-    Chaotic,
-    /// None of the above.
-    Unresolved,
-}
+/// The regime kinds in legend order (the bifurcation view keeps one point
+/// list per kind, indexed by [`kind_index`]).
+pub const REGIME_KINDS: [RegimeKind; 4] = [
+    RegimeKind::Periodic,
+    RegimeKind::QuasiPeriodic,
+    RegimeKind::Chaotic,
+    RegimeKind::Unresolved,
+];
 
-impl Kind {
-    /// All kinds, in legend order.
-    pub const ALL: [Kind; 4] = [
-        Kind::Periodic,
-        Kind::QuasiPeriodic,
-        Kind::Chaotic,
-        Kind::Unresolved,
-    ];
-
-    /// Lower-case name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Kind::Periodic => "periodic",
-            Kind::QuasiPeriodic => "quasi-periodic",
-            Kind::Chaotic => "chaotic",
-            Kind::Unresolved => "unresolved",
-        }
-    }
-
-    fn from_lib(k: RegimeKind) -> Kind {
-        match k {
-            RegimeKind::Periodic => Kind::Periodic,
-            RegimeKind::QuasiPeriodic => Kind::QuasiPeriodic,
-            RegimeKind::Chaotic => Kind::Chaotic,
-            _ => Kind::Unresolved,
-        }
+/// The position of `k` in [`REGIME_KINDS`].
+pub fn kind_index(k: RegimeKind) -> usize {
+    match k {
+        RegimeKind::Periodic => 0,
+        RegimeKind::QuasiPeriodic => 1,
+        RegimeKind::Chaotic => 2,
+        RegimeKind::Unresolved => 3,
     }
 }
 
-/// Impact class.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Impact {
-    /// Teeth stay in contact.
-    None,
-    /// Separation, never back-side contact.
-    SingleSided,
-    /// Back-side impacts.
-    DoubleSided,
-}
-
-impl Impact {
-    /// Short name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Impact::None => "no impact",
-            Impact::SingleSided => "single-sided",
-            Impact::DoubleSided => "double-sided",
-        }
+/// The impact class as the regime panel words it.
+pub fn impact_label(i: ImpactClass) -> &'static str {
+    match i {
+        ImpactClass::None => "no impact",
+        ImpactClass::SingleSided => "single-sided",
+        ImpactClass::DoubleSided => "double-sided",
     }
 }
 
-/// The regime label with its evidence.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RegimeView {
-    /// Label.
-    pub kind: Kind,
-    /// Period p of the Poincaré points, if any.
-    pub period: Option<usize>,
-    /// Largest Lyapunov exponent λ1.
-    pub lyapunov: Option<f64>,
-    /// λ1 + λ2 (check: −2ζc).
-    pub lyapunov_sum: Option<f64>,
-    /// 0–1 test K.
-    pub zero_one_k: Option<f64>,
-    /// Impact class.
-    pub impact: Impact,
-    /// Fraction of the time inside the dead zone.
-    pub dead_zone_fraction: f64,
-    /// Why this label.
-    pub reason: String,
-}
-
-impl RegimeView {
-    /// The badge text: "PERIOD-2", "QUASI-PERIODIC", "CHAOTIC", …
-    pub fn badge(&self) -> String {
-        match (self.kind, self.period) {
-            (Kind::Periodic, Some(p)) => format!("PERIOD-{p}"),
-            (k, _) => k.as_str().to_uppercase(),
-        }
-    }
-
-    fn from_lib(r: &Regime) -> Self {
-        RegimeView {
-            kind: Kind::from_lib(r.kind),
-            period: r.period,
-            lyapunov: r.lyapunov,
-            lyapunov_sum: r.lyapunov_sum,
-            zero_one_k: r.zero_one_k,
-            impact: match r.impact {
-                ImpactClass::None => Impact::None,
-                ImpactClass::SingleSided => Impact::SingleSided,
-                _ => Impact::DoubleSided,
-            },
-            dead_zone_fraction: r.dead_zone_fraction,
-            reason: r.reason.clone(),
-        }
-    }
+/// The badge text: "PERIOD-2", "QUASI-PERIODIC", "CHAOTIC", …
+pub fn badge(r: &Regime) -> String {
+    r.label().to_uppercase()
 }
 
 /// The mesh stiffness and the physical quantities behind the equation.
@@ -177,8 +98,8 @@ pub struct Response {
     pub params: DimensionlessParams,
     /// Stiffness and physical quantities, when known.
     pub physics: Option<Physics>,
-    /// Regime and evidence.
-    pub regime: RegimeView,
+    /// Regime and evidence (the core's verdict, as computed).
+    pub regime: Regime,
     /// (τ in mesh periods from the trace start, x).
     pub trace: Vec<(f64, f64)>,
     /// (x, x′) along the trace.
@@ -269,7 +190,7 @@ impl Response {
         Response {
             params: sim.params,
             physics,
-            regime: RegimeView::from_lib(&sim.regime),
+            regime: sim.regime.clone(),
             trace,
             phase,
             poincare,
@@ -291,7 +212,7 @@ pub struct SweepView {
     /// The direction(s) swept.
     pub direction: Direction,
     /// (value, Poincaré x) points of the upward sweep, one list per
-    /// [`Kind::ALL`] entry.
+    /// [`REGIME_KINDS`] entry.
     pub up: [Vec<(f64, f64)>; 4],
     /// The same for the downward sweep.
     pub down: [Vec<(f64, f64)>; 4],
@@ -306,8 +227,7 @@ impl SweepView {
         let mut down: [Vec<(f64, f64)>; 4] = Default::default();
         let (mut n_up, mut n_down) = (0, 0);
         for p in &s.points {
-            let k = Kind::from_lib(p.regime.kind);
-            let i = Kind::ALL.iter().position(|x| *x == k).unwrap_or(3);
+            let i = kind_index(p.regime.kind);
             let branch = if p.direction == Direction::Down {
                 n_down += 1;
                 &mut down
@@ -413,13 +333,13 @@ pub(crate) mod tests {
         Response {
             params,
             physics: Some(fixed_physics()),
-            regime: RegimeView {
-                kind: Kind::Periodic,
+            regime: Regime {
+                kind: RegimeKind::Periodic,
                 period: Some(1),
                 lyapunov: Some(-0.1225),
                 lyapunov_sum: Some(-0.2449),
                 zero_one_k: Some(0.012),
-                impact: Impact::None,
+                impact: ImpactClass::None,
                 dead_zone_fraction: 0.0,
                 reason: "Poincaré points repeat with period 1 and λ1 < 0".into(),
             },

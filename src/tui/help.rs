@@ -1,32 +1,12 @@
-//! The help overlay: the table of keys.
+//! The help overlay, generated from the key table ([`super::keys::KEYS`]).
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Widget};
 
+use super::keys::KEYS;
 use super::theme;
-
-/// (keys, what they do) — also the README's key table.
-pub const KEYS: &[(&str, &str)] = &[
-    ("↑ ↓  k j  Tab", "focus a parameter"),
-    ("← →  h l", "fine step"),
-    ("⇧← ⇧→  H L  PgUp PgDn", "coarse step"),
-    ("Enter  e  =", "type a value exactly"),
-    ("b", "bifurcation view of the focused parameter"),
-    ("d", "sweep direction: up → down → both (hysteresis)"),
-    ("v", "phase plane under the Poincaré points"),
-    ("m", "cycle chart markers (half-block/dot/block/braille)"),
-    ("s", "save the preset (asks for a name)"),
-    ("o", "open a built-in or saved preset"),
-    ("n  p", "next / previous built-in preset"),
-    ("r", "reset to the opened preset"),
-    ("?  F1", "this help"),
-    (
-        "q  Esc  Ctrl-C",
-        "quit (Esc closes a dialog or the sweep first)",
-    ),
-];
 
 /// The help overlay.
 pub struct Help;
@@ -53,10 +33,12 @@ impl Widget for Help {
             .title_bottom(Line::styled(" any key closes ", theme::DIM).right_aligned());
         let mut lines: Vec<Line> = KEYS
             .iter()
-            .map(|(k, what)| {
+            .map(|row| {
+                let keys = row.keys_text("  ");
+                let pad = 24usize.saturating_sub(Span::raw(keys.as_str()).width());
                 Line::from(vec![
-                    Span::styled(format!("{k:<22}"), theme::KEY),
-                    Span::raw(*what),
+                    Span::styled(keys + &" ".repeat(pad), theme::KEY),
+                    Span::raw(row.help),
                 ])
             })
             .collect();

@@ -2,62 +2,97 @@
 //!
 //! Model / update / view: [`app::App`] is plain data changed only by
 //! [`app::App::update`], which returns [`app::Effect`]s; the panels render
-//! `&App` (one file each). This module is the runtime:
+//! `&App` (one file each); the keys are one table ([`keys::KEYS`]). This
+//! module is the event loop:
 //!
 //! - One inbox (`mpsc`) for the UI thread: key and resize events from a small
-//!   input thread, progress and results from two latest-wins
-//!   [`worker::Worker`]s (the live response and the bifurcation sweep).
+//!   input thread, signals ([`signals`]), progress and results from two
+//!   latest-wins workers ([`runtime::Runtime`]: the live response and the
+//!   bifurcation sweep).
 //! - The UI thread blocks on the inbox; after each message it drains whatever
 //!   else is queued (coalescing key repeats), performs the effects — only the
 //!   newest simulation and sweep are submitted — and redraws once, only if
 //!   something changed. Nothing is drawn while nothing happens.
-//! - The terminal is restored on quit, on error (the `Result` path) and on a
-//!   panic of the UI thread (the panic hook).
+//! - [`event_loop`] is generic over the ratatui backend and the effect
+//!   performer: tests drive a whole run with injected messages on a
+//!   `TestBackend` and snapshot the screens.
+//! - The terminal is restored on quit, on error (the `Result` path), on a
+//!   panic of the UI thread (the panic hook) and on SIGTERM, SIGINT, SIGHUP
+//!   and SIGQUIT (exit code 128 + the signal's number).
 //!
 //! Environment: `GEARSCOPE_CONFIG_DIR` replaces `<config dir>/gearscope` (saved
 //! presets live in its `presets/` folder); `GEARSCOPE_TUI_TIMING=FILE` appends
-//! one line per redrawn result: the time from the key press to the redraw.
+//! one line per redrawn result: the time from the key press to the redraw;
+//! `GEARSCOPE_TUI_TEST_PANIC=1` panics the UI thread after the first draw
+//! (for the test that the terminal is restored on a panic).
 
 mod app;
 mod bifurcation;
 mod charts;
 mod data;
-mod dialog;
+pub(crate) mod dialog;
+mod edit_dialog;
 mod help;
+mod keys;
+mod open_dialog;
 mod physics;
 mod regime;
+mod runtime;
+mod save;
+mod save_dialog;
+mod signals;
 mod sliders;
 mod status;
 mod theme;
 mod ui;
 mod worker;
 
+#[cfg(test)]
+mod run_tests;
+
 use std::io::Write;
-use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc::{self, Sender};
+use std::sync::atomic::Ordering;
+use std::sync::mpsc::{self, Receiver, Sender};
 use std::time::Instant;
 
 use anyhow::Context;
 use crossterm::event::{self, Event, KeyEventKind};
-use gearscope::bifurcation::{Direction, SweepSpec, sweep};
-use gearscope::physical::Model;
-use gearscope::preset::{Preset, builtin_names};
-use gearscope::simulate::{Control, SimulationSettings, simulate};
+use gearscope::preset::Preset;
+use ratatui::Terminal;
+use ratatui::backend::Backend;
 
-use app::{App, Effect, Msg, PresetSource};
-use data::{Physics, Response, SweepView};
-use worker::Worker;
+use app::{App, Effect, Msg};
+pub use runtime::presets_dir;
 
-/// Open the explorer on `preset`; returns when the user quits.
+/// Open the explorer on `preset`; returns when the user quits. On a signal
+/// the process exits here, with 128 + the signal's number.
 pub fn run(preset: Preset) -> anyhow::Result<()> {
     let mut terminal = ratatui::try_init().context("cannot open the terminal")?;
     install_panic_hook();
-    let result = event_loop(&mut terminal, preset);
+    let (tx, rx) = mpsc::channel::<Msg>();
+    let signal = signals::forward(tx.clone());
+    spawn_input_thread(tx.clone());
+    let mut runtime = runtime::Runtime::new(tx, presets_dir());
+    let options = LoopOptions {
+        timing: Timing::from_env(),
+        panic_after_first_draw: std::env::var_os("GEARSCOPE_TUI_TEST_PANIC").is_some(),
+    };
+    let mut rx = rx;
+    let result = event_loop(&mut terminal, App::new(preset), &mut rx, options, |e| {
+        runtime.perform(e)
+    });
+    restore_terminal();
+    let signo = signal.as_ref().map_or(0, |s| s.load(Ordering::SeqCst));
+    if signo != 0 {
+        std::process::exit(signals::exit_code(signo));
+    }
+    result.map(|_| ())
+}
+
+/// Raw mode off, alternate screen left, cursor shown.
+pub(crate) fn restore_terminal() {
     ratatui::restore();
     let _ = crossterm::execute!(std::io::stdout(), crossterm::cursor::Show);
-    result
 }
 
 /// ratatui's hook restores the terminal; only do that for a panic of the UI
@@ -71,168 +106,6 @@ fn install_panic_hook() {
         }
         restore_and_report(info);
     }));
-}
-
-/// `<config dir>/gearscope/presets`, or `$GEARSCOPE_CONFIG_DIR/presets`.
-pub fn presets_dir() -> Option<PathBuf> {
-    let base = match std::env::var_os("GEARSCOPE_CONFIG_DIR") {
-        Some(d) if !d.is_empty() => PathBuf::from(d),
-        _ => dirs::config_dir()?.join("gearscope"),
-    };
-    Some(base.join("presets"))
-}
-
-/// Built-in presets, then the saved `*.toml` files by name.
-fn list_presets() -> Vec<PresetSource> {
-    let mut out: Vec<PresetSource> = builtin_names()
-        .into_iter()
-        .map(|n| PresetSource::Builtin(n.to_string()))
-        .collect();
-    if let Some(dir) = presets_dir()
-        && let Ok(rd) = std::fs::read_dir(&dir)
-    {
-        let mut files: Vec<PathBuf> = rd
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
-            .collect();
-        files.sort();
-        out.extend(files.into_iter().map(PresetSource::File));
-    }
-    out
-}
-
-fn panic_text(p: Box<dyn std::any::Any + Send>) -> String {
-    let what = p
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| p.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown".into());
-    format!("internal error (panic): {what}")
-}
-
-/// Simulate `preset`; `Ok(None)` when cancelled.
-fn compute_response(
-    preset: &Preset,
-    cancel: &AtomicBool,
-    progress: &(dyn Fn(f64) + Sync),
-) -> Result<Option<Response>, String> {
-    let model = Model::from_preset(preset).map_err(|e| e.to_string())?;
-    let settings = SimulationSettings::from_preset(preset);
-    let control = Control {
-        cancel: Some(cancel),
-        progress: Some(progress),
-    };
-    let physics = Physics::from_model(&model);
-    match simulate(&model.params, &settings, &control) {
-        Ok(sim) => Ok(Some(Response::from_simulation(&sim, Some(physics)))),
-        Err(e) if e.is_cancelled() => Ok(None),
-        Err(e) => Err(e.to_string()),
-    }
-}
-
-/// Longest transient and recording of one sweep point (keeps a sweep to seconds).
-const SWEEP_TRANSIENT: i64 = 200;
-const SWEEP_RECORDED: i64 = 128;
-
-struct SweepJob {
-    preset: Preset,
-    key: String,
-    from: f64,
-    to: f64,
-    steps: usize,
-    direction: Direction,
-}
-
-fn compute_sweep(
-    job: &SweepJob,
-    cancel: &AtomicBool,
-    progress: &(dyn Fn(f64) + Sync),
-) -> Result<Option<SweepView>, String> {
-    let mut preset = job.preset.clone();
-    preset.solver.transient_periods = preset.solver.transient_periods.min(SWEEP_TRANSIENT);
-    preset.solver.recorded_periods = preset.solver.recorded_periods.min(SWEEP_RECORDED);
-    let spec = SweepSpec {
-        key: job.key.clone(),
-        from: job.from,
-        to: job.to,
-        steps: job.steps,
-        direction: job.direction,
-        parallel: true,
-    };
-    let control = Control {
-        cancel: Some(cancel),
-        progress: Some(progress),
-    };
-    match sweep(&preset, &spec, &control) {
-        Ok(s) => Ok(Some(SweepView::from_sweep(
-            &s,
-            job.from,
-            job.to,
-            job.direction,
-        ))),
-        Err(e) if e.is_cancelled() => Ok(None),
-        Err(e) => Err(e.to_string()),
-    }
-}
-
-/// A progress callback that posts at most ~50 messages per job.
-fn progress_poster(tx: Sender<Msg>, make: impl Fn(f64) -> Msg + Sync) -> impl Fn(f64) + Sync {
-    let last = AtomicUsize::new(usize::MAX);
-    let tx = std::sync::Mutex::new(tx);
-    move |f: f64| {
-        let step = (f.clamp(0.0, 1.0) * 50.0) as usize;
-        if last.swap(step, Ordering::Relaxed) != step
-            && let Ok(tx) = tx.lock()
-        {
-            let _ = tx.send(make(f));
-        }
-    }
-}
-
-fn spawn_sim_worker(tx: Sender<Msg>) -> Worker<Box<Preset>> {
-    Worker::spawn("gearscope-sim", move |gen_, preset: Box<Preset>, cancel| {
-        let start = Instant::now();
-        let progress = progress_poster(tx.clone(), move |fraction| Msg::SimProgress {
-            gen_,
-            fraction,
-        });
-        let out = catch_unwind(AssertUnwindSafe(|| {
-            compute_response(&preset, cancel, &progress)
-        }))
-        .unwrap_or_else(|p| Err(panic_text(p)));
-        let result = match out {
-            Ok(Some(r)) => Ok(Box::new(r)),
-            Ok(None) => return, // cancelled: a newer job is on its way
-            Err(e) => Err(e),
-        };
-        let _ = tx.send(Msg::SimDone {
-            gen_,
-            result,
-            elapsed_ms: start.elapsed().as_millis(),
-        });
-    })
-}
-
-fn spawn_sweep_worker(tx: Sender<Msg>) -> Worker<SweepJob> {
-    Worker::spawn("gearscope-sweep", move |gen_, job: SweepJob, cancel| {
-        let start = Instant::now();
-        let progress = progress_poster(tx.clone(), move |fraction| Msg::SweepProgress {
-            gen_,
-            fraction,
-        });
-        let out = catch_unwind(AssertUnwindSafe(|| compute_sweep(&job, cancel, &progress)))
-            .unwrap_or_else(|p| Err(panic_text(p)));
-        let result = match out {
-            Ok(Some(r)) => Ok(Box::new(r)),
-            Ok(None) => return,
-            Err(e) => Err(e),
-        };
-        let _ = tx.send(Msg::SweepDone {
-            gen_,
-            result,
-            elapsed_ms: start.elapsed().as_millis(),
-        });
-    })
 }
 
 fn spawn_input_thread(tx: Sender<Msg>) {
@@ -274,6 +147,7 @@ fn coalesce(effects: Vec<Effect>) -> Vec<Effect> {
 }
 
 /// Appends key-to-redraw timings to `$GEARSCOPE_TUI_TIMING`.
+#[derive(Default)]
 struct Timing {
     file: Option<std::fs::File>,
     pending: Option<(u64, Instant)>,
@@ -311,93 +185,75 @@ impl Timing {
     }
 }
 
-fn event_loop(terminal: &mut ratatui::DefaultTerminal, preset: Preset) -> anyhow::Result<()> {
-    let (tx, rx) = mpsc::channel::<Msg>();
-    spawn_input_thread(tx.clone());
-    let sim = spawn_sim_worker(tx.clone());
-    let sweeper = spawn_sweep_worker(tx.clone());
-    let mut timing = Timing::from_env();
-    let mut app = App::new(preset);
+/// Where the event loop's messages come from.
+pub(crate) trait Inbox {
+    /// The next message, waiting for it; `None` when no more will come.
+    fn next(&mut self) -> Option<Msg>;
+    /// A message already queued, without waiting.
+    fn try_next(&mut self) -> Option<Msg>;
+}
+
+impl Inbox for Receiver<Msg> {
+    fn next(&mut self) -> Option<Msg> {
+        self.recv().ok()
+    }
+    fn try_next(&mut self) -> Option<Msg> {
+        self.try_recv().ok()
+    }
+}
+
+/// What the event loop does besides drawing.
+#[derive(Default)]
+struct LoopOptions {
+    timing: Timing,
+    panic_after_first_draw: bool,
+}
+
+/// Run `app` on `terminal` until it quits: messages from `inbox`, effects
+/// to `perform`. Returns the app as it ended (for tests and the exit code).
+fn event_loop<B: Backend>(
+    terminal: &mut Terminal<B>,
+    mut app: App,
+    inbox: &mut impl Inbox,
+    mut options: LoopOptions,
+    mut perform: impl FnMut(Effect),
+) -> anyhow::Result<App>
+where
+    B::Error: Send + Sync + 'static,
+{
     let mut effects = app.start();
     let mut key_at = Instant::now();
     loop {
         for effect in coalesce(std::mem::take(&mut effects)) {
-            match effect {
-                Effect::Simulate { gen_, preset } => {
-                    if timing.file.is_some() {
-                        timing.pending = Some((gen_, key_at));
-                    }
-                    sim.submit(gen_, preset);
-                }
-                Effect::Sweep {
-                    gen_,
-                    preset,
-                    key,
-                    from,
-                    to,
-                    steps,
-                    direction,
-                } => sweeper.submit(
-                    gen_,
-                    SweepJob {
-                        preset: *preset,
-                        key,
-                        from,
-                        to,
-                        steps,
-                        direction,
-                    },
-                ),
-                Effect::CancelSweep => sweeper.cancel(),
-                Effect::ListPresets => {
-                    let _ = tx.send(Msg::PresetList(list_presets()));
-                }
-                Effect::Load(source) => {
-                    let label = source.label();
-                    let result = match &source {
-                        PresetSource::Builtin(n) => Preset::builtin(n),
-                        PresetSource::File(p) => Preset::from_file(p),
-                    };
-                    let result = result.map(|p| (p, label)).map_err(|e| e.to_string());
-                    let _ = tx.send(Msg::Loaded(Box::new(result)));
-                }
-                Effect::Save { name, preset } => {
-                    let result = match presets_dir() {
-                        Some(dir) => {
-                            let path = dir.join(format!("{name}.toml"));
-                            preset.save(&path).map(|()| path).map_err(|e| e.to_string())
-                        }
-                        None => Err(
-                            "no configuration directory on this system; set GEARSCOPE_CONFIG_DIR"
-                                .into(),
-                        ),
-                    };
-                    let _ = tx.send(Msg::Saved(result));
-                }
+            if let Effect::Simulate { gen_, .. } = &effect
+                && options.timing.file.is_some()
+            {
+                options.timing.pending = Some((*gen_, key_at));
             }
+            perform(effect);
         }
         if app.quit {
-            return Ok(());
+            return Ok(app);
         }
         if app.dirty {
             terminal.draw(|f| f.render_widget(&app, f.area()))?;
             app.dirty = false;
-            timing.drawn(&app);
+            options.timing.drawn(&app);
+            if options.panic_after_first_draw {
+                panic!("GEARSCOPE_TUI_TEST_PANIC: a panic on the UI thread");
+            }
         }
         // Block until something happens, then take everything already queued.
-        let msg = rx.recv().context("the event channel closed")?;
-        if matches!(msg, Msg::Key(_)) {
-            key_at = Instant::now();
-        }
-        effects.extend(app.update(msg));
-        while let Ok(msg) = rx.try_recv() {
+        let Some(first) = inbox.next() else {
+            return Ok(app); // no sender left: nothing more can happen
+        };
+        let mut next = Some(first);
+        while let Some(msg) = next {
             if matches!(msg, Msg::Key(_)) {
                 key_at = Instant::now();
             }
             effects.extend(app.update(msg));
-            if app.quit {
-                break;
-            }
+            next = if app.quit { None } else { inbox.try_next() };
         }
     }
 }
@@ -421,32 +277,5 @@ mod tests {
             sim(3),
         ]);
         assert_eq!(out, vec![Effect::ListPresets, Effect::CancelSweep, sim(3)]);
-    }
-
-    #[test]
-    fn presets_dir_honours_the_override() {
-        // Only this test touches the variable.
-        unsafe { std::env::set_var("GEARSCOPE_CONFIG_DIR", "/tmp/gs-test-config") };
-        assert_eq!(
-            presets_dir().unwrap(),
-            PathBuf::from("/tmp/gs-test-config/presets")
-        );
-        let list = list_presets();
-        assert!(list.contains(&PresetSource::Builtin("default".into())));
-        unsafe { std::env::remove_var("GEARSCOPE_CONFIG_DIR") };
-    }
-
-    #[test]
-    fn the_default_preset_computes_a_response() {
-        let cancel = AtomicBool::new(false);
-        let r = compute_response(&Preset::default(), &cancel, &|_| {})
-            .unwrap()
-            .unwrap();
-        assert!(!r.trace.is_empty() && !r.poincare.is_empty() && !r.spectrum.is_empty());
-        cancel.store(true, Ordering::Relaxed);
-        assert_eq!(
-            compute_response(&Preset::default(), &cancel, &|_| {}),
-            Ok(None)
-        );
     }
 }

@@ -3,12 +3,12 @@
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
-use ratatui::style::{Color, Modifier, Style};
+use ratatui::style::{Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
 use super::app::App;
-use super::data::{fmt_num, fmt_opt};
+use super::data::{badge, fmt_num, fmt_opt, impact_label};
 use super::theme;
 
 /// The regime panel of `app`.
@@ -44,11 +44,11 @@ impl Widget for RegimePanel<'_> {
         };
         let g = &r.regime;
         let stale = app.sim.running || app.sim.error.is_some();
-        let badge = Style::new()
-            .fg(Color::Black)
+        let badge_style = Style::new()
+            .fg(theme::BADGE_TEXT)
             .bg(theme::kind_color(g.kind))
             .add_modifier(Modifier::BOLD);
-        let mut badge_line = vec![Span::styled(format!(" {} ", g.badge()), badge)];
+        let mut badge_line = vec![Span::styled(format!(" {} ", badge(g)), badge_style)];
         if stale {
             badge_line.push(Span::styled(" (updating)", theme::DIM));
         }
@@ -79,7 +79,7 @@ impl Widget for RegimePanel<'_> {
             ));
             lines.push(Line::from(vec![
                 Span::styled("impact ", theme::DIM),
-                Span::styled(g.impact.as_str(), theme::VALUE),
+                Span::styled(impact_label(g.impact), theme::VALUE),
                 Span::styled(
                     format!(" · gap {:.0}%", 100.0 * g.dead_zone_fraction),
                     theme::DIM,
@@ -102,7 +102,7 @@ impl Widget for RegimePanel<'_> {
                 .concat(),
             ));
             let mut impact = vec![
-                Span::styled(g.impact.as_str(), theme::VALUE),
+                Span::styled(impact_label(g.impact), theme::VALUE),
                 Span::styled(
                     format!(" · gap {:.0}%", 100.0 * g.dead_zone_fraction),
                     theme::DIM,

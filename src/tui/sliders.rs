@@ -41,9 +41,9 @@ fn bar(def: &SliderDef, v: f64, width: usize, focused: bool) -> Vec<Span<'static
     };
     let pos = ((frac.clamp(0.0, 1.0)) * (inner - 1) as f64).round() as usize;
     let (fill, knob) = if focused {
-        (Style::new().fg(ratatui::style::Color::Yellow), theme::FOCUS)
+        (Style::new().fg(theme::BAR_FOCUSED), theme::FOCUS)
     } else {
-        (Style::new().fg(ratatui::style::Color::Blue), theme::VALUE)
+        (Style::new().fg(theme::BAR), theme::VALUE)
     };
     let outside = !(lo..=hi).contains(&v);
     vec![

@@ -1,9 +1,10 @@
 //! The 16-colour palette: named ANSI colours only, so the explorer looks the
-//! same on any terminal and over SSH.
+//! same on any terminal and over SSH. Every colour the explorer draws is
+//! named here (a test greps the other explorer files for `Color::`).
 
 use ratatui::style::{Color, Modifier, Style};
 
-use super::data::Kind;
+use gearscope::analysis::RegimeKind;
 
 /// Panel borders.
 pub const BORDER: Style = Style::new().fg(Color::DarkGray);
@@ -23,24 +24,69 @@ pub const ERROR: Style = Style::new().fg(Color::Red).add_modifier(Modifier::BOLD
 pub const BUSY: Style = Style::new().fg(Color::Yellow);
 /// Success.
 pub const OK: Style = Style::new().fg(Color::Green);
+/// Text on a regime badge (the badge's background is the regime's colour).
+pub const BADGE_TEXT: Color = Color::Black;
+/// The filled part of the focused slider's bar.
+pub const BAR_FOCUSED: Color = Color::Yellow;
+/// The filled part of the other sliders' bars.
+pub const BAR: Color = Color::Blue;
+/// The time trace.
+pub const TRACE: Color = Color::Yellow;
+/// The clearance lines ±β of the time trace.
+pub const CLEARANCE: Color = Color::DarkGray;
+/// The phase-plane curve under the Poincaré points.
+pub const PHASE: Color = Color::Blue;
+/// The spectrum's stems.
+pub const SPECTRUM: Color = Color::Magenta;
+/// The current value's line in the bifurcation view.
+pub const NOW: Color = Color::Yellow;
+/// The legend glyph of the up branch (both directions drawn).
+pub const UP_BRANCH: Color = Color::White;
+/// The legend glyph of the down branch (both directions drawn).
+pub const DOWN_BRANCH: Color = Color::Gray;
 
 /// The colour of a regime.
-pub fn kind_color(k: Kind) -> Color {
+pub fn kind_color(k: RegimeKind) -> Color {
     match k {
-        Kind::Periodic => Color::Green,
-        Kind::QuasiPeriodic => Color::Cyan,
-        Kind::Chaotic => Color::Red,
-        Kind::Unresolved => Color::Magenta,
+        RegimeKind::Periodic => Color::Green,
+        RegimeKind::QuasiPeriodic => Color::Cyan,
+        RegimeKind::Chaotic => Color::Red,
+        RegimeKind::Unresolved => Color::Magenta,
     }
 }
 
 /// The bright variant of a regime's colour: the up branch of a two-way sweep,
 /// drawn over the down branch in the normal (dimmer) colour.
-pub fn kind_color_bright(k: Kind) -> Color {
+pub fn kind_color_bright(k: RegimeKind) -> Color {
     match k {
-        Kind::Periodic => Color::LightGreen,
-        Kind::QuasiPeriodic => Color::LightCyan,
-        Kind::Chaotic => Color::LightRed,
-        Kind::Unresolved => Color::LightMagenta,
+        RegimeKind::Periodic => Color::LightGreen,
+        RegimeKind::QuasiPeriodic => Color::LightCyan,
+        RegimeKind::Chaotic => Color::LightRed,
+        RegimeKind::Unresolved => Color::LightMagenta,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// No explorer file but this one names a colour.
+    #[test]
+    fn every_colour_is_in_the_theme() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/tui");
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.file_name().is_some_and(|n| n == "theme.rs")
+                || path.extension().is_none_or(|e| e != "rs")
+            {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            // Test modules may compare against colours.
+            let code = text.split("#[cfg(test)]").next().unwrap_or("");
+            assert!(
+                !code.contains("Color::"),
+                "{} names a colour outside the theme",
+                path.display()
+            );
+        }
     }
 }

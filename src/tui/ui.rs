@@ -111,14 +111,18 @@ mod tests {
     use ratatui::layout::Rect;
     use ratatui::widgets::Widget;
 
-    use crate::tui::app::{App, Dialog, View};
+    use crate::tui::app::{App, View};
     use crate::tui::bifurcation::BifurcationPanel;
     use crate::tui::charts::{PoincarePanel, SpectrumPanel, TracePanel};
     use crate::tui::data::tests::{fixed_response, fixed_sweep, fixed_sweep_both};
+    use crate::tui::dialog::Dialog;
     use crate::tui::dialog::DialogView;
+    use crate::tui::edit_dialog::EditDialog;
     use crate::tui::help::Help;
+    use crate::tui::open_dialog::OpenDialog;
     use crate::tui::physics::{self, PhysicsLine};
     use crate::tui::regime::RegimePanel;
+    use crate::tui::save_dialog::SaveDialog;
     use crate::tui::sliders::Sliders;
     use crate::tui::status::StatusLine;
     use gearscope::bifurcation::Direction;
@@ -339,20 +343,22 @@ mod tests {
         let r = fixed_response();
         let marker = app.marker();
         let dialogs = [
-            Dialog::Edit {
+            Dialog::Edit(EditDialog {
                 index: 0,
                 buffer: "1".into(),
                 error: Some("bad".into()),
-            },
-            Dialog::Save {
+            }),
+            Dialog::Save(SaveDialog {
                 buffer: "x".into(),
                 error: Some("bad".into()),
-            },
-            Dialog::Open {
-                entries: vec![],
-                selected: 0,
-                error: Some("x.toml:1: bad".into()),
-            },
+            }),
+            Dialog::Open({
+                let mut d = OpenDialog::loading();
+                d.listed(vec![], "");
+                d.refuse("x.toml:1: bad".into());
+                d
+            }),
+            Dialog::Open(OpenDialog::loading()),
         ];
         for (w, h) in [
             (0, 0),
@@ -417,13 +423,13 @@ mod tests {
     #[test]
     fn dialogs_and_help_draw_over_the_screen() {
         let mut app = fixed_app();
-        app.dialog = Some(Dialog::Edit {
+        app.dialog = Some(Dialog::Edit(EditDialog {
             index: 3,
             buffer: "5".into(),
             error: Some(
                 "operating.damping_ratio = 5 is not allowed: expected a number in [0, 2]".into(),
             ),
-        });
+        }));
         let s = text(&render(&app, 80, 24));
         assert!(s.contains("set damping ζ") && s.contains("[0, 2]"), "{s}");
         app.dialog = None;
