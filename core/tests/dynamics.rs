@@ -3,11 +3,11 @@
 //! period-doubled response, a chaotic one, and jump hysteresis in a sweep.
 
 use approx::assert_relative_eq;
-use gearscope::analysis::{ImpactClass, RegimeKind, zero_one_k};
-use gearscope::bifurcation::{Direction, SweepSpec, sweep};
-use gearscope::model::DimensionlessParams;
-use gearscope::preset::Preset;
-use gearscope::simulate::{Control, SimulationSettings, simulate};
+use gearscope_core::analysis::{ImpactClass, RegimeKind, zero_one_k};
+use gearscope_core::bifurcation::{Direction, SweepSpec, sweep};
+use gearscope_core::model::DimensionlessParams;
+use gearscope_core::preset::Preset;
+use gearscope_core::simulate::{Control, SimulationSettings, simulate};
 
 fn params(
     zeta: f64,
@@ -154,7 +154,7 @@ fn jump_hysteresis_gives_different_up_and_down_branches() {
             .iter()
             .fold(f64::NEG_INFINITY, |m, x| m.max(*x))
     };
-    let vals = gearscope::bifurcation::values(0.5, 1.5, 41);
+    let vals = gearscope_core::bifurcation::values(0.5, 1.5, 41);
     let max_gap = vals
         .iter()
         .map(|&w| (amplitude(Direction::Up, w) - amplitude(Direction::Down, w)).abs())

@@ -10,14 +10,16 @@
 //! Throughput is reported in accepted solver steps (criterion's "elem/s"), and
 //! each benchmark prints its RHS evaluations per accepted step once.
 
+#![allow(clippy::print_stderr)] // a benchmark reports its RHS evaluations per step once
+
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use gearscope::bifurcation::{Direction, SweepSpec, sweep};
-use gearscope::model::DimensionlessParams;
-use gearscope::ode::GearOde;
-use gearscope::physical::Model;
-use gearscope::preset::Preset;
-use gearscope::simulate::{Control as SimControl, SimulationSettings, simulate};
-use gearscope::solver::{Control, Dopri5, SolverOptions, SolverStats};
+use gearscope_core::bifurcation::{Direction, SweepSpec, sweep};
+use gearscope_core::model::DimensionlessParams;
+use gearscope_core::ode::GearOde;
+use gearscope_core::physical::Model;
+use gearscope_core::preset::Preset;
+use gearscope_core::simulate::{Control as SimControl, SimulationSettings, simulate};
+use gearscope_core::solver::{Control, Dopri5, SolverOptions, SolverStats};
 use std::hint::black_box;
 
 fn case() -> DimensionlessParams {

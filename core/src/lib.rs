@@ -1,0 +1,38 @@
+//! gearscope-core: the numerical core of gearscope — gear geometry, mesh
+//! stiffness, the dimensionless gear equation, its solver, analysis, sweeps and
+//! presets as typed data (the model is stated in `docs/model.md`).
+//!
+//! The library is pure: it never prints and never touches a terminal. Errors
+//! are typed (`thiserror`) with the offending field, value and allowed range.
+//!
+//! The path from a preset to a labelled response:
+//!
+//! ```
+//! use gearscope_core::analysis::RegimeKind;
+//! use gearscope_core::physical::Model;
+//! use gearscope_core::preset::Preset;
+//! use gearscope_core::simulate::{Control, SimulationSettings, simulate};
+//!
+//! // The linear limit of MODEL.md §4: no impact, a period-1 response whose
+//! // Lyapunov exponents are both −ζc.
+//! let preset = Preset::builtin("linear-textbook")?;
+//! let model = Model::from_preset(&preset)?;
+//! let sim = simulate(&model.params, &SimulationSettings::from_preset(&preset), &Control::default())?;
+//! assert_eq!(sim.regime.kind, RegimeKind::Periodic);
+//! assert_eq!(sim.regime.period, Some(1));
+//! let [l1, l2] = sim.lyapunov_exponents.unwrap();
+//! let zeta_c = model.params.zeta * model.params.c;
+//! assert!((l1 + zeta_c).abs() < 0.01 * zeta_c && (l2 + zeta_c).abs() < 0.01 * zeta_c);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod analysis;
+pub mod bifurcation;
+pub mod gear;
+pub mod model;
+pub mod ode;
+pub mod physical;
+pub mod preset;
+pub mod simulate;
+pub mod solver;
+pub mod stiffness;
