@@ -1,4 +1,4 @@
-//! `gearscope reproduce`: the source's four parameter studies (MODEL.md §5),
+//! `gearscope reproduce`: the source's four parameter studies (docs/model.md §14),
 //! their figures and the Markdown claims report; `--calibrate` scans the
 //! attached inertia (as ω at 1000 rpm) and scores each candidate.
 
