@@ -96,6 +96,9 @@ pub struct Sweep {
     pub steps: u64,
     /// Total right-hand-side evaluations.
     pub rhs_evaluations: u64,
+    /// Things the user should know (integer values rounded, …).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 /// Why a sweep failed.
@@ -172,10 +175,11 @@ pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Swe
             return Err(SweepError::NotNumeric(spec.key.clone()));
         }
     }
-    for v in [spec.from, spec.to] {
+    let (vals, note) =
+        crate::preset::sweep_values(&spec.key, values(spec.from, spec.to, spec.steps));
+    for v in [vals[0], vals[vals.len() - 1]] {
         preset.clone().set_f64(&spec.key, v)?;
     }
-    let vals = values(spec.from, spec.to, spec.steps);
     let mut jobs: Vec<(Direction, Vec<f64>)> = Vec::new();
     let dirs: &[Direction] = match spec.direction {
         Direction::Up => &[Direction::Up],
@@ -284,6 +288,7 @@ pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Swe
         points: Vec::with_capacity(vals.len() * dirs.len()),
         steps: 0,
         rhs_evaluations: 0,
+        notes: note.into_iter().collect(),
     };
     for r in results {
         let (pts, s, e) = r?;

@@ -26,13 +26,18 @@
 //! ```
 
 pub mod analysis;
+pub mod atomic_write;
 pub mod bifurcation;
+pub mod budget;
+pub mod diagnose;
 pub mod gear;
 pub mod model;
+pub mod numfmt;
 pub mod ode;
 pub mod physical;
 pub mod plot;
 pub mod preset;
+pub mod preset_access;
 pub mod reproduce;
 pub mod simulate;
 pub mod solver;

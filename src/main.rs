@@ -6,6 +6,7 @@
 mod cli;
 mod tui;
 
+use std::io::Write as _;
 use std::process::ExitCode;
 
 use clap::Parser as _;
@@ -14,12 +15,21 @@ fn main() -> ExitCode {
     let args = match cli::Cli::try_parse() {
         Ok(args) => args,
         Err(e) if !e.use_stderr() => {
-            // --help, --version: print as clap formats them, exit 0.
-            let _ = e.print();
-            return ExitCode::SUCCESS;
+            // --help, --version: print as clap formats them, exit 0 — or 1
+            // when stdout cannot take them (a full disk, /dev/full).
+            let mut out = std::io::stdout().lock();
+            let text = e.render().to_string();
+            return match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(err) if err.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                Err(err) => {
+                    let _ = writeln!(std::io::stderr(), "gearscope: stdout: {err}");
+                    ExitCode::from(1)
+                }
+            };
         }
         Err(e) => {
-            eprintln!("gearscope: {}", cli::one_line(&e));
+            let _ = writeln!(std::io::stderr(), "gearscope: {}", cli::one_line(&e));
             return ExitCode::from(2);
         }
     };
@@ -29,7 +39,7 @@ fn main() -> ExitCode {
             if e.is_broken_pipe() {
                 return ExitCode::SUCCESS;
             }
-            eprintln!("gearscope: {e}");
+            let _ = writeln!(std::io::stderr(), "gearscope: {e}");
             ExitCode::from(e.exit_code())
         }
     }

@@ -11,6 +11,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::numfmt::msg_num;
+use crate::preset::Range;
+
 /// Parameters of the dimensionless equation (MODEL.md §3).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -74,32 +77,34 @@ impl DimensionlessParams {
         })
     }
 
-    /// Allowed range of each field (inclusive), as used by validation.
-    pub fn range(name: &str) -> Option<(f64, f64)> {
-        Some(match name {
-            "zeta" => (0.0, 10.0),
-            "c" => (1e-6, 2.0),
-            "k1" => (0.0, 0.99),
-            "phi" => (-std::f64::consts::TAU, std::f64::consts::TAU),
-            "fn" => (-1e3, 1e3),
-            "fe" => (0.0, 1e3),
-            "omega" => (1e-4, 1e3),
-            "backlash" => (0.0, 1e3),
-            _ => return None,
-        })
+    /// Allowed range of each field, in [`Self::FIELDS`] order: the one
+    /// declaration (the preset's `[dimensionless]` keys use it too).
+    pub const RANGES: [Range; 8] = [
+        Range::closed(0.0, 10.0),
+        Range::left_open(0.0, 2.0),
+        Range::closed(0.0, 0.99),
+        Range::closed(-std::f64::consts::TAU, std::f64::consts::TAU),
+        Range::closed(-1e3, 1e3),
+        Range::closed(0.0, 1e3),
+        Range::closed(1e-4, 1e3),
+        Range::closed(0.0, 1e3),
+    ];
+
+    /// Allowed range of the field `name`.
+    pub fn range(name: &str) -> Option<Range> {
+        let i = Self::FIELDS.iter().position(|f| *f == name)?;
+        Some(Self::RANGES[i])
     }
 
-    /// Check every field is finite and inside [`Self::range`].
+    /// Check every field is finite and inside its range.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for name in Self::FIELDS {
+        for (name, range) in Self::FIELDS.iter().zip(Self::RANGES) {
             let value = self.get(name).unwrap_or(f64::NAN);
-            let (lo, hi) = Self::range(name).unwrap_or((f64::NAN, f64::NAN));
-            if !value.is_finite() || value < lo || value > hi {
+            if !range.contains(value) {
                 return Err(ParamError {
                     field: name,
                     value,
-                    min: lo,
-                    max: hi,
+                    range,
                 });
             }
         }
@@ -121,16 +126,14 @@ impl DimensionlessParams {
 
 /// A dimensionless parameter outside its allowed range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("dimensionless.{field} = {value} is outside the allowed range [{min}, {max}]")]
+#[error("dimensionless.{field} = {} is outside the allowed range {range}", msg_num(*value))]
 pub struct ParamError {
     /// Field name.
     pub field: &'static str,
     /// Offending value.
     pub value: f64,
-    /// Lower bound.
-    pub min: f64,
-    /// Upper bound.
-    pub max: f64,
+    /// The allowed range.
+    pub range: Range,
 }
 
 /// The dead-zone (backlash) function f(x) with half clearance `b ≥ 0`.

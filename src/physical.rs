@@ -18,14 +18,18 @@
 //! - Each key of `[dimensionless]` overrides the derived value; `[stiffness]`
 //!   overrides the computed k_m, k1, φ.
 
+use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 
 use serde::Serialize;
 
+use crate::gear::GearPair;
 use crate::model::{DimensionlessParams, ParamError};
+use crate::numfmt::msg_num;
 use crate::preset::Preset;
+use crate::stiffness::quadrature::{Guard, QuadratureError, guarded};
 use crate::stiffness::{
-    GeometryError, HertzModel, LoadWidth, MeshSettings, MeshStiffness, WormModel, mesh_stiffness,
+    GeometryError, HertzModel, MeshSettings, MeshStiffness, mesh_stiffness,
     normal_force_from_gear_torque,
 };
 
@@ -84,13 +88,19 @@ pub struct Model {
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
     /// The gear geometry is invalid.
-    #[error(transparent)]
+    #[error("{}", geometry_message(.0))]
     Geometry(#[from] GeometryError),
-    /// A derived or overridden dimensionless parameter is out of range.
-    #[error(
-        "{0} (derived from the physical data; check the preset or set it under [dimensionless])"
-    )]
-    Param(#[from] ParamError),
+    /// The stiffness integrals could not be evaluated (or were cancelled).
+    #[error(transparent)]
+    Quadrature(#[from] QuadratureError),
+    /// A dimensionless parameter derived from the physical data is out of range.
+    #[error("{} (derived{})", .error, derived_from(.causes))]
+    Param {
+        /// The parameter and its range.
+        error: ParamError,
+        /// The preset keys it is derived from, with their values.
+        causes: Vec<(&'static str, f64)>,
+    },
     /// The inertias give no finite equivalent mass.
     #[error(
         "inertia: driver {driver} kg·m² and driven {driven} kg·m² give no finite equivalent mass; both must be > 0"
@@ -103,30 +113,108 @@ pub enum ModelError {
     },
 }
 
+impl ModelError {
+    /// Whether the computation was cancelled (not a failure).
+    pub fn is_cancelled(&self) -> bool {
+        matches!(self, ModelError::Quadrature(QuadratureError::Cancelled))
+    }
+}
+
+/// `" from key = value, …"` for a derived parameter's message.
+fn derived_from(causes: &[(&'static str, f64)]) -> String {
+    if causes.is_empty() {
+        return " from the physical data".into();
+    }
+    let list: Vec<String> = causes
+        .iter()
+        .map(|(k, v)| format!("{k} = {}", msg_num(*v)))
+        .collect();
+    format!(" from {}", list.join(", "))
+}
+
+/// A geometry error in preset terms: a mismatch names both members' keys.
+fn geometry_message(e: &GeometryError) -> String {
+    match e {
+        GeometryError::Mismatch {
+            field,
+            value,
+            expected,
+        } => {
+            let other = field
+                .strip_prefix("driven.")
+                .map(|f| format!("driver.{f}"))
+                .or_else(|| field.strip_prefix("driver.").map(|f| format!("driven.{f}")))
+                .unwrap_or_else(|| "the mating member's value".into());
+            format!(
+                "{field} = {} must equal {other} = {} (the mating members must agree)",
+                msg_num(*value),
+                msg_num(*expected)
+            )
+        }
+        other => other.to_string(),
+    }
+}
+
+/// The preset keys each derived dimensionless parameter comes from.
+fn causes_of(preset: &Preset, field: &str) -> Vec<(&'static str, f64)> {
+    let op = &preset.operating;
+    let st = &preset.stiffness;
+    let mut out = match field {
+        "fn" => vec![
+            ("operating.torque_nm", op.torque_nm),
+            (
+                "operating.characteristic_length_mm",
+                op.characteristic_length_mm,
+            ),
+        ],
+        "omega" => vec![("operating.speed_rpm", op.speed_rpm)],
+        "backlash" => vec![
+            ("operating.backlash_mm", op.backlash_mm),
+            (
+                "operating.characteristic_length_mm",
+                op.characteristic_length_mm,
+            ),
+        ],
+        "zeta" => vec![("operating.damping_ratio", op.damping_ratio)],
+        "fe" => vec![("operating.error_amplitude", op.error_amplitude)],
+        "c" => vec![
+            ("driver.helix_angle_deg", preset.driver.helix_angle_deg),
+            ("driven.helix_angle_deg", preset.driven.helix_angle_deg),
+        ],
+        _ => Vec::new(),
+    };
+    let km = st.km_n_per_m.map(|k| ("stiffness.km_n_per_m", k));
+    match field {
+        "fn" | "omega" => out.extend(km),
+        "k1" => out.extend(st.k1.map(|k| ("stiffness.k1", k))),
+        "phi" => out.extend(st.phi_rad.map(|k| ("stiffness.phi_rad", k))),
+        _ => {}
+    }
+    out
+}
+
 /// Mesh settings of a preset (the stiffness engine's input besides geometry).
 pub fn mesh_settings(preset: &Preset, load_n: f64) -> MeshSettings {
-    let hertz = match preset.mesh.hertz.as_str() {
-        "source" => HertzModel::Source,
-        "point" => HertzModel::Point,
-        _ => HertzModel::YangSun,
-    };
-    let worm_model = match preset.mesh.worm_model.as_str() {
-        "virtual-spur" => WormModel::VirtualSpur,
-        _ => WormModel::Rack,
-    };
-    let load_width = match preset.mesh.load_width.as_str() {
-        "ellipse" => LoadWidth::Ellipse,
-        "full-face" => LoadWidth::FullFace,
-        _ => LoadWidth::Dispersed,
-    };
     MeshSettings {
         slices: preset.mesh.slices.max(1) as usize,
         positions: preset.mesh.positions.max(8) as usize,
-        hertz,
+        hertz: preset.mesh.hertz,
         load_n,
-        worm_model,
-        load_width,
+        worm_model: preset.mesh.worm_model,
+        load_width: preset.mesh.load_width,
     }
+}
+
+/// The mesh stiffness of `pair`, with the work bound of `guard`: a
+/// degenerate profile ends with [`ModelError::Quadrature`], not a hang, and
+/// the cancel flag is honoured inside the integrals.
+pub fn compute_stiffness(
+    pair: &GearPair,
+    settings: &MeshSettings,
+    guard: Guard<'_>,
+) -> Result<MeshStiffness, ModelError> {
+    let result = guarded(guard, || mesh_stiffness(pair, settings))??;
+    Ok(result)
 }
 
 type CacheEntry = (String, Arc<MeshStiffness>);
@@ -135,7 +223,13 @@ const CACHE_SIZE: usize = 8;
 
 /// The mesh stiffness of a preset's pair, computed once per geometry and
 /// settings (a small process-wide cache).
-pub fn stiffness_of(preset: &Preset) -> Result<Arc<MeshStiffness>, GeometryError> {
+pub fn stiffness_of(preset: &Preset) -> Result<Arc<MeshStiffness>, ModelError> {
+    stiffness_with(preset, Guard::default())
+}
+
+/// [`stiffness_of`] with a work bound and a cancel flag checked inside the
+/// computation.
+pub fn stiffness_with(preset: &Preset, guard: Guard<'_>) -> Result<Arc<MeshStiffness>, ModelError> {
     let pair = preset.gear_pair();
     // The load sets the contact ellipse (and the point-contact Hertz stiffness),
     // so it is part of the key: only the torque among the operating values.
@@ -149,7 +243,7 @@ pub fn stiffness_of(preset: &Preset) -> Result<Arc<MeshStiffness>, GeometryError
     {
         return Ok(hit.clone());
     }
-    let result = Arc::new(mesh_stiffness(&pair, &settings)?);
+    let result = Arc::new(compute_stiffness(&pair, &settings, guard)?);
     if let Ok(mut cache) = CACHE.lock() {
         if cache.len() >= CACHE_SIZE {
             cache.remove(0);
@@ -173,6 +267,23 @@ fn disc_inertia(density_g_cm3: f64, width_mm: f64, radius_mm: f64, bore_mm: f64)
 impl Model {
     /// Build the equation of a preset.
     pub fn from_preset(preset: &Preset) -> Result<Model, ModelError> {
+        Model::from_preset_with(preset, None)
+    }
+
+    /// [`Model::from_preset`] with a cancel flag for the stiffness stage.
+    pub fn from_preset_with(
+        preset: &Preset,
+        cancel: Option<&AtomicBool>,
+    ) -> Result<Model, ModelError> {
+        let guard = Guard {
+            cancel,
+            ..Guard::default()
+        };
+        Model::from_preset_guarded(preset, guard)
+    }
+
+    /// [`Model::from_preset`] with the work bound of `guard` on the stiffness stage.
+    pub fn from_preset_guarded(preset: &Preset, guard: Guard<'_>) -> Result<Model, ModelError> {
         let ov = &preset.stiffness;
         let fully_overridden = ov.km_n_per_m.is_some() && ov.k1.is_some() && ov.phi_rad.is_some();
         let dimensionless_complete = preset
@@ -184,7 +295,7 @@ impl Model {
         let stiffness = if dimensionless_complete && fully_overridden {
             None
         } else {
-            Some(stiffness_of(preset)?)
+            Some(stiffness_with(preset, guard)?)
         };
         let (geo_km, geo_k1, geo_phi, eps) =
             stiffness.as_ref().map_or((f64::NAN, 0.0, 0.0, 0.0), |s| {
@@ -277,7 +388,10 @@ impl Model {
                 overridden.push(name);
             }
         }
-        params.validate()?;
+        params.validate().map_err(|error| ModelError::Param {
+            causes: causes_of(preset, error.field),
+            error,
+        })?;
         let warnings = stiffness
             .as_ref()
             .map(|s| s.warnings.clone())
@@ -314,5 +428,52 @@ pub fn hertz_name(h: HertzModel) -> &'static str {
         HertzModel::YangSun => "yang-sun",
         HertzModel::Source => "source",
         HertzModel::Point => "point",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stiffness::quadrature::{DEFAULT_EVALUATIONS, guarded_counting};
+
+    #[test]
+    fn builtin_stiffness_uses_a_small_part_of_the_budget() {
+        for name in crate::preset::builtin_names() {
+            let p = Preset::builtin(name).unwrap();
+            let pair = p.gear_pair();
+            let mut settings = mesh_settings(
+                &p,
+                normal_force_from_gear_torque(&pair, p.operating.torque_nm),
+            );
+            // The CLI's convergence check doubles both.
+            settings.slices *= 2;
+            settings.positions *= 2;
+            let (r, used) = guarded_counting(Guard::default(), || mesh_stiffness(&pair, &settings))
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            r.unwrap();
+            eprintln!("{name}: {used} evaluations");
+            assert!(used * 10 < DEFAULT_EVALUATIONS, "{name}: {used}");
+        }
+    }
+
+    #[test]
+    fn a_pointed_tooth_ends_with_a_typed_error_not_a_hang() {
+        // Issue 10 item 1: 36° on the spur check pair recursed without bound.
+        let mut p = Preset::builtin("spur-steel-20-20").unwrap();
+        p.set("driver.pressure_angle_deg", "36").unwrap();
+        p.set("driven.pressure_angle_deg", "36").unwrap();
+        match Model::from_preset(&p) {
+            Err(ModelError::Quadrature(e)) => {
+                assert!(!matches!(e, QuadratureError::Cancelled), "{e}")
+            }
+            Err(other) => panic!("expected a quadrature error, got {other}"),
+            Ok(m) => assert!(m.derived.km_n_per_m.is_finite() && m.params.validate().is_ok()),
+        }
+        // A set cancel flag stops the stiffness stage at once.
+        let flag = AtomicBool::new(true);
+        let mut q = Preset::builtin("helical-steel-19-41").unwrap();
+        q.mesh.positions += 1; // not cached
+        let e = Model::from_preset_with(&q, Some(&flag)).unwrap_err();
+        assert!(e.is_cancelled(), "{e}");
     }
 }

@@ -20,6 +20,11 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::gear::{GearPair, Material, Member, MemberSpec, PairKind, ToothForm};
+use crate::model::DimensionlessParams;
+use crate::numfmt::{clean, echo, escape, msg_num};
+use crate::preset_access::{self as access, Literal};
+use crate::simulate::SimulationSettings;
+use crate::stiffness::{HertzModel, LoadWidth, MeshSettings, WormModel};
 
 /// The preset format version this build reads and writes.
 pub const VERSION: i64 = 1;
@@ -117,21 +122,23 @@ pub struct MeshSection {
     /// Positions per mesh cycle.
     pub positions: i64,
     /// Hertz contact model: `yang-sun`, `source` or `point`.
-    pub hertz: String,
+    pub hertz: HertzModel,
     /// How the worm tooth is modelled: `rack` or `virtual-spur`.
-    pub worm_model: String,
+    pub worm_model: WormModel,
     /// Loaded width of the crossed pair: `dispersed`, `ellipse` or `full-face`.
-    pub load_width: String,
+    pub load_width: LoadWidth,
 }
 
 impl Default for MeshSection {
+    /// The stiffness engine's own defaults ([`MeshSettings::default`]).
     fn default() -> Self {
+        let d = MeshSettings::default();
         MeshSection {
-            slices: 40,
-            positions: 256,
-            hertz: "yang-sun".into(),
-            worm_model: "rack".into(),
-            load_width: "dispersed".into(),
+            slices: d.slices as i64,
+            positions: d.positions as i64,
+            hertz: d.hertz,
+            worm_model: d.worm_model,
+            load_width: d.load_width,
         }
     }
 }
@@ -173,17 +180,23 @@ pub struct SolverSection {
     pub trace_periods: i64,
     /// Samples per mesh period of the trace and the spectrum.
     pub samples_per_period: i64,
+    /// Work budget: the most solver steps a simulation may be estimated to
+    /// take before it is refused (see [`crate::budget`]).
+    pub max_steps: i64,
 }
 
 impl Default for SolverSection {
+    /// The simulation's own defaults ([`SimulationSettings::default`]).
     fn default() -> Self {
+        let d = SimulationSettings::default();
         SolverSection {
-            rtol: 1e-8,
-            atol: 1e-10,
-            transient_periods: 300,
-            recorded_periods: 512,
-            trace_periods: 20,
-            samples_per_period: 32,
+            rtol: d.rtol,
+            atol: d.atol,
+            transient_periods: d.transient_periods as i64,
+            recorded_periods: d.recorded_periods as i64,
+            trace_periods: d.trace_periods as i64,
+            samples_per_period: d.samples_per_period as i64,
+            max_steps: crate::budget::DEFAULT_MAX_STEPS,
         }
     }
 }
@@ -221,6 +234,21 @@ pub struct DimensionlessOverride {
 impl DimensionlessOverride {
     fn is_empty(&self) -> bool {
         self.as_array().iter().all(|(_, v)| v.is_none())
+    }
+
+    /// The override of the field `name` (one of [`DimensionlessParams::FIELDS`]).
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut Option<f64>> {
+        Some(match name {
+            "zeta" => &mut self.zeta,
+            "c" => &mut self.c,
+            "k1" => &mut self.k1,
+            "phi" => &mut self.phi,
+            "fn" => &mut self.fn_,
+            "fe" => &mut self.fe,
+            "omega" => &mut self.omega,
+            "backlash" => &mut self.backlash,
+            _ => return None,
+        })
     }
 
     /// The overrides as `(name, value)` pairs in [`crate::model::DimensionlessParams::FIELDS`] order.
@@ -267,7 +295,8 @@ pub struct Range {
 }
 
 impl Range {
-    const fn closed(min: f64, max: f64) -> Self {
+    /// `[min, max]`.
+    pub const fn closed(min: f64, max: f64) -> Self {
         Range {
             min,
             max,
@@ -275,7 +304,8 @@ impl Range {
             max_open: false,
         }
     }
-    const fn left_open(min: f64, max: f64) -> Self {
+    /// `(min, max]`.
+    pub const fn left_open(min: f64, max: f64) -> Self {
         Range {
             min,
             max,
@@ -283,7 +313,8 @@ impl Range {
             max_open: false,
         }
     }
-    const fn open(min: f64, max: f64) -> Self {
+    /// `(min, max)`.
+    pub const fn open(min: f64, max: f64) -> Self {
         Range {
             min,
             max,
@@ -314,21 +345,37 @@ impl fmt::Display for Range {
             f,
             "{}{}, {}{}",
             if self.min_open { '(' } else { '[' },
-            short(self.min),
-            short(self.max),
+            bound(self.min, !self.min_open, 1.0),
+            bound(self.max, !self.max_open, -1.0),
             if self.max_open { ')' } else { ']' }
         )
     }
 }
 
-/// A bound for messages: `1e7`, `1e-13`, `6.2832`, `0.5`.
-fn short(v: f64) -> String {
-    if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
-        format!("{v:e}")
-    } else {
-        let r = (v * 1e4).round() / 1e4;
-        format!("{r}")
+/// A range bound for messages with at most 6 significant digits. A closed
+/// bound is rounded inward (`toward` = +1 for a minimum, −1 for a maximum),
+/// so that the printed bound is itself allowed (2π prints as 6.28318).
+fn bound(v: f64, closed: bool, toward: f64) -> String {
+    let text = msg_num(v);
+    let back: f64 = text.parse().unwrap_or(v);
+    if !closed || back == v || (back - v) * toward > 0.0 || !v.is_finite() {
+        return text;
     }
+    let unit = 10f64.powi(v.abs().log10().floor() as i32 - 5);
+    let mut inner = if toward > 0.0 {
+        (v / unit).ceil() * unit
+    } else {
+        (v / unit).floor() * unit
+    };
+    for _ in 0..4 {
+        let t = msg_num(inner);
+        let b: f64 = t.parse().unwrap_or(inner);
+        if (b - v) * toward >= 0.0 {
+            return t;
+        }
+        inner += toward * unit;
+    }
+    text
 }
 
 /// One settable key of the schema.
@@ -496,9 +543,20 @@ const fn key(path: &'static str, kind: KeyKind, unit: &'static str, help: &'stat
 }
 
 const TAU: f64 = std::f64::consts::TAU;
+/// The allowed relative tolerance of the solver (the one range; the
+/// simulation checks its settings against it).
+pub const RTOL_RANGE: Range = Range::closed(1e-13, 1e-2);
+/// Preset spellings of [`PairKind`] (serde's kebab-case; a test checks them).
+pub const PAIR_NAMES: &[&str] = &["worm-helical", "spur", "helical"];
+/// Preset spellings of [`HertzModel`].
+pub const HERTZ_NAMES: &[&str] = &["yang-sun", "source", "point"];
+/// Preset spellings of [`WormModel`].
+pub const WORM_NAMES: &[&str] = &["rack", "virtual-spur"];
+/// Preset spellings of [`LoadWidth`].
+pub const LOAD_WIDTH_NAMES: &[&str] = &["dispersed", "ellipse", "full-face"];
 const DRIVER_KEYS: [KeySpec; 8] = member_keys!("driver");
 const DRIVEN_KEYS: [KeySpec; 8] = member_keys!("driven");
-const OTHER_KEYS: [KeySpec; 41] = [
+const OTHER_KEYS: [KeySpec; 42] = [
     key(
         "version",
         KeyKind::Int(Range::closed(1.0, 1.0)),
@@ -509,7 +567,7 @@ const OTHER_KEYS: [KeySpec; 41] = [
     key("description", KeyKind::Text, "", "one-line description"),
     key(
         "pair.kind",
-        KeyKind::Choice(&["worm-helical", "spur", "helical"]),
+        KeyKind::Choice(PAIR_NAMES),
         "",
         "kind of gear pair",
     ),
@@ -617,19 +675,19 @@ const OTHER_KEYS: [KeySpec; 41] = [
     ),
     key(
         "mesh.hertz",
-        KeyKind::Choice(&["yang-sun", "source", "point"]),
+        KeyKind::Choice(HERTZ_NAMES),
         "",
         "Hertz contact model",
     ),
     key(
         "mesh.worm_model",
-        KeyKind::Choice(&["rack", "virtual-spur"]),
+        KeyKind::Choice(WORM_NAMES),
         "",
         "how the worm tooth is modelled",
     ),
     key(
         "mesh.load_width",
-        KeyKind::Choice(&["dispersed", "ellipse", "full-face"]),
+        KeyKind::Choice(LOAD_WIDTH_NAMES),
         "",
         "loaded width of the crossed pair",
     ),
@@ -653,7 +711,7 @@ const OTHER_KEYS: [KeySpec; 41] = [
     ),
     key(
         "solver.rtol",
-        KeyKind::Float(Range::closed(1e-13, 1e-2)),
+        KeyKind::Float(RTOL_RANGE),
         "",
         "relative tolerance",
     ),
@@ -688,50 +746,56 @@ const OTHER_KEYS: [KeySpec; 41] = [
         "samples per mesh period",
     ),
     key(
+        "solver.max_steps",
+        KeyKind::Int(Range::closed(1e3, 1e12)),
+        "",
+        "work budget: most estimated solver steps of one simulation",
+    ),
+    key(
         "dimensionless.zeta",
-        KeyKind::Float(Range::closed(0.0, 10.0)),
+        KeyKind::Float(DimensionlessParams::RANGES[0]),
         "",
         "ζ",
     ),
     key(
         "dimensionless.c",
-        KeyKind::Float(Range::left_open(0.0, 2.0)),
+        KeyKind::Float(DimensionlessParams::RANGES[1]),
         "",
         "c = cos β_w + cos β_g",
     ),
     key(
         "dimensionless.k1",
-        KeyKind::Float(Range::closed(0.0, 0.99)),
+        KeyKind::Float(DimensionlessParams::RANGES[2]),
         "",
         "relative stiffness fluctuation",
     ),
     key(
         "dimensionless.phi",
-        KeyKind::Float(Range::closed(-TAU, TAU)),
+        KeyKind::Float(DimensionlessParams::RANGES[3]),
         "rad",
         "stiffness phase",
     ),
     key(
         "dimensionless.fn",
-        KeyKind::Float(Range::closed(-1e3, 1e3)),
+        KeyKind::Float(DimensionlessParams::RANGES[4]),
         "",
         "mean load f_n",
     ),
     key(
         "dimensionless.fe",
-        KeyKind::Float(Range::closed(0.0, 1e3)),
+        KeyKind::Float(DimensionlessParams::RANGES[5]),
         "",
         "error amplitude f_e",
     ),
     key(
         "dimensionless.omega",
-        KeyKind::Float(Range::closed(1e-4, 1e3)),
+        KeyKind::Float(DimensionlessParams::RANGES[6]),
         "",
         "mesh frequency ratio ω",
     ),
     key(
         "dimensionless.backlash",
-        KeyKind::Float(Range::closed(0.0, 1e3)),
+        KeyKind::Float(DimensionlessParams::RANGES[7]),
         "",
         "half clearance β_b",
     ),
@@ -765,7 +829,7 @@ impl fmt::Display for Origin {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Origin::Builtin(n) => write!(f, "built-in preset '{n}'"),
-            Origin::File(p) => write!(f, "{}", p.display()),
+            Origin::File(p) => write!(f, "{}", clean(&p.display().to_string())),
             Origin::Memory => write!(f, "preset"),
         }
     }
@@ -959,7 +1023,7 @@ impl Preset {
     pub fn from_toml_str(text: &str, origin: &Origin) -> Result<Preset, PresetError> {
         let preset: Preset = toml::from_str(text).map_err(|e| {
             let offset = e.span().map(|s| s.start);
-            let message = e.message().trim().to_string();
+            let message = clean(e.message().trim());
             PresetError::Parse {
                 origin: origin.to_string(),
                 line: offset.map(|o| line_of_offset(text, o)),
@@ -999,19 +1063,27 @@ impl Preset {
                     return Err(err(&key, v.to_string(), spec.allowed()));
                 }
                 (KeyKind::Choice(c), toml::Value::String(s)) if !c.contains(&s.as_str()) => {
-                    return Err(err(&key, format!("\"{s}\""), spec.allowed()));
+                    return Err(err(&key, format!("\"{}\"", escape(s)), spec.allowed()));
                 }
                 _ => {}
             }
         }
+        self.check_references(origin, text)
+    }
+
+    /// Checks that span keys: each member's material is defined.
+    fn check_references(&self, origin: &Origin, text: Option<&str>) -> Result<(), PresetError> {
         for (member, spec) in [("driver", &self.driver), ("driven", &self.driven)] {
             if !self.materials.contains_key(&spec.material) {
+                let key = format!("{member}.material");
                 let names: Vec<&str> = self.materials.keys().map(String::as_str).collect();
-                return Err(err(
-                    &format!("{member}.material"),
-                    format!("\"{}\"", spec.material),
-                    format!("a name defined in [materials] ({})", names.join(", ")),
-                ));
+                return Err(PresetError::Value {
+                    origin: origin.to_string(),
+                    line: text.and_then(|t| line_of_key(t, &key)),
+                    key,
+                    value: format!("\"{}\"", escape(&spec.material)),
+                    allowed: format!("a name defined in [materials] ({})", names.join(", ")),
+                });
             }
         }
         Ok(())
@@ -1027,13 +1099,10 @@ impl Preset {
         toml::to_string_pretty(self).expect("a preset always serialises")
     }
 
-    /// The current value of a dotted key, as TOML text (None if unset).
+    /// The current value of a dotted key, as TOML (None if unset or unknown).
     pub fn get(&self, key: &str) -> Option<toml::Value> {
-        let mut v = &self.to_value();
-        for part in key.split('.') {
-            v = v.as_table()?.get(part)?;
-        }
-        Some(v.clone())
+        let mut copy = self.clone();
+        access::read(access::slot(&mut copy, key)?)
     }
 
     /// The current value of a numeric key.
@@ -1049,73 +1118,42 @@ impl Preset {
     pub fn apply_assignment(&mut self, assignment: &str) -> Result<(), PresetError> {
         let (k, v) = assignment
             .split_once('=')
-            .ok_or_else(|| PresetError::NotAssignment(assignment.into()))?;
+            .ok_or_else(|| PresetError::NotAssignment(escape(assignment)))?;
         self.set(k.trim(), v.trim())
     }
 
-    /// Set the dotted `key` to `raw` (TOML literal or bare word), then validate.
-    /// On error the preset is unchanged.
+    /// Set the dotted `key` to `raw`, exactly one literal of the key's type
+    /// (see [`crate::preset_access`]), checked against the key's range and
+    /// the preset's cross-references. On error the preset is unchanged.
     pub fn set(&mut self, key: &str, raw: &str) -> Result<(), PresetError> {
         let spec = key_spec(key).ok_or_else(|| PresetError::UnknownKey {
-            key: key.into(),
+            key: escape(key),
             allowed: keys().map(|k| k.path).collect::<Vec<_>>().join(", "),
         })?;
-        let bad = |allowed: String| PresetError::Value {
+        let bad = || PresetError::Value {
             origin: String::new(),
             line: None,
             key: key.into(),
-            value: raw.into(),
-            allowed,
+            value: echo(raw),
+            allowed: spec.allowed(),
         };
-        let literal: Option<toml::Value> = toml::from_str::<toml::Table>(&format!("v = {raw}"))
-            .ok()
-            .and_then(|mut t| t.remove("v"));
-        let value = match (spec.kind, literal) {
-            (KeyKind::Float(r), Some(toml::Value::Float(f))) if r.contains(f) => {
-                toml::Value::Float(f)
-            }
-            (KeyKind::Float(r), Some(toml::Value::Integer(i))) if r.contains(i as f64) => {
-                toml::Value::Float(i as f64)
-            }
-            (KeyKind::Int(r), Some(toml::Value::Integer(i))) if r.contains(i as f64) => {
-                toml::Value::Integer(i)
-            }
-            (KeyKind::Bool, Some(toml::Value::Boolean(b))) => toml::Value::Boolean(b),
-            (KeyKind::Choice(c), lit) => {
-                let word = match lit {
-                    Some(toml::Value::String(s)) => s,
-                    _ => raw.to_string(),
-                };
-                if !c.contains(&word.as_str()) {
-                    return Err(bad(spec.allowed()));
-                }
-                toml::Value::String(word)
-            }
-            (KeyKind::Text, lit) => toml::Value::String(match lit {
-                Some(toml::Value::String(s)) => s,
-                _ => raw.to_string(),
-            }),
-            _ => return Err(bad(spec.allowed())),
+        let lit = access::literal(spec.kind, raw).ok_or_else(bad)?;
+        let fits = match (spec.kind, &lit) {
+            (KeyKind::Float(r), Literal::Num(v)) => r.contains(*v),
+            (KeyKind::Int(r), Literal::Int(v)) => r.contains(*v as f64),
+            (KeyKind::Choice(c), Literal::Word(w)) => c.contains(&w.as_str()),
+            (KeyKind::Bool, Literal::Bool(_)) | (KeyKind::Text, Literal::Word(_)) => true,
+            _ => false,
         };
-        let mut tree = self.to_value();
-        let parts: Vec<&str> = key.split('.').collect();
-        let mut table = tree.as_table_mut().expect("preset serialises to a table");
-        for part in &parts[..parts.len() - 1] {
-            table = table
-                .entry(part.to_string())
-                .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-                .as_table_mut()
-                .ok_or_else(|| bad(spec.allowed()))?;
+        if !fits {
+            return Err(bad());
         }
-        table.insert(parts[parts.len() - 1].to_string(), value);
-        let next: Preset = tree
-            .try_into()
-            .map_err(|e: toml::de::Error| PresetError::Parse {
-                origin: String::new(),
-                line: None,
-                message: format!("{key}: {}", e.message().trim()),
-            })?;
-        next.validate_with(&Origin::Memory, None)
+        let mut next = self.clone();
+        let slot = access::slot(&mut next, key).ok_or_else(|| self.missing_table(key, raw))?;
+        if !access::write(slot, &lit) {
+            return Err(bad());
+        }
+        next.check_references(&Origin::Memory, None)
             .map_err(|e| match e {
                 PresetError::Value {
                     key,
@@ -1133,6 +1171,22 @@ impl Preset {
             })?;
         *self = next;
         Ok(())
+    }
+
+    /// The error for a key whose table entry does not exist (a material
+    /// that is not defined).
+    fn missing_table(&self, key: &str, raw: &str) -> PresetError {
+        let names: Vec<&str> = self.materials.keys().map(String::as_str).collect();
+        PresetError::Value {
+            origin: String::new(),
+            line: None,
+            key: escape(key),
+            value: echo(raw),
+            allowed: format!(
+                "a field of a material defined in [materials] ({})",
+                names.join(", ")
+            ),
+        }
     }
 
     /// Set the numeric `key` to `v` (see [`Preset::set`]); integral values are
@@ -1170,31 +1224,32 @@ impl Preset {
     }
 }
 
-/// Write `data` to `path` so that `path` is never half-written: the bytes go
-/// to a temporary file in the same directory (created if missing), which is
-/// synced and then renamed over `path`. On error the temporary file is removed.
+/// Write `data` to `path` so that `path` is never half-written (see
+/// [`crate::atomic_write`], which also says which existing paths are refused).
 pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {
-    use std::io::Write;
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(data)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    crate::atomic_write::write_atomic(path, data).map_err(|e| match e {
+        crate::atomic_write::WriteError::Io { source, .. } => source,
+        other => std::io::Error::other(other.to_string()),
+    })
+}
+
+/// The values of a sweep of `key`: for an integer key rounded, with
+/// duplicates dropped, and a note saying so; otherwise unchanged.
+pub fn sweep_values(key: &str, values: Vec<f64>) -> (Vec<f64>, Option<String>) {
+    if !matches!(key_spec(key).map(|k| k.kind), Some(KeyKind::Int(_))) {
+        return (values, None);
     }
-    result
+    let n = values.len();
+    let mut out: Vec<f64> = values.iter().map(|v| v.round()).collect();
+    out.dedup();
+    let changed = out.len() != n || values.iter().any(|v| v.fract() != 0.0);
+    let note = changed.then(|| {
+        format!(
+            "{key} is an integer: the {n} sweep values were rounded to {} distinct integers",
+            out.len()
+        )
+    });
+    (out, note)
 }
 
 /// `v` as TOML text that reads back exactly: integral values as integers,
@@ -1207,13 +1262,9 @@ pub fn number_literal(v: f64) -> String {
     }
 }
 
-/// Format a float for messages (no trailing noise, NaN spelled out).
+/// Format a float for messages (6 significant digits, NaN spelled out).
 fn fmt_float(v: f64) -> String {
-    if v.is_nan() {
-        "nan".into()
-    } else {
-        format!("{v}")
-    }
+    msg_num(v)
 }
 
 /// Every leaf of a value tree as (dotted key, value).
@@ -1243,7 +1294,7 @@ fn line_of_offset(text: &str, offset: usize) -> usize {
 }
 
 /// The 1-based line where the dotted `key` is written in `text`, if it is.
-fn line_of_key(text: &str, key: &str) -> Option<usize> {
+pub fn line_of_key(text: &str, key: &str) -> Option<usize> {
     let doc = toml_edit::Document::parse(text.to_string()).ok()?;
     let mut item = doc.as_item();
     for part in key.split('.') {
@@ -1350,7 +1401,7 @@ mod tests {
         p.set("dimensionless.omega", "1.5").unwrap();
         assert_eq!(p.dimensionless.omega, Some(1.5));
         p.set("mesh.hertz", "point").unwrap();
-        assert_eq!(p.mesh.hertz, "point");
+        assert_eq!(p.mesh.hertz, HertzModel::Point);
         let before = p.clone();
         let e = p.set("operating.sped_rpm", "1").unwrap_err().to_string();
         assert!(

@@ -119,6 +119,9 @@ pub fn run(args: &BifurcateArgs) -> Result<(), CliError> {
         gearscope::bifurcation::SweepError::Simulation { .. } => CliError::failure(e),
         other => CliError::input(other),
     })?;
+    for note in &sw.notes {
+        let _ = writeln!(std::io::stderr(), "gearscope: note: {note}");
+    }
     let seconds = start.elapsed().as_secs_f64();
     let mut out = Sink::new(args.common.output.as_deref());
     match args.common.format {

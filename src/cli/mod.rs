@@ -9,6 +9,7 @@ mod bifurcate;
 mod figures;
 mod output;
 mod presets;
+mod progress;
 mod reproduce;
 mod simulate;
 mod stiffness;
@@ -17,7 +18,10 @@ use std::fmt;
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use gearscope::preset::Preset;
+use gearscope::diagnose::explain;
+use gearscope::numfmt::clean;
+use gearscope::physical::{Model, ModelError};
+use gearscope::preset::{Preset, line_of_key};
 
 pub use output::Sink;
 
@@ -73,15 +77,43 @@ pub struct Common {
 }
 
 impl Common {
-    /// The preset with every `--set` applied.
+    /// The preset with every `--set` applied, checked through the model (the
+    /// stiffness is cached, so the command's own model costs nothing more):
+    /// a refusal names the key the user set and a range of it that passes.
     pub fn preset(&self) -> Result<Preset, CliError> {
         check_output(self.output.as_deref(), "--output")?;
         check_output(self.svg.as_deref(), "--svg")?;
         let mut p = load_preset(&self.preset)?;
+        let mut set = Vec::new();
         for a in &self.set {
             p.apply_assignment(a).map_err(CliError::input)?;
+            if let Some((k, _)) = a.split_once('=') {
+                set.push(k.trim().to_string());
+            }
+        }
+        if let Err(e) = Model::from_preset(&p) {
+            return Err(CliError::Input(self.refusal(&p, &e, &set)));
         }
         Ok(p)
+    }
+
+    /// A model refusal in the user's terms; for a preset file with no
+    /// `--set`, prefixed with the file and the line of the key blamed.
+    fn refusal(&self, p: &Preset, e: &ModelError, set: &[String]) -> String {
+        let message = explain(p, e, set);
+        let path = std::path::Path::new(&self.preset);
+        if !set.is_empty() || !path.is_file() {
+            return message;
+        }
+        let text = std::fs::read_to_string(path).unwrap_or_default();
+        let line = gearscope::diagnose::keys_of(e)
+            .iter()
+            .find_map(|k| line_of_key(&text, k));
+        let file = clean(&path.display().to_string());
+        match line {
+            Some(l) => format!("{file}:{l}: {message}"),
+            None => format!("{file}: {message}"),
+        }
     }
 }
 
@@ -193,14 +225,19 @@ pub fn load_preset(spec: &str) -> Result<Preset, CliError> {
     }
 }
 
-/// Refuse an output path that cannot be written, before any computation.
+/// Refuse an output path that cannot be written, before any computation:
+/// `-` is stdout; an existing path must be a regular file or a character
+/// device (written in place); the directory must exist and be writable.
 pub fn check_output(path: Option<&std::path::Path>, flag: &str) -> Result<(), CliError> {
-    let Some(path) = path else { return Ok(()) };
-    if path.is_dir() {
-        return Err(CliError::Input(format!(
-            "{flag} {}: is a directory",
-            path.display()
-        )));
+    use gearscope::atomic_write::{Target, target};
+    let Some(path) = path.filter(|p| !output::is_stdout(p)) else {
+        return Ok(());
+    };
+    let shown = clean(&path.display().to_string());
+    match target(path) {
+        Err(e) => return Err(CliError::Input(format!("{flag} {}", clean(&e.to_string())))),
+        Ok(Target::CharDevice) => return Ok(()),
+        Ok(_) => {}
     }
     let dir = path
         .parent()
@@ -208,20 +245,17 @@ pub fn check_output(path: Option<&std::path::Path>, flag: &str) -> Result<(), Cl
         .unwrap_or(std::path::Path::new("."));
     if !dir.is_dir() {
         return Err(CliError::Input(format!(
-            "{flag} {}: the directory {} does not exist",
-            path.display(),
-            dir.display()
+            "{flag} {shown}: the directory {} does not exist",
+            clean(&dir.display().to_string())
         )));
     }
-    let probe = dir.join(format!(".gearscope-write-test-{}", std::process::id()));
-    match std::fs::File::create(&probe) {
-        Ok(_) => {
-            let _ = std::fs::remove_file(&probe);
-            Ok(())
-        }
+    match tempfile::Builder::new()
+        .prefix(".gearscope-write-test.")
+        .tempfile_in(dir)
+    {
+        Ok(_) => Ok(()),
         Err(e) => Err(CliError::Input(format!(
-            "{flag} {}: cannot write there: {e}",
-            path.display()
+            "{flag} {shown}: cannot write there: {e}"
         ))),
     }
 }
@@ -246,19 +280,7 @@ fn run_tui(preset: &str) -> Result<(), CliError> {
 
 /// Format a number for tables: finite values with `digits` significant digits, else "—".
 pub fn num(v: f64, digits: usize) -> String {
-    if !v.is_finite() {
-        return "—".into();
-    }
-    if v == 0.0 {
-        return "0".into();
-    }
-    let mag = v.abs().log10().floor() as i32;
-    if (-3..6).contains(&mag) {
-        let decimals = (digits as i32 - 1 - mag).max(0) as usize;
-        format!("{v:.decimals$}")
-    } else {
-        format!("{v:.prec$e}", prec = digits.saturating_sub(1))
-    }
+    gearscope::numfmt::table(v, digits)
 }
 
 /// Format an optional number.

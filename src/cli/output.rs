@@ -1,5 +1,8 @@
-//! Where command output goes: stdout (a closed pipe ends quietly) or a file
-//! written atomically (temporary file in the same directory, then rename).
+//! Where command output goes: stdout (a closed pipe ends quietly; `-` names
+//! it explicitly) or a file written atomically (see
+//! [`gearscope::atomic_write`]: a unique temporary file, fsync, rename; an
+//! existing character device is written in place, other non-regular paths
+//! are refused).
 
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -13,11 +16,11 @@ pub struct Sink {
 }
 
 impl Sink {
-    /// Output to `path`, or stdout when `None`.
+    /// Output to `path`, or stdout when `None` or `-`.
     pub fn new(path: Option<&Path>) -> Self {
         Sink {
             buf: Vec::with_capacity(1 << 16),
-            path: path.map(Path::to_path_buf),
+            path: path.filter(|p| !is_stdout(p)).map(Path::to_path_buf),
         }
     }
 
@@ -45,8 +48,22 @@ impl Write for Sink {
     }
 }
 
-/// Write `data` to `path` atomically (see [`gearscope::preset::write_atomic`]).
+/// Whether `path` is `-`, the name of stdout.
+pub fn is_stdout(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Write `data` to `path` atomically, or to stdout for `-` (see the module
+/// conventions).
 pub fn write_atomic(path: &Path, data: &[u8]) -> Result<(), CliError> {
-    gearscope::preset::write_atomic(path, data)
-        .map_err(|e| CliError::Failure(format!("{}: {e}", path.display())))
+    if is_stdout(path) {
+        let mut out = io::stdout().lock();
+        out.write_all(data)?;
+        out.flush()?;
+        return Ok(());
+    }
+    gearscope::atomic_write::write_atomic(path, data).map_err(|e| match e {
+        gearscope::atomic_write::WriteError::NotRegular { .. } => CliError::input(e),
+        other => CliError::failure(other),
+    })
 }

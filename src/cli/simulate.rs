@@ -5,7 +5,7 @@ use std::io::Write;
 
 use clap::{Args, ValueEnum};
 use gearscope::physical::Model;
-use gearscope::simulate::{Control, Simulation, SimulationError, SimulationSettings, simulate};
+use gearscope::simulate::{Simulation, SimulationSettings};
 use serde::Serialize;
 
 use super::{CliError, Common, Format, Sink, figures, num, opt};
@@ -46,14 +46,6 @@ struct Report<'a> {
     warnings: &'a [String],
 }
 
-/// Run the model of a preset; bad parameters are input errors.
-pub fn run_model(model: &Model, settings: &SimulationSettings) -> Result<Simulation, CliError> {
-    simulate(&model.params, settings, &Control::default()).map_err(|e| match e {
-        SimulationError::Param(_) | SimulationError::Setting { .. } => CliError::input(e),
-        other => CliError::failure(other),
-    })
-}
-
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     if args.data.is_some() && args.common.format != Format::Csv {
         return Err(CliError::input(
@@ -63,7 +55,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let preset = args.common.preset()?;
     let model = Model::from_preset(&preset).map_err(CliError::input)?;
     let settings = SimulationSettings::from_preset(&preset);
-    let sim = run_model(&model, &settings)?;
+    let sim = super::progress::run_simulation(&model, &settings, preset.solver.max_steps)?;
     let warnings: Vec<String> = model
         .warnings
         .iter()

@@ -6,8 +6,8 @@
 use std::io::Write;
 
 use clap::Args;
-use gearscope::physical::{hertz_name, mesh_settings};
-use gearscope::stiffness::{MeshStiffness, mesh_stiffness, normal_force_from_gear_torque};
+use gearscope::physical::{compute_stiffness, hertz_name, mesh_settings};
+use gearscope::stiffness::{MeshStiffness, normal_force_from_gear_torque};
 use serde::Serialize;
 
 use super::{CliError, Common, Format, Sink, figures, num};
@@ -50,14 +50,14 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
     let pair = preset.gear_pair();
     let load = normal_force_from_gear_torque(&pair, preset.operating.torque_nm);
     let settings = mesh_settings(&preset, load);
-    let ms = mesh_stiffness(&pair, &settings).map_err(CliError::input)?;
+    let ms = compute_stiffness(&pair, &settings, Default::default()).map_err(CliError::input)?;
     let conv = if args.no_convergence {
         None
     } else {
         let mut fine = settings.clone();
         fine.slices *= 2;
         fine.positions *= 2;
-        let f = mesh_stiffness(&pair, &fine).map_err(CliError::failure)?;
+        let f = compute_stiffness(&pair, &fine, Default::default()).map_err(CliError::failure)?;
         Some(Convergence {
             slices: fine.slices,
             positions: fine.positions,

@@ -8,6 +8,18 @@
 //! length. Nodes and weights are QUADPACK's `qk15`. The result is never NaN for
 //! a finite integrand; a non-finite integrand value propagates (the callers
 //! only integrate bounded expressions).
+//!
+//! Work bound: every computation that integrates runs inside a [`Guard`]
+//! (see [`guarded`]), a per-thread scope holding a total budget of integrand
+//! evaluations and an optional cancel flag. [`integrate`] charges each panel
+//! to it; once the budget is spent, the flag is set, or a panel is not
+//! finite, the remaining panels are not subdivided and [`guarded`] returns a
+//! typed [`QuadratureError`] instead of the (then meaningless) result. Outside
+//! a guard [`PER_CALL_EVALUATIONS`] applies to each call, whose result is
+//! then NaN on failure.
+
+use std::cell::RefCell;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Kronrod nodes (non-negative half) of the 15-point rule.
 const XGK: [f64; 8] = [
@@ -41,6 +53,157 @@ const WG: [f64; 4] = [
 
 /// Default relative tolerance used by the stiffness engine (the brief asks 1e-8).
 pub const REL_TOL: f64 = 1e-10;
+
+/// Default total budget of integrand evaluations of one guarded computation
+/// (a mesh-stiffness curve of the built-in presets at twice their resolution
+/// uses 10⁵–10⁷; [`PER_CALL_EVALUATIONS`] is what stops a degenerate profile).
+pub const DEFAULT_EVALUATIONS: u64 = 1_000_000_000;
+
+/// Budget of one integral, evaluations: a smooth tooth integrand needs a few
+/// hundred; more than this means a degenerate profile.
+pub const PER_CALL_EVALUATIONS: u64 = 150_000;
+
+/// Why a guarded integration stopped.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum QuadratureError {
+    /// The evaluation budget was spent before the tolerance was reached.
+    #[error(
+        "the stiffness quadrature did not reach its tolerance within {budget} integrand evaluations (the tooth profile is probably degenerate: a pointed or undercut tooth)"
+    )]
+    Budget {
+        /// The budget, evaluations.
+        budget: u64,
+    },
+    /// The integrand was not finite on a panel.
+    #[error(
+        "the stiffness integrand is not finite at {at} (the tooth profile is degenerate: a pointed tooth or a contact outside the flank)"
+    )]
+    NonFinite {
+        /// Abscissa of the panel's centre.
+        at: f64,
+    },
+    /// The cancel flag was set.
+    #[error("cancelled")]
+    Cancelled,
+}
+
+/// Limits of a guarded computation.
+#[derive(Debug, Clone, Copy)]
+pub struct Guard<'a> {
+    /// Total integrand evaluations allowed.
+    pub evaluations: u64,
+    /// Checked once per panel; `true` stops the computation.
+    pub cancel: Option<&'a AtomicBool>,
+}
+
+impl Default for Guard<'_> {
+    fn default() -> Self {
+        Guard {
+            evaluations: DEFAULT_EVALUATIONS,
+            cancel: None,
+        }
+    }
+}
+
+struct Scope {
+    left: u64,
+    budget: u64,
+    cancel: Option<*const AtomicBool>,
+    failed: Option<QuadratureError>,
+}
+
+thread_local! {
+    static SCOPE: RefCell<Option<Scope>> = const { RefCell::new(None) };
+}
+
+/// Run `f` with the work bound of `guard` on this thread: `Err` when the
+/// budget ran out, the cancel flag was set or an integrand was not finite.
+pub fn guarded<T>(guard: Guard<'_>, f: impl FnOnce() -> T) -> Result<T, QuadratureError> {
+    guarded_counting(guard, f).map(|(v, _)| v)
+}
+
+/// [`guarded`], also returning the integrand evaluations used.
+pub fn guarded_counting<T>(
+    guard: Guard<'_>,
+    f: impl FnOnce() -> T,
+) -> Result<(T, u64), QuadratureError> {
+    let outer = SCOPE.with(|s| {
+        s.borrow_mut().replace(Scope {
+            left: guard.evaluations,
+            budget: guard.evaluations,
+            cancel: guard.cancel.map(|c| c as *const AtomicBool),
+            failed: None,
+        })
+    });
+    // Restores the outer scope even if `f` unwinds, so no pointer outlives it.
+    struct Restore(Option<Option<Scope>>);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            if let Some(outer) = self.0.take() {
+                SCOPE.with(|s| *s.borrow_mut() = outer);
+            }
+        }
+    }
+    let mut restore = Restore(Some(outer));
+    let value = f();
+    let outer = restore.0.take().unwrap_or(None);
+    let scope = SCOPE.with(|s| std::mem::replace(&mut *s.borrow_mut(), outer));
+    match scope {
+        Some(Scope {
+            failed: Some(e), ..
+        }) => Err(e),
+        Some(s) => Ok((value, s.budget - s.left)),
+        None => Ok((value, 0)),
+    }
+}
+
+/// Charge one panel (15 evaluations) to the guard; `false` stops subdividing.
+/// `call_used` counts this integral's evaluations.
+fn charge(k_finite: bool, at: f64, call_used: &mut u64) -> bool {
+    *call_used += 15;
+    if *call_used > PER_CALL_EVALUATIONS {
+        fail(QuadratureError::Budget {
+            budget: PER_CALL_EVALUATIONS,
+        });
+        return false;
+    }
+    SCOPE.with(|s| {
+        let mut s = s.borrow_mut();
+        let Some(scope) = s.as_mut() else {
+            return k_finite;
+        };
+        if scope.failed.is_some() {
+            return false;
+        }
+        // SAFETY: the pointer comes from a reference that outlives the
+        // `guarded` call, and the scope is removed before that call returns.
+        let cancelled = scope
+            .cancel
+            .is_some_and(|c| unsafe { &*c }.load(Ordering::Relaxed));
+        scope.failed = if cancelled {
+            Some(QuadratureError::Cancelled)
+        } else if !k_finite {
+            Some(QuadratureError::NonFinite { at })
+        } else if scope.left < 15 {
+            Some(QuadratureError::Budget {
+                budget: scope.budget,
+            })
+        } else {
+            scope.left -= 15;
+            None
+        };
+        scope.failed.is_none()
+    })
+}
+
+/// Record `e` as the guard's failure (the first one is kept).
+fn fail(e: QuadratureError) {
+    SCOPE.with(|s| {
+        if let Some(scope) = s.borrow_mut().as_mut() {
+            scope.failed.get_or_insert(e);
+        }
+    });
+}
 
 /// One 15-point Kronrod panel on [a, b]: (K15, |K15 − G7| per component).
 pub fn gk15<const N: usize>(f: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> ([f64; N], [f64; N]) {
@@ -110,9 +273,22 @@ pub fn integrate<const N: usize>(
     for i in 0..N {
         scale[i] = (rel_tol * whole[i].abs()).max(1e-300);
     }
-    let mut out = [0.0; N];
-    recurse(&f, a, b, &scale, (b - a).abs(), 0, &mut out);
-    out
+    let mut acc = ([0.0; N], 0);
+    let outside_guard = SCOPE.with(|s| s.borrow().is_none());
+    if outside_guard {
+        // Outside a guard: a per-call bound, never an unbounded recursion.
+        let per_call = Guard {
+            evaluations: PER_CALL_EVALUATIONS,
+            cancel: None,
+        };
+        return guarded(per_call, || {
+            recurse(&f, a, b, &scale, (b - a).abs(), 0, &mut acc);
+            acc.0
+        })
+        .unwrap_or([f64::NAN; N]);
+    }
+    recurse(&f, a, b, &scale, (b - a).abs(), 0, &mut acc);
+    acc.0
 }
 
 fn recurse<const N: usize>(
@@ -122,20 +298,21 @@ fn recurse<const N: usize>(
     scale: &[f64; N],
     total: f64,
     depth: u32,
-    out: &mut [f64; N],
+    acc: &mut ([f64; N], u64),
 ) {
     let (k, err) = gk15(f, a, b);
     let frac = (b - a).abs() / total;
     let ok = (0..N).all(|i| err[i] <= scale[i] * frac.max(1e-3));
-    if ok || depth >= 40 {
-        for i in 0..N {
-            out[i] += k[i];
+    let go_on = charge(k.iter().all(|v| v.is_finite()), 0.5 * (a + b), &mut acc.1);
+    if ok || depth >= 40 || !go_on {
+        for (o, v) in acc.0.iter_mut().zip(k) {
+            *o += v;
         }
         return;
     }
     let m = 0.5 * (a + b);
-    recurse(f, a, m, scale, total, depth + 1, out);
-    recurse(f, m, b, scale, total, depth + 1, out);
+    recurse(f, a, m, scale, total, depth + 1, acc);
+    recurse(f, m, b, scale, total, depth + 1, acc);
 }
 
 /// Scalar convenience wrapper around [`integrate`].
@@ -187,6 +364,47 @@ mod tests {
             -0.5,
             max_relative = 1e-14
         );
+    }
+
+    #[test]
+    fn budget_and_non_finite_integrands_end_with_a_typed_error() {
+        // A tolerance no panel can meet subdivides every panel: without a
+        // budget that is a full binary tree of depth 40 (2⁴⁰ panels).
+        let step = |x: f64| [(x.to_bits() % 1000) as f64];
+        let guard = Guard {
+            evaluations: 10_000,
+            cancel: None,
+        };
+        let r = guarded(guard, || integrate(step, 0.0, 1.0, 0.0));
+        assert_eq!(r, Err(QuadratureError::Budget { budget: 10_000 }));
+        // And one integral alone may not spend more than its own bound.
+        let r = guarded(Guard::default(), || integrate(step, 0.0, 1.0, 0.0));
+        assert_eq!(
+            r,
+            Err(QuadratureError::Budget {
+                budget: PER_CALL_EVALUATIONS
+            })
+        );
+        let r = guarded(Guard::default(), || {
+            integrate(|x: f64| [1.0 / (x - 0.5)], 0.0, 1.0, 1e-10)
+        });
+        assert!(matches!(r, Err(QuadratureError::NonFinite { .. })), "{r:?}");
+        // Outside a guard the per-call bound applies and NaN reports it.
+        assert!(integrate(|x: f64| [1.0 / (x - 0.5)], 0.0, 1.0, 1e-10)[0].is_nan());
+    }
+
+    #[test]
+    fn cancel_flag_stops_and_a_good_integral_passes() {
+        let flag = AtomicBool::new(true);
+        let guard = Guard {
+            evaluations: u64::MAX,
+            cancel: Some(&flag),
+        };
+        let r = guarded(guard, || integrate_scalar(f64::sin, 0.0, 1.0, 1e-12));
+        assert_eq!(r, Err(QuadratureError::Cancelled));
+        flag.store(false, Ordering::Relaxed);
+        let r = guarded(guard, || integrate_scalar(f64::sin, 0.0, 1.0, 1e-12)).unwrap();
+        assert_relative_eq!(r, 1.0 - 1f64.cos(), max_relative = 1e-13);
     }
 
     #[test]

@@ -1,0 +1,198 @@
+//! Writing a file so that it is never half-written or clobbered: the one
+//! atomic write of the application (command output, figures, saved presets).
+//!
+//! Conventions:
+//! - The bytes go to a unique temporary file in the target's directory
+//!   (`.NAME.PID.XXXXXX.tmp`, created by the `tempfile` crate, so threads and
+//!   processes never share one), which is synced, renamed over the target,
+//!   and the directory synced. On any error the temporary file is removed.
+//! - A temporary file left by a process that was killed (its PID no longer
+//!   runs) is removed by the next write to the same target.
+//! - Only a missing path or an existing regular file is replaced. An
+//!   existing character device (`/dev/null`, a terminal) is written in place,
+//!   never replaced; anything else (directory, symlink to a non-device, FIFO,
+//!   socket) is refused with [`WriteError::NotRegular`].
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// What is at an output path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Target {
+    /// Nothing yet: created.
+    Missing,
+    /// A regular file: replaced atomically.
+    Regular,
+    /// A character device (possibly through a symlink): written in place.
+    CharDevice,
+}
+
+/// Why a path cannot be written.
+#[derive(Debug, thiserror::Error)]
+pub enum WriteError {
+    /// The path exists and is neither a regular file nor a character device.
+    #[error("{path}: is {what}, not a regular file; refusing to replace it")]
+    NotRegular {
+        /// The path.
+        path: PathBuf,
+        /// What it is ("a directory", "a FIFO", "a symbolic link", …).
+        what: &'static str,
+    },
+    /// An I/O error.
+    #[error("{path}: {source}")]
+    Io {
+        /// The path.
+        path: PathBuf,
+        /// Cause.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// Classify what is at `path` (see the module conventions).
+pub fn target(path: &Path) -> Result<Target, WriteError> {
+    use std::os::unix::fs::FileTypeExt;
+    let Ok(meta) = std::fs::symlink_metadata(path) else {
+        return Ok(Target::Missing);
+    };
+    let ft = meta.file_type();
+    if ft.is_file() {
+        return Ok(Target::Regular);
+    }
+    if std::fs::metadata(path).is_ok_and(|m| m.file_type().is_char_device()) {
+        return Ok(Target::CharDevice);
+    }
+    let what = if ft.is_dir() {
+        "a directory"
+    } else if ft.is_symlink() {
+        "a symbolic link"
+    } else if ft.is_fifo() {
+        "a FIFO"
+    } else if ft.is_socket() {
+        "a socket"
+    } else if ft.is_block_device() {
+        "a block device"
+    } else {
+        "not a regular file"
+    };
+    Err(WriteError::NotRegular {
+        path: path.to_path_buf(),
+        what,
+    })
+}
+
+/// Write `data` to `path` (see the module conventions).
+pub fn write_atomic(path: &Path, data: &[u8]) -> Result<(), WriteError> {
+    let io = |source| WriteError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    if target(path)? == Target::CharDevice {
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(io)?;
+        return f.write_all(data).and_then(|_| f.flush()).map_err(io);
+    }
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(io)?;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    remove_stale(dir, &name);
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&format!(".{name}.{}.", std::process::id()))
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(io)?;
+    tmp.write_all(data).map_err(io)?;
+    tmp.as_file().sync_all().map_err(io)?;
+    // On error `persist` hands the file back and dropping it removes it.
+    tmp.persist(path).map_err(|e| io(e.error))?;
+    if let Ok(d) = std::fs::File::open(dir) {
+        // Not every file system syncs a directory; the rename is done anyway.
+        let _ = d.sync_all();
+    }
+    Ok(())
+}
+
+/// Remove `.NAME.PID.*.tmp` files of `dir` whose PID no longer runs.
+fn remove_stale(dir: &Path, name: &str) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let prefix = format!(".{name}.");
+    for e in entries.flatten() {
+        let file = e.file_name().to_string_lossy().into_owned();
+        let Some(rest) = file.strip_prefix(&prefix) else {
+            continue;
+        };
+        let Some((pid, tail)) = rest.split_once('.') else {
+            continue;
+        };
+        let alive = Path::new("/proc").join(pid).exists();
+        if tail.ends_with(".tmp") && pid.parse::<u32>().is_ok() && !alive {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn replaces_regular_files_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("out.txt");
+        write_atomic(&p, b"one").unwrap();
+        write_atomic(&p, b"two").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"two");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn refuses_directories_fifos_and_symlinks_and_writes_devices_in_place() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = write_atomic(dir.path(), b"x").unwrap_err();
+        assert!(e.to_string().contains("a directory"), "{e}");
+        let link = dir.path().join("link");
+        std::os::unix::fs::symlink(dir.path().join("elsewhere"), &link).unwrap();
+        let e = write_atomic(&link, b"x").unwrap_err();
+        assert!(e.to_string().contains("symbolic link"), "{e}");
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        let fifo = dir.path().join("fifo");
+        let ok = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if ok.is_ok_and(|s| s.success()) {
+            let e = write_atomic(&fifo, b"x").unwrap_err();
+            assert!(e.to_string().contains("FIFO"), "{e}");
+        }
+        // /dev/null stays a device.
+        write_atomic(Path::new("/dev/null"), b"x").unwrap();
+        assert_eq!(target(Path::new("/dev/null")).unwrap(), Target::CharDevice);
+    }
+
+    #[test]
+    fn a_dead_writer_s_temporary_file_is_removed() {
+        let dir = tempfile::tempdir().unwrap();
+        // PID 4194304 is above Linux's pid_max: never running.
+        let stale = dir.path().join(".out.txt.4194304.abc123.tmp");
+        std::fs::write(&stale, b"half").unwrap();
+        let mine = dir
+            .path()
+            .join(format!(".out.txt.{}.live.tmp", std::process::id()));
+        std::fs::write(&mine, b"busy").unwrap();
+        write_atomic(&dir.path().join("out.txt"), b"whole").unwrap();
+        assert!(!stale.exists());
+        assert!(mine.exists(), "a running writer's file is kept");
+    }
+}
