@@ -117,13 +117,19 @@ pub fn check(
     }
     advice.push(format!(
         "fewer solver.recorded_periods / solver.transient_periods, or raise solver.max_steps to {} to run it anyway",
-        crate::numfmt::sig(e.steps * 1.1, 2)
+        round_up(e.steps * 1.1)
     ));
     Err(OverBudget {
         estimate: e,
         budget,
         advice: advice.join("; "),
     })
+}
+
+/// `v` rounded up to two significant digits, as an integer literal.
+fn round_up(v: f64) -> i64 {
+    let unit = 10f64.powi((v.log10().floor() as i32 - 1).max(0));
+    ((v / unit).ceil() * unit) as i64
 }
 
 /// A duration in words: "40 s", "3 min", "2.5 h".
@@ -178,5 +184,13 @@ mod tests {
             "{msg}"
         );
         assert!(check(&params(0.1, 1.0), &s, DEFAULT_MAX_STEPS).is_ok());
+        // The budget the message suggests is an integer literal that admits the run.
+        let suggested: i64 = msg
+            .split("raise solver.max_steps to ")
+            .nth(1)
+            .and_then(|t| t.split(' ').next())
+            .and_then(|n| n.parse().ok())
+            .unwrap();
+        assert!(check(&params(0.1, 1e-4), &s, suggested).is_ok());
     }
 }

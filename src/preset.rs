@@ -409,7 +409,7 @@ impl KeySpec {
             KeyKind::Int(r) => format!("an integer in {r}"),
             KeyKind::Choice(c) => format!("one of {}", c.join(", ")),
             KeyKind::Bool => "true or false".into(),
-            KeyKind::Text => "a string".into(),
+            KeyKind::Text => "a string without control characters".into(),
         }
     }
 }
@@ -1065,6 +1065,9 @@ impl Preset {
                 (KeyKind::Choice(c), toml::Value::String(s)) if !c.contains(&s.as_str()) => {
                     return Err(err(&key, format!("\"{}\"", escape(s)), spec.allowed()));
                 }
+                (KeyKind::Text, toml::Value::String(s)) if s.chars().any(char::is_control) => {
+                    return Err(err(&key, format!("\"{}\"", escape(s)), spec.allowed()));
+                }
                 _ => {}
             }
         }
@@ -1142,7 +1145,8 @@ impl Preset {
             (KeyKind::Float(r), Literal::Num(v)) => r.contains(*v),
             (KeyKind::Int(r), Literal::Int(v)) => r.contains(*v as f64),
             (KeyKind::Choice(c), Literal::Word(w)) => c.contains(&w.as_str()),
-            (KeyKind::Bool, Literal::Bool(_)) | (KeyKind::Text, Literal::Word(_)) => true,
+            (KeyKind::Text, Literal::Word(w)) => !w.chars().any(char::is_control),
+            (KeyKind::Bool, Literal::Bool(_)) => true,
             _ => false,
         };
         if !fits {
@@ -1255,7 +1259,9 @@ pub fn sweep_values(key: &str, values: Vec<f64>) -> (Vec<f64>, Option<String>) {
 /// `v` as TOML text that reads back exactly: integral values as integers,
 /// others in the shortest round-tripping form.
 pub fn number_literal(v: f64) -> String {
-    if v.fract() == 0.0 && v.abs() < 1e15 {
+    if !v.is_finite() {
+        crate::numfmt::sig(v, 1)
+    } else if v.fract() == 0.0 && v.abs() < 1e15 {
         format!("{}", v as i64)
     } else {
         format!("{v:?}")

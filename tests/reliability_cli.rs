@@ -1,0 +1,320 @@
+//! The cases of issue 10 (reliability) against the real binary: bounded
+//! stiffness work, output paths that are never clobbered, errors that name
+//! what the user set, strict `--set` values, the work budget, `--help` to a
+//! full disk.
+
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+fn gearscope(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(args)
+        .output()
+        .expect("run gearscope")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const FAST: [&str; 4] = [
+    "--set",
+    "solver.transient_periods=20",
+    "--set",
+    "solver.recorded_periods=16",
+];
+
+/// Exit 2, one line, every needle present, no control character but the newline.
+fn refused(args: &[&str], needles: &[&str]) -> String {
+    let o = gearscope(args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(
+        !err.trim_end().chars().any(char::is_control),
+        "no control characters: {err:?}"
+    );
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: {err:?} should contain {n:?}");
+    }
+    err
+}
+
+#[test]
+fn degenerate_tooth_ends_with_an_error_instead_of_hanging() {
+    let start = Instant::now();
+    let args = [
+        "stiffness",
+        "--preset",
+        "spur-steel-20-20",
+        "--set",
+        "driver.pressure_angle_deg=36",
+        "--set",
+        "driven.pressure_angle_deg=36",
+    ];
+    let err = refused(&args, &["driven.pressure_angle_deg = 36", "quadrature"]);
+    assert!(
+        start.elapsed() < Duration::from_secs(120),
+        "bounded: {:?} {err}",
+        start.elapsed()
+    );
+}
+
+#[test]
+fn errors_name_the_key_the_user_set() {
+    let cases: [(&str, &[&str]); 5] = [
+        (
+            "driver.module_mm=50",
+            &["driver.module_mm = 50", "driven.module_mm = 0.3"],
+        ),
+        (
+            "driven.face_width_mm=5e-324",
+            &["driven.face_width_mm = 4.94066e-324", "would pass"],
+        ),
+        (
+            "driven.module_mm=5e-324",
+            &["driven.module_mm = 4.94066e-324"],
+        ),
+        (
+            "driver.profile_shift=-1",
+            &["driver.profile_shift = -1", "would pass"],
+        ),
+        (
+            "operating.torque_nm=10000",
+            &[
+                "operating.torque_nm = 10000",
+                "dimensionless.fn",
+                "operating.torque_nm in about [",
+            ],
+        ),
+    ];
+    for (set, needles) in cases {
+        let err = refused(&["simulate", "--set", set], needles);
+        assert!(
+            err.starts_with(&format!("gearscope: {}", set.split('=').next().unwrap())),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn listed_values_are_accepted() {
+    for set in ["dimensionless.phi=6.28318", "dimensionless.c=1e-7"] {
+        let mut args = vec!["simulate", "--format", "json", "--set", set];
+        args.extend(FAST);
+        let o = gearscope(&args);
+        assert!(o.status.success(), "{set}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn junk_values_and_escapes_are_refused_short_and_clean() {
+    let huge = format!("operating.backlash_mm={}", "1".repeat(5000));
+    for set in [
+        "operating.backlash_mm=0x10",
+        "operating.backlash_mm=1_000",
+        "operating.backlash_mm=5 # comment",
+        "operating.backlash_mm=1\nw = 2",
+        "operating.backlash_mm=\u{1b}[2J",
+        &huge,
+    ] {
+        let err = refused(&["simulate", "--set", set], &["operating.backlash_mm = "]);
+        assert!(err.chars().count() < 200, "{err}");
+    }
+}
+
+#[test]
+fn preset_file_cross_check_names_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("mine.toml");
+    let text = gearscope::preset::Preset::builtin_text("default")
+        .unwrap()
+        .replacen("module_mm = 0.3", "module_mm = 50.0", 1);
+    std::fs::write(&path, &text).unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.contains("module_mm = 50"))
+        .unwrap()
+        + 1;
+    let p = path.to_str().unwrap();
+    let err = refused(&["simulate", "--preset", p], &["module_mm"]);
+    assert!(
+        err.starts_with(&format!("gearscope: {p}:")),
+        "names the file: {err}"
+    );
+    // The blamed key's line: either member's module line.
+    let lines: Vec<usize> = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.starts_with("module_mm"))
+        .map(|(i, _)| i + 1)
+        .collect();
+    assert!(lines.contains(&line));
+    assert!(
+        lines
+            .iter()
+            .any(|l| err.starts_with(&format!("gearscope: {p}:{l}: "))),
+        "{err}"
+    );
+    // A name with escape sequences is refused, not printed raw.
+    let text = gearscope::preset::Preset::builtin_text("default")
+        .unwrap()
+        .replacen("name = \"default\"", "name = \"x\\u001b[2Jy\"", 1);
+    std::fs::write(&path, &text).unwrap();
+    refused(&["simulate", "--preset", p], &["name = \"x\\e[2Jy\""]);
+}
+
+#[test]
+fn output_paths_are_never_clobbered() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut base = vec!["stiffness", "--no-convergence", "--format", "csv"];
+    base.extend(["--set", "mesh.positions=16", "--set", "mesh.slices=4"]);
+    // `-` is stdout.
+    let mut args = base.clone();
+    args.extend(["--output", "-"]);
+    let o = gearscope(&args);
+    assert!(o.status.success() && !o.stdout.is_empty(), "{}", stderr(&o));
+    assert!(!std::path::Path::new("-").exists());
+    // A character device is written, not replaced.
+    let mut args = base.clone();
+    args.extend(["--output", "/dev/null"]);
+    assert!(gearscope(&args).status.success());
+    use std::os::unix::fs::FileTypeExt;
+    assert!(
+        std::fs::metadata("/dev/null")
+            .unwrap()
+            .file_type()
+            .is_char_device()
+    );
+    // A symlink and a FIFO are refused and left as they are.
+    let link = dir.path().join("link");
+    let target = dir.path().join("target.txt");
+    std::fs::write(&target, "keep").unwrap();
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let mut args = base.clone();
+    let l = link.to_str().unwrap().to_string();
+    args.extend(["--output", &l]);
+    refused(&args, &["symbolic link"]);
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep");
+    let fifo = dir.path().join("fifo");
+    if Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .is_ok_and(|s| s.success())
+    {
+        let f = fifo.to_str().unwrap().to_string();
+        let mut args = base.clone();
+        args.extend(["--output", &f]);
+        refused(&args, &["FIFO"]);
+        assert!(
+            std::fs::symlink_metadata(&fifo)
+                .unwrap()
+                .file_type()
+                .is_fifo()
+        );
+    }
+    // A regular file is replaced, and no temporary file stays behind; a
+    // killed writer's leftover is cleaned by the next write.
+    let stale = dir.path().join(".out.csv.4194304.x1y2z3.tmp");
+    std::fs::write(&stale, "half").unwrap();
+    let out = dir.path().join("out.csv");
+    let o = out.to_str().unwrap().to_string();
+    let mut args = base.clone();
+    args.extend(["--output", &o]);
+    assert!(gearscope(&args).status.success());
+    assert!(
+        std::fs::read_to_string(&out)
+            .unwrap()
+            .starts_with("position")
+    );
+    let left: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".tmp"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}
+
+#[test]
+fn help_to_a_full_disk_fails() {
+    let full = std::fs::File::create("/dev/full");
+    let Ok(full) = full else { return };
+    let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .arg("--help")
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let o = gearscope(&["--help"]);
+    assert!(o.status.success() && !o.stdout.is_empty());
+}
+
+#[test]
+fn slow_runs_are_refused_up_front_with_what_to_change() {
+    let start = Instant::now();
+    for set in [
+        vec!["--set", "operating.speed_rpm=0.5"],
+        vec![
+            "--set",
+            "dimensionless.omega=1e-4",
+            "--set",
+            "dimensionless.zeta=10",
+        ],
+        vec![
+            "--set",
+            "stiffness.km_n_per_m=1e13",
+            "--set",
+            "dimensionless.zeta=7.07",
+            "--set",
+            "operating.characteristic_length_mm=100",
+        ],
+    ] {
+        let mut args = vec!["simulate"];
+        args.extend(set);
+        refused(&args, &["solver.max_steps", "≈"]);
+    }
+    assert!(start.elapsed() < Duration::from_secs(60));
+    // Raising the budget is the documented way through (checked without
+    // running: the refusal names a budget that would admit it).
+    let err = refused(
+        &["simulate", "--set", "operating.speed_rpm=0.5"],
+        &["raise solver.max_steps to"],
+    );
+    assert!(err.contains("operating.speed_rpm"), "{err}");
+}
+
+#[test]
+fn integer_sweep_values_are_rounded() {
+    let mut args = vec![
+        "bifurcate",
+        "--param",
+        "mesh.slices",
+        "--from",
+        "1",
+        "--to",
+        "10",
+        "--steps",
+        "5",
+        "--format",
+        "json",
+        "--set",
+        "mesh.positions=16",
+    ];
+    args.extend(FAST);
+    let o = gearscope(&args);
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("rounded"), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let pts = v["points"].as_array().unwrap();
+    assert!(
+        pts.iter()
+            .all(|p| p["value"].as_f64().unwrap().fract() == 0.0)
+    );
+}
