@@ -126,7 +126,7 @@ impl DimensionlessParams {
 
 /// A dimensionless parameter outside its allowed range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("dimensionless.{field} = {} is outside the allowed range {range}", msg_num(*value))]
+#[error("dimensionless.{field} = {} is outside the allowed range {range}", shown(*value))]
 pub struct ParamError {
     /// Field name.
     pub field: &'static str,
@@ -134,6 +134,16 @@ pub struct ParamError {
     pub value: f64,
     /// The allowed range.
     pub range: Range,
+}
+
+/// A parameter value in a message: 6 significant digits; NaN and infinities
+/// as Rust spells them (`NaN`, `inf`).
+fn shown(v: f64) -> String {
+    if v.is_finite() {
+        msg_num(v)
+    } else {
+        v.to_string()
+    }
 }
 
 /// The dead-zone (backlash) function f(x) with half clearance `b ≥ 0`.

@@ -35,7 +35,7 @@ use crate::stiffness::{
 
 /// Quantities derived on the way to the dimensionless parameters.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Derived {
+pub struct PhysicalQuantities {
     /// Mean mesh stiffness used, N/m.
     pub km_n_per_m: f64,
     /// Relative first-harmonic amplitude k1/k_m used.
@@ -76,7 +76,7 @@ pub struct Model {
     /// Parameters of the dimensionless equation.
     pub params: DimensionlessParams,
     /// The physical quantities behind them.
-    pub derived: Derived,
+    pub derived: PhysicalQuantities,
     /// The mesh stiffness result (None when `[stiffness]` overrides all of it
     /// and the geometry was not needed).
     pub stiffness: Option<Arc<MeshStiffness>>,
@@ -398,7 +398,7 @@ impl Model {
             .unwrap_or_default();
         Ok(Model {
             params,
-            derived: Derived {
+            derived: PhysicalQuantities {
                 km_n_per_m: km,
                 k1,
                 phi,

@@ -34,7 +34,7 @@ pub enum CsvData {
 struct Report<'a> {
     preset: &'a str,
     dimensionless: &'a gearscope::model::DimensionlessParams,
-    derived: &'a gearscope::physical::Derived,
+    derived: &'a gearscope::physical::PhysicalQuantities,
     regime: &'a gearscope::analysis::Regime,
     lyapunov_exponents: Option<[f64; 2]>,
     x_range: [f64; 2],
