@@ -10,8 +10,10 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, gear, model, ode, physical, preset, simulate, solver, stiffness,
+    analysis, bifurcation, budget, diagnose, gear, model, numfmt, ode, physical, preset,
+    preset_access, simulate, solver, stiffness,
 };
 
+pub mod atomic_write;
 pub mod plot;
 pub mod reproduce;

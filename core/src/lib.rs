@@ -28,11 +28,15 @@
 
 pub mod analysis;
 pub mod bifurcation;
+pub mod budget;
+pub mod diagnose;
 pub mod gear;
 pub mod model;
+pub mod numfmt;
 pub mod ode;
 pub mod physical;
 pub mod preset;
+pub mod preset_access;
 pub mod simulate;
 pub mod solver;
 pub mod stiffness;

@@ -308,6 +308,7 @@ mod tests {
                     ],
                     steps: 0,
                     rhs_evaluations: 0,
+                    notes: Vec::new(),
                 },
                 amplitude: if st.id == crate::reproduce::StudyId::Clearance {
                     vec![(0.0, 0.14, 1.0), (0.8, 0.09, 2.6)]

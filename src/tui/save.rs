@@ -2,12 +2,9 @@
 //! and key order stay (toml_edit's document API); only the values that
 //! changed are rewritten, keys the preset no longer has are dropped and new
 //! ones appended. The text is written to a unique temporary file in the
-//! target folder, fsynced, renamed over the target, and the folder fsynced.
-//!
-//! (A shared atomic write for the CLI's outputs is being written elsewhere;
-//! this is the explorer's own until the two are unified.)
+//! target folder, fsynced, renamed over the target, and the folder fsynced
+//! (the application's one atomic write, [`gearscope::atomic_write`]).
 
-use std::io::Write;
 use std::path::Path;
 
 use gearscope::preset::{Origin, Preset};
@@ -75,9 +72,11 @@ fn same_value(a: &Value, b: &Value) -> bool {
     }
 }
 
-/// Write `data` to `path` atomically: a unique temporary file in the same
-/// folder (removed on any error), fsync, rename over `path`, fsync of the
-/// folder. An existing `path` that is not a regular file is refused.
+/// Write `data` to `path` through the application's one atomic write
+/// ([`gearscope::atomic_write`]: a unique temporary file in the same folder,
+/// fsync, rename, fsync of the folder). A saved preset only ever replaces a
+/// regular file: an existing `path` of any other kind (a device included) is
+/// refused.
 pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {
     if let Ok(m) = std::fs::symlink_metadata(path)
         && !m.file_type().is_file()
@@ -87,19 +86,10 @@ pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {
             path.display()
         )));
     }
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".gearscope-save-")
-        .suffix(".tmp")
-        .tempfile_in(dir)?;
-    tmp.write_all(data)?;
-    tmp.as_file().sync_all()?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    std::fs::File::open(dir)?.sync_all()
+    gearscope::atomic_write::write_atomic(path, data).map_err(|e| match e {
+        gearscope::atomic_write::WriteError::Io { source, .. } => source,
+        other => std::io::Error::other(other.to_string()),
+    })
 }
 
 /// Save `preset` to `path`, laid out like `template`.
