@@ -541,3 +541,95 @@ fn keys_typed_right_after_o_go_to_the_open_dialog() {
     s.keys(&["q"]);
     assert_eq!(s.exit_code().0, 0);
 }
+
+/// VmRSS of `pid` in kB.
+fn rss_kb(pid: u32) -> u64 {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .and_then(|v| v.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .expect("VmRSS in /proc/PID/status")
+}
+
+/// utime + stime of `pid` in clock ticks (all threads).
+fn cpu_ticks(pid: u32) -> u64 {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+    // Fields after the command's closing parenthesis; utime and stime are
+    // fields 14 and 15 of the line, 12 and 13 after it.
+    let rest = &stat[stat.rfind(')').unwrap() + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    f[11].parse::<u64>().unwrap() + f[12].parse::<u64>().unwrap()
+}
+
+#[test]
+fn a_10000_key_burst_ends_on_the_final_result_with_bounded_memory_and_no_cpu() {
+    if !tmux_available() {
+        return;
+    }
+    let config = tempfile::tempdir().unwrap();
+    let s = session("burst", config.path());
+    s.launch("", "");
+    let pid = s.explorer_pid();
+    let rss_start = rss_kb(pid);
+    // Eight keys that cancel out (backlash and error amplitude up and down,
+    // focus there and back), 1247 times, then 24 × `l`: backlash 0.5 → 0.74.
+    let group = ["l", "j", "l", "k", "h", "j", "h", "k"];
+    let mut keys: Vec<&str> = group.iter().cycle().take(8 * 1247).copied().collect();
+    keys.extend(std::iter::repeat_n("l", 24));
+    assert_eq!(keys.len(), 10_000);
+    for chunk in keys.chunks(500) {
+        let mut args = vec!["send-keys", "-t", &s.name];
+        args.extend(chunk);
+        s.tmux(&args);
+    }
+    let burst = s.wait("the final parameters' result", 180, |t| {
+        t.contains("0.74 mm") && t.contains("done in") && !t.contains("computing")
+    });
+    assert!(
+        burst.contains("0.04 "),
+        "error amplitude back at 0.04\n{burst}"
+    );
+    // Settled: no CPU over three seconds, memory within 2× of the start.
+    std::thread::sleep(Duration::from_millis(500));
+    let t0 = cpu_ticks(pid);
+    std::thread::sleep(Duration::from_secs(3));
+    let t1 = cpu_ticks(pid);
+    assert_eq!(t1 - t0, 0, "CPU ticks while idle after the burst");
+    let rss_end = rss_kb(pid);
+    assert!(
+        rss_end <= 2 * rss_start,
+        "VmRSS {rss_start} kB at the start, {rss_end} kB after the burst"
+    );
+    eprintln!(
+        "burst: VmRSS {rss_start} → {rss_end} kB, idle CPU ticks {}",
+        t1 - t0
+    );
+    // The screen is what a fresh start at the final parameters shows (the
+    // status line, with its timing, aside).
+    let bin = env!("CARGO_BIN_EXE_gearscope");
+    let shown = Command::new(bin)
+        .args(["presets", "show", "default"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(shown.stdout).unwrap();
+    assert!(text.contains("backlash_mm = 0.5\n"), "{text}");
+    let file = config.path().join("at-final.toml");
+    std::fs::write(
+        &file,
+        text.replace("backlash_mm = 0.5\n", "backlash_mm = 0.74\n"),
+    )
+    .unwrap();
+    let fresh = session("burst-fresh", config.path());
+    fresh.launch("", &format!("tui --preset '{}'", file.display()));
+    let want = fresh.screen();
+    let got = s.screen();
+    assert_eq!(
+        region(&got, 0, W, 0, H - 1),
+        region(&want, 0, W, 0, H - 1),
+        "after the burst vs a fresh start at backlash 0.74"
+    );
+    s.keys(&["q"]);
+    assert_eq!(s.exit_code().0, 0);
+}

@@ -126,6 +126,22 @@ fn spawn_input_thread(tx: Sender<Msg>) {
         });
 }
 
+/// Add `new` effects to the pending ones, coalescing as they come: a burst of
+/// thousands of keys in one drain then holds one pending simulation (one
+/// preset copy), not one per key.
+fn queue_effects(pending: &mut Vec<Effect>, new: Vec<Effect>) {
+    let is_sim = |e: &Effect| matches!(e, Effect::Simulate { .. });
+    let is_sweep = |e: &Effect| matches!(e, Effect::Sweep { .. } | Effect::CancelSweep);
+    for e in new {
+        if is_sim(&e) {
+            pending.retain(|p| !is_sim(p));
+        } else if is_sweep(&e) {
+            pending.retain(|p| !is_sweep(p));
+        }
+        pending.push(e);
+    }
+}
+
 /// Keep only the newest simulation and the newest sweep; other effects in order.
 fn coalesce(effects: Vec<Effect>) -> Vec<Effect> {
     let last_sim = effects
@@ -252,7 +268,7 @@ where
             if matches!(msg, Msg::Key(_)) {
                 key_at = Instant::now();
             }
-            effects.extend(app.update(msg));
+            queue_effects(&mut effects, app.update(msg));
             next = if app.quit { None } else { inbox.try_next() };
         }
     }
@@ -277,5 +293,16 @@ mod tests {
             sim(3),
         ]);
         assert_eq!(out, vec![Effect::ListPresets, Effect::CancelSweep, sim(3)]);
+        let mut pending = Vec::new();
+        for e in [
+            sim(1),
+            Effect::ListPresets,
+            sim(2),
+            Effect::CancelSweep,
+            sim(3),
+        ] {
+            queue_effects(&mut pending, vec![e]);
+        }
+        assert_eq!(pending, out, "coalescing as they come is the same");
     }
 }
