@@ -308,6 +308,42 @@ mod tests {
     }
 
     #[test]
+    fn saving_over_a_file_keeps_its_comments_and_order() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("lab.toml");
+        let mut text = Preset::builtin_text("default").unwrap().to_string();
+        text.insert_str(0, "# lab notes: keep me\n");
+        text = text.replace("[operating]", "[operating]\n# rig value");
+        std::fs::write(&path, &text).unwrap();
+        let (tx, rx) = std::sync::mpsc::channel();
+        let mut rt = Runtime::new(tx, Some(dir.path().to_path_buf()));
+        let mut preset = Preset::from_file(&path).unwrap();
+        preset.set("operating.backlash_mm", "0.61").unwrap();
+        rt.perform(Effect::Save {
+            name: "lab".into(),
+            preset: Box::new(preset.clone()),
+            template: None,
+        });
+        assert_eq!(rx.recv().unwrap(), Msg::Saved(Ok(path.clone())));
+        let saved = std::fs::read_to_string(&path).unwrap();
+        assert!(saved.starts_with("# lab notes: keep me\n"), "{saved}");
+        assert!(saved.contains("[operating]\n# rig value\n"), "{saved}");
+        assert!(saved.contains("backlash_mm = 0.61"), "{saved}");
+        assert_eq!(Preset::from_file(&path).unwrap(), preset);
+        // The same lines in the same order, but for the changed value.
+        let changed: Vec<(&str, &str)> = text
+            .lines()
+            .zip(saved.lines())
+            .filter(|(a, b)| a != b)
+            .collect();
+        assert_eq!(changed.len(), 1, "{changed:?}");
+        assert!(
+            changed[0].1.starts_with("backlash_mm = 0.61"),
+            "{changed:?}"
+        );
+    }
+
+    #[test]
     fn the_default_preset_computes_a_response() {
         let cancel = AtomicBool::new(false);
         let r = compute_response(&Preset::default(), &cancel, &|_| {})
