@@ -1,5 +1,7 @@
 //! Benchmarks of the hot paths: the raw solver on an impacting case, one
-//! default simulation, and a 200-point bifurcation sweep on 1 and on all cores.
+//! default simulation, a 200-point bifurcation sweep on 1 and on all cores,
+//! and the mesh stiffness of the default pair (the goal that was once a
+//! timed unit test: milliseconds in a release build).
 //!
 //! Solver case (MODEL.md §3 units): ζ = 0.05, c = 1.2247, k1 = 0.2, φ = 0,
 //! f_n = 0.1, f_e = 0.5, ω = 1.2, β_b = 1, from x = β_b + f_n/c, v = 0, rtol
@@ -128,5 +130,22 @@ fn bench_sweep(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_solver, bench_simulation, bench_sweep);
+fn bench_stiffness(c: &mut Criterion) {
+    let pair = Preset::default().gear_pair();
+    let settings = gearscope::stiffness::MeshSettings::default();
+    let mut g = c.benchmark_group("stiffness");
+    g.sample_size(20);
+    g.bench_function("default_pair", |b| {
+        b.iter(|| black_box(gearscope::stiffness::mesh_stiffness(&pair, &settings).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_solver,
+    bench_simulation,
+    bench_sweep,
+    bench_stiffness
+);
 criterion_main!(benches);

@@ -120,16 +120,19 @@ fn bad_preset_files_name_file_line_and_key() {
             "syntax.toml",
             good.replace("[operating]", "[operating"),
             vec!["syntax.toml:"],
+            "[operating",
         ),
         (
             "unknown.toml",
             good.replace("torque_nm =", "torque_mn ="),
             vec!["unknown.toml:", "torque_mn"],
+            "torque_mn =",
         ),
         (
             "type.toml",
             good.replace("speed_rpm = 1000.0", "speed_rpm = \"fast\""),
             vec!["type.toml:", "operating.speed_rpm"],
+            "speed_rpm = \"fast\"",
         ),
         (
             "range.toml",
@@ -139,19 +142,22 @@ fn bad_preset_files_name_file_line_and_key() {
                 "materials.peek-450g.poisson_ratio = 0.7",
                 "(0, 0.5)",
             ],
+            "poisson_ratio = 0.7",
         ),
         (
             "nan.toml",
             good.replace("backlash_mm = 0.5", "backlash_mm = nan"),
             vec!["nan.toml:", "operating.backlash_mm = nan"],
+            "backlash_mm = nan",
         ),
         (
             "material.toml",
             good.replace("material = \"steel\"", "material = \"brass\""),
             vec!["material.toml:", "driver.material", "brass"],
+            "material = \"brass\"",
         ),
     ];
-    for (name, text, needles) in cases {
+    for (name, text, needles, offending) in cases {
         let path = dir.path().join(name);
         std::fs::write(&path, &text).unwrap();
         let o = gearscope(&["simulate", "--preset", path.to_str().unwrap()]);
@@ -164,7 +170,14 @@ fn bad_preset_files_name_file_line_and_key() {
             .and_then(|s| s.split(':').next())
             .and_then(|s| s.parse().ok())
             .unwrap_or_else(|| panic!("no line number in {err}"));
-        assert!(line >= 1 && line <= text.lines().count(), "{err}");
+        let lines: Vec<usize> = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| l.contains(offending))
+            .map(|(i, _)| i + 1)
+            .collect();
+        assert_eq!(lines.len(), 1, "{name}: the offending text is on one line");
+        assert_eq!(line, lines[0], "{name}: {err}");
     }
     let o = gearscope(&["simulate", "--preset", "no-such-preset"]);
     assert_input_error(&o, &["no-such-preset", "default"]);

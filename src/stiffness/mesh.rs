@@ -1184,27 +1184,4 @@ mod tests {
         // A square wave of duty (ε−1): single/double means bound k_m.
         assert!(r.single_tooth < r.km && r.km < r.double_tooth);
     }
-
-    #[test]
-    fn default_source_run_is_fast() {
-        let t0 = std::time::Instant::now();
-        let r = mesh_stiffness(&source_pair(), &MeshSettings::default()).unwrap();
-        let dt = t0.elapsed();
-        println!(
-            "source: {dt:?} eps {:.5} km {:.5e} k1 {:.4} phi {:.4} single {:.4e} double {:.4e} harmonics {:?}",
-            r.contact_ratio,
-            r.km,
-            r.k1,
-            r.phi,
-            r.single_tooth,
-            r.double_tooth,
-            r.harmonics
-                .iter()
-                .map(|h| (h.amplitude, h.phase))
-                .collect::<Vec<_>>()
-        );
-        println!("  breakdown {:?}", r.breakdown);
-        // Generous bound so that unoptimised test builds pass too; release is ~ms.
-        assert!(dt.as_secs_f64() < 2.0);
-    }
 }
