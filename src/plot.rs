@@ -542,12 +542,67 @@ fn decade_ticks(axis: &Axis) -> Ticks {
     Ticks { major, minor }
 }
 
-fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w: f64, h: f64) {
-    let x_fixed = valid_range(panel.x_range);
-    let (x_data, y_data) = data_extent(panel, x_fixed);
-    let has_data = x_data.is_some() && y_data.is_some();
+/// Where a panel's plot area and axes sit (pixels inside the panel).
+struct PanelLayout {
+    left: f64,
+    top: f64,
+    plot_w: f64,
+    plot_h: f64,
+    x_axis: Axis,
+    y_axis: Axis,
+    x_ticks: Ticks,
+    y_ticks: Ticks,
+    has_data: bool,
+}
 
-    // Ranges in axis units.
+fn no_ticks() -> Ticks {
+    Ticks {
+        major: Vec::new(),
+        minor: Vec::new(),
+    }
+}
+
+fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w: f64, h: f64) {
+    let l = panel_layout(panel, w, h);
+    let clip = format!("gs-clip-{index}");
+    let _ = writeln!(
+        s,
+        "<g class=\"panel\" transform=\"translate({},{})\">",
+        num(ox),
+        num(oy)
+    );
+    let _ = writeln!(
+        s,
+        "<defs><clipPath id=\"{clip}\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>",
+        num(l.left),
+        num(l.top),
+        num(l.plot_w),
+        num(l.plot_h)
+    );
+    render_grid(s, &l);
+    // Series.
+    if l.has_data {
+        let _ = writeln!(s, "<g clip-path=\"url(#{clip})\">");
+        for (i, series) in panel.series.iter().enumerate() {
+            render_series(s, series, i, &l.x_axis, &l.y_axis);
+        }
+        s.push_str("</g>\n");
+    }
+    render_markers(s, panel, &l);
+    render_frame_and_ticks(s, &l);
+    render_tick_labels(s, &l);
+    render_legend_and_titles(s, panel, &l);
+    s.push_str("</g>\n");
+}
+
+/// Ranges in axis units: x from the fixed range or the padded data, y the
+/// same (log decades for a log axis).
+fn axis_ranges(
+    panel: &Panel,
+    x_fixed: Option<(f64, f64)>,
+    x_data: Option<(f64, f64)>,
+    y_data: Option<(f64, f64)>,
+) -> ((f64, f64), (f64, f64)) {
     let (x_lo, x_hi) = x_fixed
         .or(x_data.map(|(a, b)| pad_range(a, b)))
         .unwrap_or((0.0, 1.0));
@@ -581,6 +636,16 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
             }))
             .unwrap_or((0.0, 1.0))
     };
+    ((x_lo, x_hi), (y_lo, y_hi))
+}
+
+/// The panel's ranges, ticks and plot area.
+fn panel_layout(panel: &Panel, w: f64, h: f64) -> PanelLayout {
+    let x_fixed = valid_range(panel.x_range);
+    let (x_data, y_data) = data_extent(panel, x_fixed);
+    let has_data = x_data.is_some() && y_data.is_some();
+
+    let ((x_lo, x_hi), (y_lo, y_hi)) = axis_ranges(panel, x_fixed, x_data, y_data);
 
     // Vertical layout first, so y ticks (and their label widths) are known.
     let top = if panel.title.is_empty() { 12.0 } else { 30.0 };
@@ -594,10 +659,7 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
         p_hi: top,
     };
     let y_ticks = if !has_data {
-        Ticks {
-            major: Vec::new(),
-            minor: Vec::new(),
-        }
+        no_ticks()
     } else if panel.log_y {
         decade_ticks(&y_axis)
     } else {
@@ -621,28 +683,24 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
     let x_ticks = if has_data {
         linear_ticks(&x_axis, 80.0, true)
     } else {
-        Ticks {
-            major: Vec::new(),
-            minor: Vec::new(),
-        }
+        no_ticks()
     };
+    PanelLayout {
+        left,
+        top,
+        plot_w,
+        plot_h,
+        x_axis,
+        y_axis,
+        x_ticks,
+        y_ticks,
+        has_data,
+    }
+}
 
-    let clip = format!("gs-clip-{index}");
-    let _ = writeln!(
-        s,
-        "<g class=\"panel\" transform=\"translate({},{})\">",
-        num(ox),
-        num(oy)
-    );
-    let _ = writeln!(
-        s,
-        "<defs><clipPath id=\"{clip}\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>",
-        num(left),
-        num(top),
-        num(plot_w),
-        num(plot_h)
-    );
-
+fn render_grid(s: &mut String, l: &PanelLayout) {
+    let (left, top, plot_w, plot_h) = (l.left, l.top, l.plot_w, l.plot_h);
+    let (x_ticks, y_ticks) = (&l.x_ticks, &l.y_ticks);
     // Grid lines.
     let mut grid = String::new();
     for (p, _) in &x_ticks.major {
@@ -667,16 +725,11 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
             "<path class=\"grid\" d=\"{grid}\" stroke=\"{GRID_COLOR}\" stroke-width=\"1\" fill=\"none\"/>"
         );
     }
+}
 
-    // Series.
-    if has_data {
-        let _ = writeln!(s, "<g clip-path=\"url(#{clip})\">");
-        for (i, series) in panel.series.iter().enumerate() {
-            render_series(s, series, i, &x_axis, &y_axis);
-        }
-        s.push_str("</g>\n");
-    }
-
+fn render_markers(s: &mut String, panel: &Panel, l: &PanelLayout) {
+    let (left, top, plot_w, plot_h) = (l.left, l.top, l.plot_w, l.plot_h);
+    let x_axis = &l.x_axis;
     // Markers.
     for (x, label) in &panel.markers_x {
         let Some(p) = x_axis
@@ -708,7 +761,11 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
             );
         }
     }
+}
 
+fn render_frame_and_ticks(s: &mut String, l: &PanelLayout) {
+    let (left, top, plot_w, plot_h) = (l.left, l.top, l.plot_w, l.plot_h);
+    let (x_ticks, y_ticks) = (&l.x_ticks, &l.y_ticks);
     // Frame (on top of the data so it is never covered).
     let _ = writeln!(
         s,
@@ -748,7 +805,11 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
             "<path class=\"ticks\" d=\"{marks}\" stroke=\"{AXIS_COLOR}\" stroke-width=\"1\" fill=\"none\"/>"
         );
     }
+}
 
+fn render_tick_labels(s: &mut String, l: &PanelLayout) {
+    let (left, top, plot_w, plot_h) = (l.left, l.top, l.plot_w, l.plot_h);
+    let (x_ticks, y_ticks, has_data) = (&l.x_ticks, &l.y_ticks, l.has_data);
     // Tick labels.
     if !x_ticks.major.is_empty() || !y_ticks.major.is_empty() {
         let _ = writeln!(s, "<g fill=\"{AXIS_COLOR}\">");
@@ -781,7 +842,11 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
             num(top + plot_h / 2.0 + 4.0)
         );
     }
+}
 
+fn render_legend_and_titles(s: &mut String, panel: &Panel, l: &PanelLayout) {
+    let (left, top, plot_w, plot_h) = (l.left, l.top, l.plot_w, l.plot_h);
+    let (x_axis, y_axis, has_data) = (&l.x_axis, &l.y_axis, l.has_data);
     // Legend.
     let named: Vec<(usize, &Series)> = panel
         .series
@@ -790,7 +855,7 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
         .filter(|(_, s)| !s.name.is_empty())
         .collect();
     if named.len() > 1 && has_data {
-        render_legend(s, panel, &named, &x_axis, &y_axis);
+        render_legend(s, panel, &named, x_axis, y_axis);
     }
 
     // Titles and axis labels.
@@ -822,7 +887,6 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
             escape_xml(&panel.y_label)
         );
     }
-    s.push_str("</g>\n");
 }
 
 fn label_xml(l: &TickLabel) -> String {
