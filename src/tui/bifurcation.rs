@@ -79,7 +79,6 @@ fn title(app: &App, width: usize) -> String {
 impl Widget for BifurcationPanel<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let app = self.0;
-        let def = app.focused();
         let s = &app.sweep;
         let block = panel(title(app, area.width.saturating_sub(2) as usize));
         let inner = block.inner(area);
@@ -89,156 +88,169 @@ impl Widget for BifurcationPanel<'_> {
         }
         let [head, body] =
             Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(inner);
-        let up_marker = app.marker();
         let both = s
             .result
             .as_ref()
             .is_some_and(|v| v.direction == Direction::Both);
-        if s.running {
-            LineGauge::default()
-                .filled_style(theme::BUSY)
-                .unfilled_style(theme::DIM)
-                .label(Line::styled(
-                    format!(
-                        "sweeping {} {:>3.0}% ",
-                        direction_label(app.sweep_dir),
-                        100.0 * s.progress.clamp(0.0, 1.0)
-                    ),
-                    theme::BUSY,
-                ))
-                .ratio(s.progress.clamp(0.0, 1.0))
-                .render(head, buf);
-        } else if let Some(e) = &s.error {
-            Line::styled(format!("sweep failed: {e}"), theme::ERROR).render(head, buf);
-        } else {
-            // Only the regimes that occur (all of them before the first sweep).
-            let present: Vec<RegimeKind> = match &s.result {
-                Some(v) => REGIME_KINDS
-                    .iter()
-                    .enumerate()
-                    .filter(|(i, _)| !v.up[*i].is_empty() || !v.down[*i].is_empty())
-                    .map(|(_, k)| *k)
-                    .collect(),
-                None => REGIME_KINDS.to_vec(),
-            };
-            let kinds = |short: bool| {
-                let mut spans = Vec::new();
-                for k in &present {
-                    let name = match (k, short) {
-                        (RegimeKind::Periodic, true) => "per.",
-                        (RegimeKind::QuasiPeriodic, true) => "q-p",
-                        (RegimeKind::Chaotic, true) => "chaos",
-                        (RegimeKind::Unresolved, true) => "unres.",
-                        (RegimeKind::QuasiPeriodic, false) => "quasi",
-                        (k, false) => k.as_str(),
-                    };
-                    if !spans.is_empty() {
-                        spans.push(Span::raw(" "));
-                    }
-                    spans.push(Span::styled("■ ", Style::new().fg(theme::kind_color(*k))));
-                    spans.push(Span::styled(name, theme::DIM));
-                }
-                spans
-            };
-            let branches = vec![
-                Span::styled(glyph(up_marker), Style::new().fg(theme::UP_BRANCH)),
-                Span::styled(" up ", theme::DIM),
-                Span::styled(
-                    glyph(down_marker(up_marker)),
-                    Style::new().fg(theme::DOWN_BRANCH),
-                ),
-                Span::styled(" down", theme::DIM),
-            ];
-            let width = |v: &[Span]| v.iter().map(|s| s.width()).sum::<usize>();
-            let long = kinds(false);
-            // Both branches need their legend: shorten the regime names for it.
-            let kinds = if both && width(&long) + 3 + width(&branches) > head.width as usize {
-                kinds(true)
-            } else {
-                long
-            };
-            let mut items = vec![(0, kinds)];
-            if both {
-                items.push((1, branches));
-            }
-            if let (Some(ms), Some(v)) = (s.elapsed_ms, &s.result) {
-                items.push((
-                    3,
-                    vec![Span::styled(
-                        format!("{} values in {ms} ms", v.values),
-                        theme::DIM,
-                    )],
-                ));
-            }
-            items.push((
-                4,
-                vec![
-                    Span::styled("d", theme::KEY),
-                    Span::styled(" direction", theme::DIM),
-                ],
-            ));
-            fit_items(items, Span::styled(" · ", theme::DIM), head.width as usize)
-                .render(head, buf);
-        }
-        let Some(view) = &s.result else {
-            if !s.running && s.error.is_none() {
-                note(body, buf, "press b to sweep", theme::DIM);
-            }
-            return;
-        };
-        if view.key != def.key {
-            return note(body, buf, "sweeping the focused parameter…", theme::DIM);
-        }
-        if !fits(body) {
-            return;
-        }
-        let xb = [view.from, view.to.max(view.from + 1e-12)];
-        let yb = bounds(view.points().map(|p| &p.1), 0.05);
-        let now = app.value(app.focus);
-        let marker_line = [(now, yb[0]), (now, yb[1])];
-        // The down branch first, so that the up branch is drawn over it.
-        let down = if both {
-            down_marker(up_marker)
-        } else {
-            up_marker
-        };
-        let branches = [(&view.down, false, down), (&view.up, both, up_marker)];
-        let mut sets: Vec<Dataset> = Vec::new();
-        for (by_kind, bright, marker) in branches {
-            for (k, pts) in REGIME_KINDS.iter().zip(by_kind.iter()) {
-                if !pts.is_empty() {
-                    sets.push(
-                        Dataset::default()
-                            .graph_type(GraphType::Scatter)
-                            .marker(marker)
-                            .style(Style::new().fg(branch_color(*k, bright)))
-                            .data(pts),
-                    );
-                }
-            }
-        }
-        if now.is_finite() && now >= xb[0] && now <= xb[1] {
-            sets.push(
-                Dataset::default()
-                    .graph_type(GraphType::Line)
-                    .marker(up_marker)
-                    .style(Style::new().fg(theme::NOW))
-                    .data(&marker_line),
-            );
-        }
-        let xlabels = vec![
-            Line::from(fmt_num(xb[0])),
-            Line::from(format!("now {}", fmt_num(now))),
-            Line::from(fmt_num(xb[1])),
-        ];
-        Chart::new(sets)
-            .x_axis(Axis::default().bounds(xb).labels(xlabels).style(theme::DIM))
-            .y_axis(
-                Axis::default()
-                    .bounds(yb)
-                    .labels(labels(yb, body.height * 3))
-                    .style(theme::DIM),
-            )
-            .render(body, buf);
+        render_head(app, both, head, buf);
+        render_sweep(app, both, body, buf);
     }
+}
+
+/// The head row: the sweep's progress, its error, or the legend.
+fn render_head(app: &App, both: bool, head: Rect, buf: &mut Buffer) {
+    let s = &app.sweep;
+    let up_marker = app.marker();
+    if s.running {
+        LineGauge::default()
+            .filled_style(theme::BUSY)
+            .unfilled_style(theme::DIM)
+            .label(Line::styled(
+                format!(
+                    "sweeping {} {:>3.0}% ",
+                    direction_label(app.sweep_dir),
+                    100.0 * s.progress.clamp(0.0, 1.0)
+                ),
+                theme::BUSY,
+            ))
+            .ratio(s.progress.clamp(0.0, 1.0))
+            .render(head, buf);
+    } else if let Some(e) = &s.error {
+        Line::styled(format!("sweep failed: {e}"), theme::ERROR).render(head, buf);
+    } else {
+        // Only the regimes that occur (all of them before the first sweep).
+        let present: Vec<RegimeKind> = match &s.result {
+            Some(v) => REGIME_KINDS
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| !v.up[*i].is_empty() || !v.down[*i].is_empty())
+                .map(|(_, k)| *k)
+                .collect(),
+            None => REGIME_KINDS.to_vec(),
+        };
+        let kinds = |short: bool| {
+            let mut spans = Vec::new();
+            for k in &present {
+                let name = match (k, short) {
+                    (RegimeKind::Periodic, true) => "per.",
+                    (RegimeKind::QuasiPeriodic, true) => "q-p",
+                    (RegimeKind::Chaotic, true) => "chaos",
+                    (RegimeKind::Unresolved, true) => "unres.",
+                    (RegimeKind::QuasiPeriodic, false) => "quasi",
+                    (k, false) => k.as_str(),
+                };
+                if !spans.is_empty() {
+                    spans.push(Span::raw(" "));
+                }
+                spans.push(Span::styled("■ ", Style::new().fg(theme::kind_color(*k))));
+                spans.push(Span::styled(name, theme::DIM));
+            }
+            spans
+        };
+        let branches = vec![
+            Span::styled(glyph(up_marker), Style::new().fg(theme::UP_BRANCH)),
+            Span::styled(" up ", theme::DIM),
+            Span::styled(
+                glyph(down_marker(up_marker)),
+                Style::new().fg(theme::DOWN_BRANCH),
+            ),
+            Span::styled(" down", theme::DIM),
+        ];
+        let width = |v: &[Span]| v.iter().map(|s| s.width()).sum::<usize>();
+        let long = kinds(false);
+        // Both branches need their legend: shorten the regime names for it.
+        let kinds = if both && width(&long) + 3 + width(&branches) > head.width as usize {
+            kinds(true)
+        } else {
+            long
+        };
+        let mut items = vec![(0, kinds)];
+        if both {
+            items.push((1, branches));
+        }
+        if let (Some(ms), Some(v)) = (s.elapsed_ms, &s.result) {
+            items.push((
+                3,
+                vec![Span::styled(
+                    format!("{} values in {ms} ms", v.values),
+                    theme::DIM,
+                )],
+            ));
+        }
+        items.push((
+            4,
+            vec![
+                Span::styled("d", theme::KEY),
+                Span::styled(" direction", theme::DIM),
+            ],
+        ));
+        fit_items(items, Span::styled(" · ", theme::DIM), head.width as usize).render(head, buf);
+    }
+}
+
+/// The diagram: both branches by regime, and the current value's line.
+fn render_sweep(app: &App, both: bool, body: Rect, buf: &mut Buffer) {
+    let s = &app.sweep;
+    let def = app.focused();
+    let up_marker = app.marker();
+    let Some(view) = &s.result else {
+        if !s.running && s.error.is_none() {
+            note(body, buf, "press b to sweep", theme::DIM);
+        }
+        return;
+    };
+    if view.key != def.key {
+        return note(body, buf, "sweeping the focused parameter…", theme::DIM);
+    }
+    if !fits(body) {
+        return;
+    }
+    let xb = [view.from, view.to.max(view.from + 1e-12)];
+    let yb = bounds(view.points().map(|p| &p.1), 0.05);
+    let now = app.value(app.focus);
+    let marker_line = [(now, yb[0]), (now, yb[1])];
+    // The down branch first, so that the up branch is drawn over it.
+    let down = if both {
+        down_marker(up_marker)
+    } else {
+        up_marker
+    };
+    let branches = [(&view.down, false, down), (&view.up, both, up_marker)];
+    let mut sets: Vec<Dataset> = Vec::new();
+    for (by_kind, bright, marker) in branches {
+        for (k, pts) in REGIME_KINDS.iter().zip(by_kind.iter()) {
+            if !pts.is_empty() {
+                sets.push(
+                    Dataset::default()
+                        .graph_type(GraphType::Scatter)
+                        .marker(marker)
+                        .style(Style::new().fg(branch_color(*k, bright)))
+                        .data(pts),
+                );
+            }
+        }
+    }
+    if now.is_finite() && now >= xb[0] && now <= xb[1] {
+        sets.push(
+            Dataset::default()
+                .graph_type(GraphType::Line)
+                .marker(up_marker)
+                .style(Style::new().fg(theme::NOW))
+                .data(&marker_line),
+        );
+    }
+    let xlabels = vec![
+        Line::from(fmt_num(xb[0])),
+        Line::from(format!("now {}", fmt_num(now))),
+        Line::from(fmt_num(xb[1])),
+    ];
+    Chart::new(sets)
+        .x_axis(Axis::default().bounds(xb).labels(xlabels).style(theme::DIM))
+        .y_axis(
+            Axis::default()
+                .bounds(yb)
+                .labels(labels(yb, body.height * 3))
+                .style(theme::DIM),
+        )
+        .render(body, buf);
 }
