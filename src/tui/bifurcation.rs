@@ -100,7 +100,6 @@ impl Widget for BifurcationPanel<'_> {
 /// The head row: the sweep's progress, its error, or the legend.
 fn render_head(app: &App, both: bool, head: Rect, buf: &mut Buffer) {
     let s = &app.sweep;
-    let up_marker = app.marker();
     if s.running {
         LineGauge::default()
             .filled_style(theme::BUSY)
@@ -118,74 +117,82 @@ fn render_head(app: &App, both: bool, head: Rect, buf: &mut Buffer) {
     } else if let Some(e) = &s.error {
         Line::styled(format!("sweep failed: {e}"), theme::ERROR).render(head, buf);
     } else {
-        // Only the regimes that occur (all of them before the first sweep).
-        let present: Vec<RegimeKind> = match &s.result {
-            Some(v) => REGIME_KINDS
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| !v.up[*i].is_empty() || !v.down[*i].is_empty())
-                .map(|(_, k)| *k)
-                .collect(),
-            None => REGIME_KINDS.to_vec(),
-        };
-        let kinds = |short: bool| {
-            let mut spans = Vec::new();
-            for k in &present {
-                let name = match (k, short) {
-                    (RegimeKind::Periodic, true) => "per.",
-                    (RegimeKind::QuasiPeriodic, true) => "q-p",
-                    (RegimeKind::Chaotic, true) => "chaos",
-                    (RegimeKind::Unresolved, true) => "unres.",
-                    (RegimeKind::QuasiPeriodic, false) => "quasi",
-                    (k, false) => k.as_str(),
-                };
-                if !spans.is_empty() {
-                    spans.push(Span::raw(" "));
-                }
-                spans.push(Span::styled("■ ", Style::new().fg(theme::kind_color(*k))));
-                spans.push(Span::styled(name, theme::DIM));
-            }
-            spans
-        };
-        let branches = vec![
-            Span::styled(glyph(up_marker), Style::new().fg(theme::UP_BRANCH)),
-            Span::styled(" up ", theme::DIM),
-            Span::styled(
-                glyph(down_marker(up_marker)),
-                Style::new().fg(theme::DOWN_BRANCH),
-            ),
-            Span::styled(" down", theme::DIM),
-        ];
-        let width = |v: &[Span]| v.iter().map(|s| s.width()).sum::<usize>();
-        let long = kinds(false);
-        // Both branches need their legend: shorten the regime names for it.
-        let kinds = if both && width(&long) + 3 + width(&branches) > head.width as usize {
-            kinds(true)
-        } else {
-            long
-        };
-        let mut items = vec![(0, kinds)];
-        if both {
-            items.push((1, branches));
-        }
-        if let (Some(ms), Some(v)) = (s.elapsed_ms, &s.result) {
-            items.push((
-                3,
-                vec![Span::styled(
-                    format!("{} values in {ms} ms", v.values),
-                    theme::DIM,
-                )],
-            ));
-        }
-        items.push((
-            4,
-            vec![
-                Span::styled("d", theme::KEY),
-                Span::styled(" direction", theme::DIM),
-            ],
-        ));
-        fit_items(items, Span::styled(" · ", theme::DIM), head.width as usize).render(head, buf);
+        legend(app, both, head.width as usize).render(head, buf);
     }
+}
+
+/// The legend of a finished sweep: the regimes present, the branches, the
+/// count and time, the `d` key — as many as fit in `width`.
+fn legend(app: &App, both: bool, room: usize) -> Line<'static> {
+    let s = &app.sweep;
+    let up_marker = app.marker();
+    // Only the regimes that occur (all of them before the first sweep).
+    let present: Vec<RegimeKind> = match &s.result {
+        Some(v) => REGIME_KINDS
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !v.up[*i].is_empty() || !v.down[*i].is_empty())
+            .map(|(_, k)| *k)
+            .collect(),
+        None => REGIME_KINDS.to_vec(),
+    };
+    let kinds = |short: bool| {
+        let mut spans = Vec::new();
+        for k in &present {
+            let name = match (k, short) {
+                (RegimeKind::Periodic, true) => "per.",
+                (RegimeKind::QuasiPeriodic, true) => "q-p",
+                (RegimeKind::Chaotic, true) => "chaos",
+                (RegimeKind::Unresolved, true) => "unres.",
+                (RegimeKind::QuasiPeriodic, false) => "quasi",
+                (k, false) => k.as_str(),
+            };
+            if !spans.is_empty() {
+                spans.push(Span::raw(" "));
+            }
+            spans.push(Span::styled("■ ", Style::new().fg(theme::kind_color(*k))));
+            spans.push(Span::styled(name, theme::DIM));
+        }
+        spans
+    };
+    let branches = vec![
+        Span::styled(glyph(up_marker), Style::new().fg(theme::UP_BRANCH)),
+        Span::styled(" up ", theme::DIM),
+        Span::styled(
+            glyph(down_marker(up_marker)),
+            Style::new().fg(theme::DOWN_BRANCH),
+        ),
+        Span::styled(" down", theme::DIM),
+    ];
+    let width = |v: &[Span]| v.iter().map(|s| s.width()).sum::<usize>();
+    let long = kinds(false);
+    // Both branches need their legend: shorten the regime names for it.
+    let kinds = if both && width(&long) + 3 + width(&branches) > room {
+        kinds(true)
+    } else {
+        long
+    };
+    let mut items = vec![(0, kinds)];
+    if both {
+        items.push((1, branches));
+    }
+    if let (Some(ms), Some(v)) = (s.elapsed_ms, &s.result) {
+        items.push((
+            3,
+            vec![Span::styled(
+                format!("{} values in {ms} ms", v.values),
+                theme::DIM,
+            )],
+        ));
+    }
+    items.push((
+        4,
+        vec![
+            Span::styled("d", theme::KEY),
+            Span::styled(" direction", theme::DIM),
+        ],
+    ));
+    fit_items(items, Span::styled(" · ", theme::DIM), room)
 }
 
 /// The diagram: both branches by regime, and the current value's line.
