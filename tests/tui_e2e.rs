@@ -323,33 +323,8 @@ fn ctrl_c_during_a_two_way_sweep_restores_the_terminal() {
         return;
     }
     let config = tempfile::tempdir().unwrap();
-    let bin = env!("CARGO_BIN_EXE_gearscope");
-    let s = Session {
-        name: format!("gearscope-e2e-ctrlc-{}", std::process::id()),
-    };
-    let shell = shell_command(config.path());
-    let (w, h) = (W.to_string(), H.to_string());
-    let out = Command::new("tmux")
-        .args([
-            "new-session",
-            "-d",
-            "-s",
-            &s.name,
-            "-x",
-            &w,
-            "-y",
-            &h,
-            &shell,
-        ])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    s.tmux(&["resize-window", "-t", &s.name, "-x", &w, "-y", &h]);
-    s.type_text(&format!("'{bin}'; echo EXIT-CODE=$?"));
-    s.keys(&["Enter"]);
-    s.wait("the first result", 60, |t| {
-        t.contains("done in") && t.contains("x(τ)")
-    });
+    let s = session("ctrlc", config.path());
+    s.launch("", "");
     // Sweep the speed both ways and interrupt it while it runs.
     s.keys(&["j", "j", "d", "d", "b"]);
     // (A fast machine may finish it between two looks; Ctrl-C then still quits.)
@@ -357,10 +332,8 @@ fn ctrl_c_during_a_two_way_sweep_restores_the_terminal() {
         t.contains("sweeping both ↕") || t.contains("• down")
     });
     s.keys(&["C-c"]);
-    let after = s.wait("the shell after Ctrl-C", 30, |t| {
-        t.lines().any(|l| l.starts_with("EXIT-CODE="))
-    });
-    assert!(after.lines().any(|l| l == "EXIT-CODE=0"), "{after}");
+    let (code, after) = s.exit_code();
+    assert_eq!(code, 0, "{after}");
     assert!(!after.contains("regime"), "{after}");
     assert_eq!(
         s.tmux(&["display", "-p", "-t", &s.name, "#{alternate_on}"])
