@@ -555,7 +555,12 @@ fn a_10000_key_burst_ends_on_the_final_result_with_bounded_memory_and_no_cpu() {
     for chunk in keys.chunks(500) {
         let mut args = vec!["send-keys", "-t", &s.name];
         args.extend(chunk);
-        s.tmux(&args);
+        let out = Command::new("tmux").args(&args).output().unwrap();
+        assert!(
+            out.status.success(),
+            "tmux send-keys: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
     let burst = s.wait("the final parameters' result", 180, |t| {
         t.contains("0.74 mm") && t.contains("done in") && !t.contains("computing")
