@@ -134,11 +134,11 @@ fn bench_sweep(c: &mut Criterion) {
 
 fn bench_stiffness(c: &mut Criterion) {
     let pair = Preset::default().gear_pair();
-    let settings = gearscope::stiffness::MeshSettings::default();
+    let settings = gearscope_core::stiffness::MeshSettings::default();
     let mut g = c.benchmark_group("stiffness");
     g.sample_size(20);
     g.bench_function("default_pair", |b| {
-        b.iter(|| black_box(gearscope::stiffness::mesh_stiffness(&pair, &settings).unwrap()))
+        b.iter(|| black_box(gearscope_core::stiffness::mesh_stiffness(&pair, &settings).unwrap()))
     });
     g.finish();
 }
