@@ -470,8 +470,8 @@ mod tests {
             .unwrap();
             (s.stats(), xmin, *s.y())
         };
-        let (with, xmin, y_ev) = run(true);
-        let (without, _, y_no) = run(false);
+        let (with, xmin, _) = run(true);
+        let (without, _, _) = run(false);
         eprintln!("events: {with:?}\nplain:  {without:?}\nxmin {xmin}");
         assert!(
             xmin < -p.backlash,
@@ -480,8 +480,30 @@ mod tests {
         assert!(with.events > 50);
         assert!(with.steps < without.steps, "{with:?} vs {without:?}");
         assert!(with.rhs_evaluations < without.rhs_evaluations);
-        // Both tolerances describe the same trajectory (the case is not chaotic on this horizon).
-        let _ = (y_ev, y_no);
+        // The case is chaotic (end states after 50 periods differ at O(1)), so
+        // accuracy is compared on a 3-period horizon against a tight reference.
+        let short = |ev: bool, tol: f64| {
+            let mut s = Dopri5::new(
+                GearOde { p },
+                0.0,
+                [1.0 + p.fn_ / p.c, 0.0],
+                opts(tol, tol * 1e-2),
+            )
+            .unwrap();
+            s.set_events_enabled(ev);
+            s.advance_to(3.0 * p.period(), None, |_, _| {}, &mut Control::default())
+                .unwrap();
+            *s.y()
+        };
+        let reference = short(true, 1e-13);
+        let dev = |y: [f64; 2]| (y[0] - reference[0]).abs().max((y[1] - reference[1]).abs());
+        let (e_ev, e_no) = (dev(short(true, 1e-8)), dev(short(false, 1e-8)));
+        eprintln!("3-period error at rtol 1e-8: events {e_ev:e}, plain {e_no:e}");
+        assert!(e_ev < 1e-6, "events: error {e_ev:e}");
+        assert!(
+            e_ev < e_no,
+            "events {e_ev:e} not more accurate than plain {e_no:e}"
+        );
     }
 
     /// The documented benchmark case (benches/solver.rs).

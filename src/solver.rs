@@ -300,6 +300,33 @@ const FACC2: f64 = 1.0 / 10.0; // 1/facmax
 const BETA: f64 = 0.04;
 const EXPO1: f64 = 0.2 - BETA * 0.75;
 
+/// Loop state of one [`Dopri5::advance_to_with_events`] call.
+struct StepLoop {
+    /// Trial steps taken in this call.
+    n_trials: u64,
+    /// Consecutive trials with a non-finite end.
+    n_nonfinite: u32,
+    /// Size imposed on the next trial (a retake up to an event, or a retry).
+    forced: Option<f64>,
+    /// The current trial was aimed at a located crossing.
+    targeted: bool,
+    /// The controller's proposal before any shortening.
+    h_wanted: f64,
+}
+
+/// Where a trial step ends, decided from its switching functions.
+enum StepEnd {
+    /// A crossing sat at the step start and changed the mode: retry the step.
+    RetryInNewMode,
+    /// Retake the step with this size, up to the located crossing.
+    RetakeTo(f64),
+    /// End at `theta` (1 = the full step), with the event `(k, new_sign)` there if any.
+    At {
+        theta: f64,
+        event: Option<(usize, f64)>,
+    },
+}
+
 /// One trial step: stages, end state, error estimate.
 struct Trial<const N: usize> {
     h: f64,
@@ -759,6 +786,13 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
 
     /// [`Self::advance_to`], also calling `on_event(t, k, y)` at each located
     /// crossing of switching function `k` (a step end; `y` the state there).
+    ///
+    /// One pass of the loop is one trial step: budget checks, the step size
+    /// ([`Self::plan_step`]), the trial, where it ends given its switching
+    /// functions ([`Self::decide_step_end`]), the error test and controller
+    /// ([`Self::reject_for_error`], [`Self::accepted_step_size`]), the
+    /// samples inside it ([`Self::emit_samples`]) and the move to its end
+    /// ([`Self::commit_step`]).
     pub fn advance_to_with_events(
         &mut self,
         t_end: f64,
@@ -777,220 +811,85 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
         if self.stale {
             self.refresh()?;
         }
-        // Next sample index.
-        let mut next_j: f64 = 0.0;
-        if let Some(sg) = samples {
-            if !(sg.step > 0.0 && sg.step.is_finite() && sg.first.is_finite()) {
-                return Err(SolverError::InvalidOption {
-                    field: "samples.step",
-                    value: sg.step,
-                    range: "(0, inf), finite first",
-                });
-            }
-            next_j = ((self.t - sg.first) / sg.step).floor().max(-1.0) + 1.0;
-            while next_j > 0.0 && sg.first + (next_j - 1.0) * sg.step > self.t {
-                next_j -= 1.0;
-            }
-            while {
-                let ts = sg.first + next_j * sg.step;
-                ts <= self.t || near(ts, self.t)
-            } {
-                next_j += 1.0;
-            }
-        }
+        let mut next_j = self.first_sample_index(samples)?;
         if t_end == self.t {
             return Ok(());
         }
-        let mut n_trials: u64 = 0;
-        let mut n_nonfinite = 0u32;
-        let mut forced: Option<f64> = None;
-        let mut targeted = false;
-        let mut h_wanted = self.h;
+        let mut lp = StepLoop {
+            n_trials: 0,
+            n_nonfinite: 0,
+            forced: None,
+            targeted: false,
+            h_wanted: self.h,
+        };
         loop {
             if control.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
                 return Err(SolverError::Cancelled { t: self.t });
             }
-            if n_trials >= self.opts.max_steps {
+            if lp.n_trials >= self.opts.max_steps {
                 return Err(SolverError::StepLimit {
                     t: self.t,
-                    steps: n_trials,
+                    steps: lp.n_trials,
                 });
             }
-            n_trials += 1;
-            let remaining = t_end - self.t;
-            let (h, t1, shortened) = match forced.take() {
-                Some(h) if h < remaining => (h, self.t + h, true),
-                Some(_) => (remaining, t_end, true),
-                None => {
-                    let h = self.h.min(self.opts.h_max);
-                    h_wanted = h;
-                    if 1.01 * h >= remaining {
-                        (remaining, t_end, remaining < h)
-                    } else {
-                        (h, self.t + h, false)
-                    }
-                }
-            };
+            lp.n_trials += 1;
+            let (h, t1, shortened) = self.plan_step(&mut lp, t_end);
             if h.is_nan() || h <= 16.0 * f64::EPSILON * self.t.abs() || t1 <= self.t {
                 return Err(SolverError::StepSizeUnderflow { t: self.t, h });
             }
             let tr = self.trial(h, t1);
             self.stats.rhs_evaluations += 6;
             if !tr.err.is_finite() {
-                self.stats.rejected_steps += 1;
-                n_nonfinite += 1;
-                if n_nonfinite > 60 {
-                    return Err(SolverError::NonFinite { t: self.t });
-                }
-                self.h = 0.2 * h;
-                self.reject = true;
-                targeted = false;
+                self.reject_non_finite(&mut lp, h)?;
                 continue;
             }
-            n_nonfinite = 0;
-            let err = tr.err;
+            lp.n_nonfinite = 0;
             let mut rcoef: Option<[[f64; N]; 4]> = None;
-            // Event handling: decide where the step ends.
-            let mut end_theta = 1.0; // 1 = full step
-            let mut end_event: Option<(usize, f64)> = None;
             let mut g1 = [0.0; MAX_EVENTS];
-            if self.n_ev > 0 {
+            let (end_theta, end_event) = if self.n_ev > 0 {
                 g1 = self.g_at(t1, &tr.y1);
-                let mut at_start = [0.0; MAX_EVENTS];
-                let cross = self.find_crossing(&tr, &g1, &mut rcoef, &mut at_start);
-                let mut mode_changed = false;
-                for k in 0..self.n_ev {
-                    if at_start[k] != 0.0 {
-                        // Crossed within rounding of the start: the start is on the new side.
-                        self.g[k] = 0.0;
-                        self.side[k] = at_start[k];
-                        self.stats.events += 1;
-                        self.last_event = Some((self.t, k));
-                        on_event(self.t, k, &self.y);
-                        mode_changed = true;
-                    }
-                }
-                if S::MODE_LOCKED && mode_changed {
-                    // The trial ran in the old mode: retry the same step in the new one.
-                    self.refresh_derivative();
-                    self.stats.rejected_steps += 1;
-                    if shortened && t1 != t_end {
-                        forced = Some(h);
-                    }
-                    continue;
-                }
-                if let Some((theta, k, new_sign)) = cross {
-                    let tiny = 100.0 * (4.0 * f64::EPSILON * tr.t1.abs() + 1e-13 * h) / h;
-                    if 1.0 - theta <= tiny {
-                        if err <= 1.0 {
-                            end_event = Some((k, new_sign));
+                match self.decide_step_end(&tr, &g1, &mut rcoef, lp.targeted, &mut on_event) {
+                    StepEnd::RetryInNewMode => {
+                        if shortened && t1 != t_end {
+                            lp.forced = Some(h);
                         }
-                    } else {
-                        // The dense output's error at theta from a wrong step end
-                        // scales like theta² (Hermite weights of the end data).
-                        let dense_ok = (targeted && err <= 1.0) || theta * theta * err <= 1e-3;
-                        match self.restart {
-                            EventRestart::Retake if !dense_ok => {
-                                forced = Some(theta * h);
-                                targeted = true;
-                                self.stats.rejected_steps += 1;
-                                continue;
-                            }
-                            EventRestart::Retake => {
-                                end_theta = theta;
-                                end_event = Some((k, new_sign));
-                            }
-                            EventRestart::Dense => {
-                                if err <= 1.0 {
-                                    end_theta = theta;
-                                    end_event = Some((k, new_sign));
-                                }
-                            }
-                        }
+                        continue;
                     }
+                    StepEnd::RetakeTo(h_event) => {
+                        lp.forced = Some(h_event);
+                        lp.targeted = true;
+                        continue;
+                    }
+                    StepEnd::At { theta, event } => (theta, event),
                 }
-            }
-            if err > 1.0 && end_theta == 1.0 {
-                // Rejection (Hairer).
-                let fac11 = err.powf(EXPO1);
-                self.h = h / FACC1.min(fac11 / SAFE);
-                self.reject = true;
-                self.stats.rejected_steps += 1;
-                targeted = false;
+            } else {
+                (1.0, None)
+            };
+            if tr.err > 1.0 && end_theta == 1.0 {
+                self.reject_for_error(tr.err, h);
+                lp.targeted = false;
                 continue;
             }
-            // Accepted (whole, or cut at an event on the dense output).
-            let hnew = if end_theta < 1.0 && err > 1.0 {
-                // The error estimate belongs to the kinked full trial: no controller
-                // update; the step before the kink was acceptable.
-                h_wanted
-            } else {
-                let fac11 = err.powf(EXPO1);
-                let fac = (fac11 / self.facold.powf(BETA)) / SAFE;
-                let fac = FACC2.max(FACC1.min(fac));
-                let mut hnew = h / fac;
-                self.facold = err.max(1e-4);
-                if self.reject {
-                    hnew = hnew.min(h);
-                }
-                self.reject = false;
-                hnew
-            };
-            targeted = false;
+            let hnew = self.accepted_step_size(tr.err, h, end_theta, lp.h_wanted);
+            lp.targeted = false;
             self.stats.steps += 1;
-            let y0 = self.y;
-            let t0 = self.t;
-            let (t_new, y_new) = if end_theta < 1.0 {
-                let rr = *rcoef.get_or_insert_with(|| tr.dense(&y0));
-                (t0 + end_theta * h, dense_eval(&y0, &rr, end_theta))
-            } else {
-                (t1, tr.y1)
-            };
-            // Samples in (t0, t_new].
+            let (t_new, y_new) = self.step_end_state(&tr, end_theta, &mut rcoef);
             if let Some(sg) = samples {
-                loop {
-                    let ts = sg.first + next_j * sg.step;
-                    let at_end = ts == t_new || (t_new == t_end && near(ts, t_end));
-                    if ts > t_new && !at_end {
-                        break;
-                    }
-                    if at_end {
-                        on_sample(t_new, &y_new);
-                    } else {
-                        let rr = *rcoef.get_or_insert_with(|| tr.dense(&y0));
-                        on_sample(ts, &dense_eval(&y0, &rr, (ts - t0) / h));
-                    }
-                    next_j += 1.0;
-                }
+                let end = (t_new, &y_new, t_end);
+                self.emit_samples(sg, &mut next_j, &tr, &mut rcoef, end, &mut on_sample);
             }
-            self.t = t_new;
-            self.y = y_new;
-            if end_theta < 1.0 {
-                self.g = self.g_at(t_new, &y_new);
-            } else {
-                self.f = tr.k[6];
-                self.g = g1;
-            }
-            if let Some((k, new_sign)) = end_event {
-                if self.g[k] == 0.0 || self.g[k].signum() != new_sign {
-                    self.g[k] = 0.0;
-                    self.side[k] = new_sign;
-                }
-            }
-            if end_theta < 1.0 || (S::MODE_LOCKED && end_event.is_some()) {
-                // New start point (dense value) or new mode: fresh FSAL derivative.
-                self.refresh_derivative();
-                if self.f.iter().any(|v| !v.is_finite()) {
-                    return Err(SolverError::NonFinite { t: t_new });
-                }
-            }
+            self.commit_step(&tr, t_new, y_new, end_theta, end_event, &g1)?;
             if let Some((k, _)) = end_event {
                 self.stats.events += 1;
                 self.last_event = Some((t_new, k));
                 on_event(t_new, k, &self.y);
             }
             let was_short = shortened || end_theta < 1.0;
-            self.h = if was_short { hnew.max(h_wanted) } else { hnew };
+            self.h = if was_short {
+                hnew.max(lp.h_wanted)
+            } else {
+                hnew
+            };
             if self.stats.steps % PROGRESS_EVERY == 0 {
                 if let Some(p) = control.progress.as_mut() {
                     p(self.t);
@@ -1002,10 +901,250 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
         }
     }
 
+    /// Index `j` of the first sample time `first + j·step` after the current `t`.
+    fn first_sample_index(&self, samples: Option<SampleGrid>) -> Result<f64, SolverError> {
+        let Some(sg) = samples else { return Ok(0.0) };
+        if !(sg.step > 0.0 && sg.step.is_finite() && sg.first.is_finite()) {
+            return Err(SolverError::InvalidOption {
+                field: "samples.step",
+                value: sg.step,
+                range: "(0, inf), finite first",
+            });
+        }
+        let mut next_j = ((self.t - sg.first) / sg.step).floor().max(-1.0) + 1.0;
+        while next_j > 0.0 && sg.first + (next_j - 1.0) * sg.step > self.t {
+            next_j -= 1.0;
+        }
+        while {
+            let ts = sg.first + next_j * sg.step;
+            ts <= self.t || near(ts, self.t)
+        } {
+            next_j += 1.0;
+        }
+        Ok(next_j)
+    }
+
+    /// Size and end of the next trial step, and whether it is shorter than the
+    /// controller's proposal (a forced retake/retry, or clamped to `t_end`).
+    fn plan_step(&self, lp: &mut StepLoop, t_end: f64) -> (f64, f64, bool) {
+        let remaining = t_end - self.t;
+        match lp.forced.take() {
+            Some(h) if h < remaining => (h, self.t + h, true),
+            Some(_) => (remaining, t_end, true),
+            None => {
+                let h = self.h.min(self.opts.h_max);
+                lp.h_wanted = h;
+                if 1.01 * h >= remaining {
+                    (remaining, t_end, remaining < h)
+                } else {
+                    (h, self.t + h, false)
+                }
+            }
+        }
+    }
+
+    /// A trial with a non-finite end: shrink the step; give up after 60 in a row.
+    fn reject_non_finite(&mut self, lp: &mut StepLoop, h: f64) -> Result<(), SolverError> {
+        self.stats.rejected_steps += 1;
+        lp.n_nonfinite += 1;
+        if lp.n_nonfinite > 60 {
+            return Err(SolverError::NonFinite { t: self.t });
+        }
+        self.h = 0.2 * h;
+        self.reject = true;
+        lp.targeted = false;
+        Ok(())
+    }
+
+    /// Crossings located within rounding of the step start: the start already
+    /// is on the new side (counted and reported as events). Returns whether any.
+    fn mark_start_crossings(
+        &mut self,
+        at_start: &[f64; MAX_EVENTS],
+        on_event: &mut impl FnMut(f64, usize, &[f64; N]),
+    ) -> bool {
+        let mut any = false;
+        for k in 0..self.n_ev {
+            if at_start[k] != 0.0 {
+                self.g[k] = 0.0;
+                self.side[k] = at_start[k];
+                self.stats.events += 1;
+                self.last_event = Some((self.t, k));
+                on_event(self.t, k, &self.y);
+                any = true;
+            }
+        }
+        any
+    }
+
+    /// Event handling: where the trial `tr` ends, given its switching functions
+    /// `g1` at the trial end (see the module docs, "Events").
+    fn decide_step_end(
+        &mut self,
+        tr: &Trial<N>,
+        g1: &[f64; MAX_EVENTS],
+        rcoef: &mut Option<[[f64; N]; 4]>,
+        targeted: bool,
+        on_event: &mut impl FnMut(f64, usize, &[f64; N]),
+    ) -> StepEnd {
+        let mut at_start = [0.0; MAX_EVENTS];
+        let cross = self.find_crossing(tr, g1, rcoef, &mut at_start);
+        let mode_changed = self.mark_start_crossings(&at_start, on_event);
+        if S::MODE_LOCKED && mode_changed {
+            // The trial ran in the old mode: retry the same step in the new one.
+            self.refresh_derivative();
+            self.stats.rejected_steps += 1;
+            return StepEnd::RetryInNewMode;
+        }
+        let full = StepEnd::At {
+            theta: 1.0,
+            event: None,
+        };
+        let Some((theta, k, new_sign)) = cross else {
+            return full;
+        };
+        let (h, err) = (tr.h, tr.err);
+        let tiny = 100.0 * (4.0 * f64::EPSILON * tr.t1.abs() + 1e-13 * h) / h;
+        if 1.0 - theta <= tiny {
+            return StepEnd::At {
+                theta: 1.0,
+                event: (err <= 1.0).then_some((k, new_sign)),
+            };
+        }
+        // The dense output's error at theta from a wrong step end
+        // scales like theta² (Hermite weights of the end data).
+        let dense_ok = (targeted && err <= 1.0) || theta * theta * err <= 1e-3;
+        let at_event = StepEnd::At {
+            theta,
+            event: Some((k, new_sign)),
+        };
+        match self.restart {
+            EventRestart::Retake if !dense_ok => {
+                self.stats.rejected_steps += 1;
+                StepEnd::RetakeTo(theta * h)
+            }
+            EventRestart::Retake => at_event,
+            EventRestart::Dense if err <= 1.0 => at_event,
+            EventRestart::Dense => full,
+        }
+    }
+
+    /// Rejection after a failed error test (Hairer).
+    fn reject_for_error(&mut self, err: f64, h: f64) {
+        let fac11 = err.powf(EXPO1);
+        self.h = h / FACC1.min(fac11 / SAFE);
+        self.reject = true;
+        self.stats.rejected_steps += 1;
+    }
+
+    /// The controller's next step size after an accepted step (whole, or cut
+    /// at an event on the dense output).
+    fn accepted_step_size(&mut self, err: f64, h: f64, end_theta: f64, h_wanted: f64) -> f64 {
+        if end_theta < 1.0 && err > 1.0 {
+            // The error estimate belongs to the kinked full trial: no controller
+            // update; the step before the kink was acceptable.
+            return h_wanted;
+        }
+        let fac11 = err.powf(EXPO1);
+        let fac = (fac11 / self.facold.powf(BETA)) / SAFE;
+        let fac = FACC2.max(FACC1.min(fac));
+        let mut hnew = h / fac;
+        self.facold = err.max(1e-4);
+        if self.reject {
+            hnew = hnew.min(h);
+        }
+        self.reject = false;
+        hnew
+    }
+
+    /// Time and state where the accepted trial ends: its end, or the dense
+    /// value at `end_theta < 1`.
+    fn step_end_state(
+        &self,
+        tr: &Trial<N>,
+        end_theta: f64,
+        rcoef: &mut Option<[[f64; N]; 4]>,
+    ) -> (f64, [f64; N]) {
+        if end_theta < 1.0 {
+            let rr = *rcoef.get_or_insert_with(|| tr.dense(&self.y));
+            (
+                self.t + end_theta * tr.h,
+                dense_eval(&self.y, &rr, end_theta),
+            )
+        } else {
+            (tr.t1, tr.y1)
+        }
+    }
+
+    /// Report the samples in `(t, t_new]` of the accepted trial (before the
+    /// solver moves): `end = (t_new, y_new, t_end)`.
+    fn emit_samples(
+        &self,
+        sg: SampleGrid,
+        next_j: &mut f64,
+        tr: &Trial<N>,
+        rcoef: &mut Option<[[f64; N]; 4]>,
+        end: (f64, &[f64; N], f64),
+        on_sample: &mut impl FnMut(f64, &[f64; N]),
+    ) {
+        let (t_new, y_new, t_end) = end;
+        let (t0, y0) = (self.t, &self.y);
+        loop {
+            let ts = sg.first + *next_j * sg.step;
+            let at_end = ts == t_new || (t_new == t_end && near(ts, t_end));
+            if ts > t_new && !at_end {
+                break;
+            }
+            if at_end {
+                on_sample(t_new, y_new);
+            } else {
+                let rr = *rcoef.get_or_insert_with(|| tr.dense(y0));
+                on_sample(ts, &dense_eval(y0, &rr, (ts - t0) / tr.h));
+            }
+            *next_j += 1.0;
+        }
+    }
+
+    /// Move to the end of the accepted trial: state, FSAL derivative,
+    /// switching functions and, at an event, the side being entered.
+    fn commit_step(
+        &mut self,
+        tr: &Trial<N>,
+        t_new: f64,
+        y_new: [f64; N],
+        end_theta: f64,
+        end_event: Option<(usize, f64)>,
+        g1: &[f64; MAX_EVENTS],
+    ) -> Result<(), SolverError> {
+        self.t = t_new;
+        self.y = y_new;
+        if end_theta < 1.0 {
+            self.g = self.g_at(t_new, &y_new);
+        } else {
+            self.f = tr.k[6];
+            self.g = *g1;
+        }
+        if let Some((k, new_sign)) = end_event {
+            if self.g[k] == 0.0 || self.g[k].signum() != new_sign {
+                self.g[k] = 0.0;
+                self.side[k] = new_sign;
+            }
+        }
+        if end_theta < 1.0 || (S::MODE_LOCKED && end_event.is_some()) {
+            // New start point (dense value) or new mode: fresh FSAL derivative.
+            self.refresh_derivative();
+            if self.f.iter().any(|v| !v.is_finite()) {
+                return Err(SolverError::NonFinite { t: t_new });
+            }
+        }
+        Ok(())
+    }
+
     /// Fixed nominal step `h` to `t_end` (tests only, no error control). With
     /// `mode = Some(..)` crossings are made step ends like in `advance_to`:
     /// `Retake` retakes the step up to the located root (at most 4 times, then
     /// takes the dense value), `Dense` cuts the step at the root with the dense output.
+    /// Crossing location and the move to the step end are `advance_to`'s own.
     #[cfg(test)]
     pub(crate) fn fixed_run(&mut self, h: f64, t_end: f64, mode: Option<EventRestart>) {
         self.refresh().unwrap();
@@ -1023,19 +1162,18 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
                 };
                 let tr = self.trial(hh, t1);
                 self.stats.rhs_evaluations += 6;
+                let g1 = if self.n_ev > 0 {
+                    self.g_at(t1, &tr.y1)
+                } else {
+                    [0.0; MAX_EVENTS]
+                };
                 let mut theta_end = 1.0;
+                let mut event = None;
+                let mut rcoef = None;
                 if self.n_ev > 0 {
-                    let g1 = self.g_at(t1, &tr.y1);
-                    let mut rc = None;
                     let mut at_start = [0.0; MAX_EVENTS];
-                    let cross = self.find_crossing(&tr, &g1, &mut rc, &mut at_start);
-                    for k in 0..self.n_ev {
-                        if at_start[k] != 0.0 {
-                            self.g[k] = 0.0;
-                            self.side[k] = at_start[k];
-                            self.stats.events += 1;
-                        }
-                    }
+                    let cross = self.find_crossing(&tr, &g1, &mut rcoef, &mut at_start);
+                    self.mark_start_crossings(&at_start, &mut |_, _, _| {});
                     if let Some((theta, k, new_sign)) = cross {
                         if 1.0 - theta > 1e-10 {
                             if mode == Some(EventRestart::Retake) && retakes < 4 {
@@ -1046,29 +1184,12 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
                             theta_end = theta;
                         }
                         self.stats.events += 1;
-                        let y0 = self.y;
-                        if theta_end < 1.0 {
-                            let rr = tr.dense(&y0);
-                            self.t += theta_end * hh;
-                            self.y = dense_eval(&y0, &rr, theta_end);
-                            self.system.rhs(self.t, &self.y, &mut self.f);
-                        } else {
-                            self.t = t1;
-                            self.y = tr.y1;
-                            self.f = tr.k[6];
-                        }
-                        self.g = self.g_at(self.t, &self.y);
-                        if self.g[k] == 0.0 || self.g[k].signum() != new_sign {
-                            self.g[k] = 0.0;
-                            self.side[k] = new_sign;
-                        }
-                        break;
+                        event = Some((k, new_sign));
                     }
-                    self.g = g1;
                 }
-                self.t = t1;
-                self.y = tr.y1;
-                self.f = tr.k[6];
+                let (t_new, y_new) = self.step_end_state(&tr, theta_end, &mut rcoef);
+                self.commit_step(&tr, t_new, y_new, theta_end, event, &g1)
+                    .unwrap();
                 break;
             }
         }
