@@ -30,6 +30,7 @@ pub mod bifurcation;
 pub mod gear;
 pub mod model;
 pub mod ode;
+pub mod orbit;
 pub mod physical;
 pub mod plot;
 pub mod preset;

@@ -381,7 +381,7 @@ pub fn simulate(
 
 /// Impact class from the sampled range of x and the located crossings: a
 /// crossing of −β_b means back-flank contact even when no sample saw it.
-fn impact(xmin: f64, xmax: f64, backlash: f64, crossings: [u64; 2]) -> ImpactClass {
+pub(crate) fn impact(xmin: f64, xmax: f64, backlash: f64, crossings: [u64; 2]) -> ImpactClass {
     if backlash == 0.0 {
         return impact_class(xmin, xmax, backlash);
     }

@@ -314,6 +314,22 @@ struct StepLoop {
     h_wanted: f64,
 }
 
+impl StepLoop {
+    /// Set up the next trial after a trial of size `h` that is not accepted as
+    /// it stands: a retry in the new mode (same size when it was `short`, i.e.
+    /// forced below the controller's proposal), or a retake up to the crossing.
+    fn redo(&mut self, end: StepEnd, h: f64, short: bool) {
+        match end {
+            StepEnd::RetryInNewMode if short => self.forced = Some(h),
+            StepEnd::RetakeTo(h_event) => {
+                self.forced = Some(h_event);
+                self.targeted = true;
+            }
+            _ => {}
+        }
+    }
+}
+
 /// Where a trial step ends, decided from its switching functions.
 enum StepEnd {
     /// A crossing sat at the step start and changed the mode: retry the step.
@@ -823,15 +839,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
             h_wanted: self.h,
         };
         loop {
-            if control.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                return Err(SolverError::Cancelled { t: self.t });
-            }
-            if lp.n_trials >= self.opts.max_steps {
-                return Err(SolverError::StepLimit {
-                    t: self.t,
-                    steps: lp.n_trials,
-                });
-            }
+            self.check_budget(control, lp.n_trials)?;
             lp.n_trials += 1;
             let (h, t1, shortened) = self.plan_step(&mut lp, t_end);
             if h.is_nan() || h <= 16.0 * f64::EPSILON * self.t.abs() || t1 <= self.t {
@@ -849,18 +857,11 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
             let (end_theta, end_event) = if self.n_ev > 0 {
                 g1 = self.g_at(t1, &tr.y1);
                 match self.decide_step_end(&tr, &g1, &mut rcoef, lp.targeted, &mut on_event) {
-                    StepEnd::RetryInNewMode => {
-                        if shortened && t1 != t_end {
-                            lp.forced = Some(h);
-                        }
-                        continue;
-                    }
-                    StepEnd::RetakeTo(h_event) => {
-                        lp.forced = Some(h_event);
-                        lp.targeted = true;
-                        continue;
-                    }
                     StepEnd::At { theta, event } => (theta, event),
+                    other => {
+                        lp.redo(other, h, shortened && t1 != t_end);
+                        continue;
+                    }
                 }
             } else {
                 (1.0, None)
@@ -899,6 +900,20 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
                 return Ok(());
             }
         }
+    }
+
+    /// Cancellation and the step limit, checked before every trial step.
+    fn check_budget(&self, control: &Control, n_trials: u64) -> Result<(), SolverError> {
+        if control.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return Err(SolverError::Cancelled { t: self.t });
+        }
+        if n_trials >= self.opts.max_steps {
+            return Err(SolverError::StepLimit {
+                t: self.t,
+                steps: n_trials,
+            });
+        }
+        Ok(())
     }
 
     /// Index `j` of the first sample time `first + j·step` after the current `t`.

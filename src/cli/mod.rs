@@ -6,6 +6,8 @@
 //! `--svg FILE` writes a figure.
 
 mod bifurcate;
+mod continuation;
+mod continuation_figure;
 mod figures;
 mod output;
 mod presets;
@@ -41,6 +43,8 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Sweep one parameter and record the Poincaré x of each value.
     Bifurcate(bifurcate::BifurcateArgs),
+    /// Continue a periodic orbit in one parameter: folds, period doublings, grazing.
+    Continue(continuation::ContinueArgs),
     /// Compute the time-varying mesh stiffness of the preset's gear pair.
     Stiffness(stiffness::StiffnessArgs),
     /// Reproduce the source's four parameter studies: figures and a claims report.
@@ -233,6 +237,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Tui { preset }) => run_tui(&preset),
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Bifurcate(a)) => bifurcate::run(&a),
+        Some(Command::Continue(a)) => continuation::run(&a),
         Some(Command::Stiffness(a)) => stiffness::run(&a),
         Some(Command::Presets { action }) => presets::run(action),
         Some(Command::Reproduce(a)) => reproduce::run(&a),

@@ -1,0 +1,241 @@
+//! `gearscope continue`: pseudo-arclength continuation of a periodic orbit in
+//! one preset key, with its folds, period doublings, Neimark–Sacker and
+//! grazing points (docs/model-orbits.md).
+
+use std::io::Write;
+use std::time::Instant;
+
+use clap::Args;
+use gearscope::orbit::{
+    Continuation, ContinuationError, ContinuationSettings, PresetFamily, continuation,
+};
+use serde::Serialize;
+
+use super::{CliError, Common, Format, Sink, continuation_figure};
+
+#[derive(Debug, Args)]
+pub struct ContinueArgs {
+    /// The preset key to continue in, e.g. `operating.speed_rpm` or `dimensionless.omega`.
+    #[arg(long, value_name = "KEY")]
+    pub param: String,
+    /// Start value.
+    #[arg(long, allow_negative_numbers = true)]
+    pub from: f64,
+    /// Value to continue toward (the branch ends where it leaves [from, to]).
+    #[arg(long, allow_negative_numbers = true)]
+    pub to: f64,
+    /// Period of the starting orbit, mesh periods, in [1, 32].
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
+    pub period: i64,
+    /// Starting guess `x,v` (default: a transient from the static equilibrium).
+    #[arg(long, value_name = "X,V", allow_negative_numbers = true)]
+    pub start: Option<String>,
+    /// Largest step in scaled arclength (the parameter scaled by |to − from|).
+    #[arg(long, default_value_t = 0.02)]
+    pub ds_max: f64,
+    /// Most points per branch.
+    #[arg(long, default_value_t = 3000)]
+    pub max_points: usize,
+    /// Do not switch onto the doubled branch at period doublings.
+    #[arg(long)]
+    pub no_switch: bool,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Serialize)]
+struct Report<'a> {
+    #[serde(flatten)]
+    result: &'a Continuation,
+    seconds: f64,
+}
+
+fn parse_start(s: &str) -> Result<[f64; 2], CliError> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let bad = || {
+        CliError::input(format!(
+            "--start = {s} is not allowed: expected two finite numbers x,v (e.g. --start 1.1,0)"
+        ))
+    };
+    if parts.len() != 2 {
+        return Err(bad());
+    }
+    let x: f64 = parts[0].parse().map_err(|_| bad())?;
+    let v: f64 = parts[1].parse().map_err(|_| bad())?;
+    if !(x.is_finite() && v.is_finite()) {
+        return Err(bad());
+    }
+    Ok([x, v])
+}
+
+fn settings(args: &ContinueArgs) -> Result<ContinuationSettings, CliError> {
+    if !(args.from.is_finite() && args.to.is_finite()) || args.from == args.to {
+        return Err(CliError::input(
+            "--from and --to must be finite numbers and differ",
+        ));
+    }
+    if !(1..=32).contains(&args.period) {
+        return Err(CliError::input(format!(
+            "--period = {} is not allowed: expected an integer in [1, 32]",
+            args.period
+        )));
+    }
+    let d = ContinuationSettings::default();
+    if !(args.ds_max > d.ds_min && args.ds_max <= 0.5) {
+        return Err(CliError::input(format!(
+            "--ds-max = {} is not allowed: expected a number in ({}, 0.5]",
+            args.ds_max, d.ds_min
+        )));
+    }
+    if args.max_points < 2 {
+        return Err(CliError::input(format!(
+            "--max-points = {} is not allowed: expected an integer >= 2",
+            args.max_points
+        )));
+    }
+    Ok(ContinuationSettings {
+        from: args.from,
+        to: args.to,
+        period: args.period as usize,
+        start: args.start.as_deref().map(parse_start).transpose()?,
+        ds: d.ds.min(args.ds_max),
+        ds_max: args.ds_max,
+        max_points: args.max_points,
+        switch_branches: !args.no_switch,
+        ..d
+    })
+}
+
+pub fn run(args: &ContinueArgs) -> Result<(), CliError> {
+    let preset = args.common.preset()?;
+    let s = settings(args)?;
+    let family = PresetFamily::new(&preset, &args.param).map_err(CliError::input)?;
+    // Both ends must be values the schema accepts.
+    for v in [s.from, s.to] {
+        let mut p = preset.clone();
+        p.set_f64(&args.param, v).map_err(CliError::input)?;
+    }
+    let start = Instant::now();
+    let result = match continuation(&family, &s, None) {
+        Ok(c) => c,
+        Err(ContinuationError::Cancelled(c)) => *c,
+        Err(e @ ContinuationError::Setting { .. }) => return Err(CliError::input(e)),
+        Err(e @ ContinuationError::Family(_)) => return Err(CliError::input(e)),
+        Err(e) => return Err(CliError::failure(e)),
+    };
+    let seconds = start.elapsed().as_secs_f64();
+    if let Some(path) = &args.common.svg {
+        let svg = continuation_figure::figure(&result, &preset.name);
+        super::output::write_atomic(path, svg.as_bytes())?;
+    }
+    let mut out = Sink::new(args.common.output.as_deref());
+    match args.common.format {
+        Format::Json => {
+            serde_json::to_writer_pretty(
+                &mut out,
+                &Report {
+                    result: &result,
+                    seconds,
+                },
+            )
+            .map_err(CliError::failure)?;
+            writeln!(out)?;
+        }
+        Format::Csv => write_csv(&mut out, &result)?,
+        Format::Table => write_table(&mut out, &result, seconds)?,
+    }
+    out.finish()
+}
+
+fn mods(m: &[[f64; 2]; 2]) -> [f64; 2] {
+    [m[0][0].hypot(m[0][1]), m[1][0].hypot(m[1][1])]
+}
+
+fn write_csv(out: &mut Sink, c: &Continuation) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "branch,period,value,x,v,mu1_re,mu1_im,mu2_re,mu2_im,stable,impact,label"
+    )?;
+    for b in &c.branches {
+        for p in &b.points {
+            let m = p.multipliers;
+            writeln!(
+                out,
+                "{},{},{},{},{},{},{},{},{},{},{},{}",
+                b.index,
+                b.period,
+                p.value,
+                p.y[0],
+                p.y[1],
+                m[0][0],
+                m[0][1],
+                m[1][0],
+                m[1][1],
+                p.stable,
+                p.impact.as_str(),
+                p.label.map_or("", |l| l.label())
+            )?;
+        }
+    }
+    Ok(())
+}
+
+fn write_table(out: &mut Sink, c: &Continuation, seconds: f64) -> std::io::Result<()> {
+    let key = c.key.rsplit('.').next().unwrap_or(&c.key);
+    for b in &c.branches {
+        let parent = b
+            .parent
+            .map_or(String::new(), |p| format!(" (from branch {p})"));
+        writeln!(
+            out,
+            "branch {}: period {}{parent}, {} points",
+            b.index,
+            b.period,
+            b.points.len()
+        )?;
+        writeln!(
+            out,
+            "{:>14}  {:>12}  {:>12}  {:>10}  {:>10}  {:<8}  {:<12}  label",
+            key, "x", "v", "|mu1|", "|mu2|", "stable", "impact"
+        )?;
+        for p in &b.points {
+            let m = mods(&p.multipliers);
+            writeln!(
+                out,
+                "{:>14}  {:>12}  {:>12}  {:>10}  {:>10}  {:<8}  {:<12}  {}",
+                super::num(p.value, 8),
+                super::num(p.y[0], 7),
+                super::num(p.y[1], 7),
+                super::num(m[0], 5),
+                super::num(m[1], 5),
+                if p.stable { "yes" } else { "no" },
+                p.impact.as_str(),
+                p.label.map_or("", |l| l.label())
+            )?;
+        }
+        writeln!(out, "  end: {}", b.end)?;
+    }
+    writeln!(out, "special points:")?;
+    for s in &c.special {
+        let m = mods(&s.multipliers);
+        writeln!(
+            out,
+            "  {} on branch {} (period {}) at {} = {} (x = {}, |mu| = {}, {})",
+            s.kind.label(),
+            s.branch,
+            s.period,
+            key,
+            super::num(s.value, 10),
+            super::num(s.y[0], 7),
+            super::num(m[0], 5),
+            super::num(m[1], 5)
+        )?;
+    }
+    writeln!(
+        out,
+        "{} branches, {} special points, {} solver steps, {seconds:.2} s",
+        c.branches.len(),
+        c.special.len(),
+        c.solver_steps
+    )
+}

@@ -1,0 +1,19 @@
+//! Periodic orbits exactly: shooting on the stroboscopic map, Floquet
+//! multipliers and pseudo-arclength continuation (docs/model-orbits.md).
+
+pub mod continuation;
+pub mod family;
+pub mod floquet;
+pub mod settle;
+pub mod shooting;
+
+pub use continuation::{
+    Branch, BranchPoint, Continuation, ContinuationError, ContinuationSettings, SpecialKind,
+    SpecialPoint, continuation,
+};
+pub use family::{FamilyError, PresetFamily};
+pub use floquet::{Floquet, floquet};
+pub use shooting::{
+    MAX_PERIOD, MapResult, PeriodicOrbit, ShootingError, ShootingOptions, find_orbit,
+    stroboscopic_map,
+};

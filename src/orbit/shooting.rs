@@ -1,0 +1,459 @@
+//! Shooting: periodic orbits of the gear equation as fixed points of the
+//! stroboscopic map, found by Newton's method with the exact Jacobian.
+//!
+//! # Conventions
+//!
+//! * The stroboscopic (Poincaré) map `P` advances the state `y = [x, v]` by one
+//!   mesh period `T = 2π/ω` from the phase `τ ≡ 0 (mod T)`, the phase of
+//!   [`crate::simulate`]'s Poincaré points. A period-`p` orbit is a solution of
+//!   `G(y) = P^p(y) − y = 0`, `1 ≤ p ≤` [`MAX_PERIOD`].
+//! * The Jacobian `∂P^p/∂y` (the monodromy matrix `M`) comes from the tangent
+//!   flow ([`GearTangentOde`]) integrated with the orbit. The vector field is
+//!   continuous across the contact surfaces `x = ±β_b` (only its Jacobian
+//!   jumps), so the saltation matrix there is the identity and `Φ` needs no
+//!   correction at an event. `Φ` is reset to the identity every period (and
+//!   more often under strong damping) and the pieces are multiplied, so every
+//!   integrated entry stays O(1) under the solver's relative tolerance.
+//! * Newton converges when the residual `‖P^p(y) − y‖∞ ≤ tol · max(1, ‖y‖∞)`
+//!   (default `tol = 1e-10`); a step that does not reduce the residual is
+//!   halved (at most 10 times). The solver tolerances of the shooting default
+//!   to `rtol = 1e-11`, `atol = 1e-13` so that the map itself is accurate well
+//!   below the Newton tolerance.
+
+use std::sync::atomic::AtomicBool;
+
+use serde::Serialize;
+
+use crate::analysis::ImpactClass;
+use crate::model::{DimensionlessParams, ParamError};
+use crate::ode::GearTangentOde;
+use crate::orbit::floquet::{Floquet, floquet};
+use crate::simulate::impact;
+use crate::solver::{Control, Dopri5, SampleGrid, SolverError, SolverOptions, SolverStats};
+
+/// Largest period `p` (in mesh periods) of an orbit.
+pub const MAX_PERIOD: usize = 32;
+
+/// Samples per mesh period used to find the extreme displacements.
+const SAMPLES_PER_PERIOD: usize = 64;
+
+/// Solver and Newton settings of the shooting.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ShootingOptions {
+    /// Relative tolerance of the solver.
+    pub rtol: f64,
+    /// Absolute tolerance of the solver.
+    pub atol: f64,
+    /// Newton tolerance on the scaled residual.
+    pub tol: f64,
+    /// Most Newton iterations.
+    pub max_iterations: usize,
+}
+
+impl Default for ShootingOptions {
+    fn default() -> Self {
+        ShootingOptions {
+            rtol: 1e-11,
+            atol: 1e-13,
+            tol: 1e-10,
+            max_iterations: 40,
+        }
+    }
+}
+
+/// Why no orbit was found.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShootingError {
+    /// A parameter is out of range.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// The period is not in `[1, MAX_PERIOD]`.
+    #[error("period {period} is not allowed: expected an integer in [1, {MAX_PERIOD}]")]
+    Period {
+        /// Requested period.
+        period: usize,
+    },
+    /// Newton did not reach the tolerance.
+    #[error(
+        "Newton's method did not converge to a period-{period} orbit: residual {residual:.3e} after {iterations} iterations (no orbit near the start)"
+    )]
+    NoConvergence {
+        /// Period sought.
+        period: usize,
+        /// Iterations taken.
+        iterations: usize,
+        /// Last scaled residual.
+        residual: f64,
+    },
+    /// `M − I` is singular: a fold (μ = 1) or a non-isolated orbit.
+    #[error("the Jacobian M − I is singular (det = {det:.3e}): a multiplier is +1 here")]
+    Singular {
+        /// det(M − I).
+        det: f64,
+    },
+    /// The trajectory left every bounded region.
+    #[error("the trajectory grows without bound (|x| = {x:.3e})")]
+    Unbounded {
+        /// |x| reached.
+        x: f64,
+    },
+    /// The solver stopped.
+    #[error(transparent)]
+    Solver(#[from] SolverError),
+}
+
+/// `p` periods of the map from `y0`, with the monodromy and what the orbit touches.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapResult {
+    /// `P^p(y0)`.
+    pub y: [f64; 2],
+    /// The states after each period (the last is `y`).
+    pub points: Vec<[f64; 2]>,
+    /// `∂P^p/∂y` at `y0`, row-major.
+    pub monodromy: [[f64; 2]; 2],
+    /// Located crossings of `x = +β_b` and `x = −β_b`.
+    pub crossings: [u64; 2],
+    /// Smallest and largest sampled x.
+    pub x_range: [f64; 2],
+    /// Solver work.
+    pub stats: SolverStats,
+}
+
+/// A periodic orbit with its Floquet data.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PeriodicOrbit {
+    /// Period in mesh periods.
+    pub period: usize,
+    /// The orbit's point at phase 0, `[x, v]`.
+    pub y: [f64; 2],
+    /// All `p` stroboscopic points of the orbit (the last is `y`).
+    pub points: Vec<[f64; 2]>,
+    /// Monodromy matrix `∂P^p/∂y` at `y`, row-major.
+    pub monodromy: [[f64; 2]; 2],
+    /// Multipliers, exponents and stability.
+    pub floquet: Floquet,
+    /// Which flanks the orbit touches.
+    pub impact: ImpactClass,
+    /// Contact crossings per orbit, `[+β_b, −β_b]`.
+    pub crossings: [u64; 2],
+    /// Smallest and largest x on the orbit.
+    pub x_range: [f64; 2],
+    /// Final scaled residual of Newton.
+    pub residual: f64,
+    /// Newton iterations.
+    pub iterations: usize,
+    /// Solver work of the whole search.
+    pub stats: SolverStats,
+}
+
+fn add_stats(a: &mut SolverStats, b: SolverStats) {
+    a.steps += b.steps;
+    a.rejected_steps += b.rejected_steps;
+    a.rhs_evaluations += b.rhs_evaluations;
+    a.events += b.events;
+}
+
+/// Integrate `periods` mesh periods of the map and its tangent from `y0` at τ = 0.
+pub fn stroboscopic_map(
+    p: &DimensionlessParams,
+    y0: [f64; 2],
+    periods: usize,
+    opts: &ShootingOptions,
+    cancel: Option<&AtomicBool>,
+) -> Result<MapResult, ShootingError> {
+    let period = p.period();
+    let options = SolverOptions {
+        rtol: opts.rtol,
+        atol: opts.atol,
+        ..SolverOptions::default()
+    };
+    let mut s = Dopri5::new(
+        GearTangentOde { p: *p },
+        0.0,
+        GearTangentOde::initial(y0[0], y0[1]),
+        options,
+    )?;
+    // Φ reset often enough that it shrinks by at most e^{−8} per piece.
+    let pieces = ((2.0 * p.zeta * p.c * period / 8.0).ceil() as usize).clamp(1, 1 << 16);
+    let bound = 1e8 * (1.0 + p.backlash + p.fn_.abs() / p.c + p.fe * p.omega * p.omega.max(1.0));
+    let mut m = [[1.0, 0.0], [0.0, 1.0]];
+    let mut crossings = [0u64; 2];
+    let (mut xmin, mut xmax) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut points = Vec::with_capacity(periods);
+    let mut ctl = Control {
+        cancel,
+        progress: None,
+    };
+    let dt = period / SAMPLES_PER_PERIOD as f64;
+    for k in 0..periods {
+        let t0 = k as f64 * period;
+        for j in 1..=pieces {
+            let t1 = if j == pieces {
+                (k + 1) as f64 * period
+            } else {
+                t0 + period * j as f64 / pieces as f64
+            };
+            s.advance_to_with_events(
+                t1,
+                Some(SampleGrid {
+                    first: t0 + dt,
+                    step: dt,
+                }),
+                |_, y| {
+                    xmin = xmin.min(y[0]);
+                    xmax = xmax.max(y[0]);
+                },
+                |_, e, _| crossings[e.min(1)] += 1,
+                &mut ctl,
+            )?;
+            let y = *s.y();
+            if y[0].abs() > bound || !y[0].is_finite() {
+                return Err(ShootingError::Unbounded { x: y[0].abs() });
+            }
+            let phi = [[y[2], y[4]], [y[3], y[5]]];
+            m = mat_mul(phi, m);
+            s.set_state(t1, GearTangentOde::initial(y[0], y[1]))?;
+        }
+        let y = s.y();
+        points.push([y[0], y[1]]);
+    }
+    let y = *s.y();
+    Ok(MapResult {
+        y: [y[0], y[1]],
+        points,
+        monodromy: m,
+        crossings,
+        x_range: [xmin, xmax],
+        stats: s.stats(),
+    })
+}
+
+/// `a · b` for 2×2 row-major matrices.
+pub fn mat_mul(a: [[f64; 2]; 2], b: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
+    [
+        [
+            a[0][0] * b[0][0] + a[0][1] * b[1][0],
+            a[0][0] * b[0][1] + a[0][1] * b[1][1],
+        ],
+        [
+            a[1][0] * b[0][0] + a[1][1] * b[1][0],
+            a[1][0] * b[0][1] + a[1][1] * b[1][1],
+        ],
+    ]
+}
+
+/// Scaled max-norm residual of `P^p(y) − y`.
+pub fn residual(y: [f64; 2], py: [f64; 2]) -> f64 {
+    let r = (py[0] - y[0]).abs().max((py[1] - y[1]).abs());
+    r / y[0].abs().max(y[1].abs()).max(1.0)
+}
+
+/// Solve `(M − I) d = −r` for the Newton step.
+fn newton_step(m: [[f64; 2]; 2], r: [f64; 2]) -> Result<[f64; 2], ShootingError> {
+    let (a, b, c, d) = (m[0][0] - 1.0, m[0][1], m[1][0], m[1][1] - 1.0);
+    let det = a * d - b * c;
+    let scale = a.abs().max(b.abs()).max(c.abs()).max(d.abs()).max(1.0);
+    if det.is_nan() || det.abs() <= 1e-14 * scale * scale {
+        return Err(ShootingError::Singular { det });
+    }
+    Ok([-(d * r[0] - b * r[1]) / det, -(-c * r[0] + a * r[1]) / det])
+}
+
+/// Find the period-`period` orbit nearest `guess` by Newton's method.
+pub fn find_orbit(
+    p: &DimensionlessParams,
+    guess: [f64; 2],
+    period: usize,
+    opts: &ShootingOptions,
+    cancel: Option<&AtomicBool>,
+) -> Result<PeriodicOrbit, ShootingError> {
+    p.validate()?;
+    if !(1..=MAX_PERIOD).contains(&period) {
+        return Err(ShootingError::Period { period });
+    }
+    let mut stats = SolverStats::default();
+    let mut y = guess;
+    let mut map = stroboscopic_map(p, y, period, opts, cancel)?;
+    add_stats(&mut stats, map.stats);
+    let mut res = residual(y, map.y);
+    for it in 0..=opts.max_iterations {
+        if res <= opts.tol {
+            return Ok(orbit_from(p, y, map, res, it, stats));
+        }
+        if it == opts.max_iterations {
+            break;
+        }
+        let r = [map.y[0] - y[0], map.y[1] - y[1]];
+        let d = newton_step(map.monodromy, r)?;
+        // Damped step: halve until the residual decreases.
+        let mut lambda = 1.0;
+        loop {
+            let yt = [y[0] + lambda * d[0], y[1] + lambda * d[1]];
+            let trial = stroboscopic_map(p, yt, period, opts, cancel);
+            let trial = match trial {
+                Ok(t) => t,
+                Err(ShootingError::Unbounded { .. }) if lambda > 1e-3 => {
+                    lambda *= 0.5;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
+            add_stats(&mut stats, trial.stats);
+            let rt = residual(yt, trial.y);
+            if rt < res || lambda < 1e-3 {
+                y = yt;
+                map = trial;
+                res = rt;
+                break;
+            }
+            lambda *= 0.5;
+        }
+    }
+    Err(ShootingError::NoConvergence {
+        period,
+        iterations: opts.max_iterations,
+        residual: res,
+    })
+}
+
+fn orbit_from(
+    p: &DimensionlessParams,
+    y: [f64; 2],
+    map: MapResult,
+    residual: f64,
+    iterations: usize,
+    stats: SolverStats,
+) -> PeriodicOrbit {
+    let period = map.points.len();
+    PeriodicOrbit {
+        period,
+        y,
+        floquet: floquet(map.monodromy, period as f64 * p.period()),
+        impact: impact(map.x_range[0], map.x_range[1], p.backlash, map.crossings),
+        monodromy: map.monodromy,
+        points: map.points,
+        crossings: map.crossings,
+        x_range: map.x_range,
+        residual,
+        iterations,
+        stats,
+    }
+}
+
+impl PeriodicOrbit {
+    /// The smallest `d` dividing the period with `P^d(y) = y` to `tol`
+    /// (a period-2 solution of `P^4(y) = y` is a period-2 orbit).
+    pub fn minimal_period(&self, tol: f64) -> usize {
+        let p = self.period;
+        (1..=p)
+            .find(|d| p % d == 0 && residual(self.y, self.points[d - 1]) <= tol)
+            .unwrap_or(p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::orbit::floquet::modulus;
+
+    fn linear(zeta: f64, c: f64, omega: f64) -> DimensionlessParams {
+        DimensionlessParams {
+            zeta,
+            c,
+            k1: 0.0,
+            phi: 0.0,
+            fn_: 0.1,
+            fe: 0.05,
+            omega,
+            backlash: 0.0,
+        }
+    }
+
+    /// Linear limit: M = exp(A T), multipliers exp((−ζc ± i√(c − ζ²c²)) T).
+    #[test]
+    fn linear_limit_multipliers_match_closed_form() {
+        for (zeta, c, omega) in [(0.05, 1.0, 1.3), (0.1, 1.2247, 0.7), (0.02, 0.8, 2.5)] {
+            let p = linear(zeta, c, omega);
+            let orbit = find_orbit(&p, [0.0, 0.0], 1, &ShootingOptions::default(), None).unwrap();
+            let t = p.period();
+            let (re, im) = (-zeta * c, (c - zeta * zeta * c * c).sqrt());
+            let mag = (re * t).exp();
+            let (ex_re, ex_im) = (mag * (im * t).cos(), mag * (im * t).sin().abs());
+            let mu = orbit.floquet.multipliers;
+            assert!(orbit.residual <= 1e-10, "{}", orbit.residual);
+            for z in mu {
+                assert!((z[0] - ex_re).abs() < 1e-9, "{z:?} vs {ex_re} ± {ex_im}i");
+                assert!(
+                    (z[1].abs() - ex_im).abs() < 1e-9,
+                    "{z:?} vs {ex_re} ± {ex_im}i"
+                );
+            }
+            assert!((orbit.floquet.exponents[0] + zeta * c).abs() < 1e-9);
+            assert!(orbit.floquet.stable);
+            // the orbit's mean is the static deflection fn/c
+            let mean = 0.5 * (orbit.x_range[0] + orbit.x_range[1]);
+            assert!((mean - 0.1 / c).abs() < 1e-3, "{mean}");
+        }
+    }
+
+    /// The fixed point found by Newton is the attractor brute force reaches,
+    /// and det M obeys Liouville's formula through the impacts.
+    #[test]
+    fn impacting_orbit_is_the_attractor_and_obeys_liouville() {
+        let p = DimensionlessParams {
+            zeta: 0.05,
+            c: 1.0,
+            k1: 0.0,
+            phi: 0.0,
+            fn_: 0.1,
+            fe: 0.05,
+            omega: 0.9,
+            backlash: 1.0,
+        };
+        let opts = ShootingOptions::default();
+        let far = stroboscopic_map(&p, [1.1, 0.0], 400, &opts, None).unwrap();
+        // Newton from the state 10 periods in converges onto the attractor.
+        let near = stroboscopic_map(&p, [1.1, 0.0], 10, &opts, None).unwrap();
+        let orbit = find_orbit(&p, near.y, 1, &opts, None).unwrap();
+        assert!(orbit.crossings.iter().sum::<u64>() > 0, "{orbit:?}");
+        let d = (far.y[0] - orbit.y[0])
+            .abs()
+            .max((far.y[1] - orbit.y[1]).abs());
+        assert!(d < 1e-7, "brute force {:?} vs Newton {:?}", far.y, orbit.y);
+        let m = orbit.monodromy;
+        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+        let expect = (-2.0 * p.zeta * p.c * p.period()).exp();
+        assert!((det / expect - 1.0).abs() < 1e-8, "{det} vs {expect}");
+        assert!(modulus(orbit.floquet.multipliers[0]) < 1.0);
+        // Jacobian against finite differences of the map
+        let h = 1e-6;
+        let fx = |y| stroboscopic_map(&p, y, 1, &opts, None).unwrap().y;
+        let (xp, xm) = (
+            fx([orbit.y[0] + h, orbit.y[1]]),
+            fx([orbit.y[0] - h, orbit.y[1]]),
+        );
+        assert!(((xp[0] - xm[0]) / (2.0 * h) - m[0][0]).abs() < 1e-5);
+        assert!(((xp[1] - xm[1]) / (2.0 * h) - m[1][0]).abs() < 1e-5);
+    }
+
+    #[test]
+    fn bad_period_and_no_orbit_are_errors() {
+        let p = linear(0.05, 1.0, 1.3);
+        let o = ShootingOptions::default();
+        assert!(matches!(
+            find_orbit(&p, [0.0, 0.0], 0, &o, None),
+            Err(ShootingError::Period { period: 0 })
+        ));
+        assert!(matches!(
+            find_orbit(&p, [0.0, 0.0], 33, &o, None),
+            Err(ShootingError::Period { period: 33 })
+        ));
+        let o1 = ShootingOptions {
+            max_iterations: 0,
+            ..o
+        };
+        let e = find_orbit(&p, [5.0, 3.0], 1, &o1, None).unwrap_err();
+        assert!(matches!(e, ShootingError::NoConvergence { .. }), "{e}");
+        assert!(e.to_string().contains("residual"));
+    }
+}
