@@ -160,6 +160,17 @@ type SegmentResult = Result<(Vec<SweepPoint>, u64, u64), SweepError>;
 
 /// Run a sweep of `spec` on `preset`.
 pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Sweep, SweepError> {
+    sweep_with(preset, spec, true, control)
+}
+
+/// [`sweep`] with the simulations' early stop on periodic orbits on or off
+/// ([`SimulationSettings::early_stop`]; off = the full brute-force record).
+pub fn sweep_with(
+    preset: &Preset,
+    spec: &SweepSpec,
+    early_stop: bool,
+    control: &Control,
+) -> Result<Sweep, SweepError> {
     if spec.steps < 2 || spec.steps > MAX_STEPS {
         return Err(SweepError::Steps(spec.steps));
     }
@@ -220,6 +231,7 @@ pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Swe
                 let mut settings = SimulationSettings::from_preset(&p);
                 settings.initial = state;
                 settings.trace_periods = 1;
+                settings.early_stop = early_stop;
                 let inner = Control {
                     cancel: control.cancel,
                     progress: None,

@@ -13,6 +13,18 @@
 //! - Lyapunov exponents are per unit τ, from the 2×2 variational matrix
 //!   integrated alongside and re-orthonormalised every period; their sum is
 //!   checked against the trace identity λ1 + λ2 = −2ζc.
+//! - Early stop ([`SimulationSettings::early_stop`], on by default): after
+//!   100 recorded periods (then 200, 400, …) the Poincaré points are checked
+//!   for a period `p`; when they repeat, shooting ([`crate::orbit`]) solves
+//!   `P^p(y) = y` from the last point (residual ≤ 1e-10), and if the orbit is
+//!   stable, of minimal period `p` and the record sits on it, recording stops
+//!   there. The reported exponents are then the orbit's exact Floquet
+//!   exponents `ln|μ|/(pT)` ([`Simulation::orbit`] has the multipliers);
+//!   chaotic, quasi-periodic and unsettled points keep the full record.
+//!
+//! Stages: `Plan` (lengths, tolerances, bound) → `run_transient` →
+//! `record` (period by period, with the checkpoints) → `finish` (evidence,
+//! label, warnings).
 
 use std::sync::atomic::AtomicBool;
 
@@ -24,6 +36,7 @@ use crate::analysis::{
 };
 use crate::model::{DimensionlessParams, ParamError};
 use crate::ode::{GearOde, GearTangentOde};
+use crate::orbit::shooting::{PeriodicOrbit, ShootingOptions, find_orbit};
 use crate::preset::Preset;
 use crate::solver::{
     Control as SolverControl, Dopri5, SampleGrid, SolverError, SolverOptions, SolverStats,
@@ -51,6 +64,10 @@ pub struct SimulationSettings {
     pub lyapunov: bool,
     /// Largest period looked for in the Poincaré points.
     pub max_period: usize,
+    /// Stop recording once the Poincaré points repeat with a period `p` and
+    /// shooting confirms a stable period-`p` orbit there (residual ≤ 1e-10);
+    /// the Lyapunov exponents are then the orbit's Floquet exponents.
+    pub early_stop: bool,
 }
 
 impl Default for SimulationSettings {
@@ -65,6 +82,7 @@ impl Default for SimulationSettings {
             initial: None,
             lyapunov: true,
             max_period: 32,
+            early_stop: true,
         }
     }
 }
@@ -122,6 +140,9 @@ pub struct Simulation {
     pub transient_periods: usize,
     /// Things the user should know about this run.
     pub warnings: Vec<String>,
+    /// The periodic orbit confirmed by shooting when the recording stopped
+    /// early (its Floquet multipliers and exponents), else `None`.
+    pub orbit: Option<PeriodicOrbit>,
 }
 
 /// Upper bound of the automatic transient extension, mesh periods.
@@ -177,7 +198,8 @@ pub struct Control<'a> {
     pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
 }
 
-/// Run one simulation.
+/// Run one simulation: plan, transient, recording (stopped early on a
+/// confirmed periodic orbit), then the evidence and the regime label.
 pub fn simulate(
     params: &DimensionlessParams,
     settings: &SimulationSettings,
@@ -185,170 +207,285 @@ pub fn simulate(
 ) -> Result<Simulation, SimulationError> {
     params.validate()?;
     check_settings(settings)?;
-    let p = *params;
-    let period = p.period();
-    let spp = settings.samples_per_period;
-    // At least five decay times 1/(ζc) of transient (MODEL.md §3), capped.
-    let decay_periods = if p.zeta > 0.0 {
-        (5.0 / (p.zeta * p.c * period))
-            .ceil()
-            .min(MAX_TRANSIENT as f64) as usize
-    } else {
-        0
-    };
-    let n_tr = settings.transient_periods.max(decay_periods);
-    let transient_extended = n_tr > settings.transient_periods;
-    let n_rec = settings.recorded_periods;
-    let n_trace = settings.trace_periods.min(n_rec);
-    let total = (n_tr + n_rec) as f64;
-    let options = SolverOptions {
-        rtol: settings.rtol,
-        atol: settings.atol,
-        ..SolverOptions::default()
-    };
-    let y0 = settings.initial.unwrap_or([p.backlash + p.fn_ / p.c, 0.0]);
-    // Far beyond any bounded response of this forcing: the static load, the
-    // clearance and the excitation amplitude, times 1e8.
-    let bound = 1e8 * (1.0 + p.backlash + p.fn_.abs() / p.c + p.fe * p.omega * p.omega.max(1.0));
-    let check = |tau: f64, y: &[f64]| {
-        if y[0].abs() > bound || y[1].abs() > bound * p.omega.max(1.0) {
+    let plan = Plan::new(params, settings);
+    let (start, transient_stats) = run_transient(&plan, control)?;
+    let rec = record(&plan, start, control)?;
+    plan.report(control, plan.n_tr + plan.n_rec);
+    Ok(finish(&plan, rec, transient_stats))
+}
+
+/// What one simulation integrates: lengths, tolerances, bounds.
+struct Plan<'a> {
+    p: DimensionlessParams,
+    settings: &'a SimulationSettings,
+    period: f64,
+    /// Transient periods (the setting, or five decay times).
+    n_tr: usize,
+    n_rec: usize,
+    n_trace: usize,
+    options: SolverOptions,
+    /// |x| beyond which the response counts as unbounded.
+    bound: f64,
+}
+
+impl<'a> Plan<'a> {
+    fn new(params: &DimensionlessParams, settings: &'a SimulationSettings) -> Self {
+        let p = *params;
+        let period = p.period();
+        // At least five decay times 1/(ζc) of transient (MODEL.md §3), capped.
+        let decay_periods = if p.zeta > 0.0 {
+            (5.0 / (p.zeta * p.c * period))
+                .ceil()
+                .min(MAX_TRANSIENT as f64) as usize
+        } else {
+            0
+        };
+        let n_rec = settings.recorded_periods;
+        Plan {
+            p,
+            settings,
+            period,
+            n_tr: settings.transient_periods.max(decay_periods),
+            n_rec,
+            n_trace: settings.trace_periods.min(n_rec),
+            options: SolverOptions {
+                rtol: settings.rtol,
+                atol: settings.atol,
+                ..SolverOptions::default()
+            },
+            // Far beyond any bounded response of this forcing: the static load,
+            // the clearance and the excitation amplitude, times 1e8.
+            bound: 1e8 * (1.0 + p.backlash + p.fn_.abs() / p.c + p.fe * p.omega * p.omega.max(1.0)),
+        }
+    }
+
+    fn check(&self, tau: f64, y: &[f64]) -> Result<(), SimulationError> {
+        if y[0].abs() > self.bound || y[1].abs() > self.bound * self.p.omega.max(1.0) {
             Err(SimulationError::Unbounded {
                 tau,
                 x: y[0].abs(),
-                bound,
+                bound: self.bound,
             })
         } else {
             Ok(())
         }
-    };
-    let report = |k: usize| {
-        if let Some(f) = control.progress {
-            f(k as f64 / total);
-        }
-    };
+    }
 
-    // Transient: the plain 2-state system.
-    let mut solver = Dopri5::new(GearOde { p }, 0.0, y0, options)?;
+    fn report(&self, control: &Control, k: usize) {
+        if let Some(f) = control.progress {
+            f(k as f64 / (self.n_tr + self.n_rec) as f64);
+        }
+    }
+}
+
+/// Transient: the plain 2-state system from the start state; returns the
+/// state at its end and the solver counters.
+fn run_transient(
+    plan: &Plan,
+    control: &Control,
+) -> Result<([f64; 2], SolverStats), SimulationError> {
+    let p = plan.p;
+    let y0 = plan
+        .settings
+        .initial
+        .unwrap_or([p.backlash + p.fn_ / p.c, 0.0]);
+    let mut solver = Dopri5::new(GearOde { p }, 0.0, y0, plan.options)?;
     let mut ctl = SolverControl {
         cancel: control.cancel,
         progress: None,
     };
-    let chunk = (n_tr / 20).max(1);
+    let chunk = (plan.n_tr / 20).max(1);
     let mut k = 0;
-    while k < n_tr {
-        let next = (k + chunk).min(n_tr);
-        solver.advance_to(next as f64 * period, None, |_, _| {}, &mut ctl)?;
+    while k < plan.n_tr {
+        let next = (k + chunk).min(plan.n_tr);
+        solver.advance_to(next as f64 * plan.period, None, |_, _| {}, &mut ctl)?;
         k = next;
-        check(solver.t(), solver.y())?;
-        report(k);
+        plan.check(solver.t(), solver.y())?;
+        plan.report(control, k);
     }
-    let mut stats = solver.stats();
-    let tau0 = solver.t();
-    let start = *solver.y();
+    Ok((*solver.y(), solver.stats()))
+}
 
-    // Recording: with the tangent matrix when Lyapunov exponents are wanted.
-    let mut rec = Dopri5::new(
+/// Everything the recording collects.
+struct Recording {
+    poincare: Vec<[f64; 2]>,
+    xs: Vec<f64>,
+    trace: Trace,
+    /// Index in `trace` where each recorded period starts.
+    trace_starts: Vec<usize>,
+    xmin: f64,
+    xmax: f64,
+    in_gap: usize,
+    /// Located crossings of x = +β_b (0) and x = −β_b (1).
+    crossings: [u64; 2],
+    lyap: LyapunovAccumulator,
+    stats: SolverStats,
+    final_state: [f64; 2],
+    orbit: Option<PeriodicOrbit>,
+}
+
+/// Recording: with the tangent matrix when Lyapunov exponents are wanted,
+/// stopped at a checkpoint once a periodic orbit is confirmed.
+fn record(plan: &Plan, start: [f64; 2], control: &Control) -> Result<Recording, SimulationError> {
+    let (p, period, n_rec) = (plan.p, plan.period, plan.n_rec);
+    let tau0 = plan.n_tr as f64 * period;
+    let mut solver = Dopri5::new(
         GearTangentOde { p },
         tau0,
-        [start[0], start[1], 1.0, 0.0, 0.0, 1.0],
-        options,
+        GearTangentOde::initial(start[0], start[1]),
+        plan.options,
     )?;
-    let mut lyap = LyapunovAccumulator::new();
-    let mut poincare = Vec::with_capacity(n_rec);
-    let mut xs = Vec::with_capacity(n_rec * spp);
-    let mut trace = Trace::default();
-    let trace_from = n_rec - n_trace;
-    let (mut xmin, mut xmax) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut in_gap = 0usize;
-    // Located crossings of x = +β_b (0) and x = −β_b (1) while recording.
-    let mut crossings = [0u64; 2];
+    let spp = plan.settings.samples_per_period;
+    let mut r = Recording {
+        poincare: Vec::with_capacity(n_rec),
+        xs: Vec::with_capacity(n_rec * spp),
+        trace: Trace::default(),
+        trace_starts: Vec::with_capacity(n_rec),
+        xmin: f64::INFINITY,
+        xmax: f64::NEG_INFINITY,
+        in_gap: 0,
+        crossings: [0; 2],
+        lyap: LyapunovAccumulator::new(),
+        stats: SolverStats::default(),
+        final_state: start,
+        orbit: None,
+    };
+    let mut ctl = SolverControl {
+        cancel: control.cancel,
+        progress: None,
+    };
+    let mut checkpoint = FIRST_CHECKPOINT.max(plan.n_trace);
+    for k in 0..n_rec {
+        record_period(plan, &mut solver, &mut r, (tau0, k), &mut ctl)?;
+        if k % 32 == 31 {
+            plan.report(control, plan.n_tr + k + 1);
+        }
+        if plan.settings.early_stop && k + 1 == checkpoint && checkpoint < n_rec {
+            checkpoint *= 2;
+            if let Some(orbit) = confirm_orbit(plan, &r.poincare, control) {
+                r.orbit = Some(orbit);
+                break;
+            }
+        }
+    }
+    r.stats = solver.stats();
+    let fin = solver.y();
+    r.final_state = [fin[0], fin[1]];
+    // The trace holds the last `n_trace` recorded periods.
+    let from = r.trace_starts[r.trace_starts.len().saturating_sub(plan.n_trace)];
+    for v in [&mut r.trace.tau, &mut r.trace.x, &mut r.trace.v] {
+        v.drain(..from);
+    }
+    Ok(r)
+}
+
+/// Recorded periods before the first check for a periodic orbit (doubling
+/// after): enough Poincaré points for the 0–1 test to stay defined.
+const FIRST_CHECKPOINT: usize = crate::analysis::zero_one::MIN_LEN;
+
+/// Recorded period `k` (from `tau0 + k·T` to `tau0 + (k+1)·T`).
+fn record_period(
+    plan: &Plan,
+    rec: &mut Dopri5<GearTangentOde, 6>,
+    r: &mut Recording,
+    (tau0, k): (f64, usize),
+    ctl: &mut SolverControl,
+) -> Result<(), SimulationError> {
+    let (p, period) = (plan.p, plan.period);
+    let spp = plan.settings.samples_per_period;
     let dt = period / spp as f64;
     // Renormalise the tangent basis often enough that the contracting
     // direction (e^{−2ζc·Δτ} at most) stays far above the tolerance floor:
     // at most e^{−8} between renormalisations.
-    let renorm = if settings.lyapunov {
+    let renorm = if plan.settings.lyapunov {
         ((2.0 * p.zeta * p.c * period / 8.0).ceil() as usize).clamp(1, 1 << 20)
     } else {
         1
     };
-    for k in 0..n_rec {
-        let t_start = tau0 + k as f64 * period;
-        let t_end = tau0 + (k + 1) as f64 * period;
-        let keep_trace = k >= trace_from;
-        for j in 1..=renorm {
-            let t_sub = if j == renorm {
-                t_end
-            } else {
-                t_start + period * j as f64 / renorm as f64
-            };
-            rec.advance_to_with_events(
-                t_sub,
-                Some(SampleGrid {
-                    first: t_start + dt,
-                    step: dt,
-                }),
-                |t, y| {
-                    xs.push(y[0]);
-                    xmin = xmin.min(y[0]);
-                    xmax = xmax.max(y[0]);
-                    if y[0].abs() <= p.backlash {
-                        in_gap += 1;
-                    }
-                    if keep_trace {
-                        trace.tau.push(t);
-                        trace.x.push(y[0]);
-                        trace.v.push(y[1]);
-                    }
-                },
-                |_, k, _| crossings[k.min(1)] += 1,
-                &mut ctl,
-            )?;
-            if settings.lyapunov {
-                let y = *rec.y();
-                let phi = [[y[2], y[4]], [y[3], y[5]]];
-                let q = lyap.push(phi, period / renorm as f64);
-                rec.set_state(t_sub, [y[0], y[1], q[0][0], q[1][0], q[0][1], q[1][1]])?;
-            }
-        }
-        let y = *rec.y();
-        check(t_end, &y)?;
-        poincare.push([y[0], y[1]]);
-        if k % 32 == 31 {
-            report(n_tr + k + 1);
+    let t_start = tau0 + k as f64 * period;
+    let t_end = tau0 + (k + 1) as f64 * period;
+    r.trace_starts.push(r.trace.tau.len());
+    for j in 1..=renorm {
+        let t_sub = if j == renorm {
+            t_end
+        } else {
+            t_start + period * j as f64 / renorm as f64
+        };
+        let crossings = &mut r.crossings;
+        let (xs, trace) = (&mut r.xs, &mut r.trace);
+        let (xmin, xmax, in_gap) = (&mut r.xmin, &mut r.xmax, &mut r.in_gap);
+        rec.advance_to_with_events(
+            t_sub,
+            Some(SampleGrid {
+                first: t_start + dt,
+                step: dt,
+            }),
+            |t, y| {
+                xs.push(y[0]);
+                *xmin = xmin.min(y[0]);
+                *xmax = xmax.max(y[0]);
+                if y[0].abs() <= p.backlash {
+                    *in_gap += 1;
+                }
+                trace.tau.push(t);
+                trace.x.push(y[0]);
+                trace.v.push(y[1]);
+            },
+            |_, k, _| crossings[k.min(1)] += 1,
+            ctl,
+        )?;
+        if plan.settings.lyapunov {
+            let y = *rec.y();
+            let phi = [[y[2], y[4]], [y[3], y[5]]];
+            let q = r.lyap.push(phi, period / renorm as f64);
+            rec.set_state(t_sub, [y[0], y[1], q[0][0], q[1][0], q[0][1], q[1][1]])?;
         }
     }
-    let rs = rec.stats();
-    stats.steps += rs.steps;
-    stats.rejected_steps += rs.rejected_steps;
-    stats.rhs_evaluations += rs.rhs_evaluations;
-    stats.events += rs.events;
-    let fin = *rec.y();
+    let y = *rec.y();
+    plan.check(t_end, &y)?;
+    r.poincare.push([y[0], y[1]]);
+    Ok(())
+}
 
-    let exponents = if settings.lyapunov {
-        lyap.exponents()
-    } else {
-        None
+/// A stable period-`p` orbit through the last Poincaré point, when the points
+/// so far repeat with period `p` and shooting converges there.
+fn confirm_orbit(plan: &Plan, poincare: &[[f64; 2]], control: &Control) -> Option<PeriodicOrbit> {
+    let tol = (1e3 * plan.settings.rtol).max(1e-9);
+    let period = detect_period(poincare, plan.settings.max_period, tol)?;
+    let last = *poincare.last()?;
+    let orbit = find_orbit(
+        &plan.p,
+        last,
+        period,
+        &ShootingOptions::default(),
+        control.cancel,
+    )
+    .ok()?;
+    // The orbit must be the one the record sits on, stable, and of that period.
+    let scale = crate::analysis::period::point_scale(poincare).max(1e-12);
+    let d = (orbit.y[0] - last[0])
+        .abs()
+        .max((orbit.y[1] - last[1]).abs());
+    (orbit.floquet.stable && d <= tol * scale.max(1.0) && orbit.minimal_period(1e-8) == period)
+        .then_some(orbit)
+}
+
+/// Evidence, regime label, warnings and the result.
+fn finish(plan: &Plan, rec: Recording, transient: SolverStats) -> Simulation {
+    let (p, settings) = (plan.p, plan.settings);
+    let mut stats = transient;
+    stats.steps += rec.stats.steps;
+    stats.rejected_steps += rec.stats.rejected_steps;
+    stats.rhs_evaluations += rec.stats.rhs_evaluations;
+    stats.events += rec.stats.events;
+    let exponents = match (&rec.orbit, settings.lyapunov) {
+        (Some(o), true) => Some(o.floquet.exponents),
+        (None, true) => rec.lyap.exponents(),
+        (_, false) => None,
     };
-    let mut warnings = Vec::new();
-    if settings.lyapunov && exponents.is_none() {
-        warnings.push(match lyap.error() {
-            Some(e) => format!("Lyapunov exponents not available: {e}"),
-            None => "Lyapunov exponents not available".to_string(),
-        });
-    }
-    if transient_extended {
-        warnings.push(format!(
-            "transient extended from {} to {n_tr} mesh periods (5 decay times 1/(ζc) of the damping)",
-            settings.transient_periods
-        ));
-    }
-    if p.zeta == 0.0 {
-        warnings.push(
-            "ζ = 0: nothing decays, the recorded motion depends on transient_periods and the start"
-                .into(),
-        );
-    }
+    let warnings = run_warnings(plan, &rec, exponents.is_some());
     let scale_tol = (1e3 * settings.rtol).max(1e-9);
+    let poincare = rec.poincare;
     let evidence = RegimeEvidence {
         period: detect_period(&poincare, settings.max_period, scale_tol),
         converging: converging_period(&poincare, settings.max_period),
@@ -358,25 +495,47 @@ pub fn simulate(
             &poincare.iter().map(|q| q[0]).collect::<Vec<_>>(),
             scale_tol,
         ),
-        impact: impact(xmin, xmax, p.backlash, crossings),
-        dead_zone_fraction: in_gap as f64 / xs.len().max(1) as f64,
+        impact: impact(rec.xmin, rec.xmax, p.backlash, rec.crossings),
+        dead_zone_fraction: rec.in_gap as f64 / rec.xs.len().max(1) as f64,
     };
-    let regime = classify(&evidence, lyapunov_threshold(p.zeta, p.c));
-    let spectrum = amplitude_spectrum(&xs, spp);
-    report(n_tr + n_rec);
-    Ok(Simulation {
+    Simulation {
         params: p,
-        regime,
+        regime: classify(&evidence, lyapunov_threshold(p.zeta, p.c)),
         poincare,
-        trace,
-        spectrum,
+        trace: rec.trace,
+        spectrum: amplitude_spectrum(&rec.xs, settings.samples_per_period),
         lyapunov_exponents: exponents,
-        x_range: [xmin, xmax],
+        x_range: [rec.xmin, rec.xmax],
         stats,
-        final_state: [fin[0], fin[1]],
-        transient_periods: n_tr,
+        final_state: rec.final_state,
+        transient_periods: plan.n_tr,
         warnings,
-    })
+        orbit: rec.orbit,
+    }
+}
+
+fn run_warnings(plan: &Plan, rec: &Recording, have_exponents: bool) -> Vec<String> {
+    let settings = plan.settings;
+    let mut warnings = Vec::new();
+    if settings.lyapunov && !have_exponents {
+        warnings.push(match rec.lyap.error() {
+            Some(e) => format!("Lyapunov exponents not available: {e}"),
+            None => "Lyapunov exponents not available".to_string(),
+        });
+    }
+    if plan.n_tr > settings.transient_periods {
+        warnings.push(format!(
+            "transient extended from {} to {} mesh periods (5 decay times 1/(ζc) of the damping)",
+            settings.transient_periods, plan.n_tr
+        ));
+    }
+    if plan.p.zeta == 0.0 {
+        warnings.push(
+            "ζ = 0: nothing decays, the recorded motion depends on transient_periods and the start"
+                .into(),
+        );
+    }
+    warnings
 }
 
 /// Impact class from the sampled range of x and the located crossings: a
