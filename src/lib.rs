@@ -10,7 +10,7 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, budget, diagnose, gear, model, numfmt, ode, physical, preset,
+    analysis, bifurcation, budget, diagnose, gear, model, numfmt, ode, orbit, physical, preset,
     preset_access, simulate, solver, stiffness,
 };
 

@@ -34,6 +34,7 @@ pub mod gear;
 pub mod model;
 pub mod numfmt;
 pub mod ode;
+pub mod orbit;
 pub mod physical;
 pub mod preset;
 pub mod preset_access;
