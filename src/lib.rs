@@ -33,6 +33,7 @@ pub mod ode;
 pub mod physical;
 pub mod plot;
 pub mod preset;
+pub mod regime_map;
 pub mod reproduce;
 pub mod simulate;
 pub mod solver;

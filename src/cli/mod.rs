@@ -7,6 +7,11 @@
 
 mod bifurcate;
 mod figures;
+mod map;
+mod map_output;
+mod map_progress;
+mod map_svg;
+mod merge;
 mod output;
 mod presets;
 mod reproduce;
@@ -41,6 +46,10 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Sweep one parameter and record the Poincaré x of each value.
     Bifurcate(bifurcate::BifurcateArgs),
+    /// A two-parameter regime map (rows of continuations), shardable and resumable.
+    Map(map::MapArgs),
+    /// Merge the parts of a sharded regime map into the whole map.
+    Merge(merge::MergeArgs),
     /// Compute the time-varying mesh stiffness of the preset's gear pair.
     Stiffness(stiffness::StiffnessArgs),
     /// Reproduce the source's four parameter studies: figures and a claims report.
@@ -234,6 +243,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Bifurcate(a)) => bifurcate::run(&a),
         Some(Command::Stiffness(a)) => stiffness::run(&a),
+        Some(Command::Map(a)) => map::run(&a),
+        Some(Command::Merge(a)) => merge::run(&a),
         Some(Command::Presets { action }) => presets::run(action),
         Some(Command::Reproduce(a)) => reproduce::run(&a),
     }

@@ -1,0 +1,297 @@
+//! `gearscope map`: a two-parameter regime map (rows of continuations along
+//! x, one row per y value), sharded (`--shard K/N` or a Slurm job array),
+//! checkpointed and resumable; JSON, CSV, a text grid and an SVG heat map.
+
+use std::fs::OpenOptions;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use clap::Args;
+use gearscope::regime_map::part::{
+    MapDocument, MapHeader, Shard, checkpoint_header_line, checkpoint_row_line, read_checkpoint,
+    same_map,
+};
+use gearscope::regime_map::{Axis, Branch, MapControl, MapSpec, Row, compute_rows, shard_rows};
+
+use super::bifurcate::DirectionArg;
+use super::map_progress::Progress;
+use super::{CliError, Common, Format};
+
+#[derive(Debug, Args)]
+pub struct MapArgs {
+    /// The key along each row (the continuation axis), e.g. `operating.speed_rpm`.
+    #[arg(long, value_name = "KEY")]
+    pub x: String,
+    /// x values as FROM:TO:N (N in [2, 10000]), e.g. `500:4500:100`.
+    #[arg(long, value_name = "FROM:TO:N", allow_hyphen_values = true)]
+    pub x_range: String,
+    /// The key across rows, e.g. `operating.error_amplitude`.
+    #[arg(long, value_name = "KEY")]
+    pub y: String,
+    /// y values as FROM:TO:M (M in [1, 10000]; one value needs FROM = TO).
+    #[arg(long, value_name = "FROM:TO:M", allow_hyphen_values = true)]
+    pub y_range: String,
+    /// Direction of the row continuations.
+    #[arg(long, value_enum, default_value_t = DirectionArg::Up)]
+    pub direction: DirectionArg,
+    /// Compute only shard K of N (0-based; rows K, K+N, …) and write it as a
+    /// part (needs `--format json --output FILE`). Default: the Slurm array
+    /// task (SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN of SLURM_ARRAY_TASK_COUNT).
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Keep the rows a killed run already wrote (`--output FILE` with its
+    /// checkpoint FILE.partial) and compute only the missing ones.
+    #[arg(long)]
+    pub resume: bool,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+/// Parse `FROM:TO:N` for `flag`.
+fn parse_range(flag: &str, s: &str) -> Result<(f64, f64, i64), CliError> {
+    let bad = || {
+        CliError::Input(format!(
+            "{flag} {s}: expected FROM:TO:N with numbers FROM, TO and an integer N, e.g. 500:1500:50"
+        ))
+    };
+    let parts: Vec<&str> = s.split(':').map(str::trim).collect();
+    let [a, b, n] = parts[..] else {
+        return Err(bad());
+    };
+    let a: f64 = a.parse().map_err(|_| bad())?;
+    let b: f64 = b.parse().map_err(|_| bad())?;
+    let n: i64 = n.parse().map_err(|_| bad())?;
+    Ok((a, b, n))
+}
+
+/// Parse `K/N` (0 ≤ K < N).
+fn parse_shard(s: &str, origin: &str) -> Result<Shard, CliError> {
+    let bad = |why: &str| {
+        CliError::Input(format!(
+            "{origin} {s}: {why}: expected K/N with integers 0 ≤ K < N"
+        ))
+    };
+    let (k, n) = s
+        .split_once('/')
+        .ok_or_else(|| bad("not of the form K/N"))?;
+    let k: i64 = k.trim().parse().map_err(|_| bad("K is not an integer"))?;
+    let n: i64 = n.trim().parse().map_err(|_| bad("N is not an integer"))?;
+    if n < 1 || k < 0 || k >= n {
+        return Err(bad("out of range"));
+    }
+    Ok(Shard {
+        index: k as usize,
+        count: n as usize,
+    })
+}
+
+/// The shard from `--shard` or the Slurm array environment.
+fn shard(args: &MapArgs) -> Result<Option<Shard>, CliError> {
+    if let Some(s) = &args.shard {
+        return parse_shard(s, "--shard").map(Some);
+    }
+    let var = |k: &str| std::env::var(k).ok().filter(|v| !v.trim().is_empty());
+    match (var("SLURM_ARRAY_TASK_ID"), var("SLURM_ARRAY_TASK_COUNT")) {
+        (Some(id), Some(count)) => {
+            let num = |name: &str, v: &str| {
+                v.trim().parse::<i64>().map_err(|_| {
+                    CliError::Input(format!("{name}={v}: not an integer (Slurm array task)"))
+                })
+            };
+            let id = num("SLURM_ARRAY_TASK_ID", &id)?;
+            let min = match var("SLURM_ARRAY_TASK_MIN") {
+                Some(m) => num("SLURM_ARRAY_TASK_MIN", &m)?,
+                None => 0,
+            };
+            let count = num("SLURM_ARRAY_TASK_COUNT", &count)?;
+            let s = format!("{}/{count}", id - min);
+            parse_shard(
+                &s,
+                "SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN / SLURM_ARRAY_TASK_COUNT =",
+            )
+            .map(Some)
+        }
+        _ => Ok(None),
+    }
+}
+
+/// The map spec from the arguments, checked against the preset.
+fn spec(args: &MapArgs, preset: &gearscope::preset::Preset) -> Result<MapSpec, CliError> {
+    let (xa, xb, nx) = parse_range("--x-range", &args.x_range)?;
+    let (ya, yb, ny) = parse_range("--y-range", &args.y_range)?;
+    let axis = |key: &str, from, to, n: i64| Axis {
+        key: key.to_string(),
+        from,
+        to,
+        n: n.clamp(0, i64::MAX) as usize,
+    };
+    let spec = MapSpec {
+        x: axis(&args.x, xa, xb, nx),
+        y: axis(&args.y, ya, yb, ny),
+        direction: match args.direction {
+            DirectionArg::Up => Branch::Up,
+            DirectionArg::Down => Branch::Down,
+            DirectionArg::Both => Branch::Both,
+        },
+    };
+    gearscope::regime_map::validate(preset, &spec, nx, ny).map_err(CliError::input)?;
+    Ok(spec)
+}
+
+/// The checkpoint file of an output file: `FILE.partial`.
+pub fn checkpoint_path(output: &Path) -> PathBuf {
+    let mut s = output.as_os_str().to_owned();
+    s.push(".partial");
+    PathBuf::from(s)
+}
+
+/// Rows kept from an earlier run of the same map (`--resume`).
+fn resumed_rows(output: &Path, header: &MapHeader) -> Result<Vec<Row>, CliError> {
+    let ck = checkpoint_path(output);
+    let read = |p: &Path| std::fs::read_to_string(p).ok();
+    let name = |p: &Path| p.display().to_string();
+    let (found, rows) = if let Some(text) = read(&ck) {
+        let (h, rows) = read_checkpoint(&text, &name(&ck)).map_err(CliError::input)?;
+        (h, rows)
+    } else if let Some(text) = read(output) {
+        let doc = MapDocument::parse(&text, &name(output)).map_err(CliError::input)?;
+        (doc.header.clone(), doc.into_rows())
+    } else {
+        return Ok(Vec::new());
+    };
+    let ours = format!("this map ({})", name(output));
+    same_map(&found, &name(&ck), header, &ours)
+        .map_err(|e| CliError::Input(format!("--resume: {e} (remove it to start afresh)")))?;
+    Ok(rows)
+}
+
+/// Appends finished rows to the checkpoint file, one line each.
+struct Checkpoint {
+    file: Mutex<std::fs::File>,
+}
+
+impl Checkpoint {
+    /// A fresh checkpoint holding `rows` (written atomically), open for appending.
+    fn create(
+        path: &Path,
+        header: &MapHeader,
+        shard: Option<Shard>,
+        rows: &[Row],
+    ) -> Result<Self, CliError> {
+        let mut text = checkpoint_header_line(header, shard);
+        for r in rows {
+            text.push_str(&checkpoint_row_line(r));
+        }
+        super::output::write_atomic(path, text.as_bytes())?;
+        let file = OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| CliError::Failure(format!("{}: {e}", path.display())))?;
+        Ok(Checkpoint {
+            file: Mutex::new(file),
+        })
+    }
+
+    /// Append one row (a failed write only costs a recomputation on resume).
+    fn push(&self, row: &Row) {
+        if let Ok(mut f) = self.file.lock() {
+            let _ = f.write_all(checkpoint_row_line(row).as_bytes());
+            let _ = f.sync_data();
+        }
+    }
+}
+
+pub fn run(args: &MapArgs) -> Result<(), CliError> {
+    let preset = args.common.preset()?;
+    let spec = spec(args, &preset)?;
+    let shard = shard(args)?;
+    let json_file = args.common.format == Format::Json && args.common.output.is_some();
+    if (shard.is_some() || args.resume) && !json_file {
+        let what = if shard.is_some() {
+            "a sharded map writes a part"
+        } else {
+            "--resume continues a map file"
+        };
+        return Err(CliError::Input(format!(
+            "{what}: use --format json --output FILE"
+        )));
+    }
+    if shard.is_some() && args.common.svg.is_some() {
+        return Err(CliError::input(
+            "--svg draws a whole map: use it with `gearscope merge`, not with a shard",
+        ));
+    }
+    let header = MapHeader::new(&preset, &spec);
+    let mine = match shard {
+        Some(s) => shard_rows(spec.rows(), s.index, s.count),
+        None => (0..spec.rows()).collect(),
+    };
+    let mut kept = match (&args.common.output, args.resume) {
+        (Some(out), true) => resumed_rows(out, &header)?,
+        _ => Vec::new(),
+    };
+    kept.retain(|r| mine.contains(&r.stats.iy));
+    let todo: Vec<usize> = mine
+        .iter()
+        .copied()
+        .filter(|iy| !kept.iter().any(|r| r.stats.iy == *iy))
+        .collect();
+    if args.resume {
+        eprintln!(
+            "gearscope map: resuming: {} of {} rows present, computing {}",
+            kept.len(),
+            mine.len(),
+            todo.len()
+        );
+    }
+    let ck_path = args
+        .common
+        .output
+        .as_deref()
+        .filter(|_| json_file)
+        .map(checkpoint_path);
+    let checkpoint = match &ck_path {
+        Some(p) => Some(Checkpoint::create(p, &header, shard, &kept)?),
+        None => None,
+    };
+    let per_row = spec.x.n * spec.direction.multiplicity();
+    let progress = Progress::start((todo.len() * per_row) as u64, "map");
+    let on_cell = || progress.inc();
+    let on_row = |r: &Row| {
+        if let Some(c) = &checkpoint {
+            c.push(r);
+        }
+    };
+    let control = MapControl {
+        cancel: None,
+        on_cell: Some(&on_cell),
+        on_row: Some(&on_row),
+    };
+    let start = Instant::now();
+    let result = compute_rows(&preset, &spec, &todo, &control);
+    progress.finish();
+    let rows = result.map_err(|e| {
+        if e.is_computation() {
+            CliError::failure(e)
+        } else {
+            CliError::input(e)
+        }
+    })?;
+    let seconds = start.elapsed().as_secs_f64();
+    let cells = rows.iter().map(|r| r.cells.len()).sum::<usize>();
+    kept.extend(rows);
+    let doc = MapDocument::from_rows(header, shard, kept);
+    super::map_output::write(&doc, &args.common)?;
+    if let Some(p) = &ck_path {
+        let _ = std::fs::remove_file(p);
+    }
+    if args.common.output.is_some() || args.common.format != Format::Table {
+        eprintln!(
+            "gearscope map: {cells} cells in {seconds:.1} s ({:.1} cells/s)",
+            cells as f64 / seconds.max(1e-9)
+        );
+    }
+    Ok(())
+}

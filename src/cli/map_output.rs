@@ -1,0 +1,146 @@
+//! Output of a regime map (shared by `map` and `merge`): the JSON document,
+//! CSV with one line per cell, a text table (regime counts and a character
+//! grid) and the SVG heat map.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+
+use gearscope::analysis::RegimeKind;
+use gearscope::regime_map::part::MapDocument;
+use gearscope::regime_map::{Branch, Cell};
+
+use super::{CliError, Common, Format, Sink, opt};
+
+/// Widest map drawn as a character grid in the table output.
+const GRID_MAX: usize = 160;
+
+/// Write `doc` as `common` asks (format, `--output`, `--svg`).
+pub fn write(doc: &MapDocument, common: &Common) -> Result<(), CliError> {
+    let mut out = Sink::new(common.output.as_deref());
+    match common.format {
+        Format::Json => out.write_all(doc.to_json().as_bytes())?,
+        Format::Csv => write_csv(&mut out, doc)?,
+        Format::Table => write_table(&mut out, doc)?,
+    }
+    if let Some(path) = &common.svg {
+        let svg = super::map_svg::heat_map(doc);
+        super::output::write_atomic(path, svg.as_bytes())?;
+    }
+    out.finish()
+}
+
+fn write_csv(out: &mut Sink, doc: &MapDocument) -> std::io::Result<()> {
+    let m = &doc.header.map;
+    writeln!(
+        out,
+        "ix,iy,{},{},direction,regime,period,lambda1,zero_one_k,impact,dead_zone_fraction,poincare_x_mean",
+        m.x.key, m.y.key
+    )?;
+    let o = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    for c in &doc.cells {
+        writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            c.ix,
+            c.iy,
+            c.x,
+            c.y,
+            c.direction.as_str(),
+            c.regime.as_str(),
+            c.period.map_or(String::new(), |p| p.to_string()),
+            o(c.lyapunov),
+            o(c.zero_one_k),
+            c.impact.as_str(),
+            c.dead_zone_fraction,
+            o(c.poincare_x_mean)
+        )?;
+    }
+    Ok(())
+}
+
+/// One character per cell: the period (1–9, `+` above), `Q`, `C`, `?`.
+pub fn cell_char(c: &Cell) -> char {
+    match (c.regime, c.period) {
+        (RegimeKind::Periodic, Some(p)) if p <= 9 => char::from(b'0' + p as u8),
+        (RegimeKind::Periodic, _) => '+',
+        (RegimeKind::QuasiPeriodic, _) => 'Q',
+        (RegimeKind::Chaotic, _) => 'C',
+        (RegimeKind::Unresolved, _) => '?',
+    }
+}
+
+/// A short class name: `period-3`, `chaotic`, ….
+pub fn class_name(c: &Cell) -> String {
+    match (c.regime, c.period) {
+        (RegimeKind::Periodic, Some(p)) => format!("period-{p}"),
+        (k, _) => k.as_str().to_string(),
+    }
+}
+
+fn write_table(out: &mut Sink, doc: &MapDocument) -> std::io::Result<()> {
+    let h = &doc.header;
+    let m = &h.map;
+    writeln!(
+        out,
+        "map of {}: x = {} {}:{} ({} values), y = {} {}:{} ({} values), {}",
+        h.preset_name,
+        m.x.key,
+        m.x.from,
+        m.x.to,
+        m.x.n,
+        m.y.key,
+        m.y.from,
+        m.y.to,
+        m.y.n,
+        m.direction.as_str()
+    )?;
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    for c in &doc.cells {
+        *counts.entry(class_name(c)).or_default() += 1;
+    }
+    for (k, n) in &counts {
+        writeln!(out, "  {k:<15} {n:>7} cells")?;
+    }
+    let lam = doc
+        .cells
+        .iter()
+        .filter_map(|c| c.lyapunov)
+        .fold(f64::NEG_INFINITY, f64::max);
+    writeln!(
+        out,
+        "  largest λ1      {}",
+        opt(lam.is_finite().then_some(lam), 3)
+    )?;
+    if m.x.n > GRID_MAX {
+        return Ok(());
+    }
+    for b in [Branch::Up, Branch::Down] {
+        let cells: Vec<&Cell> = doc.cells.iter().filter(|c| c.direction == b).collect();
+        if cells.is_empty() {
+            continue;
+        }
+        writeln!(
+            out,
+            "{} (rows: {} descending; columns: {} ascending; 1-9 period, + longer, Q quasi-periodic, C chaotic, ? unresolved)",
+            b.as_str(),
+            m.y.key,
+            m.x.key
+        )?;
+        let mut grid = vec![vec![' '; m.x.n]; m.y.n];
+        for c in cells {
+            grid[c.iy][c.ix] = cell_char(c);
+        }
+        for (iy, row) in grid.iter().enumerate().rev() {
+            if doc.rows.iter().any(|r| r.iy == iy) {
+                writeln!(out, "  {}", row.iter().collect::<String>())?;
+            }
+        }
+    }
+    let steps: u64 = doc.rows.iter().map(|r| r.steps).sum();
+    writeln!(
+        out,
+        "{} cells, {} rows, {steps} solver steps",
+        doc.cells.len(),
+        doc.rows.len()
+    )
+}

@@ -1,0 +1,41 @@
+//! `gearscope merge PART...`: join the parts of a sharded regime map (the
+//! JSON files of `gearscope map --shard K/N`) into the whole map, refusing
+//! parts of different maps, conflicting rows and an incomplete set.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use gearscope::regime_map::part::{MapDocument, merge};
+
+use super::{CliError, Common};
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The parts (JSON files written by `gearscope map --shard K/N --format json`).
+    #[arg(value_name = "PART", required = true)]
+    pub parts: Vec<PathBuf>,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+pub fn run(args: &MergeArgs) -> Result<(), CliError> {
+    super::check_output(args.common.output.as_deref(), "--output")?;
+    super::check_output(args.common.svg.as_deref(), "--svg")?;
+    if args.common.preset != "default" || !args.common.set.is_empty() {
+        return Err(CliError::input(
+            "merge takes the preset from the parts: --preset and --set do not apply",
+        ));
+    }
+    let mut docs = Vec::with_capacity(args.parts.len());
+    for p in &args.parts {
+        let name = p.display().to_string();
+        let text = std::fs::read_to_string(p)
+            .map_err(|e| CliError::Input(format!("{name}: cannot read the part: {e}")))?;
+        docs.push((
+            name.clone(),
+            MapDocument::parse(&text, &name).map_err(CliError::input)?,
+        ));
+    }
+    let doc = merge(docs).map_err(CliError::input)?;
+    super::map_output::write(&doc, &args.common)
+}
