@@ -295,6 +295,8 @@ pub struct App {
     pub sim: SimState,
     /// Sweep job state.
     pub sweep: SweepState,
+    /// The map view (`M`, src/tui/map.rs).
+    pub map: super::map::MapViews,
     /// The last status message.
     pub message: Option<(String, Level)>,
     /// Set when the user asked to quit.
@@ -348,6 +350,8 @@ pub enum Msg {
     Loaded(Box<Result<(Preset, String), String>>),
     /// A preset was written (answer to [`Effect::Save`]).
     Saved(Result<PathBuf, String>),
+    /// Progress or end of a map job (src/tui/map.rs).
+    Map(super::map::MapMsg),
 }
 
 /// What the runtime must do for the model.
@@ -379,6 +383,19 @@ pub enum Effect {
     },
     /// Cancel the running sweep.
     CancelSweep,
+    /// Compute the rows `rows` of map `spec` of `preset` as job `gen_` (latest wins).
+    Map {
+        /// Job generation.
+        gen_: u64,
+        /// The base preset.
+        preset: Box<Preset>,
+        /// Axes.
+        spec: gearscope::regime_map::MapSpec,
+        /// Rows in the order to compute.
+        rows: Vec<usize>,
+    },
+    /// Cancel the running map job.
+    CancelMap,
     /// List built-in and saved presets, answer with [`Msg::PresetList`].
     ListPresets,
     /// Read a preset, answer with [`Msg::Loaded`].
@@ -442,6 +459,7 @@ impl App {
             dialog: None,
             sim: SimState::default(),
             sweep: SweepState::default(),
+            map: Default::default(),
             message: None,
             quit: false,
             dirty: true,
@@ -531,7 +549,7 @@ impl App {
     }
 
     /// Set slider `i` to `v` (clamped to the schema range).
-    fn set_slider(&mut self, i: usize, v: f64) -> Vec<Effect> {
+    pub(super) fn set_slider(&mut self, i: usize, v: f64) -> Vec<Effect> {
         let def = SLIDERS[i];
         let r = def.range();
         let old = self.value(i);
@@ -690,6 +708,7 @@ impl App {
                 self.dirty = true;
                 Vec::new()
             }
+            Msg::Map(m) => super::map::update(self, m),
             Msg::PresetList(entries) => {
                 self.dirty = true;
                 let selected = entries
@@ -763,6 +782,9 @@ impl App {
         }
         if let Some(dialog) = self.dialog.take() {
             return self.dialog_key(dialog, key);
+        }
+        if self.map.open.is_some() {
+            return super::map::key(self, key);
         }
         let shift = key.modifiers.contains(KeyModifiers::SHIFT);
         match key.code {
@@ -848,6 +870,7 @@ impl App {
                 });
                 Vec::new()
             }
+            KeyCode::Char('M') => super::map::open(self),
             KeyCode::Char('o') => vec![Effect::ListPresets],
             KeyCode::Char('r') => {
                 if self.preset == self.reset_to {

@@ -15,6 +15,10 @@ pub const KEYS: &[(&str, &str)] = &[
     ("Enter  e  =", "type a value exactly"),
     ("b", "bifurcation view of the focused parameter"),
     ("d", "sweep direction: up → down → both (hysteresis)"),
+    (
+        "M",
+        "regime map of the focused parameter × the next (Enter loads a cell)",
+    ),
     ("v", "phase plane under the Poincaré points"),
     ("m", "cycle chart markers (half-block/dot/block/braille)"),
     ("s", "save the preset (asks for a name)"),

@@ -24,6 +24,9 @@ mod charts;
 mod data;
 mod dialog;
 mod help;
+mod map;
+mod map_view;
+mod map_worker;
 mod physics;
 mod regime;
 mod sliders;
@@ -316,6 +319,7 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, preset: Preset) -> anyhow
     spawn_input_thread(tx.clone());
     let sim = spawn_sim_worker(tx.clone());
     let sweeper = spawn_sweep_worker(tx.clone());
+    let mapper = map_worker::spawn(tx.clone());
     let mut timing = Timing::from_env();
     let mut app = App::new(preset);
     let mut effects = app.start();
@@ -349,6 +353,20 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, preset: Preset) -> anyhow
                     },
                 ),
                 Effect::CancelSweep => sweeper.cancel(),
+                Effect::Map {
+                    gen_,
+                    preset,
+                    spec,
+                    rows,
+                } => mapper.submit(
+                    gen_,
+                    map_worker::MapJob {
+                        preset: *preset,
+                        spec,
+                        rows,
+                    },
+                ),
+                Effect::CancelMap => mapper.cancel(),
                 Effect::ListPresets => {
                     let _ = tx.send(Msg::PresetList(list_presets()));
                 }

@@ -10,6 +10,7 @@ use super::bifurcation::BifurcationPanel;
 use super::charts::{PoincarePanel, SpectrumPanel, TracePanel};
 use super::dialog::DialogView;
 use super::help::Help;
+use super::map_view::MapPanel;
 use super::physics::PhysicsLine;
 use super::regime::RegimePanel;
 use super::sliders::Sliders;
@@ -65,6 +66,7 @@ impl Widget for &App {
         Sliders(self).render(sliders, buf);
         RegimePanel(self).render(regime, buf);
         match self.view {
+            _ if self.map.open.is_some() => MapPanel(self).render(right, buf),
             View::Charts => {
                 let [top, bottom] =
                     Layout::vertical([Constraint::Percentage(40), Constraint::Fill(1)])
