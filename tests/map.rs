@@ -412,14 +412,17 @@ fn bad_input_gets_a_one_line_error() {
     assert_input_error(&with(6, "operating.nope"), &["operating.nope"]);
     assert_input_error(
         &with(4, "600:1400:1"),
-        &["x axis", "1 values", "[2, 10000]"],
+        &["x axis", "number of values 1", "[2, 10000]"],
     );
-    assert_input_error(&with(4, "600:1400:-3"), &["x axis", "-3 values"]);
+    assert_input_error(&with(4, "600:1400:-3"), &["x axis", "number of values -3"]);
     assert_input_error(
         &with(8, "0.02:0.08:0"),
-        &["y axis", "0 values", "[1, 10000]"],
+        &["y axis", "number of values 0", "[1, 10000]"],
     );
-    assert_input_error(&with(8, "0.02:0.08:10001"), &["y axis", "10001 values"]);
+    assert_input_error(
+        &with(8, "0.02:0.08:10001"),
+        &["y axis", "number of values 10001"],
+    );
     assert_input_error(&with(4, "1000:1000:5"), &["x axis", "empty"]);
     assert_input_error(&with(8, "0.02:0.08:1"), &["y axis", "empty"]);
     assert_input_error(&with(4, "600:1400"), &["--x-range 600:1400", "FROM:TO:N"]);

@@ -1,7 +1,7 @@
 //! Command-line interface: argument parsing (clap) and the batch commands.
 //!
 //! The commands are a stable contract others script against: `simulate`,
-//! `bifurcate`, `stiffness`, `presets`, `reproduce` and `tui`. Output goes to
+//! `bifurcate`, `map`, `merge`, `stiffness`, `presets`, `reproduce` and `tui`. Output goes to
 //! stdout (or `--output FILE`, written atomically) as `table`, `csv` or `json`;
 //! `--svg FILE` writes a figure.
 
