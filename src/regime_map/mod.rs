@@ -211,7 +211,7 @@ pub enum MapError {
     },
     /// Number of values out of range.
     #[error(
-        "{axis} axis ({key}): {n} values is not allowed: expected an integer in [{min}, {max}]"
+        "{axis} axis ({key}): the number of values {n} is not allowed: expected an integer in [{min}, {max}]"
     )]
     Size {
         /// Axis.
