@@ -471,3 +471,62 @@ fn the_map_does_not_depend_on_the_number_of_threads() {
     assert_eq!(one, with_threads("2"));
     assert_eq!(one, with_threads("3"));
 }
+
+#[test]
+fn both_directions_find_the_jump_hysteresis() {
+    // MODEL.md §4's jump case (its [dimensionless] table fixes c, k1, φ, fn;
+    // ω and fe are set directly): near the primary resonance the upward
+    // sweep stays on the contact branch, the downward one on the separating
+    // (impacting) branch, so the two directions disagree on some cells.
+    let args: Vec<String> = [
+        "map",
+        "--preset",
+        "jump-hysteresis",
+        "--x",
+        "dimensionless.omega",
+        "--x-range",
+        "0.5:1.5:21",
+        "--y",
+        "dimensionless.fe",
+        "--y-range",
+        "0.05:0.05:1",
+        "--direction",
+        "both",
+    ]
+    .map(String::from)
+    .to_vec();
+    let o = run(&args, &["--format", "json"]);
+    ok(&o);
+    let doc: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let cells = doc["cells"].as_array().unwrap();
+    let of = |dir: &str, ix: u64| {
+        cells
+            .iter()
+            .find(|c| c["direction"] == dir && c["ix"] == ix)
+            .unwrap()
+    };
+    let gap = |c: &Value| c["dead_zone_fraction"].as_f64().unwrap();
+    let differ: Vec<u64> = (0..21)
+        .filter(|&ix| (gap(of("up", ix)) > 0.0) != (gap(of("down", ix)) > 0.0))
+        .collect();
+    assert!(!differ.is_empty(), "no hysteresis found");
+    for &ix in &differ {
+        let (u, d) = (of("up", ix), of("down", ix));
+        assert_eq!(u["x"], d["x"]);
+        assert!(
+            gap(u) == 0.0 && gap(d) > 0.0,
+            "up stays in contact, down separates at ix {ix}"
+        );
+    }
+    // The interval is contiguous: one coexistence band.
+    assert_eq!(differ.last().unwrap() - differ[0] + 1, differ.len() as u64);
+    let t = run(&args, &[]);
+    ok(&t);
+    let table = String::from_utf8(t.stdout).unwrap();
+    let line = table
+        .lines()
+        .find(|l| l.contains("up ≠ down"))
+        .expect(&table);
+    let n: usize = line.split_whitespace().nth(3).unwrap().parse().unwrap();
+    assert!(n >= differ.len(), "{line}");
+}

@@ -77,6 +77,32 @@ pub fn class_name(c: &Cell) -> String {
     }
 }
 
+/// Number of (x, y) whose up and down cells differ: another class, or a
+/// Poincaré x mean more than 1 % of the map's spread of means apart.
+pub fn differing(doc: &MapDocument) -> usize {
+    let means = doc.cells.iter().filter_map(|c| c.poincare_x_mean);
+    let (lo, hi) = means.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let tol = 0.01 * (hi - lo).max(0.0);
+    let mut up: BTreeMap<(usize, usize), &Cell> = BTreeMap::new();
+    for c in doc.cells.iter().filter(|c| c.direction == Branch::Up) {
+        up.insert((c.ix, c.iy), c);
+    }
+    let differ = |u: &Cell, d: &Cell| {
+        class_name(u) != class_name(d)
+            || match (u.poincare_x_mean, d.poincare_x_mean) {
+                (Some(a), Some(b)) => (a - b).abs() > tol,
+                (a, b) => a.is_some() != b.is_some(),
+            }
+    };
+    doc.cells
+        .iter()
+        .filter(|c| c.direction == Branch::Down)
+        .filter(|d| up.get(&(d.ix, d.iy)).is_some_and(|u| differ(u, d)))
+        .count()
+}
+
 fn write_table(out: &mut Sink, doc: &MapDocument) -> std::io::Result<()> {
     let h = &doc.header;
     let m = &h.map;
@@ -100,6 +126,13 @@ fn write_table(out: &mut Sink, doc: &MapDocument) -> std::io::Result<()> {
     }
     for (k, n) in &counts {
         writeln!(out, "  {k:<15} {n:>7} cells")?;
+    }
+    if m.direction == Branch::Both {
+        writeln!(
+            out,
+            "  up ≠ down       {:>7} cells (coexisting attractors: another class, or the Poincaré x mean off by > 1 % of its spread)",
+            differing(doc)
+        )?;
     }
     let lam = doc
         .cells
