@@ -203,10 +203,8 @@ impl Checkpoint {
     }
 }
 
-pub fn run(args: &MapArgs) -> Result<(), CliError> {
-    let preset = args.common.preset()?;
-    let spec = spec(args, &preset)?;
-    let shard = shard(args)?;
+/// Refuse flag combinations a shard or a resumed run cannot honour.
+fn check_modes(args: &MapArgs, shard: Option<Shard>) -> Result<(), CliError> {
     let json_file = args.common.format == Format::Json && args.common.output.is_some();
     if (shard.is_some() || args.resume) && !json_file {
         let what = if shard.is_some() {
@@ -223,13 +221,22 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
             "--svg draws a whole map: use it with `gearscope merge`, not with a shard",
         ));
     }
-    let header = MapHeader::new(&preset, &spec);
+    Ok(())
+}
+
+/// The rows kept from an earlier run (`--resume`) and the rows to compute.
+fn plan(
+    args: &MapArgs,
+    spec: &MapSpec,
+    shard: Option<Shard>,
+    header: &MapHeader,
+) -> Result<(Vec<Row>, Vec<usize>), CliError> {
     let mine = match shard {
         Some(s) => shard_rows(spec.rows(), s.index, s.count),
         None => (0..spec.rows()).collect(),
     };
     let mut kept = match (&args.common.output, args.resume) {
-        (Some(out), true) => resumed_rows(out, &header)?,
+        (Some(out), true) => resumed_rows(out, header)?,
         _ => Vec::new(),
     };
     kept.retain(|r| mine.contains(&r.stats.iy));
@@ -246,11 +253,22 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
             todo.len()
         );
     }
+    Ok((kept, todo))
+}
+
+pub fn run(args: &MapArgs) -> Result<(), CliError> {
+    let preset = args.common.preset()?;
+    let spec = spec(args, &preset)?;
+    let shard = shard(args)?;
+    check_modes(args, shard)?;
+    let header = MapHeader::new(&preset, &spec);
+    let (mut kept, todo) = plan(args, &spec, shard, &header)?;
+    // A JSON output file gets a checkpoint: FILE.partial, one row per line.
     let ck_path = args
         .common
         .output
         .as_deref()
-        .filter(|_| json_file)
+        .filter(|_| args.common.format == Format::Json)
         .map(checkpoint_path);
     let checkpoint = match &ck_path {
         Some(p) => Some(Checkpoint::create(p, &header, shard, &kept)?),
