@@ -41,7 +41,7 @@ pub fn class_color(c: &Cell) -> (Color, &'static str) {
 }
 
 /// The evidence of the cursor cell: its class and numbers, then where it is.
-fn evidence(m: &MapState) -> [String; 2] {
+fn evidence(m: &MapState) -> [String; 3] {
     let (xd, yd) = (SLIDERS[m.xi], SLIDERS[m.yi]);
     let x = m.spec.x.values()[m.cursor.0];
     let y = m.spec.y.values()[m.cursor.1];
@@ -59,24 +59,29 @@ fn evidence(m: &MapState) -> [String; 2] {
         yd.label,
         with_unit(y, yd.unit())
     );
-    let what = match m.cursor_cell() {
-        None => "not computed yet".to_string(),
-        Some(c) => {
-            let class = match (c.regime, c.period) {
-                (RegimeKind::Periodic, Some(p)) => format!("period-{p}"),
-                (k, _) => k.as_str().to_string(),
-            };
-            let o = |v: Option<f64>| v.map_or("—".to_string(), fmt_num);
-            format!(
-                "{class} · λ1 {} · K {} · {} · gap {:.0}%",
-                o(c.lyapunov),
-                o(c.zero_one_k),
-                c.impact.as_str(),
-                100.0 * c.dead_zone_fraction
-            )
-        }
+    let Some(c) = m.cursor_cell() else {
+        return ["not computed yet".to_string(), String::new(), at];
     };
-    [what, at]
+    let class = match (c.regime, c.period) {
+        (RegimeKind::Periodic, Some(p)) => format!("period-{p}"),
+        (k, _) => k.as_str().to_string(),
+    };
+    let o = |v: Option<f64>, d: usize| {
+        v.map_or("—".to_string(), |v| format!("{v:.d$}").replace('-', "−"))
+    };
+    [
+        format!(
+            "{class} · λ1 {} · K {}",
+            o(c.lyapunov, 3),
+            o(c.zero_one_k, 2)
+        ),
+        format!(
+            "impact {} · gap {:.0}%",
+            c.impact.as_str(),
+            100.0 * c.dead_zone_fraction
+        ),
+        at,
+    ]
 }
 
 /// The head line: progress while running, else the legend of classes present.
@@ -217,22 +222,24 @@ impl Widget for MapPanel<'_> {
         );
         let inner = block.inner(area);
         block.render(area, buf);
-        if inner.height < 5 {
+        if inner.height < 6 {
             return;
         }
-        let [h, body, what, at] = Layout::vertical([
+        let [h, body, what, why, at] = Layout::vertical([
             Constraint::Length(1),
             Constraint::Fill(1),
+            Constraint::Length(1),
             Constraint::Length(1),
             Constraint::Length(1),
         ])
         .areas(inner);
         head(m, h, buf);
         grid(app, m, body, buf);
-        let [a, b] = evidence(m);
+        let [a, b, c] = evidence(m);
         let cut = |s: String, w: u16| s.chars().take(w as usize).collect::<String>();
         Line::styled(cut(a, what.width), theme::VALUE).render(what, buf);
-        Line::styled(cut(b, at.width), theme::DIM).render(at, buf);
+        Line::styled(cut(b, why.width), theme::VALUE).render(why, buf);
+        Line::styled(cut(c, at.width), theme::DIM).render(at, buf);
     }
 }
 
@@ -261,7 +268,12 @@ mod tests {
         assert!(text.contains("map: backlash b"), "title");
         assert!(text.contains("chaos"), "legend");
         assert!(
-            text.contains("period-1 · λ1") || text.contains("chaotic · λ1"),
+            text.contains("impact single-sided · gap 25%"),
+            "impact\n{screen}"
+        );
+        assert!(
+            text.contains("period-1 · λ1 −0.060 · K 0.00")
+                || text.contains("chaotic · λ1 0.050 · K 0.00"),
             "evidence\n{screen}"
         );
         let halves: Vec<_> = buf.content().iter().filter(|c| c.symbol() == "▀").collect();
