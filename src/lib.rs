@@ -11,7 +11,7 @@
 
 pub use gearscope_core::{
     analysis, bifurcation, budget, diagnose, gear, model, numfmt, ode, orbit, physical, preset,
-    preset_access, simulate, solver, stiffness,
+    preset_access, regime_map, simulate, solver, stiffness,
 };
 
 pub mod atomic_write;

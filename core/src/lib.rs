@@ -38,6 +38,7 @@ pub mod orbit;
 pub mod physical;
 pub mod preset;
 pub mod preset_access;
+pub mod regime_map;
 pub mod simulate;
 pub mod solver;
 pub mod stiffness;

@@ -1,7 +1,7 @@
 //! Command-line interface: argument parsing (clap) and the batch commands.
 //!
 //! The commands are a stable contract others script against: `simulate`,
-//! `bifurcate`, `stiffness`, `presets`, `reproduce` and `tui`. Output goes to
+//! `bifurcate`, `map`, `merge`, `stiffness`, `presets`, `reproduce` and `tui`. Output goes to
 //! stdout (or `--output FILE`, written atomically) as `table`, `csv` or `json`;
 //! `--svg FILE` writes a figure.
 
@@ -9,6 +9,11 @@ mod bifurcate;
 mod continuation;
 mod continuation_figure;
 mod figures;
+mod map;
+mod map_output;
+mod map_progress;
+mod map_svg;
+mod merge;
 mod output;
 mod presets;
 mod progress;
@@ -49,6 +54,10 @@ enum Command {
     Bifurcate(bifurcate::BifurcateArgs),
     /// Continue a periodic orbit in one parameter: folds, period doublings, grazing.
     Continue(continuation::ContinueArgs),
+    /// A two-parameter regime map (rows of continuations), shardable and resumable.
+    Map(map::MapArgs),
+    /// Merge the parts of a sharded regime map into the whole map.
+    Merge(merge::MergeArgs),
     /// Compute the time-varying mesh stiffness of the preset's gear pair.
     Stiffness(stiffness::StiffnessArgs),
     /// Reproduce the source's four parameter studies: figures and a claims report.
@@ -273,6 +282,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Bifurcate(a)) => bifurcate::run(&a),
         Some(Command::Continue(a)) => continuation::run(&a),
         Some(Command::Stiffness(a)) => stiffness::run(&a),
+        Some(Command::Map(a)) => map::run(&a),
+        Some(Command::Merge(a)) => merge::run(&a),
         Some(Command::Presets { action }) => presets::run(action),
         Some(Command::Reproduce(a)) => reproduce::run(&a),
     }

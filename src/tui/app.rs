@@ -272,6 +272,8 @@ pub struct App {
     pub sim: SimState,
     /// Sweep job state.
     pub sweep: SweepState,
+    /// The map view (`M`, src/tui/map.rs).
+    pub map: super::map::MapViews,
     /// The last status message.
     pub message: Option<(String, Level)>,
     /// Set when the user asked to quit.
@@ -329,6 +331,8 @@ pub enum Msg {
     Loaded(Box<Result<(Preset, PresetSource), String>>),
     /// A preset was written (answer to [`Effect::Save`]).
     Saved(Result<PathBuf, String>),
+    /// Progress or end of a map job (src/tui/map.rs).
+    Map(super::map::MapMsg),
 }
 
 /// What the runtime must do for the model.
@@ -360,6 +364,19 @@ pub enum Effect {
     },
     /// Cancel the running sweep.
     CancelSweep,
+    /// Compute the rows `rows` of map `spec` of `preset` as job `gen_` (latest wins).
+    Map {
+        /// Job generation.
+        gen_: u64,
+        /// The base preset.
+        preset: Box<Preset>,
+        /// Axes.
+        spec: gearscope::regime_map::MapSpec,
+        /// Rows in the order to compute.
+        rows: Vec<usize>,
+    },
+    /// Cancel the running map job.
+    CancelMap,
     /// List built-in and saved presets, answer with [`Msg::PresetList`].
     ListPresets,
     /// Read a preset, answer with [`Msg::Loaded`].
@@ -405,6 +422,7 @@ impl App {
             dialog: None,
             sim: SimState::default(),
             sweep: SweepState::default(),
+            map: Default::default(),
             message: None,
             quit: false,
             signal: None,
@@ -495,7 +513,7 @@ impl App {
     }
 
     /// Set slider `i` to `v` (clamped to the schema range).
-    fn set_slider(&mut self, i: usize, v: f64) -> Vec<Effect> {
+    pub(super) fn set_slider(&mut self, i: usize, v: f64) -> Vec<Effect> {
         let def = SLIDERS[i];
         let r = def.range();
         let old = self.value(i);
@@ -629,6 +647,7 @@ impl App {
                 result,
                 elapsed_ms,
             } => self.sweep_done(gen_, result, elapsed_ms),
+            Msg::Map(m) => super::map::update(self, m),
             Msg::PresetList(entries) => self.preset_list(entries),
             Msg::Loaded(result) => self.loaded(*result),
             Msg::Saved(result) => self.saved(result),
@@ -740,6 +759,9 @@ impl App {
         if let Some(dialog) = self.dialog.take() {
             return self.dialog_key(dialog, key);
         }
+        if self.map.open.is_some() {
+            return super::map::key(self, key);
+        }
         match keys::action_for(&key) {
             Some(action) => self.act(action),
             None => {
@@ -758,6 +780,7 @@ impl App {
                 self.quit = true;
                 Vec::new()
             }
+            Action::Map => super::map::open(self),
             Action::FocusPrev => {
                 self.focus = (self.focus + n - 1) % n;
                 self.after_change(false)

@@ -24,6 +24,8 @@ pub enum Action {
     Bifurcation,
     /// Cycle the sweep direction.
     Direction,
+    /// Open the regime map of the focused parameter × the next.
+    Map,
     /// Toggle the phase plane under the Poincaré points.
     PhasePlane,
     /// Cycle the chart markers.
@@ -188,6 +190,10 @@ pub const KEYS: &[KeyRow] = &[
     KeyRow {
         groups: &[&[(ch('d'), A::Direction)]],
         help: "sweep direction: up → down → both",
+    },
+    KeyRow {
+        groups: &[&[(ch('M'), A::Map)]],
+        help: "regime map of the focused parameter × the next",
     },
     KeyRow {
         groups: &[&[(ch('v'), A::PhasePlane)]],

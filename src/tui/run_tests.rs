@@ -62,7 +62,7 @@ fn answer(tx: &Sender<Msg>, effect: Effect) {
             source.label()
         )))),
         Effect::Save { name, .. } => Msg::Saved(Ok(format!("/cfg/presets/{name}.toml").into())),
-        Effect::CancelSweep => return,
+        Effect::CancelSweep | Effect::Map { .. } | Effect::CancelMap => return,
     };
     let _ = tx.send(msg);
 }

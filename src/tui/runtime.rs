@@ -197,6 +197,7 @@ pub struct Runtime {
     tx: Sender<Msg>,
     sim: Worker<Box<Preset>>,
     sweeper: Worker<SweepJob>,
+    mapper: Worker<super::map_worker::MapJob>,
     presets_dir: Option<PathBuf>,
 }
 
@@ -206,6 +207,7 @@ impl Runtime {
         Runtime {
             sim: spawn_sim_worker(tx.clone()),
             sweeper: spawn_sweep_worker(tx.clone()),
+            mapper: super::map_worker::spawn(tx.clone()),
             tx,
             presets_dir,
         }
@@ -235,6 +237,20 @@ impl Runtime {
                 },
             ),
             Effect::CancelSweep => self.sweeper.cancel(),
+            Effect::Map {
+                gen_,
+                preset,
+                spec,
+                rows,
+            } => self.mapper.submit(
+                gen_,
+                super::map_worker::MapJob {
+                    preset: *preset,
+                    spec,
+                    rows,
+                },
+            ),
+            Effect::CancelMap => self.mapper.cancel(),
             Effect::ListPresets => {
                 let list = list_presets(self.presets_dir.as_deref());
                 let _ = self.tx.send(Msg::PresetList(list));
