@@ -284,73 +284,15 @@ impl Model {
 
     /// [`Model::from_preset`] with the work bound of `guard` on the stiffness stage.
     pub fn from_preset_guarded(preset: &Preset, guard: Guard<'_>) -> Result<Model, ModelError> {
-        let ov = &preset.stiffness;
-        let fully_overridden = ov.km_n_per_m.is_some() && ov.k1.is_some() && ov.phi_rad.is_some();
-        let dimensionless_complete = preset
-            .dimensionless
-            .as_array()
-            .iter()
-            .all(|(_, v)| v.is_some());
-        // The geometry is always checked unless nothing physical is needed.
-        let stiffness = if dimensionless_complete && fully_overridden {
-            None
-        } else {
-            Some(stiffness_with(preset, guard)?)
-        };
-        let (geo_km, geo_k1, geo_phi, eps) =
-            stiffness.as_ref().map_or((f64::NAN, 0.0, 0.0, 0.0), |s| {
-                (s.km, s.k1, s.phi, s.contact_ratio)
-            });
-        let km = ov.km_n_per_m.unwrap_or(geo_km);
-        let k1 = ov.k1.unwrap_or(geo_k1);
-        let phi = ov.phi_rad.unwrap_or(geo_phi);
-        let source = match (
-            &stiffness,
-            ov.km_n_per_m.is_some() || ov.k1.is_some() || ov.phi_rad.is_some(),
-        ) {
-            (Some(s), false) => format!("potential energy ({})", hertz_name(s.settings.hertz)),
-            (Some(s), true) => format!(
-                "[stiffness] over potential energy ({})",
-                hertz_name(s.settings.hertz)
-            ),
-            (None, _) => "[stiffness]".into(),
-        };
-
+        let (stiffness, [km, k1, phi, eps], source) = stiffness_part(preset, guard)?;
         let d1 = &preset.driver;
         let d2 = &preset.driven;
-        let m1 = preset.materials[&d1.material];
-        let m2 = preset.materials[&d2.material];
-        let pitch_radius = |m: &crate::gear::MemberSpec| {
-            0.5 * m.module_mm * m.teeth as f64 / m.helix_angle_deg.to_radians().cos()
-        };
         let rb2_mm = stiffness.as_ref().map_or_else(
             || pitch_radius(d2) * d2.pressure_angle_deg.to_radians().cos(),
             |s| s.geometry.driven.base_radius_mm,
         );
         let re1_mm = rb2_mm * d1.teeth as f64 / d2.teeth as f64;
-        let blanks = preset.inertia.include_blanks;
-        let i1 = preset.inertia.driver_kg_m2
-            + if blanks {
-                disc_inertia(
-                    m1.density_g_cm3,
-                    d1.face_width_mm,
-                    pitch_radius(d1),
-                    d1.bore_radius_mm,
-                )
-            } else {
-                0.0
-            };
-        let i2 = preset.inertia.driven_kg_m2
-            + if blanks {
-                disc_inertia(
-                    m2.density_g_cm3,
-                    d2.face_width_mm,
-                    pitch_radius(d2),
-                    d2.bore_radius_mm,
-                )
-            } else {
-                0.0
-            };
+        let (i1, i2) = shaft_inertias(preset);
         let (rb2, re1) = (rb2_mm * 1e-3, re1_mm * 1e-3);
         let me = i1 * i2 / (i1 * rb2 * rb2 + i2 * re1 * re1);
         let op = &preset.operating;
@@ -420,6 +362,69 @@ impl Model {
             warnings,
         })
     }
+}
+
+type StiffnessPart = (Option<Arc<MeshStiffness>>, [f64; 4], String);
+
+/// The stiffness stage: the engine's result (unless `[stiffness]` and
+/// `[dimensionless]` make it unnecessary), `[k_m, k1, φ, ε]` with the
+/// overrides applied, and where they came from.
+fn stiffness_part(preset: &Preset, guard: Guard<'_>) -> Result<StiffnessPart, ModelError> {
+    let ov = &preset.stiffness;
+    let fully_overridden = ov.km_n_per_m.is_some() && ov.k1.is_some() && ov.phi_rad.is_some();
+    let dimensionless_complete = preset
+        .dimensionless
+        .as_array()
+        .iter()
+        .all(|(_, v)| v.is_some());
+    // The geometry is always checked unless nothing physical is needed.
+    let stiffness = if dimensionless_complete && fully_overridden {
+        None
+    } else {
+        Some(stiffness_with(preset, guard)?)
+    };
+    let (geo_km, geo_k1, geo_phi, eps) =
+        stiffness.as_ref().map_or((f64::NAN, 0.0, 0.0, 0.0), |s| {
+            (s.km, s.k1, s.phi, s.contact_ratio)
+        });
+    let km = ov.km_n_per_m.unwrap_or(geo_km);
+    let k1 = ov.k1.unwrap_or(geo_k1);
+    let phi = ov.phi_rad.unwrap_or(geo_phi);
+    let source = match (
+        &stiffness,
+        ov.km_n_per_m.is_some() || ov.k1.is_some() || ov.phi_rad.is_some(),
+    ) {
+        (Some(s), false) => format!("potential energy ({})", hertz_name(s.settings.hertz)),
+        (Some(s), true) => format!(
+            "[stiffness] over potential energy ({})",
+            hertz_name(s.settings.hertz)
+        ),
+        (None, _) => "[stiffness]".into(),
+    };
+
+    Ok((stiffness, [km, k1, phi, eps], source))
+}
+
+/// Pitch radius of a member, mm.
+fn pitch_radius(m: &crate::gear::MemberSpec) -> f64 {
+    0.5 * m.module_mm * m.teeth as f64 / m.helix_angle_deg.to_radians().cos()
+}
+
+/// Total inertia on the driver and the driven shaft, kg·m²: the attached
+/// inertias plus, when `inertia.include_blanks`, the gear blanks as discs.
+fn shaft_inertias(preset: &Preset) -> (f64, f64) {
+    let blank = |m: &crate::gear::MemberSpec| {
+        if preset.inertia.include_blanks {
+            let density = preset.materials[&m.material].density_g_cm3;
+            disc_inertia(density, m.face_width_mm, pitch_radius(m), m.bore_radius_mm)
+        } else {
+            0.0
+        }
+    };
+    (
+        preset.inertia.driver_kg_m2 + blank(&preset.driver),
+        preset.inertia.driven_kg_m2 + blank(&preset.driven),
+    )
 }
 
 /// The preset spelling of a Hertz model.
