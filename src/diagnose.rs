@@ -76,7 +76,12 @@ pub fn passing_range(preset: &Preset, key: &str) -> Option<(f64, f64)> {
         .strip_prefix("driver.")
         .map(|f| format!("driven.{f}"))
         .or_else(|| key.strip_prefix("driven.").map(|f| format!("driver.{f}")));
-    values.extend(mate.and_then(|m| preset.get_f64(&m)));
+    let mate_value = mate.and_then(|m| preset.get_f64(&m));
+    values.extend(mate_value);
+    // A crossed pair's helix angles are complementary.
+    if key.ends_with(".helix_angle_deg") {
+        values.extend(mate_value.map(|v| 90.0 - v.abs()));
+    }
     values.sort_by(f64::total_cmp);
     values.dedup();
     let ok: Vec<(f64, bool)> = values
@@ -118,14 +123,18 @@ pub fn passing_range(preset: &Preset, key: &str) -> Option<(f64, f64)> {
 pub fn keys_of(error: &ModelError) -> Vec<String> {
     match error {
         ModelError::Param { causes, .. } => causes.iter().map(|(k, _)| k.to_string()).collect(),
-        ModelError::Geometry(g) => {
-            let text = g.to_string();
-            let field = text.split([' ', ':']).next().unwrap_or("");
-            if key_spec(field).is_some() {
-                vec![field.to_string()]
-            } else {
-                Vec::new()
+        ModelError::Geometry(_) => {
+            // Every preset key the message names (a cross-check names two).
+            let text = error.to_string();
+            let mut out: Vec<String> = Vec::new();
+            for word in text.split(|c: char| !(c.is_alphanumeric() || c == '.' || c == '_')) {
+                let word = word.trim_end_matches('.');
+                if word.contains('.') && key_spec(word).is_some() && !out.iter().any(|k| k == word)
+                {
+                    out.push(word.to_string());
+                }
             }
+            out
         }
         _ => Vec::new(),
     }

@@ -151,6 +151,17 @@ fn geometry_message(e: &GeometryError) -> String {
                 msg_num(*expected)
             )
         }
+        GeometryError::ShaftAngle {
+            driver_deg,
+            driven_deg,
+            sum_deg,
+            ..
+        } => format!(
+            "driver.helix_angle_deg = {} and driven.helix_angle_deg = {} sum to {}°: a worm-helical pair needs |β1| + |β2| = 90° (other shaft angles are not supported)",
+            msg_num(*driver_deg),
+            msg_num(*driven_deg),
+            msg_num(*sum_deg)
+        ),
         other => other.to_string(),
     }
 }

@@ -246,3 +246,15 @@ proptest! {
         prop_assert!(e.len() < 300, "{}", e);
     }
 }
+
+#[test]
+fn shaft_angle_cross_check_names_both_helix_keys() {
+    let mut p = Preset::default();
+    p.set("driver.helix_angle_deg", "10").unwrap();
+    let e = Model::from_preset(&p).unwrap_err();
+    let msg = explain(&p, &e, &["driver.helix_angle_deg".into()]);
+    assert!(
+        msg.contains("driver.helix_angle_deg = 10") && msg.contains("driven.helix_angle_deg"),
+        "{msg}"
+    );
+}
