@@ -1437,6 +1437,71 @@ mod tests {
     }
 
     #[test]
+    fn one_schema_for_enums_defaults_and_ranges() {
+        // Every preset word of an enum key deserialises to the core's enum
+        // and serialises back to the same word.
+        fn check<T: serde::de::DeserializeOwned + Serialize>(words: &[&str]) {
+            for w in words {
+                let v: T = toml::Value::String(w.to_string()).try_into().unwrap();
+                assert_eq!(toml::Value::try_from(v).unwrap().as_str(), Some(*w));
+            }
+        }
+        check::<HertzModel>(HERTZ_NAMES);
+        check::<WormModel>(WORM_NAMES);
+        check::<LoadWidth>(LOAD_WIDTH_NAMES);
+        check::<PairKind>(PAIR_NAMES);
+        // The defaults are the engine's and the simulation's.
+        let m = MeshSettings::default();
+        assert_eq!(MeshSection::default().positions, m.positions as i64);
+        assert_eq!(MeshSection::default().hertz, m.hertz);
+        let s = SimulationSettings::default();
+        assert_eq!(SolverSection::default().rtol, s.rtol);
+        assert_eq!(
+            SolverSection::default().recorded_periods,
+            s.recorded_periods as i64
+        );
+        // The [dimensionless] keys carry the model's ranges.
+        for (i, name) in DimensionlessParams::FIELDS.iter().enumerate() {
+            let spec = key_spec(&format!("dimensionless.{name}")).unwrap();
+            assert_eq!(spec.kind, KeyKind::Float(DimensionlessParams::RANGES[i]));
+        }
+        assert_eq!(
+            key_spec("solver.rtol").unwrap().kind,
+            KeyKind::Float(RTOL_RANGE)
+        );
+        // The simulation refuses what the schema refuses.
+        let s = SimulationSettings {
+            rtol: 1e-14,
+            ..SimulationSettings::default()
+        };
+        let p = DimensionlessParams {
+            zeta: 0.1,
+            c: 1.0,
+            k1: 0.0,
+            phi: 0.0,
+            fn_: 0.1,
+            fe: 0.0,
+            omega: 1.0,
+            backlash: 0.0,
+        };
+        let control = crate::simulate::Control::default();
+        assert!(crate::simulate::simulate(&p, &s, &control).is_err());
+    }
+
+    #[test]
+    fn set_does_not_touch_other_fields() {
+        let mut p = Preset::default();
+        let before = p.clone();
+        p.set_f64("operating.speed_rpm", 1234.5).unwrap();
+        assert_eq!(p.operating.speed_rpm, 1234.5);
+        p.operating.speed_rpm = before.operating.speed_rpm;
+        assert_eq!(p, before);
+        p.set_f64("dimensionless.omega", 0.5).unwrap();
+        assert_eq!(p.dimensionless.omega, Some(0.5));
+        assert_eq!(p.get_f64("dimensionless.zeta"), None);
+    }
+
+    #[test]
     fn save_is_atomic_and_round_trips() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("sub").join("mine.toml");

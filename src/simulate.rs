@@ -403,8 +403,9 @@ fn check_settings(s: &SimulationSettings) -> Result<(), SimulationError> {
             allowed,
         })
     };
-    if !(s.rtol.is_finite() && s.rtol > 0.0 && s.rtol <= 1e-2) {
-        return bad("rtol", s.rtol.to_string(), "(0, 1e-2]");
+    // The one rtol range (the preset schema's).
+    if !crate::preset::RTOL_RANGE.contains(s.rtol) {
+        return bad("rtol", s.rtol.to_string(), "[1e-13, 1e-2]");
     }
     if !(s.atol.is_finite() && s.atol > 0.0 && s.atol <= 1e-2) {
         return bad("atol", s.atol.to_string(), "(0, 1e-2]");
