@@ -318,3 +318,19 @@ fn integer_sweep_values_are_rounded() {
             .all(|p| p["value"].as_f64().unwrap().fract() == 0.0)
     );
 }
+
+#[test]
+fn a_sweep_into_a_slow_region_is_refused_up_front() {
+    let args = [
+        "bifurcate",
+        "--param",
+        "operating.speed_rpm",
+        "--from",
+        "0.2",
+        "--to",
+        "1000",
+        "--steps",
+        "4",
+    ];
+    refused(&args, &["at operating.speed_rpm = 0.2", "solver.max_steps"]);
+}

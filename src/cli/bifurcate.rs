@@ -83,6 +83,7 @@ pub fn run(args: &BifurcateArgs) -> Result<(), CliError> {
     if !(args.from.is_finite() && args.to.is_finite()) {
         return Err(CliError::input("--from and --to must be finite numbers"));
     }
+    super::progress::check_sweep_budget(&preset, &args.param, [args.from, args.to])?;
     let total = (args.steps
         * if spec.direction == Direction::Both {
             2

@@ -51,3 +51,28 @@ pub fn run_simulation(
         other => CliError::failure(other),
     })
 }
+
+/// Refuse a sweep one of whose end points is over the work budget (each
+/// value is one simulation; the ends bound the sweep's slowest point for the
+/// usual monotone keys such as speed and damping).
+pub fn check_sweep_budget(
+    preset: &gearscope::preset::Preset,
+    key: &str,
+    ends: [f64; 2],
+) -> Result<(), CliError> {
+    for v in ends {
+        let mut p = preset.clone();
+        if p.set_f64(key, v).is_err() {
+            continue; // The sweep itself reports a bad value.
+        }
+        let Ok(model) = Model::from_preset(&p) else {
+            continue;
+        };
+        let mut settings = SimulationSettings::from_preset(&p);
+        settings.trace_periods = 1;
+        budget::check(&model.params, &settings, p.solver.max_steps).map_err(|e| {
+            CliError::Input(format!("at {key} = {}: {e}", gearscope::numfmt::msg_num(v)))
+        })?;
+    }
+    Ok(())
+}
