@@ -334,3 +334,22 @@ fn a_sweep_into_a_slow_region_is_refused_up_front() {
     ];
     refused(&args, &["at operating.speed_rpm = 0.2", "solver.max_steps"]);
 }
+
+#[test]
+fn stiffness_needs_only_the_geometry() {
+    // The listed maximum torque gives an f_n the dynamics refuse, but the
+    // stiffness of the pair at that load is well defined.
+    let o = gearscope(&[
+        "stiffness",
+        "--no-convergence",
+        "--format",
+        "csv",
+        "--set",
+        "operating.torque_nm=10000",
+        "--set",
+        "mesh.positions=16",
+        "--set",
+        "mesh.slices=4",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}

@@ -81,6 +81,16 @@ impl Common {
     /// stiffness is cached, so the command's own model costs nothing more):
     /// a refusal names the key the user set and a range of it that passes.
     pub fn preset(&self) -> Result<Preset, CliError> {
+        self.checked(true)
+    }
+
+    /// [`Common::preset`] for commands that need only the gear pair (the
+    /// stiffness): the dimensionless parameters are not checked.
+    pub fn preset_geometry(&self) -> Result<Preset, CliError> {
+        self.checked(false)
+    }
+
+    fn checked(&self, dynamics: bool) -> Result<Preset, CliError> {
         check_output(self.output.as_deref(), "--output")?;
         check_output(self.svg.as_deref(), "--svg")?;
         let mut p = load_preset(&self.preset)?;
@@ -91,8 +101,10 @@ impl Common {
                 set.push(k.trim().to_string());
             }
         }
-        if let Err(e) = Model::from_preset(&p) {
-            return Err(CliError::Input(self.refusal(&p, &e, &set)));
+        match Model::from_preset(&p) {
+            Err(ModelError::Param { .. }) if !dynamics => {}
+            Err(e) => return Err(CliError::Input(self.refusal(&p, &e, &set))),
+            Ok(_) => {}
         }
         Ok(p)
     }

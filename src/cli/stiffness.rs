@@ -46,7 +46,7 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
-    let preset = args.common.preset()?;
+    let preset = args.common.preset_geometry()?;
     let pair = preset.gear_pair();
     let load = normal_force_from_gear_torque(&pair, preset.operating.torque_nm);
     let settings = mesh_settings(&preset, load);
