@@ -91,11 +91,19 @@ pub fn clean(s: &str) -> String {
             '\r' => out.push_str("\\r"),
             '\t' => out.push_str("\\t"),
             '\u{1b}' => out.push_str("\\e"),
-            c if c.is_control() => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
+            c if is_unsafe(c) => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
             c => out.push(c),
         }
     }
     out
+}
+
+/// Characters that must not reach a terminal raw: control characters and
+/// the invisible bidirectional / zero-width format characters that reorder
+/// or hide text.
+pub fn is_unsafe(c: char) -> bool {
+    c.is_control()
+        || matches!(c, '\u{200b}'..='\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' | '\u{feff}')
 }
 
 /// A raw value the user wrote, for a message: a number re-printed with
@@ -129,6 +137,7 @@ mod tests {
         assert_eq!(table(1.0, 4), "1.000");
         assert_eq!(table(f64::NAN, 4), "—");
         assert_eq!(escape("a\u{1b}[2Jb\n"), "a\\e[2Jb\\n");
+        assert_eq!(escape("a\u{202e}b"), "a\\u{202e}b");
         assert!(echo(&"1".repeat(5000)).chars().count() <= MAX_ECHO + 1);
         assert_eq!(echo("123456.78901234567"), "1.23457e5");
     }
@@ -146,7 +155,7 @@ mod tests {
         #[test]
         fn escape_leaves_no_control_character(s in ".*") {
             let e = escape(&s);
-            prop_assert!(!e.chars().any(char::is_control), "{e:?}");
+            prop_assert!(!e.chars().any(is_unsafe), "{e:?}");
             prop_assert!(e.chars().count() <= MAX_ECHO * 8 + 1);
         }
     }

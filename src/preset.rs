@@ -409,7 +409,7 @@ impl KeySpec {
             KeyKind::Int(r) => format!("an integer in {r}"),
             KeyKind::Choice(c) => format!("one of {}", c.join(", ")),
             KeyKind::Bool => "true or false".into(),
-            KeyKind::Text => "a string without control characters".into(),
+            KeyKind::Text => "a string without control or bidirectional-format characters".into(),
         }
     }
 }
@@ -1065,7 +1065,9 @@ impl Preset {
                 (KeyKind::Choice(c), toml::Value::String(s)) if !c.contains(&s.as_str()) => {
                     return Err(err(&key, format!("\"{}\"", escape(s)), spec.allowed()));
                 }
-                (KeyKind::Text, toml::Value::String(s)) if s.chars().any(char::is_control) => {
+                (KeyKind::Text, toml::Value::String(s))
+                    if s.chars().any(crate::numfmt::is_unsafe) =>
+                {
                     return Err(err(&key, format!("\"{}\"", escape(s)), spec.allowed()));
                 }
                 _ => {}
@@ -1145,7 +1147,7 @@ impl Preset {
             (KeyKind::Float(r), Literal::Num(v)) => r.contains(*v),
             (KeyKind::Int(r), Literal::Int(v)) => r.contains(*v as f64),
             (KeyKind::Choice(c), Literal::Word(w)) => c.contains(&w.as_str()),
-            (KeyKind::Text, Literal::Word(w)) => !w.chars().any(char::is_control),
+            (KeyKind::Text, Literal::Word(w)) => !w.chars().any(crate::numfmt::is_unsafe),
             (KeyKind::Bool, Literal::Bool(_)) => true,
             _ => false,
         };
