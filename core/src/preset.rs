@@ -409,7 +409,7 @@ impl KeySpec {
             KeyKind::Int(r) => format!("an integer in {r}"),
             KeyKind::Choice(c) => format!("one of {}", c.join(", ")),
             KeyKind::Bool => "true or false".into(),
-            KeyKind::Text => "a string without control characters".into(),
+            KeyKind::Text => "a string without control or bidirectional-format characters".into(),
         }
     }
 }
@@ -1065,7 +1065,9 @@ impl Preset {
                 (KeyKind::Choice(c), toml::Value::String(s)) if !c.contains(&s.as_str()) => {
                     return Err(err(&key, format!("\"{}\"", escape(s)), spec.allowed()));
                 }
-                (KeyKind::Text, toml::Value::String(s)) if s.chars().any(char::is_control) => {
+                (KeyKind::Text, toml::Value::String(s))
+                    if s.chars().any(crate::numfmt::is_unsafe) =>
+                {
                     return Err(err(&key, format!("\"{}\"", escape(s)), spec.allowed()));
                 }
                 _ => {}
@@ -1145,7 +1147,7 @@ impl Preset {
             (KeyKind::Float(r), Literal::Num(v)) => r.contains(*v),
             (KeyKind::Int(r), Literal::Int(v)) => r.contains(*v as f64),
             (KeyKind::Choice(c), Literal::Word(w)) => c.contains(&w.as_str()),
-            (KeyKind::Text, Literal::Word(w)) => !w.chars().any(char::is_control),
+            (KeyKind::Text, Literal::Word(w)) => !w.chars().any(crate::numfmt::is_unsafe),
             (KeyKind::Bool, Literal::Bool(_)) => true,
             _ => false,
         };
@@ -1417,6 +1419,71 @@ mod tests {
             p, before,
             "a refused assignment leaves the preset unchanged"
         );
+    }
+
+    #[test]
+    fn one_schema_for_enums_defaults_and_ranges() {
+        // Every preset word of an enum key deserialises to the core's enum
+        // and serialises back to the same word.
+        fn check<T: serde::de::DeserializeOwned + Serialize>(words: &[&str]) {
+            for w in words {
+                let v: T = toml::Value::String(w.to_string()).try_into().unwrap();
+                assert_eq!(toml::Value::try_from(v).unwrap().as_str(), Some(*w));
+            }
+        }
+        check::<HertzModel>(HERTZ_NAMES);
+        check::<WormModel>(WORM_NAMES);
+        check::<LoadWidth>(LOAD_WIDTH_NAMES);
+        check::<PairKind>(PAIR_NAMES);
+        // The defaults are the engine's and the simulation's.
+        let m = MeshSettings::default();
+        assert_eq!(MeshSection::default().positions, m.positions as i64);
+        assert_eq!(MeshSection::default().hertz, m.hertz);
+        let s = SimulationSettings::default();
+        assert_eq!(SolverSection::default().rtol, s.rtol);
+        assert_eq!(
+            SolverSection::default().recorded_periods,
+            s.recorded_periods as i64
+        );
+        // The [dimensionless] keys carry the model's ranges.
+        for (i, name) in DimensionlessParams::FIELDS.iter().enumerate() {
+            let spec = key_spec(&format!("dimensionless.{name}")).unwrap();
+            assert_eq!(spec.kind, KeyKind::Float(DimensionlessParams::RANGES[i]));
+        }
+        assert_eq!(
+            key_spec("solver.rtol").unwrap().kind,
+            KeyKind::Float(RTOL_RANGE)
+        );
+        // The simulation refuses what the schema refuses.
+        let s = SimulationSettings {
+            rtol: 1e-14,
+            ..SimulationSettings::default()
+        };
+        let p = DimensionlessParams {
+            zeta: 0.1,
+            c: 1.0,
+            k1: 0.0,
+            phi: 0.0,
+            fn_: 0.1,
+            fe: 0.0,
+            omega: 1.0,
+            backlash: 0.0,
+        };
+        let control = crate::simulate::Control::default();
+        assert!(crate::simulate::simulate(&p, &s, &control).is_err());
+    }
+
+    #[test]
+    fn set_does_not_touch_other_fields() {
+        let mut p = Preset::default();
+        let before = p.clone();
+        p.set_f64("operating.speed_rpm", 1234.5).unwrap();
+        assert_eq!(p.operating.speed_rpm, 1234.5);
+        p.operating.speed_rpm = before.operating.speed_rpm;
+        assert_eq!(p, before);
+        p.set_f64("dimensionless.omega", 0.5).unwrap();
+        assert_eq!(p.dimensionless.omega, Some(0.5));
+        assert_eq!(p.get_f64("dimensionless.zeta"), None);
     }
 
     #[test]
