@@ -30,9 +30,10 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::bifurcation::{Direction, Sweep, SweepError, SweepSpec, sweep};
-use crate::physical::{Model, ModelError};
+use crate::physical::{Model, ModelError, StiffnessCache};
 use crate::preset::{Preset, PresetError};
 use crate::simulate::{Control, Simulation, SimulationError, SimulationSettings, simulate};
+use crate::stiffness::quadrature::Guard;
 
 mod claims;
 mod evidence;
@@ -445,7 +446,15 @@ pub fn run(
 ) -> Result<Reproduction, ReproduceError> {
     let start = Instant::now();
     let base = nominal(base)?;
-    let model = Model::from_preset(&base)?;
+    // The studies and the named points share one stiffness cache (the
+    // stiffness depends on the geometry and the load only).
+    let cache = StiffnessCache::new();
+    let shared = Control {
+        cancel: control.cancel,
+        progress: None,
+        stiffness: Some(&cache),
+    };
+    let model = Model::from_preset_cached(&base, Guard::default(), Some(&cache))?;
     let total = resolution.simulations() as f64;
     let mut done = 0.0;
     let report = |d: f64| {
@@ -462,6 +471,7 @@ pub fn run(
         let inner = Control {
             cancel: control.cancel,
             progress: Some(&inner_progress),
+            stiffness: Some(&cache),
         };
         let sw = sweep(
             &base,
@@ -477,7 +487,7 @@ pub fn run(
         )?;
         done += n;
         let amplitude = if s.id == StudyId::Clearance {
-            let r = clearance_amplitudes(&base, &s, resolution, control);
+            let r = clearance_amplitudes(&base, &s, resolution, &shared);
             done += resolution.amplitude_points as f64;
             r?
         } else {
@@ -490,7 +500,7 @@ pub fn run(
             amplitude,
         });
     }
-    let points = named_points(&base, control)?;
+    let points = named_points(&base, &shared)?;
     report(total);
     Ok(Reproduction {
         base,
@@ -546,11 +556,11 @@ fn named_points(base: &Preset, control: &Control) -> Result<Vec<PointRun>, Repro
 }
 
 fn simulate_preset(p: &Preset, control: &Control) -> Result<Simulation, ReproduceError> {
-    let model = Model::from_preset(p)?;
+    let model = Model::from_preset_cached(p, Guard::default(), control.stiffness)?;
     let settings = SimulationSettings::from_preset(p);
     let inner = Control {
         cancel: control.cancel,
-        progress: None,
+        ..Control::default()
     };
     simulate(&model.params, &settings, &inner).map_err(|source| ReproduceError::Simulation {
         preset: p.name.clone(),

@@ -22,9 +22,10 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::analysis::Regime;
-use crate::physical::{Model, ModelError};
+use crate::physical::{Model, ModelError, StiffnessCache};
 use crate::preset::{KeyKind, Preset, PresetError, key_spec};
 use crate::simulate::{Control, SimulationError, SimulationSettings, simulate};
+use crate::stiffness::quadrature::Guard;
 
 /// Values per continuation segment of a single-direction parallel sweep.
 pub const SEGMENT: usize = 20;
@@ -219,6 +220,8 @@ pub fn sweep_with(
     }
     let total = (vals.len() * dirs.len()) as f64;
     let done = AtomicUsize::new(0);
+    let own_cache = StiffnessCache::new();
+    let cache = control.stiffness.unwrap_or(&own_cache);
     let run =
         |(dir, values): &(Direction, Vec<f64>)| -> Result<(Vec<SweepPoint>, u64, u64), SweepError> {
             let mut out = Vec::with_capacity(values.len());
@@ -227,18 +230,25 @@ pub fn sweep_with(
             for &value in values {
                 let mut p = preset.clone();
                 p.set_f64(&spec.key, value)?;
-                let model = Model::from_preset(&p).map_err(|source| SweepError::Model {
-                    key: spec.key.clone(),
-                    value,
-                    source,
-                })?;
+                let guard = Guard {
+                    cancel: control.cancel,
+                    ..Guard::default()
+                };
+                let model =
+                    Model::from_preset_cached(&p, guard, Some(cache)).map_err(|source| {
+                        SweepError::Model {
+                            key: spec.key.clone(),
+                            value,
+                            source,
+                        }
+                    })?;
                 let mut settings = SimulationSettings::from_preset(&p);
                 settings.initial = state;
                 settings.trace_periods = 1;
                 settings.early_stop = early_stop;
                 let inner = Control {
                     cancel: control.cancel,
-                    progress: None,
+                    ..Control::default()
                 };
                 let sim = simulate(&model.params, &settings, &inner).map_err(|source| {
                     SweepError::Simulation {

@@ -1,6 +1,6 @@
 //! From a preset's physical data to the dimensionless parameters of the
-//! equation (MODEL.md §3, Kahraman & Singh scaling), with the mesh stiffness
-//! computed once per geometry and cached.
+//! equation (MODEL.md §3, Kahraman & Singh scaling); the mesh stiffness is
+//! computed per geometry, or taken from a caller's [`StiffnessCache`].
 //!
 //! Conventions (SI inside, preset units at the edges):
 //! - X is the relative displacement along the line of action at the driven
@@ -228,12 +228,63 @@ pub fn compute_stiffness(
     Ok(result)
 }
 
-type CacheEntry = (String, Arc<MeshStiffness>);
-static CACHE: Mutex<Vec<CacheEntry>> = Mutex::new(Vec::new());
-const CACHE_SIZE: usize = 8;
+/// Mesh stiffnesses already computed, keyed by the gear pair and the mesh
+/// settings (the load included: it sets the contact ellipse). The caller owns
+/// it — a sweep for its values, the explorer's worker for its session — and
+/// shares it across threads by reference; it keeps the [`CACHE_SIZE`] most
+/// recent results. There is no process-wide cache.
+#[derive(Debug, Default)]
+pub struct StiffnessCache {
+    entries: Mutex<Vec<(String, Arc<MeshStiffness>)>>,
+}
 
-/// The mesh stiffness of a preset's pair, computed once per geometry and
-/// settings (a small process-wide cache).
+/// Results a [`StiffnessCache`] keeps.
+pub const CACHE_SIZE: usize = 8;
+
+impl StiffnessCache {
+    /// An empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The mesh stiffness of `preset`'s pair: from the cache, else computed
+    /// with the work bound of `guard` and kept.
+    pub fn stiffness(
+        &self,
+        preset: &Preset,
+        guard: Guard<'_>,
+    ) -> Result<Arc<MeshStiffness>, ModelError> {
+        let (pair, settings) = stiffness_inputs(preset);
+        let key = format!("{pair:?}|{settings:?}");
+        if let Ok(entries) = self.entries.lock()
+            && let Some((_, hit)) = entries.iter().find(|(k, _)| *k == key)
+        {
+            return Ok(hit.clone());
+        }
+        let result = Arc::new(compute_stiffness(&pair, &settings, guard)?);
+        if let Ok(mut entries) = self.entries.lock() {
+            if entries.len() >= CACHE_SIZE {
+                entries.remove(0);
+            }
+            entries.push((key, result.clone()));
+        }
+        Ok(result)
+    }
+}
+
+/// The pair and mesh settings of a preset's stiffness computation. Only the
+/// torque among the operating values enters (through the load).
+fn stiffness_inputs(preset: &Preset) -> (GearPair, MeshSettings) {
+    let pair = preset.gear_pair();
+    let settings = mesh_settings(
+        preset,
+        normal_force_from_gear_torque(&pair, preset.operating.torque_nm),
+    );
+    (pair, settings)
+}
+
+/// The mesh stiffness of a preset's pair (computed; see [`StiffnessCache`]
+/// to keep results).
 pub fn stiffness_of(preset: &Preset) -> Result<Arc<MeshStiffness>, ModelError> {
     stiffness_with(preset, Guard::default())
 }
@@ -241,27 +292,8 @@ pub fn stiffness_of(preset: &Preset) -> Result<Arc<MeshStiffness>, ModelError> {
 /// [`stiffness_of`] with a work bound and a cancel flag checked inside the
 /// computation.
 pub fn stiffness_with(preset: &Preset, guard: Guard<'_>) -> Result<Arc<MeshStiffness>, ModelError> {
-    let pair = preset.gear_pair();
-    // The load sets the contact ellipse (and the point-contact Hertz stiffness),
-    // so it is part of the key: only the torque among the operating values.
-    let settings = mesh_settings(
-        preset,
-        normal_force_from_gear_torque(&pair, preset.operating.torque_nm),
-    );
-    let key = format!("{pair:?}|{settings:?}");
-    if let Ok(cache) = CACHE.lock()
-        && let Some((_, hit)) = cache.iter().find(|(k, _)| *k == key)
-    {
-        return Ok(hit.clone());
-    }
-    let result = Arc::new(compute_stiffness(&pair, &settings, guard)?);
-    if let Ok(mut cache) = CACHE.lock() {
-        if cache.len() >= CACHE_SIZE {
-            cache.remove(0);
-        }
-        cache.push((key, result.clone()));
-    }
-    Ok(result)
+    let (pair, settings) = stiffness_inputs(preset);
+    Ok(Arc::new(compute_stiffness(&pair, &settings, guard)?))
 }
 
 /// Polar moment of a solid disc with a bore: ½ ρ π L (r⁴ − r_i⁴), SI.
@@ -295,7 +327,17 @@ impl Model {
 
     /// [`Model::from_preset`] with the work bound of `guard` on the stiffness stage.
     pub fn from_preset_guarded(preset: &Preset, guard: Guard<'_>) -> Result<Model, ModelError> {
-        let (stiffness, [km, k1, phi, eps], source) = stiffness_part(preset, guard)?;
+        Model::from_preset_cached(preset, guard, None)
+    }
+
+    /// [`Model::from_preset_guarded`], taking the stiffness from `cache` (and
+    /// keeping it there) when one is given.
+    pub fn from_preset_cached(
+        preset: &Preset,
+        guard: Guard<'_>,
+        cache: Option<&StiffnessCache>,
+    ) -> Result<Model, ModelError> {
+        let (stiffness, [km, k1, phi, eps], source) = stiffness_part(preset, guard, cache)?;
         let d1 = &preset.driver;
         let d2 = &preset.driven;
         let rb2_mm = stiffness.as_ref().map_or_else(
@@ -380,7 +422,11 @@ type StiffnessPart = (Option<Arc<MeshStiffness>>, [f64; 4], String);
 /// The stiffness stage: the engine's result (unless `[stiffness]` and
 /// `[dimensionless]` make it unnecessary), `[k_m, k1, φ, ε]` with the
 /// overrides applied, and where they came from.
-fn stiffness_part(preset: &Preset, guard: Guard<'_>) -> Result<StiffnessPart, ModelError> {
+fn stiffness_part(
+    preset: &Preset,
+    guard: Guard<'_>,
+    cache: Option<&StiffnessCache>,
+) -> Result<StiffnessPart, ModelError> {
     let ov = &preset.stiffness;
     let fully_overridden = ov.km_n_per_m.is_some() && ov.k1.is_some() && ov.phi_rad.is_some();
     let dimensionless_complete = preset
@@ -392,7 +438,10 @@ fn stiffness_part(preset: &Preset, guard: Guard<'_>) -> Result<StiffnessPart, Mo
     let stiffness = if dimensionless_complete && fully_overridden {
         None
     } else {
-        Some(stiffness_with(preset, guard)?)
+        Some(match cache {
+            Some(c) => c.stiffness(preset, guard)?,
+            None => stiffness_with(preset, guard)?,
+        })
     };
     let (geo_km, geo_k1, geo_phi, eps) =
         stiffness.as_ref().map_or((f64::NAN, 0.0, 0.0, 0.0), |s| {
@@ -488,8 +537,34 @@ mod tests {
         // A set cancel flag stops the stiffness stage at once.
         let flag = AtomicBool::new(true);
         let mut q = Preset::builtin("helical-steel-19-41").unwrap();
-        q.mesh.positions += 1; // not cached
+        q.mesh.positions += 1;
         let e = Model::from_preset_with(&q, Some(&flag)).unwrap_err();
         assert!(e.is_cancelled(), "{e}");
+    }
+
+    #[test]
+    fn stiffness_cache_is_keyed_by_geometry_and_load() {
+        let cache = StiffnessCache::new();
+        let p = Preset::builtin("default").unwrap();
+        let a = cache.stiffness(&p, Guard::default()).unwrap();
+        // An operating value other than the torque reuses the result.
+        let mut q = p.clone();
+        q.operating.error_amplitude = 0.2;
+        q.operating.speed_rpm = 3000.0;
+        assert!(Arc::ptr_eq(
+            &a,
+            &cache.stiffness(&q, Guard::default()).unwrap()
+        ));
+        // The torque sets the contact ellipse: a new entry.
+        let mut r = p.clone();
+        r.operating.torque_nm *= 2.0;
+        let c = cache.stiffness(&r, Guard::default()).unwrap();
+        assert!(!Arc::ptr_eq(&a, &c));
+        // Without a cache the stiffness is computed afresh, and agrees.
+        let d = stiffness_of(&p).unwrap();
+        assert!(!Arc::ptr_eq(&a, &d));
+        assert_eq!(a.km, d.km);
+        let m = Model::from_preset_cached(&q, Guard::default(), Some(&cache)).unwrap();
+        assert_eq!(m.derived.km_n_per_m, a.km);
     }
 }

@@ -189,13 +189,16 @@ impl SimulationError {
     }
 }
 
-/// Cancellation flag and progress callback for long runs.
+/// Cancellation flag, progress callback and stiffness cache of long runs.
 #[derive(Default)]
 pub struct Control<'a> {
     /// Set to true to stop as soon as possible.
     pub cancel: Option<&'a AtomicBool>,
     /// Called with the fraction done, in [0, 1].
     pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
+    /// Mesh stiffnesses to reuse across the models a run builds (a sweep's
+    /// values, a map's rows); a sweep without one keeps its own.
+    pub stiffness: Option<&'a crate::physical::StiffnessCache>,
 }
 
 /// Run one simulation: plan, transient, recording (stopped early on a

@@ -183,7 +183,7 @@ fn cancellation_stops_a_run() {
         &SimulationSettings::default(),
         &Control {
             cancel: Some(&flag),
-            progress: None,
+            ..Control::default()
         },
     )
     .unwrap_err();

@@ -110,6 +110,7 @@ pub fn run(args: &BifurcateArgs) -> Result<(), CliError> {
     let control = Control {
         cancel: None,
         progress: Some(&progress),
+        stiffness: None,
     };
     let start = Instant::now();
     let result = sweep(&preset, &spec, &control);

@@ -286,6 +286,7 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
         cancel: None,
         on_cell: Some(&on_cell),
         on_row: Some(&on_row),
+        stiffness: None,
     };
     let start = Instant::now();
     let result = compute_rows(&preset, &spec, &todo, &control);

@@ -41,6 +41,7 @@ pub fn run_simulation(
     let control = Control {
         cancel: None,
         progress: Some(&progress),
+        stiffness: None,
     };
     let result = simulate(&model.params, settings, &control);
     if let Some(b) = &bar {

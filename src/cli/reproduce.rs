@@ -96,6 +96,7 @@ fn report(args: &ReproduceArgs, base: &Preset) -> Result<(), CliError> {
     let control = Control {
         cancel: None,
         progress: Some(&progress),
+        stiffness: None,
     };
     let result = reproduce::run(base, &res, &control);
     if let Some(b) = &pb {

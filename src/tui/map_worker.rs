@@ -11,6 +11,7 @@ use std::sync::Mutex;
 use std::sync::mpsc::Sender;
 use std::time::Instant;
 
+use gearscope::physical::StiffnessCache;
 use gearscope::preset::Preset;
 use gearscope::regime_map::{MapControl, MapSpec, Row, compute_rows};
 
@@ -35,6 +36,8 @@ pub struct MapJob {
 
 /// Start the map worker thread; results go to `tx`.
 pub fn spawn(tx: Sender<Msg>) -> Worker<MapJob> {
+    // The worker's own stiffness cache, kept across its jobs.
+    let cache = StiffnessCache::new();
     Worker::spawn("gearscope-map", move |gen_, job: MapJob, cancel| {
         let start = Instant::now();
         let mut preset = job.preset;
@@ -53,6 +56,7 @@ pub fn spawn(tx: Sender<Msg>) -> Worker<MapJob> {
             cancel: Some(cancel),
             on_cell: None,
             on_row: Some(&on_row),
+            stiffness: Some(&cache),
         };
         let out = catch_unwind(AssertUnwindSafe(|| {
             compute_rows(&preset, &job.spec, &job.rows, &control)

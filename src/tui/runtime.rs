@@ -9,9 +9,11 @@ use std::sync::mpsc::Sender;
 use std::time::Instant;
 
 use gearscope::bifurcation::{Direction, SweepSpec, sweep};
-use gearscope::physical::Model;
+use gearscope::budget;
+use gearscope::physical::{Model, StiffnessCache};
 use gearscope::preset::{Preset, builtin_names};
 use gearscope::simulate::{Control, SimulationSettings, simulate};
+use gearscope::stiffness::quadrature::Guard;
 
 use super::app::{Effect, Msg, PresetSource};
 use super::data::{Physics, Response, SweepView};
@@ -59,24 +61,34 @@ fn panic_text(p: Box<dyn std::any::Any + Send>) -> String {
     format!("internal error (panic): {what}")
 }
 
-/// Simulate `preset`; `Ok(None)` when cancelled.
-///
-/// The stiffness stage (inside `Model::from_preset`) does not take the
-/// cancel flag yet: the reliability work adds that parameter to the
-/// stiffness entry point; pass `cancel` there once it exists.
+/// Simulate `preset`; `Ok(None)` when cancelled. The stiffness comes from
+/// (and goes to) the worker's `cache`; `cancel` stops the stiffness stage
+/// inside its integrals as well as the simulation. A run beyond the preset's
+/// work budget (`solver.max_steps`) is refused before it starts.
 pub fn compute_response(
     preset: &Preset,
+    cache: &StiffnessCache,
     cancel: &AtomicBool,
     progress: &(dyn Fn(f64) + Sync),
 ) -> Result<Option<Response>, String> {
-    let model = Model::from_preset(preset).map_err(|e| e.to_string())?;
+    let guard = Guard {
+        cancel: Some(cancel),
+        ..Guard::default()
+    };
+    let model = match Model::from_preset_cached(preset, guard, Some(cache)) {
+        Ok(m) => m,
+        Err(e) if e.is_cancelled() => return Ok(None),
+        Err(e) => return Err(e.to_string()),
+    };
     if cancel.load(Ordering::Relaxed) {
         return Ok(None);
     }
     let settings = SimulationSettings::from_preset(preset);
+    budget::check(&model.params, &settings, preset.solver.max_steps).map_err(|e| e.to_string())?;
     let control = Control {
         cancel: Some(cancel),
         progress: Some(progress),
+        stiffness: None,
     };
     let physics = Physics::from_model(&model);
     match simulate(&model.params, &settings, &control) {
@@ -102,6 +114,7 @@ pub struct SweepJob {
 
 fn compute_sweep(
     job: &SweepJob,
+    cache: &StiffnessCache,
     cancel: &AtomicBool,
     progress: &(dyn Fn(f64) + Sync),
 ) -> Result<Option<SweepView>, String> {
@@ -119,6 +132,7 @@ fn compute_sweep(
     let control = Control {
         cancel: Some(cancel),
         progress: Some(progress),
+        stiffness: Some(cache),
     };
     match sweep(&preset, &spec, &control) {
         Ok(s) => Ok(Some(SweepView::from_sweep(
@@ -147,6 +161,9 @@ fn progress_poster(tx: Sender<Msg>, make: impl Fn(f64) -> Msg + Sync) -> impl Fn
 }
 
 fn spawn_sim_worker(tx: Sender<Msg>) -> Worker<Box<Preset>> {
+    // The worker's own stiffness cache, kept across its jobs: a slider that
+    // moves no geometry reuses the stiffness.
+    let cache = StiffnessCache::new();
     Worker::spawn("gearscope-sim", move |gen_, preset: Box<Preset>, cancel| {
         let start = Instant::now();
         let progress = progress_poster(tx.clone(), move |fraction| Msg::SimProgress {
@@ -154,7 +171,7 @@ fn spawn_sim_worker(tx: Sender<Msg>) -> Worker<Box<Preset>> {
             fraction,
         });
         let out = catch_unwind(AssertUnwindSafe(|| {
-            compute_response(&preset, cancel, &progress)
+            compute_response(&preset, &cache, cancel, &progress)
         }))
         .unwrap_or_else(|p| Err(panic_text(p)));
         let result = match out {
@@ -171,14 +188,17 @@ fn spawn_sim_worker(tx: Sender<Msg>) -> Worker<Box<Preset>> {
 }
 
 fn spawn_sweep_worker(tx: Sender<Msg>) -> Worker<SweepJob> {
+    let cache = StiffnessCache::new();
     Worker::spawn("gearscope-sweep", move |gen_, job: SweepJob, cancel| {
         let start = Instant::now();
         let progress = progress_poster(tx.clone(), move |fraction| Msg::SweepProgress {
             gen_,
             fraction,
         });
-        let out = catch_unwind(AssertUnwindSafe(|| compute_sweep(&job, cancel, &progress)))
-            .unwrap_or_else(|p| Err(panic_text(p)));
+        let out = catch_unwind(AssertUnwindSafe(|| {
+            compute_sweep(&job, &cache, cancel, &progress)
+        }))
+        .unwrap_or_else(|p| Err(panic_text(p)));
         let result = match out {
             Ok(Some(r)) => Ok(Box::new(r)),
             Ok(None) => return,
@@ -362,13 +382,13 @@ mod tests {
     #[test]
     fn the_default_preset_computes_a_response() {
         let cancel = AtomicBool::new(false);
-        let r = compute_response(&Preset::default(), &cancel, &|_| {})
+        let r = compute_response(&Preset::default(), &StiffnessCache::new(), &cancel, &|_| {})
             .unwrap()
             .unwrap();
         assert!(!r.trace.is_empty() && !r.poincare.is_empty() && !r.spectrum.is_empty());
         cancel.store(true, Ordering::Relaxed);
         assert_eq!(
-            compute_response(&Preset::default(), &cancel, &|_| {}),
+            compute_response(&Preset::default(), &StiffnessCache::new(), &cancel, &|_| {}),
             Ok(None)
         );
     }

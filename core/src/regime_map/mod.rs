@@ -35,6 +35,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::analysis::{ImpactClass, RegimeKind};
 use crate::bifurcation::{self, Direction, SweepError, SweepPoint, SweepSpec, sweep};
+use crate::physical::StiffnessCache;
 use crate::preset::{KeyKind, Preset, PresetError, key_spec};
 use crate::simulate::Control;
 
@@ -420,6 +421,7 @@ pub fn compute_row(
     spec: &MapSpec,
     iy: usize,
     cancel: Option<&AtomicBool>,
+    stiffness: &StiffnessCache,
     on_cell: &(dyn Fn(f64) + Sync),
 ) -> Result<Row, MapError> {
     let y = spec.y.values()[iy];
@@ -443,6 +445,7 @@ pub fn compute_row(
     let control = Control {
         cancel,
         progress: Some(on_cell),
+        stiffness: Some(stiffness),
     };
     let sw = sweep(&p, &sweep_spec, &control).map_err(row_err)?;
     Ok(Row {
@@ -464,6 +467,8 @@ pub struct MapControl<'a> {
     pub on_cell: Option<&'a (dyn Fn() + Sync)>,
     /// Called with every finished row, in completion order.
     pub on_row: Option<&'a (dyn Fn(&Row) + Sync)>,
+    /// Mesh stiffnesses shared by the rows (a map without one keeps its own).
+    pub stiffness: Option<&'a StiffnessCache>,
 }
 
 /// Compute the rows `rows` of the map in parallel and return them in
@@ -485,6 +490,8 @@ pub fn compute_rows(
             f();
         }
     };
+    let own_cache = StiffnessCache::new();
+    let cache = control.stiffness.unwrap_or(&own_cache);
     let workers = rayon::current_num_threads().clamp(1, rows.len().max(1));
     (0..workers).into_par_iter().for_each(|_| {
         loop {
@@ -497,7 +504,7 @@ pub fn compute_rows(
                 record(&first_error, MapError::Cancelled);
                 break;
             }
-            match compute_row(preset, spec, rows[i], control.cancel, &on_cell) {
+            match compute_row(preset, spec, rows[i], control.cancel, cache, &on_cell) {
                 Ok(row) => {
                     if let Some(f) = control.on_row {
                         f(&row);
