@@ -27,17 +27,7 @@ pub struct MapPanel<'a>(pub &'a App);
 
 /// Colour and short legend label of a cell's class.
 pub fn class_color(c: &Cell) -> (Color, &'static str) {
-    match (c.regime, c.period) {
-        (RegimeKind::Periodic, Some(1)) => (Color::Green, "1"),
-        (RegimeKind::Periodic, Some(2)) => (Color::Blue, "2"),
-        (RegimeKind::Periodic, Some(3)) => (Color::Yellow, "3"),
-        (RegimeKind::Periodic, Some(4)) => (Color::LightBlue, "4"),
-        (RegimeKind::Periodic, Some(p)) if p <= 8 => (Color::LightYellow, "5-8"),
-        (RegimeKind::Periodic, _) => (Color::LightGreen, ">8"),
-        (RegimeKind::QuasiPeriodic, _) => (Color::Cyan, "QP"),
-        (RegimeKind::Chaotic, _) => (Color::Red, "chaos"),
-        (RegimeKind::Unresolved, _) => (Color::Magenta, "?"),
-    }
+    theme::map_class(c.regime, c.period)
 }
 
 /// The evidence of the cursor cell: its class and numbers, then where it is.
@@ -128,14 +118,14 @@ fn head(m: &MapState, area: Rect, buf: &mut Buffer) {
 /// The colour of cell (ix, iy), with the cursor and the current point marked.
 fn cell_color(m: &MapState, point: (usize, usize), ix: usize, iy: usize) -> Color {
     if (ix, iy) == m.cursor {
-        return Color::White;
+        return theme::MAP_CURSOR;
     }
     if (ix, iy) == point {
-        return Color::Gray;
+        return theme::MAP_POINT;
     }
     m.cells[iy * m.spec.x.n + ix]
         .as_ref()
-        .map_or(Color::Reset, |c| class_color(c).0)
+        .map_or(theme::MAP_EMPTY, |c| class_color(c).0)
 }
 
 /// The grid with its axis labels.
@@ -162,7 +152,7 @@ fn grid(app: &App, m: &MapState, area: Rect, buf: &mut Buffer) {
             let ix = c / sx;
             let half = |h: usize| -> Color {
                 if h >= ny * hy {
-                    return Color::Reset;
+                    return theme::MAP_EMPTY;
                 }
                 let iy = ny - 1 - h / hy;
                 cell_color(m, point, ix, iy)

@@ -45,6 +45,29 @@ pub const UP_BRANCH: Color = Color::White;
 /// The legend glyph of the down branch (both directions drawn).
 pub const DOWN_BRANCH: Color = Color::Gray;
 
+/// The map view's cursor cell.
+pub const MAP_CURSOR: Color = Color::White;
+/// The map view's cell of the current parameters.
+pub const MAP_POINT: Color = Color::Gray;
+/// A map cell not computed yet (the terminal's background).
+pub const MAP_EMPTY: Color = Color::Reset;
+
+/// The colour and legend label of a map cell's class: periods 1, 2, 3, 4,
+/// 5–8 and longer apart, then quasi-periodic, chaotic and unresolved.
+pub fn map_class(kind: RegimeKind, period: Option<usize>) -> (Color, &'static str) {
+    match (kind, period) {
+        (RegimeKind::Periodic, Some(1)) => (Color::Green, "1"),
+        (RegimeKind::Periodic, Some(2)) => (Color::Blue, "2"),
+        (RegimeKind::Periodic, Some(3)) => (Color::Yellow, "3"),
+        (RegimeKind::Periodic, Some(4)) => (Color::LightBlue, "4"),
+        (RegimeKind::Periodic, Some(p)) if p <= 8 => (Color::LightYellow, "5-8"),
+        (RegimeKind::Periodic, _) => (Color::LightGreen, ">8"),
+        (RegimeKind::QuasiPeriodic, _) => (Color::Cyan, "QP"),
+        (RegimeKind::Chaotic, _) => (Color::Red, "chaos"),
+        (RegimeKind::Unresolved, _) => (Color::Magenta, "?"),
+    }
+}
+
 /// The colour of a regime.
 pub fn kind_color(k: RegimeKind) -> Color {
     match k {
