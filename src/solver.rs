@@ -881,9 +881,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
             }
             self.commit_step(&tr, t_new, y_new, end_theta, end_event, &g1)?;
             if let Some((k, _)) = end_event {
-                self.stats.events += 1;
-                self.last_event = Some((t_new, k));
-                on_event(t_new, k, &self.y);
+                self.record_event(t_new, k, &mut on_event);
             }
             let was_short = shortened || end_theta < 1.0;
             self.h = if was_short {
@@ -891,13 +889,18 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
             } else {
                 hnew
             };
-            if self.stats.steps % PROGRESS_EVERY == 0 {
-                if let Some(p) = control.progress.as_mut() {
-                    p(self.t);
-                }
-            }
+            self.report_progress(control);
             if self.t == t_end {
                 return Ok(());
+            }
+        }
+    }
+
+    /// The progress callback, every [`PROGRESS_EVERY`] accepted steps.
+    fn report_progress(&self, control: &mut Control) {
+        if self.stats.steps % PROGRESS_EVERY == 0 {
+            if let Some(p) = control.progress.as_mut() {
+                p(self.t);
             }
         }
     }
@@ -971,6 +974,13 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
         Ok(())
     }
 
+    /// Count and report a crossing of switching function `k` at the current point `t`.
+    fn record_event(&mut self, t: f64, k: usize, on_event: &mut impl FnMut(f64, usize, &[f64; N])) {
+        self.stats.events += 1;
+        self.last_event = Some((t, k));
+        on_event(t, k, &self.y);
+    }
+
     /// Crossings located within rounding of the step start: the start already
     /// is on the new side (counted and reported as events). Returns whether any.
     fn mark_start_crossings(
@@ -983,9 +993,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
             if at_start[k] != 0.0 {
                 self.g[k] = 0.0;
                 self.side[k] = at_start[k];
-                self.stats.events += 1;
-                self.last_event = Some((self.t, k));
-                on_event(self.t, k, &self.y);
+                self.record_event(self.t, k, on_event);
                 any = true;
             }
         }
