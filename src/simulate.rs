@@ -136,7 +136,8 @@ pub struct Simulation {
     /// State at the end, to seed a continuation.
     pub final_state: [f64; 2],
     /// Mesh periods of transient actually discarded (the setting, or five
-    /// decay times 1/(ζc) when that is longer).
+    /// decay times 1/(ζc) when that is longer; fewer when the early stop found
+    /// the state on a stable period-1 orbit before).
     pub transient_periods: usize,
     /// Things the user should know about this run.
     pub warnings: Vec<String>,
@@ -208,8 +209,8 @@ pub fn simulate(
     params.validate()?;
     check_settings(settings)?;
     let plan = Plan::new(params, settings);
-    let (start, transient_stats) = run_transient(&plan, control)?;
-    let rec = record(&plan, start, control)?;
+    let (start, transient_stats, transient_run) = run_transient(&plan, control)?;
+    let rec = record(&plan, start, transient_run, control)?;
     plan.report(control, plan.n_tr + plan.n_rec);
     Ok(finish(&plan, rec, transient_stats))
 }
@@ -279,11 +280,14 @@ impl<'a> Plan<'a> {
 }
 
 /// Transient: the plain 2-state system from the start state; returns the
-/// state at its end and the solver counters.
+/// state at its end, the solver counters and the mesh periods run. With the
+/// early stop, the transient ends at a chunk end where the state repeats the
+/// previous chunk end and shooting confirms a stable period-1 orbit there
+/// (the rest of the transient would only approach it further).
 fn run_transient(
     plan: &Plan,
     control: &Control,
-) -> Result<([f64; 2], SolverStats), SimulationError> {
+) -> Result<([f64; 2], SolverStats, usize), SimulationError> {
     let p = plan.p;
     let y0 = plan
         .settings
@@ -296,14 +300,41 @@ fn run_transient(
     };
     let chunk = (plan.n_tr / 20).max(1);
     let mut k = 0;
+    let mut previous: Option<[f64; 2]> = None;
     while k < plan.n_tr {
         let next = (k + chunk).min(plan.n_tr);
         solver.advance_to(next as f64 * plan.period, None, |_, _| {}, &mut ctl)?;
         k = next;
         plan.check(solver.t(), solver.y())?;
         plan.report(control, k);
+        let y = *solver.y();
+        if plan.settings.early_stop
+            && k < plan.n_tr
+            && previous.is_some_and(|q| on_period_one_orbit(plan, q, y, control))
+        {
+            break;
+        }
+        previous = Some(y);
     }
-    Ok((*solver.y(), solver.stats()))
+    Ok((*solver.y(), solver.stats(), k))
+}
+
+/// `y` repeats `q` (one chunk earlier) to the period tolerance and lies on a
+/// stable period-1 orbit confirmed by a short Newton solve.
+fn on_period_one_orbit(plan: &Plan, q: [f64; 2], y: [f64; 2], control: &Control) -> bool {
+    let tol = (1e3 * plan.settings.rtol).max(1e-9);
+    let scale = y[0].abs().max(y[1].abs()).max(1.0);
+    let close =
+        |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) <= tol * scale;
+    if !close(q, y) {
+        return false;
+    }
+    let opts = ShootingOptions {
+        max_iterations: 6,
+        ..ShootingOptions::default()
+    };
+    find_orbit(&plan.p, y, 1, &opts, control.cancel)
+        .is_ok_and(|o| o.floquet.stable && close(o.y, y))
 }
 
 /// Everything the recording collects.
@@ -322,13 +353,20 @@ struct Recording {
     stats: SolverStats,
     final_state: [f64; 2],
     orbit: Option<PeriodicOrbit>,
+    /// Transient periods actually run.
+    transient_periods: usize,
 }
 
 /// Recording: with the tangent matrix when Lyapunov exponents are wanted,
 /// stopped at a checkpoint once a periodic orbit is confirmed.
-fn record(plan: &Plan, start: [f64; 2], control: &Control) -> Result<Recording, SimulationError> {
+fn record(
+    plan: &Plan,
+    start: [f64; 2],
+    transient_run: usize,
+    control: &Control,
+) -> Result<Recording, SimulationError> {
     let (p, period, n_rec) = (plan.p, plan.period, plan.n_rec);
-    let tau0 = plan.n_tr as f64 * period;
+    let tau0 = transient_run as f64 * period;
     let mut solver = Dopri5::new(
         GearTangentOde { p },
         tau0,
@@ -349,6 +387,7 @@ fn record(plan: &Plan, start: [f64; 2], control: &Control) -> Result<Recording, 
         stats: SolverStats::default(),
         final_state: start,
         orbit: None,
+        transient_periods: transient_run,
     };
     let mut ctl = SolverControl {
         cancel: control.cancel,
@@ -508,7 +547,7 @@ fn finish(plan: &Plan, rec: Recording, transient: SolverStats) -> Simulation {
         x_range: [rec.xmin, rec.xmax],
         stats,
         final_state: rec.final_state,
-        transient_periods: plan.n_tr,
+        transient_periods: rec.transient_periods,
         warnings,
         orbit: rec.orbit,
     }
@@ -523,10 +562,10 @@ fn run_warnings(plan: &Plan, rec: &Recording, have_exponents: bool) -> Vec<Strin
             None => "Lyapunov exponents not available".to_string(),
         });
     }
-    if plan.n_tr > settings.transient_periods {
+    if rec.transient_periods > settings.transient_periods {
         warnings.push(format!(
             "transient extended from {} to {} mesh periods (5 decay times 1/(ζc) of the damping)",
-            settings.transient_periods, plan.n_tr
+            settings.transient_periods, rec.transient_periods
         ));
     }
     if plan.p.zeta == 0.0 {
