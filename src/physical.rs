@@ -126,6 +126,7 @@ pub fn mesh_settings(preset: &Preset, load_n: f64) -> MeshSettings {
         load_n,
         worm_model,
         load_width,
+        ..MeshSettings::default()
     }
 }
 

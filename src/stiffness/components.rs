@@ -16,9 +16,10 @@
 //! - Hertz stiffnesses are returned in N/m directly (they need E* and L anyway).
 
 use super::quadrature::{REL_TOL, integrate};
+use super::tooth::{ToothKind, ToothProfile};
 
 /// Dimensionless compliances `E·L/k` of one tooth (bending, shear, axial).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct ToothCompliance {
     /// Bending.
     pub bending: f64,
@@ -188,6 +189,76 @@ pub fn involute_tooth(r_b: f64, r_f: f64, alpha1: f64, alpha2: f64, nu: f64) -> 
             return ToothCompliance::default();
         }
         involute_integrals(alpha1, alpha2, a5, nu)
+    }
+}
+
+/// Bending, shear and axial compliance of the real tooth `p` loaded at the
+/// flank point of radius `r` (rack: height), integrated along the centre line
+/// from the contact down to the fillet–root junction (Chaari et al. 2009's
+/// beam over the real section): with the load line crossing the centre line
+/// at x_L = x_c − h_c tan α1,
+/// bending ∫ 3 cos²α1 (x_L − x)²/(2 h³) dx, shear ∫ 1.2(1+ν) cos²α1/h dx,
+/// axial ∫ sin²α1/(2h) dx (all × 1/(E L)).
+pub fn real_tooth(p: &ToothProfile, r: f64, nu: f64) -> (ToothCompliance, f64) {
+    let (xc, hc, a1) = p.contact(r);
+    let xl = xc - hc * a1.tan();
+    let (s1, c1) = a1.sin_cos();
+    let v = p.integrate_section(r, |x, h| {
+        [
+            1.5 * c1 * c1 * (xl - x).powi(2) / (h * h * h),
+            1.2 * (1.0 + nu) * c1 * c1 / h,
+            s1 * s1 / (2.0 * h),
+        ]
+    });
+    (
+        ToothCompliance {
+            bending: v[0],
+            shear: v[1],
+            axial: v[2],
+        },
+        xl,
+    )
+}
+
+/// Dimensionless compliances `E·L/k` of one member of the real tooth at one
+/// contact: tooth (bending, shear, axial) and Sainsot's fillet foundation.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct MemberCompliance {
+    /// Tooth part.
+    pub tooth: ToothCompliance,
+    /// Fillet foundation.
+    pub foundation: f64,
+}
+
+impl MemberCompliance {
+    /// Sum of the four.
+    pub fn total(&self) -> f64 {
+        self.tooth.bending + self.tooth.shear + self.tooth.axial + self.foundation
+    }
+}
+
+/// The member compliance of the real tooth at flank radius `r` (rack:
+/// height): [`real_tooth`] plus Sainsot's foundation with u_f from the root
+/// circle (rack: root line) to the load line's crossing of the centre line and
+/// S_f = 2 r_f θ_f at the fillet–root junction (rack: the root width 2 u_c).
+/// `h_f` = r_f/r_bore and `theta_f` are passed as used (clamped or not) by
+/// the caller.
+pub fn member_compliance(
+    p: &ToothProfile,
+    r: f64,
+    nu: f64,
+    h_f: f64,
+    theta_f: f64,
+) -> MemberCompliance {
+    let (tooth, xl) = real_tooth(p, r, nu);
+    let (_, _, a1) = p.contact(r);
+    let sf = match p.kind {
+        ToothKind::Rack => 2.0 * p.root_half_width_mm,
+        ToothKind::Gear => 2.0 * p.root_radius_mm * p.fillet_root_half_angle_rad,
+    };
+    MemberCompliance {
+        tooth,
+        foundation: foundation(a1, xl - p.root_radius_mm, sf, h_f, theta_f),
     }
 }
 

@@ -27,6 +27,7 @@
 
 use super::GeometryError;
 use super::WormModel;
+use super::tooth::{Cutter, ToothProfile};
 use crate::gear::{GearPair, Member, PairKind};
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -100,6 +101,12 @@ pub struct SectionGeometry {
     pub rack_half_thickness_mm: f64,
     /// Rack only: root line below the pitch line (negative), mm.
     pub rack_root_mm: f64,
+    /// θ_f at the real fillet–root junction (a rack: of the virtual spur
+    /// gear), rad — used unclamped by the `fillet` tooth model.
+    pub theta_f_fillet_rad: f64,
+    /// The real tooth (involute + trochoidal fillet, or the rack's straight
+    /// flank + root rounding) with its form radius and fillet–root junction.
+    pub tooth: ToothProfile,
 }
 
 /// Derived geometry of one member.
@@ -285,10 +292,25 @@ fn involute_section(
     ha: f64,
     hf: f64,
     h_f_ratio: Option<f64>,
-    who: &str,
+    (name, who, rho): (&str, &str, f64),
     warnings: &mut Vec<String>,
-) -> SectionGeometry {
+) -> Result<SectionGeometry, GeometryError> {
     // `module` is the section module (m_t or m_n); heights use m_n (`x_mn`).
+    // The transverse tooth is cut by the transverse rack: coefficients scale by
+    // m_n/m_t (its tip rounding, an ellipse, is taken as the circle ρ m_n).
+    let k = x_mn / module;
+    let tooth = ToothProfile::gear(
+        z,
+        &Cutter {
+            module_mm: module,
+            alpha,
+            addendum: ha * k,
+            dedendum: hf * k,
+            tip_radius: rho * k,
+            shift: x * k,
+        },
+        name,
+    )?;
     let r = z * module / 2.0;
     let rb = r * alpha.cos();
     let ra = r + (ha + x) * x_mn;
@@ -314,7 +336,7 @@ fn involute_section(
         warnings,
     );
     let th_used = clamp_warn(theta_f, 0.01, 0.12, &format!("{who}: θ_f (rad)"), warnings);
-    SectionGeometry {
+    Ok(SectionGeometry {
         kind,
         teeth: z,
         module_mm: module,
@@ -331,7 +353,9 @@ fn involute_section(
         theta_f_used_rad: th_used,
         rack_half_thickness_mm: 0.0,
         rack_root_mm: 0.0,
-    }
+        theta_f_fillet_rad: tooth.fillet_root_half_angle_rad,
+        tooth,
+    })
 }
 
 /// Everything the mesh model needs, plus the serialisable geometry.
@@ -556,12 +580,12 @@ fn derive_parallel(
             ha,
             hf,
             h_ratio(m, rf),
-            who,
+            (who, who, rho),
             warnings,
         )
     };
-    let s1 = mk(d1, "driver", warnings);
-    let s2 = mk(d2, "driven", warnings);
+    let s1 = mk(d1, "driver", warnings)?;
+    let s2 = mk(d2, "driven", warnings)?;
     let g1 = member_geometry("driver", d1, ha, hf, rho, s1)?;
     let g2 = member_geometry("driven", d2, ha, hf, rho, s2)?;
     let (z1, z2) = (d1.teeth as f64, d2.teeth as f64);
@@ -667,9 +691,9 @@ fn derive_crossed(
         ha,
         hf,
         h_ratio(d2, real_rf(d2)),
-        "driven (normal-section virtual gear)",
+        ("driven", "driven (normal-section virtual gear)", rho),
         warnings,
-    );
+    )?;
     let mut s1 = involute_section(
         SectionKind::NormalVirtual,
         zn1,
@@ -681,13 +705,21 @@ fn derive_crossed(
         ha,
         hf,
         h_ratio(d1, real_rf(d1)),
-        "driver (worm, normal-section virtual gear)",
+        ("driver", "driver (worm, normal-section virtual gear)", rho),
         warnings,
-    );
+    )?;
     if worm == WormModel::Rack {
         s1.kind = SectionKind::Rack;
         s1.rack_half_thickness_mm = PI * mn / 4.0 + d1.profile_shift * mn * an.tan();
         s1.rack_root_mm = -(hf - d1.profile_shift) * mn;
+        s1.tooth = ToothProfile::rack(&Cutter {
+            module_mm: mn,
+            alpha: an,
+            addendum: ha,
+            dedendum: hf,
+            tip_radius: rho,
+            shift: d1.profile_shift,
+        });
     }
     let g1 = member_geometry("driver", d1, ha, hf, rho, s1)?;
     let g2 = member_geometry("driven", d2, ha, hf, rho, s2)?;

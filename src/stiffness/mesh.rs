@@ -27,7 +27,7 @@
 use super::components::{self as c, ToothCompliance};
 use super::geometry::{self, Derived, SectionGeometry, SectionKind};
 use super::iso6336::{self, Iso6336, Iso6336Input};
-use super::{GeometryError, HertzModel, LoadWidth, MeshSettings};
+use super::{GeometryError, HertzModel, LoadWidth, MeshSettings, ToothModel};
 use crate::gear::{GearPair, PairKind};
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -166,6 +166,31 @@ struct MemberContact {
     height_above_root: f64,
 }
 
+/// One member at a contact with the real tooth (`ToothModel::Fillet`, see
+/// [`c::member_compliance`]); the contact is kept on the active flank (above
+/// the form radius, below the tip).
+fn member_at_fillet(sec: &SectionGeometry, rho: f64, y_rack: f64, nu: f64) -> MemberContact {
+    let p = &sec.tooth;
+    let (r, radius) = if sec.kind == SectionKind::Rack {
+        let y = y_rack.clamp(p.form_radius_mm, p.tip_radius_mm);
+        (y, sec.pitch_radius_mm + y)
+    } else {
+        let rb = p.base_radius_mm;
+        let rho_tip = (p.tip_radius_mm.powi(2) - rb * rb).sqrt();
+        let r = (rb * rb + rho.clamp(1e-9, rho_tip).powi(2))
+            .sqrt()
+            .max(p.form_radius_mm);
+        (r, r)
+    };
+    let mc = c::member_compliance(p, r, nu, sec.h_f, sec.theta_f_fillet_rad);
+    MemberContact {
+        tooth: mc.tooth,
+        foundation: mc.foundation,
+        radius,
+        height_above_root: r - p.root_radius_mm,
+    }
+}
+
 fn member_at(sec: &SectionGeometry, rho: f64, y_rack: f64, nu: f64) -> MemberContact {
     if sec.kind == SectionKind::Rack {
         let an = sec.pressure_angle_deg.to_radians();
@@ -263,9 +288,13 @@ impl Ctx<'_> {
         let rho1 = self.d.rho1_pitch + (s - self.d.s_pitch);
         let rho2 = self.d.rho2_start - s;
         let y_rack = (s - self.d.s_pitch) * an.sin();
+        let at = match self.settings.tooth_model {
+            ToothModel::Block => member_at,
+            ToothModel::Fillet => member_at_fillet,
+        };
         (
-            member_at(s1, rho1, y_rack, self.nu[0]),
-            member_at(s2, rho2, 0.0, self.nu[1]),
+            at(s1, rho1, y_rack, self.nu[0]),
+            at(s2, rho2, 0.0, self.nu[1]),
         )
     }
 

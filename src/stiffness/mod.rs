@@ -26,6 +26,7 @@ pub mod geometry;
 pub mod iso6336;
 pub mod mesh;
 pub mod quadrature;
+pub mod tooth;
 
 pub use geometry::{MemberGeometry, PairGeometry, SectionGeometry, SectionKind};
 pub use iso6336::Iso6336;
@@ -77,6 +78,21 @@ pub enum LoadWidth {
     FullFace,
 }
 
+/// Which tooth the potential energy method integrates over.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ToothModel {
+    /// The classical base-circle cantilever with a rectangular block down to
+    /// the root circle; Sainsot's θ_f from the involute or the block. Default
+    /// (the behaviour of every earlier release).
+    #[default]
+    Block,
+    /// The real tooth: involute then the trochoidal fillet down to the
+    /// fillet–root junction, Sainsot's θ_f, S_f, u_f at that junction
+    /// (docs/model-stiffness-fe.md).
+    Fillet,
+}
+
 /// Settings of the mesh computation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -95,6 +111,8 @@ pub struct MeshSettings {
     pub worm_model: WormModel,
     /// Loaded width model of the crossed pair.
     pub load_width: LoadWidth,
+    /// Tooth model of the potential energy method.
+    pub tooth_model: ToothModel,
 }
 
 impl Default for MeshSettings {
@@ -106,6 +124,7 @@ impl Default for MeshSettings {
             load_n: 13.95,
             worm_model: WormModel::Rack,
             load_width: LoadWidth::Dispersed,
+            tooth_model: ToothModel::Block,
         }
     }
 }

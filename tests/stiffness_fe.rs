@@ -1,0 +1,89 @@
+//! The real-tooth potential energy method against the independent converged
+//! 2-D FE of `tests/data/fe-spur-m2-z40.json` (copied from the project's
+//! shared reference data; the file says how it was made).
+
+use gearscope::stiffness::components::member_compliance;
+use gearscope::stiffness::tooth::{Cutter, ToothProfile};
+
+fn reference() -> serde_json::Value {
+    let s = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/fe-spur-m2-z40.json"
+    ))
+    .unwrap();
+    serde_json::from_str(&s).unwrap()
+}
+
+fn gear(v: &serde_json::Value) -> (ToothProfile, f64) {
+    let g = &v["gear"];
+    let f = |k: &str| g[k].as_f64().unwrap();
+    let p = ToothProfile::gear(
+        f("teeth"),
+        &Cutter {
+            module_mm: f("module_mm"),
+            alpha: f("pressure_angle_deg").to_radians(),
+            addendum: f("addendum_coefficient"),
+            dedendum: f("dedendum_coefficient"),
+            tip_radius: f("rack_tip_radius_coefficient"),
+            shift: f("profile_shift"),
+        },
+        "driven",
+    )
+    .unwrap();
+    (p, f("bore_radius_mm"))
+}
+
+#[test]
+fn reference_tooth_geometry() {
+    let v = reference();
+    let (p, _) = gear(&v);
+    let g = &v["gear"];
+    for (ours, key) in [
+        (p.form_radius_mm, "form_radius_mm"),
+        (
+            p.fillet_root_half_angle_rad,
+            "fillet_root_junction_half_angle_rad",
+        ),
+        (p.base_radius_mm, "base_radius_mm"),
+        (p.root_radius_mm, "root_radius_mm"),
+        (
+            p.involute_half_angle_at_root_rad,
+            "involute_half_angle_at_root_rad",
+        ),
+    ] {
+        let want = g[key].as_f64().unwrap();
+        assert!((ours / want - 1.0).abs() < 1e-9, "{key}: {ours} vs {want}");
+    }
+}
+
+#[test]
+fn real_tooth_pem_against_reference_fe() {
+    let v = reference();
+    let (p, bore) = gear(&v);
+    let e = v["material"]["youngs_modulus_mpa"].as_f64().unwrap();
+    let nu = v["material"]["poisson_ratio"].as_f64().unwrap();
+    // Dimensionless E·L/k → µm·mm/N: /E [N/mm²] × 1e3.
+    let to_um = 1e3 / e;
+    let hf = p.root_radius_mm / bore;
+    let mut worst: f64 = 0.0;
+    for row in v["rows"].as_array().unwrap() {
+        let r = row["r"].as_f64().unwrap();
+        let (_, _, a1) = p.contact(r);
+        assert!((a1 - row["alpha1"].as_f64().unwrap()).abs() < 1e-8);
+        let mc = member_compliance(&p, r, nu, hf, p.fillet_root_half_angle_rad);
+        let fe = row["fe_cl"].as_f64().unwrap();
+        let pem = mc.total() * to_um;
+        let tooth = (mc.tooth.bending + mc.tooth.shear + mc.tooth.axial) * to_um;
+        println!(
+            "r {r:.3}: pem {pem:.5} fe {fe:.5} ({:+.2} %), tooth {tooth:.5} vs {:.5}, foundation {:.5} vs {:.5}",
+            100.0 * (pem / fe - 1.0),
+            row["fe_tooth_cl"].as_f64().unwrap(),
+            mc.foundation * to_um,
+            row["fe_body_cl"].as_f64().unwrap()
+        );
+        worst = worst.max((pem / fe - 1.0).abs());
+    }
+    // Measured: +6.2 % at the lowest contact, −2.0 % at the tip (the beam over
+    // the fillet is too compliant near the root, Sainsot slightly too stiff high up).
+    assert!(worst < 0.065, "worst PEM/FE deviation {worst}");
+}
