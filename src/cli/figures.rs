@@ -205,7 +205,7 @@ pub fn stiffness(ms: &MeshStiffness, name: &str) -> String {
             ms.km, ms.k1, ms.phi, ms.contact_ratio
         ),
         columns: 1,
-        panels: vec![total, parts],
+        panels: [vec![total, parts], super::tooth_figure::panels(ms)].concat(),
         panel_width: 900.0,
         panel_height: 360.0,
     }

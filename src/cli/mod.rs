@@ -12,6 +12,7 @@ mod presets;
 mod reproduce;
 mod simulate;
 mod stiffness;
+mod tooth_figure;
 
 use std::fmt;
 use std::path::PathBuf;

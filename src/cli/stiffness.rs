@@ -7,7 +7,9 @@ use std::io::Write;
 
 use clap::Args;
 use gearscope::physical::{hertz_name, mesh_settings};
-use gearscope::stiffness::{MeshStiffness, mesh_stiffness, normal_force_from_gear_torque};
+use gearscope::stiffness::{
+    MeshStiffness, SectionKind, ToothModel, mesh_stiffness, normal_force_from_gear_torque,
+};
 use serde::Serialize;
 
 use super::{CliError, Common, Format, Sink, figures, num};
@@ -19,6 +21,11 @@ pub struct StiffnessArgs {
     /// Skip the convergence check (recomputing with 2× slices and 2× positions).
     #[arg(long)]
     pub no_convergence: bool,
+    /// Tooth of the potential energy method: `block` (base-circle cantilever +
+    /// rectangular block, the default) or `fillet` (the real tooth: involute +
+    /// trochoidal fillet, Sainsot at the fillet–root junction).
+    #[arg(long, value_parser = ["block", "fillet"])]
+    pub tooth_model: Option<String>,
 }
 
 /// Relative change of the summary when the discretisation is doubled.
@@ -49,7 +56,10 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
     let preset = args.common.preset()?;
     let pair = preset.gear_pair();
     let load = normal_force_from_gear_torque(&pair, preset.operating.torque_nm);
-    let settings = mesh_settings(&preset, load);
+    let mut settings = mesh_settings(&preset, load);
+    if args.tooth_model.as_deref() == Some("fillet") {
+        settings.tooth_model = ToothModel::Fillet;
+    }
     let ms = mesh_stiffness(&pair, &settings).map_err(CliError::input)?;
     let conv = if args.no_convergence {
         None
@@ -146,6 +156,28 @@ fn write_table(
         s.load_width,
         num(s.load_n, 4)
     )?;
+    if s.tooth_model == ToothModel::Fillet {
+        writeln!(
+            out,
+            "tooth model         fillet (involute + trochoidal fillet, Sainsot at the fillet–root junction)"
+        )?;
+        for (label, m) in [("driver", &g.driver), ("driven", &g.driven)] {
+            let t = &m.section.tooth;
+            writeln!(
+                out,
+                "  {label:<18}{} {} mm  theta_f {} rad  S_f/2 {} mm{}",
+                if m.section.kind == SectionKind::Rack {
+                    "form height"
+                } else {
+                    "r_form"
+                },
+                num(t.form_radius_mm, 5),
+                num(t.fillet_root_half_angle_rad, 5),
+                num(t.root_half_width_mm, 5),
+                if t.undercut { "  (undercut)" } else { "" }
+            )?;
+        }
+    }
     for (label, m) in [("driver", &g.driver), ("driven", &g.driven)] {
         writeln!(
             out,

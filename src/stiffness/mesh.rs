@@ -229,39 +229,74 @@ fn member_at(sec: &SectionGeometry, rho: f64, y_rack: f64, nu: f64) -> MemberCon
     }
 }
 
-/// Component stiffnesses of one slice (N/m) and its series stiffness.
-#[derive(Clone, Copy, Default)]
-struct Slice {
-    comp: [f64; 9],
+/// The nine component stiffnesses of one contact (N/m), in series.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Components {
+    /// Hertz.
+    pub hertz: f64,
+    /// Bending, shear, axial, foundation of member 1.
+    pub member_1: [f64; 4],
+    /// Bending, shear, axial, foundation of member 2.
+    pub member_2: [f64; 4],
 }
 
-impl Slice {
-    fn new(
-        kh: f64,
-        m1: &MemberContact,
-        e1: f64,
-        w1: f64,
-        m2: &MemberContact,
-        e2: f64,
-        w2: f64,
-    ) -> Slice {
-        let k = |cpl: f64, e: f64, w: f64| c::to_stiffness(cpl, e, w);
-        Slice {
-            comp: [
-                kh,
-                k(m1.tooth.bending, e1, w1),
-                k(m1.tooth.shear, e1, w1),
-                k(m1.tooth.axial, e1, w1),
-                k(m1.foundation, e1, w1),
-                k(m2.tooth.bending, e2, w2),
-                k(m2.tooth.shear, e2, w2),
-                k(m2.tooth.axial, e2, w2),
-                k(m2.foundation, e2, w2),
-            ],
+impl Components {
+    fn of(kh: f64, m: [(&MemberContact, f64, f64); 2]) -> Components {
+        let k = |mc: &MemberContact, e: f64, w: f64| {
+            [
+                mc.tooth.bending,
+                mc.tooth.shear,
+                mc.tooth.axial,
+                mc.foundation,
+            ]
+            .map(|cpl| c::to_stiffness(cpl, e, w))
+        };
+        Components {
+            hertz: kh,
+            member_1: k(m[0].0, m[0].1, m[0].2),
+            member_2: k(m[1].0, m[1].1, m[1].2),
         }
     }
+
+    /// All nine values, Hertz first.
+    fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        std::iter::once(self.hertz)
+            .chain(self.member_1.iter().copied())
+            .chain(self.member_2.iter().copied())
+    }
+
+    /// Series stiffness 1/Σ(1/k).
     fn series(&self) -> f64 {
-        1.0 / self.comp.iter().map(|k| 1.0 / k).sum::<f64>()
+        1.0 / self.values().map(|k| 1.0 / k).sum::<f64>()
+    }
+
+    fn add(&mut self, o: &Components) {
+        self.hertz += o.hertz;
+        for i in 0..4 {
+            self.member_1[i] += o.member_1[i];
+            self.member_2[i] += o.member_2[i];
+        }
+    }
+}
+
+impl PairContact {
+    /// The component stiffnesses of this pair.
+    pub fn components(&self) -> Components {
+        Components {
+            hertz: self.hertz,
+            member_1: [
+                self.bending_1,
+                self.shear_1,
+                self.axial_1,
+                self.foundation_1,
+            ],
+            member_2: [
+                self.bending_2,
+                self.shear_2,
+                self.axial_2,
+                self.foundation_2,
+            ],
+        }
     }
 }
 
@@ -301,33 +336,32 @@ impl Ctx<'_> {
     fn pair_from_slices(
         &self,
         s_mid: f64,
-        slices: &[Slice],
+        slices: &[Components],
         width2: f64,
         m: (&MemberContact, &MemberContact),
     ) -> PairContact {
-        let mut sum = [0.0; 9];
+        let mut sum = Components::default();
         let mut k = 0.0;
         for sl in slices {
-            for (a, b) in sum.iter_mut().zip(sl.comp.iter()) {
-                *a += b;
-            }
+            sum.add(sl);
             k += sl.series();
         }
+        let ([b1, s1, a1, f1], [b2, s2, a2, f2]) = (sum.member_1, sum.member_2);
         PairContact {
             path_mm: s_mid,
             radius_1: m.0.radius,
             radius_2: m.1.radius,
             slices_in_contact: slices.len(),
             loaded_width_mm: width2,
-            hertz: sum[0],
-            bending_1: sum[1],
-            shear_1: sum[2],
-            axial_1: sum[3],
-            foundation_1: sum[4],
-            bending_2: sum[5],
-            shear_2: sum[6],
-            axial_2: sum[7],
-            foundation_2: sum[8],
+            hertz: sum.hertz,
+            bending_1: b1,
+            shear_1: s1,
+            axial_1: a1,
+            foundation_1: f1,
+            bending_2: b2,
+            shear_2: s2,
+            axial_2: a2,
+            foundation_2: f2,
             k,
         }
     }
@@ -363,7 +397,10 @@ impl Ctx<'_> {
                     continue;
                 }
                 let (m1, m2) = self.members(s);
-                slices.push(Slice::new(kh, &m1, self.e[0], dw, &m2, self.e[1], dw));
+                slices.push(Components::of(
+                    kh,
+                    [(&m1, self.e[0], dw), (&m2, self.e[1], dw)],
+                ));
                 let dist = (zj - 0.5 * g.contact_width_mm).abs();
                 if mid.as_ref().is_none_or(|m| dist < m.3) {
                     mid = Some((s, m1, m2, dist));
@@ -444,7 +481,7 @@ impl Ctx<'_> {
             HertzModel::Point => pc.stiffness,
         };
         let n = self.settings.slices as f64;
-        let one = Slice::new(kh / n, &m1, self.e[0], w1 / n, &m2, self.e[1], w2 / n);
+        let one = Components::of(kh / n, [(&m1, self.e[0], w1 / n), (&m2, self.e[1], w2 / n)]);
         let slices = vec![one; self.settings.slices];
         self.pair_from_slices(s, &slices, w2, (&m1, &m2))
     }
@@ -480,6 +517,151 @@ fn push_unique(w: &mut Vec<String>, s: String) {
     }
 }
 
+/// The curve over one mesh cycle (M positions).
+fn curve_of(ctx: &Ctx, crossed: bool, warn_point: &mut bool) -> Vec<CurvePoint> {
+    let mpos = ctx.settings.positions;
+    (0..mpos)
+        .map(|i| {
+            let t = i as f64 / mpos as f64;
+            let pairs = if crossed {
+                ctx.crossed_at(t)
+            } else {
+                ctx.parallel_at(t, warn_point)
+            };
+            CurvePoint {
+                position: t,
+                k: pairs.iter().map(|p| p.k).sum(),
+                pairs,
+            }
+        })
+        .collect()
+}
+
+/// Warnings about the models used (point Hertz on a line contact, the
+/// worm's virtual tip).
+fn model_warnings(
+    d: &Derived,
+    settings: &MeshSettings,
+    crossed: bool,
+    warn_point: bool,
+    warnings: &mut Vec<String>,
+) {
+    if warn_point {
+        push_unique(
+            warnings,
+            "hertz = \"point\" needs a point contact; this parallel pair has line contact, so yang-sun (π L E*/2) was used"
+                .into(),
+        );
+    }
+    if crossed && settings.worm_model == super::WormModel::VirtualSpur {
+        let s1 = &d.geometry.driver.section;
+        let rho_tip = (s1.tip_radius_mm.powi(2) - s1.base_radius_mm.powi(2)).sqrt();
+        if d.rho1_pitch + (d.geometry.path_of_contact_mm - d.s_pitch) > rho_tip {
+            push_unique(
+                warnings,
+                "worm virtual spur gear: the rack-based path of contact reaches beyond its virtual tip; contact radius clamped at the tip"
+                    .into(),
+            );
+        }
+    }
+}
+
+/// Fourier fit, orders 1..=8.
+fn harmonics_of(curve: &[CurvePoint], km: f64) -> Vec<Harmonic> {
+    let mpos = curve.len() as f64;
+    (1..=8)
+        .map(|n| {
+            let (mut a, mut b) = (0.0, 0.0);
+            for p in curve {
+                let (sn, cs) = (2.0 * PI * n as f64 * p.position).sin_cos();
+                a += p.k * cs;
+                b += p.k * sn;
+            }
+            a *= 2.0 / mpos;
+            b *= 2.0 / mpos;
+            Harmonic {
+                order: n,
+                amplitude: (a * a + b * b).sqrt() / km,
+                phase: (-b).atan2(a),
+            }
+        })
+        .collect()
+}
+
+/// Mean k over the positions with exactly `np` pairs in contact.
+fn zone_mean(curve: &[CurvePoint], np: usize) -> Option<f64> {
+    let v: Vec<f64> = curve
+        .iter()
+        .filter(|p| p.pairs.len() == np)
+        .map(|p| p.k)
+        .collect();
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+/// Mean compliance shares over all (position, pair) samples.
+fn breakdown_of(curve: &[CurvePoint]) -> Breakdown {
+    let mut br = Components::default();
+    let mut count = 0usize;
+    for pc in curve.iter().flat_map(|p| p.pairs.iter()) {
+        let ks = pc.components();
+        let tot: f64 = ks.values().map(|k| 1.0 / k).sum();
+        let share = |k: f64| 1.0 / k / tot;
+        br.add(&Components {
+            hertz: share(ks.hertz),
+            member_1: ks.member_1.map(share),
+            member_2: ks.member_2.map(share),
+        });
+        count += 1;
+    }
+    let n = count.max(1) as f64;
+    let ([b1, s1, a1, f1], [b2, s2, a2, f2]) =
+        (br.member_1.map(|v| v / n), br.member_2.map(|v| v / n));
+    Breakdown {
+        hertz: br.hertz / n,
+        bending_1: b1,
+        shear_1: s1,
+        axial_1: a1,
+        foundation_1: f1,
+        bending_2: b2,
+        shear_2: s2,
+        axial_2: a2,
+        foundation_2: f2,
+        member_1: b1 + s1 + a1 + f1,
+        member_2: b2 + s2 + a2 + f2,
+    }
+}
+
+/// ISO 6336-1 Method B cross-check of the pair.
+fn iso_check(
+    pair: &GearPair,
+    d: &Derived,
+    settings: &MeshSettings,
+    e: [f64; 2],
+    crossed: bool,
+) -> Iso6336 {
+    let g = &d.geometry;
+    let beta2 = pair.driven.helix_angle_deg.to_radians().abs();
+    let an = pair.driven.pressure_angle_deg.to_radians();
+    let width = if crossed {
+        pair.driven.face_width_mm
+    } else {
+        g.contact_width_mm
+    };
+    iso6336::method_b(&Iso6336Input {
+        zn: [g.driver.virtual_teeth, g.driven.virtual_teeth],
+        x: [pair.driver.profile_shift, pair.driven.profile_shift],
+        beta: beta2,
+        h_fp: pair.tooth_form.dedendum_coefficient,
+        alpha_pn_deg: pair.driven.pressure_angle_deg,
+        load_per_width: settings.load_n * an.cos() * beta2.cos() / width,
+        eps_alpha: g.contact_ratio,
+        e,
+        face_width_mm: width,
+        c_r: 1.0,
+        applicable: !crossed,
+    })
+}
+
 pub(crate) fn compute(
     pair: &GearPair,
     settings: &MeshSettings,
@@ -501,42 +683,11 @@ pub(crate) fn compute(
         settings,
     };
     let crossed = pair.kind == PairKind::WormHelical;
-    let mpos = settings.positions;
     let mut warn_point = false;
-    let curve: Vec<CurvePoint> = (0..mpos)
-        .map(|i| {
-            let t = i as f64 / mpos as f64;
-            let pairs = if crossed {
-                ctx.crossed_at(t)
-            } else {
-                ctx.parallel_at(t, &mut warn_point)
-            };
-            CurvePoint {
-                position: t,
-                k: pairs.iter().map(|p| p.k).sum(),
-                pairs,
-            }
-        })
-        .collect();
-    if warn_point {
-        push_unique(
-            &mut warnings,
-            "hertz = \"point\" needs a point contact; this parallel pair has line contact, so yang-sun (π L E*/2) was used"
-                .into(),
-        );
-    }
-    if crossed && settings.worm_model == super::WormModel::VirtualSpur {
-        let s1 = &d.geometry.driver.section;
-        let rho_tip = (s1.tip_radius_mm.powi(2) - s1.base_radius_mm.powi(2)).sqrt();
-        if d.rho1_pitch + (d.geometry.path_of_contact_mm - d.s_pitch) > rho_tip {
-            push_unique(
-                &mut warnings,
-                "worm virtual spur gear: the rack-based path of contact reaches beyond its virtual tip; contact radius clamped at the tip"
-                    .into(),
-            );
-        }
-    }
-    let km = curve.iter().map(|p| p.k).sum::<f64>() / mpos as f64;
+    let curve = curve_of(&ctx, crossed, &mut warn_point);
+    model_warnings(&d, settings, crossed, warn_point, &mut warnings);
+    let mpos = curve.len() as f64;
+    let km = curve.iter().map(|p| p.k).sum::<f64>() / mpos;
     if !(km.is_finite() && km > 0.0) {
         return Err(GeometryError::OutOfRange {
             field: "mesh_stiffness".into(),
@@ -544,37 +695,8 @@ pub(crate) fn compute(
             allowed: "a positive finite mean stiffness".into(),
         });
     }
-    let harmonics: Vec<Harmonic> = (1..=8)
-        .map(|n| {
-            let (mut a, mut b) = (0.0, 0.0);
-            for p in &curve {
-                let (sn, cs) = (2.0 * PI * n as f64 * p.position).sin_cos();
-                a += p.k * cs;
-                b += p.k * sn;
-            }
-            a *= 2.0 / mpos as f64;
-            b *= 2.0 / mpos as f64;
-            Harmonic {
-                order: n,
-                amplitude: (a * a + b * b).sqrt() / km,
-                phase: (-b).atan2(a),
-            }
-        })
-        .collect();
-    let mean_of = |np: usize| {
-        let v: Vec<f64> = curve
-            .iter()
-            .filter(|p| p.pairs.len() == np)
-            .map(|p| p.k)
-            .collect();
-        if v.is_empty() {
-            None
-        } else {
-            Some(v.iter().sum::<f64>() / v.len() as f64)
-        }
-    };
-    let single = mean_of(1);
-    let double = mean_of(2);
+    let harmonics = harmonics_of(&curve, km);
+    let (single, double) = (zone_mean(&curve, 1), zone_mean(&curve, 2));
     if single.is_none() {
         push_unique(
             &mut warnings,
@@ -587,67 +709,8 @@ pub(crate) fn compute(
             "no position with exactly two pairs in contact: double_tooth = 0".into(),
         );
     }
-    // Breakdown: mean compliance shares over all (position, pair) samples.
-    let mut br = [0.0; 9];
-    let mut count = 0usize;
-    for p in &curve {
-        for pc in &p.pairs {
-            let ks = [
-                pc.hertz,
-                pc.bending_1,
-                pc.shear_1,
-                pc.axial_1,
-                pc.foundation_1,
-                pc.bending_2,
-                pc.shear_2,
-                pc.axial_2,
-                pc.foundation_2,
-            ];
-            let tot: f64 = ks.iter().map(|k| 1.0 / k).sum();
-            for (b, k) in br.iter_mut().zip(ks.iter()) {
-                *b += 1.0 / k / tot;
-            }
-            count += 1;
-        }
-    }
-    for b in br.iter_mut() {
-        *b /= count.max(1) as f64;
-    }
-    let breakdown = Breakdown {
-        hertz: br[0],
-        bending_1: br[1],
-        shear_1: br[2],
-        axial_1: br[3],
-        foundation_1: br[4],
-        bending_2: br[5],
-        shear_2: br[6],
-        axial_2: br[7],
-        foundation_2: br[8],
-        member_1: br[1] + br[2] + br[3] + br[4],
-        member_2: br[5] + br[6] + br[7] + br[8],
-    };
-    // ISO 6336 Method B.
-    let g = &d.geometry;
-    let beta2 = pair.driven.helix_angle_deg.to_radians().abs();
-    let an = pair.driven.pressure_angle_deg.to_radians();
-    let width = if crossed {
-        pair.driven.face_width_mm
-    } else {
-        g.contact_width_mm
-    };
-    let iso = iso6336::method_b(&Iso6336Input {
-        zn: [g.driver.virtual_teeth, g.driven.virtual_teeth],
-        x: [pair.driver.profile_shift, pair.driven.profile_shift],
-        beta: beta2,
-        h_fp: pair.tooth_form.dedendum_coefficient,
-        alpha_pn_deg: pair.driven.pressure_angle_deg,
-        load_per_width: settings.load_n * an.cos() * beta2.cos() / width,
-        eps_alpha: g.contact_ratio,
-        e: ctx.e,
-        face_width_mm: width,
-        c_r: 1.0,
-        applicable: !crossed,
-    });
+    let breakdown = breakdown_of(&curve);
+    let iso = iso_check(pair, &d, settings, ctx.e, crossed);
     if crossed {
         push_unique(
             &mut warnings,
@@ -656,7 +719,8 @@ pub(crate) fn compute(
     }
     let kmin = curve.iter().map(|p| p.k).fold(f64::INFINITY, f64::min);
     let kmax = curve.iter().map(|p| p.k).fold(0.0, f64::max);
-    let mean_pairs = curve.iter().map(|p| p.pairs.len() as f64).sum::<f64>() / mpos as f64;
+    let mean_pairs = curve.iter().map(|p| p.pairs.len() as f64).sum::<f64>() / mpos;
+    let g = &d.geometry;
     Ok(MeshStiffness {
         km,
         k1: harmonics[0].amplitude,
@@ -1212,6 +1276,32 @@ mod tests {
         assert!(res < 0.1 * var, "{res} {var}");
         // A square wave of duty (ε−1): single/double means bound k_m.
         assert!(r.single_tooth < r.km && r.km < r.double_tooth);
+    }
+
+    #[test]
+    fn fillet_tooth_model_runs_on_every_pair_kind() {
+        let fillet = MeshSettings {
+            tooth_model: ToothModel::Fillet,
+            ..Default::default()
+        };
+        for p in [spur_pair(), helical_pair(), source_pair()] {
+            let block = mesh_stiffness(&p, &MeshSettings::default()).unwrap();
+            let real = mesh_stiffness(&p, &fillet).unwrap();
+            println!(
+                "{:?}: km block {:.4e} fillet {:.4e}",
+                p.kind, block.km, real.km
+            );
+            assert!(all_finite(&serde_json::to_value(&real).unwrap()));
+            // Same Hertz term, same contact pattern; the tooth differs by tens of per cent at most.
+            assert_relative_eq!(real.mean_pairs, block.mean_pairs, max_relative = 1e-12);
+            assert!((real.km / block.km - 1.0).abs() < 0.5);
+            let total = real.breakdown.hertz + real.breakdown.member_1 + real.breakdown.member_2;
+            assert_relative_eq!(total, 1.0, max_relative = 1e-12);
+        }
+        // The components struct reproduces the reported pair stiffness.
+        let r = mesh_stiffness(&spur_pair(), &fillet).unwrap();
+        let pc = &r.curve[0].pairs[0];
+        assert_relative_eq!(pc.components().series(), pc.k, max_relative = 1e-9);
     }
 
     #[test]

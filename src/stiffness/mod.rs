@@ -30,7 +30,8 @@ pub mod tooth;
 
 pub use geometry::{MemberGeometry, PairGeometry, SectionGeometry, SectionKind};
 pub use iso6336::Iso6336;
-pub use mesh::{Breakdown, CurvePoint, Harmonic, MeshStiffness, PairContact};
+pub use mesh::{Breakdown, Components, CurvePoint, Harmonic, MeshStiffness, PairContact};
+pub use tooth::{ToothKind, ToothProfile};
 
 use crate::gear::GearPair;
 use serde::{Deserialize, Serialize};

@@ -248,6 +248,24 @@ impl ToothProfile {
         self.alpha2_rad - inv((self.base_radius_mm / r).clamp(-1.0, 1.0).acos())
     }
 
+    /// d x/d t of the fillet at rolling parameter t (centre-line coordinate),
+    /// analytic: P' = ρ[(−1, 0)/L + D (u_c − t)/L³] with D = C − I, L = |D|,
+    /// then the product rule through the rotation by φ = t/r.
+    pub fn fillet_dx_dt(&self, t: f64) -> f64 {
+        let (uc, vc) = self.centre;
+        let rho = self.cutter_tip_radius_mm;
+        let r = self.pitch_radius_mm;
+        let (du, dv) = (uc - t, vc);
+        let l = (du * du + dv * dv).sqrt().max(1e-300);
+        let l3 = l * l * l;
+        let (pu, pv) = (uc + rho * du / l, vc + rho * dv / l);
+        let (dpu, dpv) = (rho * (-1.0 / l + du * du / l3), rho * dv * du / l3);
+        let (q, w) = (pu - t, r + pv);
+        let (dq, dw) = (dpu - 1.0, dpv);
+        let (s, co) = (t / r).sin_cos();
+        -dq * s - q * co / r + dw * co - w * s / r
+    }
+
     /// Fillet point at rolling parameter t, centre-line coordinates (x, h).
     pub fn fillet_point(&self, t: f64) -> (f64, f64) {
         let (uc, vc) = self.centre;
@@ -369,14 +387,11 @@ impl ToothProfile {
                     REL_TOL,
                 );
                 add(&mut out, flank);
-                let dt = 1e-6 * self.module_mm;
-                let pt = |t: f64| self.fillet_point(t);
                 let (t0, t1) = self.fillet_range();
                 let fil = integrate(
                     |t: f64| {
-                        let (x, h) = pt(t);
-                        let dx = (pt(t + dt).0 - pt(t - dt).0) / (2.0 * dt);
-                        f(x, h).map(|q| q * dx.abs())
+                        let (x, h) = self.fillet_point(t);
+                        f(x, h).map(|q| q * self.fillet_dx_dt(t).abs())
                     },
                     t0,
                     t1,
@@ -504,6 +519,18 @@ mod tests {
             let id = (r2 * psi.cos() - x1, r2 * psi.sin() - h1);
             let cross = (fd.0 * id.1 - fd.1 * id.0) / (fd.0.hypot(fd.1) * id.0.hypot(id.1));
             assert!(cross.abs() < 1e-4, "z {z} x {x}: kink {cross}");
+        }
+    }
+
+    #[test]
+    fn fillet_slope_is_the_derivative_of_the_fillet() {
+        let p = ToothProfile::gear(25.0, &cutter(0.2), "d").unwrap();
+        let (t0, t1) = p.fillet_range();
+        for i in 0..=10 {
+            let t = t0 + (t1 - t0) * i as f64 / 10.0;
+            let h = 1e-5;
+            let fd = (p.fillet_point(t + h).0 - p.fillet_point(t - h).0) / (2.0 * h);
+            assert_relative_eq!(p.fillet_dx_dt(t), fd, max_relative = 1e-6, epsilon = 1e-9);
         }
     }
 
