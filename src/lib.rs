@@ -27,6 +27,7 @@
 
 pub mod analysis;
 pub mod bifurcation;
+pub mod fe;
 pub mod gear;
 pub mod model;
 pub mod ode;

@@ -87,3 +87,34 @@ fn real_tooth_pem_against_reference_fe() {
     // the fillet is too compliant near the root, Sainsot slightly too stiff high up).
     assert!(worst < 0.065, "worst PEM/FE deviation {worst}");
 }
+
+#[test]
+fn built_in_fe_reproduces_reference_fe() {
+    use gearscope::fe::{Plane, compliance};
+    let v = reference();
+    let (p, bore) = gear(&v);
+    let e = v["material"]["youngs_modulus_mpa"].as_f64().unwrap();
+    let nu = v["material"]["poisson_ratio"].as_f64().unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    let radii: Vec<f64> = rows.iter().map(|r| r["r"].as_f64().unwrap()).collect();
+    let h = 0.1;
+    let t0 = std::time::Instant::now();
+    let fe = compliance("driven", &p, bore, e, nu, Plane::Stress, &radii, h).unwrap();
+    println!(
+        "{} dofs, {} triangles, {:?}",
+        fe.dofs,
+        fe.triangles,
+        t0.elapsed()
+    );
+    let mut worst: f64 = 0.0;
+    for (row, c) in rows.iter().zip(&fe.compliance) {
+        let want = row["fe_cl"].as_f64().unwrap();
+        println!(
+            "r {:.3}: fe {c:.5} ref {want:.5} ({:+.2} %)",
+            row["r"].as_f64().unwrap(),
+            100.0 * (c / want - 1.0)
+        );
+        worst = worst.max((c / want - 1.0).abs());
+    }
+    assert!(worst < 0.01, "worst {worst}");
+}
