@@ -118,3 +118,97 @@ fn built_in_fe_reproduces_reference_fe() {
     }
     assert!(worst < 0.01, "worst {worst}");
 }
+
+/// The grid table of `gearscope fe --grid` (tests/data/fe-grid.csv).
+fn grid_table() -> Vec<(u32, f64, f64, f64, f64)> {
+    let s = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/fe-grid.csv"
+    ))
+    .unwrap();
+    s.lines()
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            (v[0] as u32, v[1], v[2], v[3], v[4])
+        })
+        .collect()
+}
+
+#[test]
+fn grid_table_is_the_built_in_fe() {
+    use gearscope::fe::{Plane, compliance, grid};
+    let table = grid_table();
+    assert_eq!(table.len(), grid::cases().len() * 15);
+    // Re-solve two cases and compare with the cached table.
+    for c in [grid::cases()[0], grid::cases()[40]] {
+        let p = grid::tooth(&c).unwrap();
+        let radii = grid::path_radii(&p, 15);
+        let bore = p.root_radius_mm / c.bore_ratio;
+        let fe = compliance(
+            "driven",
+            &p,
+            bore,
+            grid::E_MPA,
+            grid::NU,
+            Plane::Stress,
+            &radii,
+            0.1,
+        )
+        .unwrap();
+        let rows: Vec<_> = table
+            .iter()
+            .filter(|t| t.0 == c.teeth && t.1 == c.shift && t.2 == c.bore_ratio)
+            .collect();
+        for ((r, f), row) in radii.iter().zip(&fe.compliance).zip(rows) {
+            assert!((r - row.3).abs() < 1e-8 && (f / row.4 - 1.0).abs() < 1e-6);
+        }
+    }
+}
+
+#[test]
+fn real_tooth_pem_against_the_grid_fe() {
+    use gearscope::fe::grid;
+    let table = grid_table();
+    // Issue 9 asks for 5 % everywhere; the real-tooth PEM is not there yet
+    // (docs/model-stiffness-fe.md): measured worst 33.8 % over the whole grid
+    // (thin rims r_f/r_bore = 1.5 too compliant near the root, 6 too stiff),
+    // 10.1 % at r_f/r_bore = 3. These bounds guard the current state.
+    let mut worst: f64 = 0.0;
+    let mut worst_mid: f64 = 0.0;
+    for c in grid::cases() {
+        let p = grid::tooth(&c).unwrap();
+        let rows: Vec<_> = table
+            .iter()
+            .filter(|t| t.0 == c.teeth && t.1 == c.shift && t.2 == c.bore_ratio)
+            .collect();
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for row in &rows {
+            let mc = member_compliance(
+                &p,
+                row.3,
+                grid::NU,
+                c.bore_ratio,
+                p.fillet_root_half_angle_rad,
+            );
+            let d = mc.total() * 1e3 / grid::E_MPA / row.4 - 1.0;
+            lo = lo.min(d);
+            hi = hi.max(d);
+        }
+        println!(
+            "z {:3} x {:+.1} rf/rb {:.1}: PEM/FE − 1 from {:+.1} % to {:+.1} %",
+            c.teeth,
+            c.shift,
+            c.bore_ratio,
+            100.0 * lo,
+            100.0 * hi
+        );
+        worst = worst.max(lo.abs()).max(hi.abs());
+        if c.bore_ratio == 3.0 {
+            worst_mid = worst_mid.max(lo.abs()).max(hi.abs());
+        }
+    }
+    println!("worst |PEM/FE − 1| over the grid: {:.1} %", 100.0 * worst);
+    assert!(worst < 0.35, "worst {worst}");
+    assert!(worst_mid < 0.11, "worst at r_f/r_bore = 3: {worst_mid}");
+}

@@ -6,6 +6,7 @@
 //! `--svg FILE` writes a figure.
 
 mod bifurcate;
+mod fe;
 mod figures;
 mod output;
 mod presets;
@@ -44,6 +45,8 @@ enum Command {
     Bifurcate(bifurcate::BifurcateArgs),
     /// Compute the time-varying mesh stiffness of the preset's gear pair.
     Stiffness(stiffness::StiffnessArgs),
+    /// 2-D finite-element check of one member's tooth + body compliance beside the real-tooth PEM.
+    Fe(fe::FeArgs),
     /// Reproduce the source's four parameter studies: figures and a claims report.
     Reproduce(reproduce::ReproduceArgs),
     /// List the built-in presets, or print one.
@@ -235,6 +238,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Bifurcate(a)) => bifurcate::run(&a),
         Some(Command::Stiffness(a)) => stiffness::run(&a),
+        Some(Command::Fe(a)) => fe::run(&a),
         Some(Command::Presets { action }) => presets::run(action),
         Some(Command::Reproduce(a)) => reproduce::run(&a),
     }

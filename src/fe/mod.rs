@@ -13,6 +13,7 @@
 //! which the Hertz term covers) — the `fe_cl` measure of the project's
 //! reference FE.
 
+pub mod grid;
 pub mod mesh;
 
 use crate::stiffness::tooth::ToothProfile;
