@@ -126,7 +126,9 @@ pub fn gear_mesh(p: &ToothProfile, bore: f64, h: f64) -> Result<Mesh, String> {
     }
     let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::bulk_load_cdt(verts, edges)
         .map_err(|e| format!("triangulation failed: {e:?}"))?;
-    let area_max = (m * m).max(h * h);
+    // Body elements: area ≤ m² at the default spacing h = 0.05 m, scaled with
+    // h² so that h → h/2 refines the whole mesh.
+    let area_max = m * m * (h / (0.05 * m)).powi(2);
     let res = cdt.refine(
         RefinementParameters::<f64>::new()
             .exclude_outer_faces(true)
