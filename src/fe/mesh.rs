@@ -89,6 +89,57 @@ fn outline(p: &ToothProfile) -> Vec<[f64; 2]> {
     pts
 }
 
+/// P2 nodes and triangles of the refined triangulation (excluded faces
+/// dropped), and the clamped nodes: those of the constraint edges inside
+/// radius `r_clamp` (the bore).
+#[allow(clippy::type_complexity)]
+fn p2_mesh(
+    cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>,
+    excluded_faces: &[spade::handles::FixedFaceHandle<spade::handles::InnerTag>],
+    r_clamp: f64,
+) -> (Vec<[f64; 2]>, Vec<[usize; 6]>, Vec<usize>) {
+    let excluded: std::collections::HashSet<_> = excluded_faces.iter().copied().collect();
+    let mut nodes: Vec<[f64; 2]> = cdt
+        .vertices()
+        .map(|v| [v.position().x, v.position().y])
+        .collect();
+    let mut mid: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut triangles = Vec::new();
+    for f in cdt.inner_faces() {
+        if excluded.contains(&f.fix()) {
+            continue;
+        }
+        let v = f.vertices().map(|v| v.fix().index());
+        let mut mk = |a: usize, b: usize| {
+            let key = (a.min(b), a.max(b));
+            *mid.entry(key).or_insert_with(|| {
+                let (pa, pb) = (nodes[a], nodes[b]);
+                nodes.push([0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])]);
+                nodes.len() - 1
+            })
+        };
+        let (m01, m12, m20) = (mk(v[0], v[1]), mk(v[1], v[2]), mk(v[2], v[0]));
+        triangles.push([v[0], v[1], v[2], m01, m12, m20]);
+    }
+    let mut clamped = Vec::new();
+    for e in cdt.undirected_edges() {
+        if !cdt.is_constraint_edge(e.fix()) {
+            continue;
+        }
+        let [a, b] = e.vertices().map(|v| v.fix().index());
+        let r = |i: usize| nodes[i][0].hypot(nodes[i][1]);
+        if r(a) < r_clamp && r(b) < r_clamp {
+            clamped.extend([a, b]);
+            if let Some(&k) = mid.get(&(a.min(b), a.max(b))) {
+                clamped.push(k);
+            }
+        }
+    }
+    clamped.sort_unstable();
+    clamped.dedup();
+    (nodes, triangles, clamped)
+}
+
 /// Build the mesh; `h` is the boundary spacing on the loaded tooth, mm.
 pub fn gear_mesh(p: &ToothProfile, bore: f64, h: f64) -> Result<Mesh, String> {
     let z = p.teeth.round() as usize;
@@ -139,46 +190,8 @@ pub fn gear_mesh(p: &ToothProfile, bore: f64, h: f64) -> Result<Mesh, String> {
     if !res.refinement_complete {
         return Err("mesh refinement did not complete".into());
     }
-    let excluded: std::collections::HashSet<_> = res.excluded_faces.iter().copied().collect();
-    let mut nodes: Vec<[f64; 2]> = cdt
-        .vertices()
-        .map(|v| [v.position().x, v.position().y])
-        .collect();
-    let mut mid: HashMap<(usize, usize), usize> = HashMap::new();
-    let mut triangles = Vec::new();
-    for f in cdt.inner_faces() {
-        if excluded.contains(&f.fix()) {
-            continue;
-        }
-        let v = f.vertices().map(|v| v.fix().index());
-        let mut mk = |a: usize, b: usize| {
-            let key = (a.min(b), a.max(b));
-            *mid.entry(key).or_insert_with(|| {
-                let (pa, pb) = (nodes[a], nodes[b]);
-                nodes.push([0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])]);
-                nodes.len() - 1
-            })
-        };
-        let (m01, m12, m20) = (mk(v[0], v[1]), mk(v[1], v[2]), mk(v[2], v[0]));
-        triangles.push([v[0], v[1], v[2], m01, m12, m20]);
-    }
-    let r_mid = 0.5 * (bore + p.root_radius_mm);
-    let mut clamped = Vec::new();
-    for e in cdt.undirected_edges() {
-        if !cdt.is_constraint_edge(e.fix()) {
-            continue;
-        }
-        let [a, b] = e.vertices().map(|v| v.fix().index());
-        let r = |i: usize| nodes[i][0].hypot(nodes[i][1]);
-        if r(a) < r_mid && r(b) < r_mid {
-            clamped.extend([a, b]);
-            if let Some(&k) = mid.get(&(a.min(b), a.max(b))) {
-                clamped.push(k);
-            }
-        }
-    }
-    clamped.sort_unstable();
-    clamped.dedup();
+    let (nodes, triangles, clamped) =
+        p2_mesh(&cdt, &res.excluded_faces, 0.5 * (bore + p.root_radius_mm));
     Ok(Mesh {
         nodes,
         triangles,

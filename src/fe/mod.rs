@@ -150,6 +150,33 @@ fn barycentric(x: &[[f64; 2]; 3], p: [f64; 2]) -> [f64; 3] {
     [1.0 - l1 - l2, l1, l2]
 }
 
+/// Lower-triangle triplets of the global stiffness (clamped dofs removed;
+/// `map` = node → free-node index or `usize::MAX`).
+fn assemble(m: &mesh::Mesh, map: &[usize], d: &[[f64; 3]; 3]) -> Vec<Triplet<usize, usize, f64>> {
+    let mut trip = Vec::with_capacity(m.triangles.len() * 78);
+    for t in &m.triangles {
+        let x = [m.nodes[t[0]], m.nodes[t[1]], m.nodes[t[2]]];
+        let ke = element(&x, d);
+        for a in 0..12 {
+            let ga = map[t[a / 2]];
+            if ga == usize::MAX {
+                continue;
+            }
+            for b in 0..12 {
+                let gb = map[t[b / 2]];
+                if gb == usize::MAX {
+                    continue;
+                }
+                let (r, c) = (2 * ga + a % 2, 2 * gb + b % 2);
+                if r >= c {
+                    trip.push(Triplet::new(r, c, ke[a][b]));
+                }
+            }
+        }
+    }
+    trip
+}
+
 /// FE compliance (µm·mm/N) at each contact radius of `radii`.
 pub struct FeResult {
     /// Compliance per radius, µm·mm/N.
@@ -203,40 +230,74 @@ pub fn compliance(
             n += 1;
         }
     }
-    let d = elasticity(e, nu, plane);
-    let mut trip = Vec::with_capacity(m.triangles.len() * 78);
-    for t in &m.triangles {
-        let x = [m.nodes[t[0]], m.nodes[t[1]], m.nodes[t[2]]];
-        let ke = element(&x, &d);
-        for a in 0..12 {
-            let ga = map[t[a / 2]];
-            if ga == usize::MAX {
-                continue;
-            }
-            for b in 0..12 {
-                let gb = map[t[b / 2]];
-                if gb == usize::MAX {
-                    continue;
-                }
-                let (r, c) = (2 * ga + a % 2, 2 * gb + b % 2);
-                if r >= c {
-                    trip.push(Triplet::new(r, c, ke[a][b]));
-                }
-            }
-        }
-    }
+    let trip = assemble(&m, &map, &elasticity(e, nu, plane));
     let k = SparseColMat::<usize, f64>::try_new_from_triplets(2 * n, 2 * n, &trip)
         .map_err(|e| num(format!("sparse assembly: {e:?}")))?;
     let llt = k
         .sp_cholesky(Side::Lower)
         .map_err(|e| num(format!("Cholesky factorisation: {e:?}")))?;
-    let mut rhs = faer::Mat::<f64>::zeros(2 * n, radii.len());
+    let (mut rhs, measure) = loads(member, p, &m, &map, 2 * n, radii, h)?;
+    llt.solve_in_place(rhs.as_mut());
+    let out = measure
+        .iter()
+        .enumerate()
+        .map(|(col, (pt, dir))| {
+            displacement(&m, &map, &rhs, col, *pt)
+                .map(|u| 1e3 * (u[0] * dir[0] + u[1] * dir[1]))
+                .ok_or_else(|| num("measure point outside the mesh".into()))
+        })
+        .collect::<Result<Vec<f64>, FeError>>()?;
+    Ok(FeResult {
+        compliance: out,
+        dofs: 2 * n,
+        triangles: m.triangles.len(),
+    })
+}
+
+/// Displacement (u_x, u_y) of solution column `col` at point `pt` (P2 interpolation).
+fn displacement(
+    m: &mesh::Mesh,
+    map: &[usize],
+    u: &faer::Mat<f64>,
+    col: usize,
+    pt: [f64; 2],
+) -> Option<[f64; 2]> {
+    let corners = |t: &[usize; 6]| [m.nodes[t[0]], m.nodes[t[1]], m.nodes[t[2]]];
+    let t = m
+        .triangles
+        .iter()
+        .find(|t| barycentric(&corners(t), pt).iter().all(|&v| v >= -1e-12))?;
+    let (nsh, _) = p2(barycentric(&corners(t), pt));
+    let mut out = [0.0; 2];
+    for (a, &na) in nsh.iter().enumerate() {
+        let g = map[t[a]];
+        if g != usize::MAX {
+            out[0] += na * u[(2 * g, col)];
+            out[1] += na * u[(2 * g + 1, col)];
+        }
+    }
+    Some(out)
+}
+
+/// Load vectors (one column per radius) and the measure point and direction
+/// of each.
+#[allow(clippy::type_complexity)]
+fn loads(
+    member: &str,
+    p: &ToothProfile,
+    m: &mesh::Mesh,
+    map: &[usize],
+    ndof: usize,
+    radii: &[f64],
+    h: f64,
+) -> Result<(faer::Mat<f64>, Vec<([f64; 2], [f64; 2])>), FeError> {
+    let mut rhs = faer::Mat::<f64>::zeros(ndof, radii.len());
     let mut measure = Vec::new();
     for (col, &r) in radii.iter().enumerate() {
         let (xc, hc, a1) = p.contact(r);
         let dir = [-a1.cos(), -a1.sin()];
         let c = [hc, xc];
-        // Flank nodes near the contact: on the boundary of tooth 0's right flank.
+        // Flank nodes near the contact, elliptic weights.
         let half = (0.05 * p.module_mm).max(1.6 * h);
         let mut w = Vec::new();
         for (i, q) in m.nodes.iter().enumerate() {
@@ -260,34 +321,7 @@ pub fn compliance(
         }
         measure.push(([0.0, xc], dir));
     }
-    llt.solve_in_place(rhs.as_mut());
-    let mut out = Vec::new();
-    for (col, (pt, dir)) in measure.iter().enumerate() {
-        let t = m
-            .triangles
-            .iter()
-            .find(|t| {
-                let l = barycentric(&[m.nodes[t[0]], m.nodes[t[1]], m.nodes[t[2]]], *pt);
-                l.iter().all(|&v| v >= -1e-12)
-            })
-            .ok_or_else(|| num("measure point outside the mesh".into()))?;
-        let l = barycentric(&[m.nodes[t[0]], m.nodes[t[1]], m.nodes[t[2]]], *pt);
-        let (nsh, _) = p2(l);
-        let (mut ux, mut uy) = (0.0, 0.0);
-        for (a, &na) in nsh.iter().enumerate() {
-            let g = map[t[a]];
-            if g != usize::MAX {
-                ux += na * rhs[(2 * g, col)];
-                uy += na * rhs[(2 * g + 1, col)];
-            }
-        }
-        out.push(1e3 * (ux * dir[0] + uy * dir[1]));
-    }
-    Ok(FeResult {
-        compliance: out,
-        dofs: 2 * n,
-        triangles: m.triangles.len(),
-    })
+    Ok((rhs, measure))
 }
 
 /// Whether q lies on tooth 0's right involute flank (within round-off of the mesh).
