@@ -10,7 +10,7 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, budget, diagnose, gear, model, numfmt, ode, orbit, physical, preset,
+    analysis, bifurcation, budget, diagnose, fe, gear, model, numfmt, ode, orbit, physical, preset,
     preset_access, regime_map, simulate, solver, stiffness,
 };
 

@@ -30,6 +30,7 @@ pub mod analysis;
 pub mod bifurcation;
 pub mod budget;
 pub mod diagnose;
+pub mod fe;
 pub mod gear;
 pub mod model;
 pub mod numfmt;

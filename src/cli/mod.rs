@@ -8,6 +8,7 @@
 mod bifurcate;
 mod continuation;
 mod continuation_figure;
+mod fe;
 mod figures;
 mod map;
 mod map_output;
@@ -20,6 +21,7 @@ mod progress;
 mod reproduce;
 mod simulate;
 mod stiffness;
+mod tooth_figure;
 
 use std::fmt;
 use std::path::PathBuf;
@@ -60,6 +62,8 @@ enum Command {
     Merge(merge::MergeArgs),
     /// Compute the time-varying mesh stiffness of the preset's gear pair.
     Stiffness(stiffness::StiffnessArgs),
+    /// 2-D finite-element check of one member's tooth + body compliance beside the real-tooth PEM.
+    Fe(fe::FeArgs),
     /// Reproduce the source's four parameter studies: figures and a claims report.
     Reproduce(reproduce::ReproduceArgs),
     /// List the built-in presets, or print one.
@@ -296,6 +300,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Stiffness(a)) => stiffness::run(&a),
         Some(Command::Map(a)) => map::run(&a),
         Some(Command::Merge(a)) => merge::run(&a),
+        Some(Command::Fe(a)) => fe::run(&a),
         Some(Command::Presets { action }) => presets::run(action),
         Some(Command::Reproduce(a)) => reproduce::run(&a),
     }
