@@ -474,7 +474,7 @@ fn the_map_does_not_depend_on_the_number_of_threads() {
 
 #[test]
 fn both_directions_find_the_jump_hysteresis() {
-    // MODEL.md §4's jump case (its [dimensionless] table fixes c, k1, φ, fn;
+    // docs/model.md §13's jump case (its [dimensionless] table fixes c, k1, φ, fn;
     // ω and fe are set directly): near the primary resonance the upward
     // sweep stays on the contact branch, the downward one on the separating
     // (impacting) branch, so the two directions disagree on some cells.

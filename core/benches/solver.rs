@@ -3,7 +3,7 @@
 //! and the mesh stiffness of the default pair (the goal that was once a
 //! timed unit test: milliseconds in a release build).
 //!
-//! Solver case (MODEL.md §3 units): ζ = 0.05, c = 1.2247, k1 = 0.2, φ = 0,
+//! Solver case (docs/model.md §6 units): ζ = 0.05, c = 1.2247, k1 = 0.2, φ = 0,
 //! f_n = 0.1, f_e = 0.5, ω = 1.2, β_b = 1, from x = β_b + f_n/c, v = 0, rtol
 //! 1e-8, atol 1e-10. It impacts on both flanks (min x ≈ −1.8 < −β_b; ~1900
 //! contact changes in 1000 periods). `benches/reference/dopri5.c` runs the same

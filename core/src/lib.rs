@@ -13,7 +13,7 @@
 //! use gearscope_core::preset::Preset;
 //! use gearscope_core::simulate::{Control, SimulationSettings, simulate};
 //!
-//! // The linear limit of MODEL.md §4: no impact, a period-1 response whose
+//! // The linear limit of docs/model.md §13: no impact, a period-1 response whose
 //! // Lyapunov exponents are both −ζc.
 //! let preset = Preset::builtin("linear-textbook")?;
 //! let model = Model::from_preset(&preset)?;

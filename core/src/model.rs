@@ -1,4 +1,4 @@
-//! The dimensionless gear-pair equation of MODEL.md §3 and its parameters.
+//! The dimensionless gear-pair equation of docs/model.md §6 and its parameters.
 //!
 //! ```text
 //! x″ + 2ζ c x′ + c [1 + k1 cos(ωτ + φ)] f(x) = f_n + f_e ω² cos(ωτ)
@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use crate::numfmt::msg_num;
 use crate::preset::Range;
 
-/// Parameters of the dimensionless equation (MODEL.md §3).
+/// Parameters of the dimensionless equation (docs/model.md §6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DimensionlessParams {

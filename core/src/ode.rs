@@ -1,4 +1,4 @@
-//! The gear-pair equation of MODEL.md §3 and its variational (tangent) system as [`OdeSystem`]s.
+//! The gear-pair equation of docs/model.md §6 and its variational (tangent) system as [`OdeSystem`]s.
 //!
 //! State `y = [x, v]` with `x′ = v`,
 //! `v′ = f_n + f_e ω² cos(ωτ) − 2ζ c v − c [1 + k1 cos(ωτ + φ)] f(x)`,

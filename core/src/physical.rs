@@ -1,5 +1,5 @@
 //! From a preset's physical data to the dimensionless parameters of the
-//! equation (MODEL.md §3, Kahraman & Singh scaling); the mesh stiffness is
+//! equation (docs/model.md §5, Kahraman & Singh scaling); the mesh stiffness is
 //! computed per geometry, or taken from a caller's [`StiffnessCache`].
 //!
 //! Conventions (SI inside, preset units at the edges):

@@ -921,7 +921,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "helical-steel-19-41",
         include_str!("../presets/helical-steel-19-41.toml"),
     ),
-    // The source's parameter studies and named points (MODEL.md §5, `gearscope reproduce`).
+    // The source's parameter studies and named points (docs/model.md §14, `gearscope reproduce`).
     (
         "study-clearance",
         include_str!("../presets/study-clearance.toml"),

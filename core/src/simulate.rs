@@ -236,7 +236,7 @@ impl<'a> Plan<'a> {
     fn new(params: &DimensionlessParams, settings: &'a SimulationSettings) -> Self {
         let p = *params;
         let period = p.period();
-        // At least five decay times 1/(ζc) of transient (MODEL.md §3), capped.
+        // At least five decay times 1/(ζc) of transient (docs/model.md §8.1), capped.
         let decay_periods = if p.zeta > 0.0 {
             (5.0 / (p.zeta * p.c * period))
                 .ceil()

@@ -1,7 +1,7 @@
 //! Dormand–Prince 5(4) ODE solver with dense output, stop times and event location.
 //!
-//! This is the integrator behind every trajectory gearscope computes (MODEL.md §3,
-//! "Numerics"). It is our own because no Rust ODE crate locates events.
+//! This is the integrator behind every trajectory gearscope computes (docs/model.md §7).
+//! It is our own because no Rust ODE crate locates events.
 //!
 //! # Conventions
 //!

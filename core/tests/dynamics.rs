@@ -1,4 +1,4 @@
-//! Physics tests of the simulation pipeline (MODEL.md §4): the linear limit
+//! Physics tests of the simulation pipeline (docs/model.md §13): the linear limit
 //! against its closed form, Lyapunov exponents and the trace identity, a
 //! period-doubled response, a chaotic one, and jump hysteresis in a sweep.
 
@@ -45,7 +45,7 @@ fn first_harmonic(tau: &[f64], x: &[f64], omega: f64) -> (f64, f64) {
 
 #[test]
 fn linear_limit_matches_the_closed_form() {
-    // MODEL.md §4: c = 2, ζ = 0.05, f_n = 0.2, f_e = 0.01, ω = 1 → A ≈ 0.0098, no impact.
+    // docs/model.md §13: c = 2, ζ = 0.05, f_n = 0.2, f_e = 0.01, ω = 1 → A ≈ 0.0098, no impact.
     let p = params(0.05, 2.0, 0.0, 0.2, 0.01, 1.0, 1.0);
     let settings = SimulationSettings {
         rtol: 1e-11,
@@ -130,7 +130,7 @@ fn parametric_resonance_is_labelled_period_two() {
 
 #[test]
 fn jump_hysteresis_gives_different_up_and_down_branches() {
-    // MODEL.md §4: c = 1, ζ = 0.05, f_n = 0.1, f_e = 0.05, k1 = 0; ω 0.5 → 1.5 and back.
+    // docs/model.md §13: c = 1, ζ = 0.05, f_n = 0.1, f_e = 0.05, k1 = 0; ω 0.5 → 1.5 and back.
     let mut preset = Preset::builtin("jump-hysteresis").unwrap();
     preset.set("solver.transient_periods", "200").unwrap();
     preset.set("solver.recorded_periods", "32").unwrap();

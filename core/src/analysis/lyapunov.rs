@@ -257,7 +257,7 @@ mod tests {
 
     #[test]
     fn gear_linear_limit_and_trace_identity() {
-        // MODEL.md §4: c = 2, ζ = 0.05 → λ1 = λ2 = −ζc = −0.1, λ1 + λ2 = −2ζc.
+        // docs/model.md §13: c = 2, ζ = 0.05 → λ1 = λ2 = −ζc = −0.1, λ1 + λ2 = −2ζc.
         let (c, zeta) = (2.0f64, 0.05f64);
         let a = Matrix2::new(0.0, 1.0, -c, -2.0 * zeta * c);
         let dt = std::f64::consts::TAU / 1.0; // one mesh period at ω = 1

@@ -1,6 +1,6 @@
 //! Analysis of simulated time series: spectra, period detection, Lyapunov
 //! exponents, the 0–1 test for chaos, and regime classification
-//! (MODEL.md §3, "Analysis").
+//! (docs/model.md §8).
 //!
 //! Everything here is a pure function of its inputs (or, for
 //! [`LyapunovAccumulator`], of the sequence of pushes): no solver, no I/O, no
@@ -15,7 +15,7 @@
 //! | [`zero_one`] | stroboscopic series `x_k` | Gottwald–Melbourne `K ∈ [−1, 1]` |
 //! | [`regime`] | the above as [`RegimeEvidence`] | [`Regime`] (label + evidence + reason), [`ImpactClass`] |
 //!
-//! Units: dimensionless, as in MODEL.md §3 (displacement in `b_c`, time τ =
+//! Units: dimensionless, as in docs/model.md §1 (displacement in `b_c`, time τ =
 //! ω_n t). Rates (Lyapunov exponents, the threshold δ) are per unit τ.
 
 pub mod lyapunov;

@@ -24,7 +24,7 @@
 //! spread); `spread` dominates for a large orbit around the origin (small
 //! magnitude of some points, large excursion).
 //! [`SCALE_FLOOR`] `= 1e-12` (absolute) is only reached when every point is
-//! within `1e-12` of the origin. With `rel_tol ≈ 10³·rtol` (MODEL.md §3) the
+//! within `1e-12` of the origin. With `rel_tol ≈ 10³·rtol` (docs/model.md §8.6) the
 //! test accepts orbits converged to solver accuracy.
 //!
 //! `None` if no such `p` exists, if `max_period == 0`, if fewer than

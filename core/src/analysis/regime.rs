@@ -1,6 +1,6 @@
 //! Regime labels (periodic / quasi-periodic / chaotic / unresolved) and
 //! impact classes, each decided from explicit evidence that travels with the
-//! label (MODEL.md §3, "Regime").
+//! label (docs/model.md §8.8).
 //!
 //! # Conventions
 //!
@@ -99,7 +99,7 @@ impl fmt::Display for ImpactClass {
 }
 
 /// Impact class from the extreme displacements of the settled motion and the
-/// dimensionless half-clearance `β_b` (MODEL.md §3: contact when `|x| > β_b`).
+/// dimensionless half-clearance `β_b` (docs/model.md §6: contact when `|x| > β_b`).
 ///
 /// * [`ImpactClass::None`]: `min_x > β_b` — drive flank always loaded. By
 ///   symmetry also `max_x < −β_b` (back flank always loaded).
@@ -110,7 +110,7 @@ impl fmt::Display for ImpactClass {
 ///   but touches at most one flank. This includes the motion that stays
 ///   inside the dead zone (no contact at all).
 ///
-/// This is MODEL.md's "single-sided: separation, never `x < −β_b`" for the
+/// This is docs/model.md §8.7: "single-sided: separation, never `x < −β_b`" for the
 /// usual case of a drive-side load (`max_x > β_b`), made symmetric.
 ///
 /// Degenerate `β_b = 0`: there is no gap, so nothing physically *impacts*;

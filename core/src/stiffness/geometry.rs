@@ -18,7 +18,7 @@
 //! Contact kinematics: parallel pairs — working transverse pressure angle from
 //! inv α_wt = inv α_t + 2 tan α_n (x1+x2)/(z1+z2) (Newton), a_w = a cos α_t/cos α_wt,
 //! path g = √(r_a1²−r_b1²) + √(r_a2²−r_b2²) − a_w sin α_wt, ε_α = g/p_bt.
-//! Crossed pair (Σ = β1 + β2 = 90°, MODEL.md): the worm acts as a rack in the
+//! Crossed pair (Σ = β1 + β2 = 90°, docs/model.md §2): the worm acts as a rack in the
 //! gear's normal section: g = [√(r_va2²−r_vb2²) − r_vb2 tan α_n] + (h_a*+x1) m_n / sin α_n,
 //! ε = g/p_bn with p_bn = π m_n cos α_n. The exact crossed-helical value (line of
 //! action = intersection of the two base planes) is reported alongside.

@@ -1,7 +1,7 @@
 //! Time-varying mesh stiffness by the improved potential-energy method, with an
 //! ISO 6336-1 Method B cross-check.
 //!
-//! Units and conventions (see MODEL.md §2):
+//! Units and conventions (see docs/model.md §3):
 //! - Inputs follow [`crate::gear`]: mm, degrees, MPa. Stiffnesses are in **N/m**
 //!   (SI), ISO values in N/(mm·µm), radii in mm, angles in rad unless a field
 //!   name says `_deg`.
