@@ -10,8 +10,8 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, budget, diagnose, fe, gear, model, numfmt, ode, orbit, physical, preset,
-    preset_access, regime_map, simulate, solver, stiffness,
+    analysis, bifurcation, budget, diagnose, dimensionless, equation, fe, gear, numfmt, orbit,
+    physical, preset, preset_access, regime_map, simulate, solver, stiffness,
 };
 
 pub mod atomic_write;

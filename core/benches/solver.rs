@@ -16,12 +16,12 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gearscope_core::bifurcation::{Direction, SweepSpec, sweep};
-use gearscope_core::model::DimensionlessParams;
-use gearscope_core::ode::GearOde;
+use gearscope_core::dimensionless::DimensionlessParams;
+use gearscope_core::equation::GearOde;
 use gearscope_core::physical::Model;
 use gearscope_core::preset::Preset;
-use gearscope_core::simulate::{Control as SimControl, SimulationSettings, simulate};
-use gearscope_core::solver::{Control, Dopri5, SolverOptions, SolverStats};
+use gearscope_core::simulate::{Control, SimulationSettings, simulate};
+use gearscope_core::solver::{Dopri5, SolverOptions, SolverStats, StepControl};
 use std::hint::black_box;
 
 fn case() -> DimensionlessParams {
@@ -43,7 +43,7 @@ fn solve_1000(p: DimensionlessParams, opts: SolverOptions) -> SolverStats {
         1000.0 * p.period(),
         None,
         |_, _| {},
-        &mut Control::default(),
+        &mut StepControl::default(),
     )
     .unwrap();
     black_box(*s.y());
@@ -81,7 +81,7 @@ fn bench_simulation(c: &mut Criterion) {
     let preset = Preset::default();
     let model = Model::from_preset(&preset).unwrap();
     let settings = SimulationSettings::from_preset(&preset);
-    let run = || simulate(&model.params, &settings, &SimControl::default()).unwrap();
+    let run = || simulate(&model.params, &settings, &Control::default()).unwrap();
     let s = run().stats;
     report("simulation/default_preset", s.steps, s.rhs_evaluations);
     let mut g = c.benchmark_group("simulation");
@@ -109,23 +109,21 @@ fn bench_sweep(c: &mut Criterion) {
         .build()
         .unwrap();
     let all = rayon::ThreadPoolBuilder::new().build().unwrap();
-    let sw = all.install(|| sweep(&preset, &spec(true), &SimControl::default()).unwrap());
+    let sw = all.install(|| sweep(&preset, &spec(true), &Control::default()).unwrap());
     report("sweep/200_points", sw.steps, sw.rhs_evaluations);
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10);
     g.throughput(Throughput::Elements(sw.steps));
     g.bench_function("200_points_1_thread", |b| {
         b.iter(|| {
-            one.install(|| black_box(sweep(&preset, &spec(true), &SimControl::default()).unwrap()))
+            one.install(|| black_box(sweep(&preset, &spec(true), &Control::default()).unwrap()))
         })
     });
     g.bench_function(
         format!("200_points_{}_threads", all.current_num_threads()),
         |b| {
             b.iter(|| {
-                all.install(|| {
-                    black_box(sweep(&preset, &spec(true), &SimControl::default()).unwrap())
-                })
+                all.install(|| black_box(sweep(&preset, &spec(true), &Control::default()).unwrap()))
             })
         },
     );

@@ -1,7 +1,7 @@
 //! Work budget of a simulation: an estimate of the solver steps it will take,
 //! made before it starts, and the refusal of runs beyond a budget.
 //!
-//! Conventions (dimensionless time τ, see [`crate::model`]):
+//! Conventions (dimensionless time τ, see [`crate::dimensionless`]):
 //! - The run integrates `transient + recorded` mesh periods of `2π/ω` each;
 //!   the transient is at least five decay times `1/(ζc)` (as
 //!   [`crate::simulate::simulate`] does), capped at
@@ -16,7 +16,7 @@
 //!   on the built-in presets; [`STEPS_PER_SECOND`] turns it into a duration
 //!   for messages.
 
-use crate::model::DimensionlessParams;
+use crate::dimensionless::DimensionlessParams;
 use crate::simulate::{MAX_TRANSIENT, SimulationSettings};
 
 /// The default work budget, estimated solver steps (≈ 50 s of work at

@@ -8,10 +8,7 @@
 //! The path from a preset to a labelled response:
 //!
 //! ```
-//! use gearscope_core::analysis::RegimeKind;
-//! use gearscope_core::physical::Model;
-//! use gearscope_core::preset::Preset;
-//! use gearscope_core::simulate::{Control, SimulationSettings, simulate};
+//! use gearscope_core::{Control, Model, Preset, RegimeKind, SimulationSettings, simulate};
 //!
 //! // The linear limit of docs/model.md §13: no impact, a period-1 response whose
 //! // Lyapunov exponents are both −ζc.
@@ -30,11 +27,11 @@ pub mod analysis;
 pub mod bifurcation;
 pub mod budget;
 pub mod diagnose;
+pub mod dimensionless;
+pub mod equation;
 pub mod fe;
 pub mod gear;
-pub mod model;
 pub mod numfmt;
-pub mod ode;
 pub mod orbit;
 pub mod physical;
 pub mod preset;
@@ -43,3 +40,16 @@ pub mod regime_map;
 pub mod simulate;
 pub mod solver;
 pub mod stiffness;
+
+// The items most callers need, at the crate root. The modules stay public for
+// the rest (the application uses them by path).
+pub use analysis::{ImpactClass, Regime, RegimeKind};
+pub use bifurcation::{Direction, Sweep, SweepError, SweepPoint, SweepSpec, sweep};
+pub use dimensionless::DimensionlessParams;
+pub use fe::{FeResult, compliance as fe_compliance};
+pub use orbit::{Continuation, ContinuationSettings, PeriodicOrbit, continuation, find_orbit};
+pub use physical::{Model, ModelError, StiffnessCache};
+pub use preset::{Preset, PresetError};
+pub use regime_map::{MapControl, MapError, MapSpec, compute_rows};
+pub use simulate::{Control, Simulation, SimulationError, SimulationSettings, simulate};
+pub use stiffness::{MeshSettings, MeshStiffness, mesh_stiffness};

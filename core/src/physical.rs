@@ -23,8 +23,8 @@ use std::sync::{Arc, Mutex};
 
 use serde::Serialize;
 
+use crate::dimensionless::{DimensionlessParams, ParamError};
 use crate::gear::GearPair;
-use crate::model::{DimensionlessParams, ParamError};
 use crate::numfmt::msg_num;
 use crate::preset::Preset;
 use crate::stiffness::quadrature::{Guard, QuadratureError, guarded};

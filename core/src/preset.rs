@@ -19,8 +19,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::dimensionless::DimensionlessParams;
 use crate::gear::{GearPair, Material, Member, MemberSpec, PairKind, ToothForm};
-use crate::model::DimensionlessParams;
 use crate::numfmt::{clean, echo, escape, msg_num};
 use crate::preset_access::{self as access, Literal};
 use crate::simulate::SimulationSettings;
@@ -251,7 +251,7 @@ impl DimensionlessOverride {
         })
     }
 
-    /// The overrides as `(name, value)` pairs in [`crate::model::DimensionlessParams::FIELDS`] order.
+    /// The overrides as `(name, value)` pairs in [`crate::dimensionless::DimensionlessParams::FIELDS`] order.
     pub fn as_array(&self) -> [(&'static str, Option<f64>); 8] {
         [
             ("zeta", self.zeta),

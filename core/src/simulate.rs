@@ -34,13 +34,11 @@ use crate::analysis::{
     ImpactClass, LyapunovAccumulator, Regime, RegimeEvidence, Spectrum, amplitude_spectrum,
     classify, converging_period, detect_period, impact_class, lyapunov_threshold, zero_one_k_tol,
 };
-use crate::model::{DimensionlessParams, ParamError};
-use crate::ode::{GearOde, GearTangentOde};
+use crate::dimensionless::{DimensionlessParams, ParamError};
+use crate::equation::{GearOde, GearTangentOde};
 use crate::orbit::shooting::{PeriodicOrbit, ShootingOptions, find_orbit};
 use crate::preset::Preset;
-use crate::solver::{
-    Control as SolverControl, Dopri5, SampleGrid, SolverError, SolverOptions, SolverStats,
-};
+use crate::solver::{Dopri5, SampleGrid, SolverError, SolverOptions, SolverStats, StepControl};
 
 /// What to integrate and record.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -297,7 +295,7 @@ fn run_transient(
         .initial
         .unwrap_or([p.backlash + p.fn_ / p.c, 0.0]);
     let mut solver = Dopri5::new(GearOde { p }, 0.0, y0, plan.options)?;
-    let mut ctl = SolverControl {
+    let mut ctl = StepControl {
         cancel: control.cancel,
         progress: None,
     };
@@ -392,7 +390,7 @@ fn record(
         orbit: None,
         transient_periods: transient_run,
     };
-    let mut ctl = SolverControl {
+    let mut ctl = StepControl {
         cancel: control.cancel,
         progress: None,
     };
@@ -431,7 +429,7 @@ fn record_period(
     rec: &mut Dopri5<GearTangentOde, 6>,
     r: &mut Recording,
     (tau0, k): (f64, usize),
-    ctl: &mut SolverControl,
+    ctl: &mut StepControl,
 ) -> Result<(), SimulationError> {
     let (p, period) = (plan.p, plan.period);
     let spp = plan.settings.samples_per_period;

@@ -13,7 +13,7 @@
 //!   where `e_i` is the difference of the embedded 4th- and 5th-order solutions,
 //!   `y0` the state at the step start and `y1` at its end. Every component of the
 //!   state enters the norm (for the tangent system this includes the fundamental
-//!   matrix, see [`crate::ode`]). `rtol`/`atol` bound the *local* error per step;
+//!   matrix, see [`crate::equation`]). `rtol`/`atol` bound the *local* error per step;
 //!   the global error is typically a small multiple of them.
 //! * **Step control.** Hairer's PI controller: safety 0.9, step ratio in
 //!   `[0.2, 10]` (at most 1 right after a rejection), `β = 0.04`,
@@ -233,7 +233,7 @@ pub struct SampleGrid {
 
 /// Cancellation and progress reporting for [`Dopri5::advance_to`].
 #[derive(Default)]
-pub struct Control<'a> {
+pub struct StepControl<'a> {
     /// Checked (Relaxed) before every trial step; `true` stops with [`SolverError::Cancelled`].
     pub cancel: Option<&'a AtomicBool>,
     /// Called with the current `t` every [`PROGRESS_EVERY`] accepted steps.
@@ -795,7 +795,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
         t_end: f64,
         samples: Option<SampleGrid>,
         on_sample: impl FnMut(f64, &[f64; N]),
-        control: &mut Control,
+        control: &mut StepControl,
     ) -> Result<(), SolverError> {
         self.advance_to_with_events(t_end, samples, on_sample, |_, _, _| {}, control)
     }
@@ -815,7 +815,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
         samples: Option<SampleGrid>,
         mut on_sample: impl FnMut(f64, &[f64; N]),
         mut on_event: impl FnMut(f64, usize, &[f64; N]),
-        control: &mut Control,
+        control: &mut StepControl,
     ) -> Result<(), SolverError> {
         if !t_end.is_finite() || t_end < self.t {
             return Err(SolverError::InvalidOption {
@@ -897,7 +897,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
     }
 
     /// The progress callback, every [`PROGRESS_EVERY`] accepted steps.
-    fn report_progress(&self, control: &mut Control) {
+    fn report_progress(&self, control: &mut StepControl) {
         if self.stats.steps % PROGRESS_EVERY == 0 {
             if let Some(p) = control.progress.as_mut() {
                 p(self.t);
@@ -906,7 +906,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
     }
 
     /// Cancellation and the step limit, checked before every trial step.
-    fn check_budget(&self, control: &Control, n_trials: u64) -> Result<(), SolverError> {
+    fn check_budget(&self, control: &StepControl, n_trials: u64) -> Result<(), SolverError> {
         if control.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
             return Err(SolverError::Cancelled { t: self.t });
         }
@@ -1342,7 +1342,7 @@ mod tests {
         for e in 4..=10 {
             let tol = 10f64.powi(-e);
             let mut s = Dopri5::new(forced(), 0.0, [1.0, 0.0], opts(tol, tol)).unwrap();
-            s.advance_to(t_end, None, |_, _| {}, &mut Control::default())
+            s.advance_to(t_end, None, |_, _| {}, &mut StepControl::default())
                 .unwrap();
             let err = ((s.y()[0] - ex[0]).powi(2) + (s.y()[1] - ex[1]).powi(2)).sqrt();
             pts.push(((s.stats().rhs_evaluations as f64).ln(), err.ln()));
@@ -1372,7 +1372,7 @@ mod tests {
                 last_t = t;
                 worst = worst.max((y[0] - p.exact(t)[0]).abs());
             },
-            &mut Control::default(),
+            &mut StepControl::default(),
         )
         .unwrap();
         // (0, 10] on a 0.01 grid: 1000 points (the last may round to just above 10)
@@ -1387,7 +1387,7 @@ mod tests {
                 step: 0.01,
             }),
             |_, _| m += 1,
-            &mut Control::default(),
+            &mut StepControl::default(),
         )
         .unwrap();
         assert!((49..=51).contains(&m), "{m}");
@@ -1399,7 +1399,7 @@ mod tests {
                 step: 0.25,
             }),
             |_, _| m += 1,
-            &mut Control::default(),
+            &mut StepControl::default(),
         )
         .unwrap();
         assert_eq!(m, 2);
@@ -1411,17 +1411,17 @@ mod tests {
         let period = std::f64::consts::TAU / 0.9;
         for k in 1..=50 {
             let t_end = k as f64 * period;
-            s.advance_to(t_end, None, |_, _| {}, &mut Control::default())
+            s.advance_to(t_end, None, |_, _| {}, &mut StepControl::default())
                 .unwrap();
             assert_eq!(s.t().to_bits(), t_end.to_bits());
         }
         // t_end == t is a no-op, going backwards is refused
         let st = s.stats();
-        s.advance_to(s.t(), None, |_, _| {}, &mut Control::default())
+        s.advance_to(s.t(), None, |_, _| {}, &mut StepControl::default())
             .unwrap();
         assert_eq!(s.stats(), st);
         assert!(matches!(
-            s.advance_to(1.0, None, |_, _| {}, &mut Control::default()),
+            s.advance_to(1.0, None, |_, _| {}, &mut StepControl::default()),
             Err(SolverError::InvalidOption { field: "t_end", .. })
         ));
         let ex = forced().exact(s.t());
@@ -1432,7 +1432,7 @@ mod tests {
     fn cancel_and_progress() {
         let flag = AtomicBool::new(true);
         let mut s = Dopri5::new(forced(), 0.0, [1.0, 0.0], SolverOptions::default()).unwrap();
-        let mut ctl = Control {
+        let mut ctl = StepControl {
             cancel: Some(&flag),
             ..Default::default()
         };
@@ -1443,7 +1443,7 @@ mod tests {
         flag.store(false, Ordering::Relaxed);
         let mut calls = 0;
         let mut prog = |_t: f64| calls += 1;
-        let mut ctl = Control {
+        let mut ctl = StepControl {
             cancel: Some(&flag),
             progress: Some(&mut prog),
         };
@@ -1470,7 +1470,7 @@ mod tests {
     #[test]
     fn blow_up_and_nan_stop_with_an_error() {
         let mut s = Dopri5::new(Blowup, 0.0, [1.0], SolverOptions::default()).unwrap();
-        let r = s.advance_to(2.0, None, |_, _| {}, &mut Control::default());
+        let r = s.advance_to(2.0, None, |_, _| {}, &mut StepControl::default());
         assert!(r.is_err(), "{r:?}");
         assert!(
             s.t() < 1.0 + 1e-6 && s.y()[0].is_finite() && s.y()[0] > 1e3,
@@ -1480,12 +1480,12 @@ mod tests {
         );
         // before the singularity the solution is 1/(1−t)
         let mut s = Dopri5::new(Blowup, 0.0, [1.0], SolverOptions::default()).unwrap();
-        s.advance_to(0.9, None, |_, _| {}, &mut Control::default())
+        s.advance_to(0.9, None, |_, _| {}, &mut StepControl::default())
             .unwrap();
         assert_relative_eq!(s.y()[0], 10.0, max_relative = 1e-6);
 
         let mut s = Dopri5::new(NanRhs, 0.0, [0.0], SolverOptions::default()).unwrap();
-        let r = s.advance_to(2.0, None, |_, _| {}, &mut Control::default());
+        let r = s.advance_to(2.0, None, |_, _| {}, &mut StepControl::default());
         assert!(
             matches!(
                 r,
@@ -1506,7 +1506,7 @@ mod tests {
         )
         .unwrap();
         assert!(matches!(
-            s.advance_to(100.0, None, |_, _| {}, &mut Control::default()),
+            s.advance_to(100.0, None, |_, _| {}, &mut StepControl::default()),
             Err(SolverError::StepLimit { steps: 5, .. })
         ));
         assert!(matches!(
@@ -1566,7 +1566,7 @@ mod tests {
                     step: 0.0
                 }),
                 |_, _| {},
-                &mut Control::default()
+                &mut StepControl::default()
             ),
             Err(SolverError::InvalidOption {
                 field: "samples.step",
@@ -1579,16 +1579,16 @@ mod tests {
     fn system_mut_continuation_refreshes_fsal() {
         // change the forcing mid-run; result must equal a fresh start from the same state
         let mut s = Dopri5::new(forced(), 0.0, [1.0, 0.0], opts(1e-10, 1e-12)).unwrap();
-        s.advance_to(5.0, None, |_, _| {}, &mut Control::default())
+        s.advance_to(5.0, None, |_, _| {}, &mut StepControl::default())
             .unwrap();
         let y5 = *s.y();
         s.system_mut().f = 0.0;
-        s.advance_to(10.0, None, |_, _| {}, &mut Control::default())
+        s.advance_to(10.0, None, |_, _| {}, &mut StepControl::default())
             .unwrap();
         let mut fresh =
             Dopri5::new(Forced { f: 0.0, ..forced() }, 5.0, y5, opts(1e-10, 1e-12)).unwrap();
         fresh
-            .advance_to(10.0, None, |_, _| {}, &mut Control::default())
+            .advance_to(10.0, None, |_, _| {}, &mut StepControl::default())
             .unwrap();
         assert!((s.y()[0] - fresh.y()[0]).abs() < 1e-8);
         s.set_state(0.0, [1.0, 0.0]).unwrap();

@@ -5,7 +5,7 @@
 use approx::assert_relative_eq;
 use gearscope_core::analysis::{ImpactClass, RegimeKind, zero_one_k};
 use gearscope_core::bifurcation::{Direction, SweepSpec, sweep};
-use gearscope_core::model::DimensionlessParams;
+use gearscope_core::dimensionless::DimensionlessParams;
 use gearscope_core::preset::Preset;
 use gearscope_core::simulate::{Control, SimulationSettings, simulate};
 

@@ -33,7 +33,7 @@ pub enum CsvData {
 #[derive(Serialize)]
 struct Report<'a> {
     preset: &'a str,
-    dimensionless: &'a gearscope::model::DimensionlessParams,
+    dimensionless: &'a gearscope::dimensionless::DimensionlessParams,
     derived: &'a gearscope::physical::PhysicalQuantities,
     regime: &'a gearscope::analysis::Regime,
     lyapunov_exponents: Option<[f64; 2]>,

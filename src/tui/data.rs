@@ -4,7 +4,7 @@
 
 use gearscope::analysis::{ImpactClass, Regime, RegimeKind};
 use gearscope::bifurcation::{Direction, Sweep};
-use gearscope::model::DimensionlessParams;
+use gearscope::dimensionless::DimensionlessParams;
 use gearscope::physical::{Model, hertz_name};
 use gearscope::simulate::Simulation;
 

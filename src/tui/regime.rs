@@ -8,7 +8,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
 use gearscope::analysis::Regime;
-use gearscope::model::DimensionlessParams;
+use gearscope::dimensionless::DimensionlessParams;
 
 use super::app::App;
 use super::data::{badge, fmt_num, fmt_opt, impact_label};

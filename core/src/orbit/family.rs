@@ -7,7 +7,7 @@
 //! (the mesh stiffness is cached, so only the cheap derivation is repeated).
 //! A key under `[dimensionless]` is set directly on the parameters.
 
-use crate::model::DimensionlessParams;
+use crate::dimensionless::DimensionlessParams;
 use crate::physical::Model;
 use crate::preset::{KeyKind, Preset, key_spec};
 

@@ -2,10 +2,10 @@
 
 use std::sync::atomic::AtomicBool;
 
-use crate::model::DimensionlessParams;
-use crate::ode::GearOde;
+use crate::dimensionless::DimensionlessParams;
+use crate::equation::GearOde;
 use crate::orbit::shooting::ShootingError;
-use crate::solver::{Control, Dopri5, SolverOptions};
+use crate::solver::{Dopri5, SolverOptions, StepControl};
 
 /// The state after `periods` mesh periods (at least five decay times) from
 /// the loaded static equilibrium, at phase 0.
@@ -24,7 +24,7 @@ pub fn settle(
     let n = periods.max(decay);
     let y0 = [p.backlash + p.fn_ / p.c, 0.0];
     let mut s = Dopri5::new(GearOde { p: *p }, 0.0, y0, SolverOptions::default())?;
-    let mut ctl = Control {
+    let mut ctl = StepControl {
         cancel,
         progress: None,
     };

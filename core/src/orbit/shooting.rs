@@ -25,11 +25,11 @@ use std::sync::atomic::AtomicBool;
 use serde::Serialize;
 
 use crate::analysis::ImpactClass;
-use crate::model::{DimensionlessParams, ParamError};
-use crate::ode::GearTangentOde;
+use crate::dimensionless::{DimensionlessParams, ParamError};
+use crate::equation::GearTangentOde;
 use crate::orbit::floquet::{Floquet, floquet};
 use crate::simulate::impact;
-use crate::solver::{Control, Dopri5, SampleGrid, SolverError, SolverOptions, SolverStats};
+use crate::solver::{Dopri5, SampleGrid, SolverError, SolverOptions, SolverStats, StepControl};
 
 /// Largest period `p` (in mesh periods) of an orbit.
 pub const MAX_PERIOD: usize = 32;
@@ -180,7 +180,7 @@ pub fn stroboscopic_map(
     let mut crossings = [0u64; 2];
     let (mut xmin, mut xmax) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut points = Vec::with_capacity(periods);
-    let mut ctl = Control {
+    let mut ctl = StepControl {
         cancel,
         progress: None,
     };

@@ -25,7 +25,7 @@
 //! but the trace identity λ1 + λ2 = −2ζc held 17× less tightly (2.4e-7
 //! instead of 1.4e-8 relative at rtol 1e-8).
 
-use crate::model::{DimensionlessParams, dead_zone};
+use crate::dimensionless::{DimensionlessParams, dead_zone};
 use crate::solver::{MAX_EVENTS, OdeSystem};
 
 /// The gear equation, `N = 2`, `y = [x, v]`, time is τ.
@@ -137,7 +137,7 @@ impl OdeSystem<6> for GearTangentOde {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solver::{Control, Dopri5, SampleGrid, SolverOptions};
+    use crate::solver::{Dopri5, SampleGrid, SolverOptions, StepControl};
     use approx::assert_relative_eq;
     use std::f64::consts::PI;
 
@@ -223,7 +223,7 @@ mod tests {
                 times.push(t);
                 assert!((y[0].abs() - b).abs() < 1e-9, "event state {y:?}");
             },
-            &mut Control::default(),
+            &mut StepControl::default(),
         )
         .unwrap();
         assert_eq!(times.len(), 12, "{times:?}");
@@ -255,7 +255,7 @@ mod tests {
                 let tol = 10f64.powi(-e);
                 let mut s = Dopri5::new(GearOde { p }, 0.0, [0.0, v0], opts(tol, tol)).unwrap();
                 s.set_event_restart(mode);
-                s.advance_to(t_end, None, |_, _| {}, &mut Control::default())
+                s.advance_to(t_end, None, |_, _| {}, &mut StepControl::default())
                     .unwrap();
                 let err = ((s.y()[0] - ex[0]).powi(2) + (s.y()[1] - ex[1]).powi(2)).sqrt();
                 assert_eq!(s.stats().events, 18);
@@ -297,7 +297,7 @@ mod tests {
             Dopri5::new(GearOde { p }, 0.0, [b + fn_ / c, 0.0], opts(1e-11, 1e-13)).unwrap();
         let period = p.period();
         let n_tr = 60.0; // e^{-ζc·60·2π} ≈ 4e-17
-        s.advance_to(n_tr * period, None, |_, _| {}, &mut Control::default())
+        s.advance_to(n_tr * period, None, |_, _| {}, &mut StepControl::default())
             .unwrap();
         assert_eq!(s.t(), n_tr * period);
         let m = 256;
@@ -314,7 +314,7 @@ mod tests {
                 im += y[0] * (omega * t).sin();
                 mean += y[0];
             },
-            &mut Control::default(),
+            &mut StepControl::default(),
         )
         .unwrap();
         let amp = 2.0 * (re * re + im * im).sqrt() / m as f64;
@@ -339,7 +339,7 @@ mod tests {
         )
         .unwrap();
         for t in [1.0, 5.0, 20.0] {
-            s.advance_to(t, None, |_, _| {}, &mut Control::default())
+            s.advance_to(t, None, |_, _| {}, &mut StepControl::default())
                 .unwrap();
             let expect = (-2.0 * p.zeta * p.c * t).exp();
             assert_relative_eq!(det(s.y()), expect, max_relative = 1e-8);
@@ -353,7 +353,7 @@ mod tests {
             opts(1e-10, 1e-12),
         )
         .unwrap();
-        s.advance_to(20.0, None, |_, _| {}, &mut Control::default())
+        s.advance_to(20.0, None, |_, _| {}, &mut StepControl::default())
             .unwrap();
         assert!(s.stats().events > 0);
         assert_relative_eq!(
@@ -363,7 +363,7 @@ mod tests {
         );
         // x, v of the tangent system agree with GearOde
         let mut g = Dopri5::new(GearOde { p }, 0.0, [1.08, 0.0], opts(1e-10, 1e-12)).unwrap();
-        g.advance_to(20.0, None, |_, _| {}, &mut Control::default())
+        g.advance_to(20.0, None, |_, _| {}, &mut StepControl::default())
             .unwrap();
         assert!((g.y()[0] - s.y()[0]).abs() < 1e-7);
     }
@@ -375,7 +375,7 @@ mod tests {
         let o = opts(1e-12, 1e-14);
         let flow = |x: f64, v: f64| {
             let mut s = Dopri5::new(GearOde { p }, 0.0, [x, v], o).unwrap();
-            s.advance_to(6.0, None, |_, _| {}, &mut Control::default())
+            s.advance_to(6.0, None, |_, _| {}, &mut StepControl::default())
                 .unwrap();
             *s.y()
         };
@@ -386,7 +386,7 @@ mod tests {
             o,
         )
         .unwrap();
-        s.advance_to(6.0, None, |_, _| {}, &mut Control::default())
+        s.advance_to(6.0, None, |_, _| {}, &mut StepControl::default())
             .unwrap();
         assert!(s.stats().events >= 2);
         let d = 1e-6;
@@ -465,7 +465,7 @@ mod tests {
                 t_end,
                 Some(grid),
                 |_, y| xmin = xmin.min(y[0]),
-                &mut Control::default(),
+                &mut StepControl::default(),
             )
             .unwrap();
             (s.stats(), xmin, *s.y())
@@ -491,8 +491,13 @@ mod tests {
             )
             .unwrap();
             s.set_events_enabled(ev);
-            s.advance_to(3.0 * p.period(), None, |_, _| {}, &mut Control::default())
-                .unwrap();
+            s.advance_to(
+                3.0 * p.period(),
+                None,
+                |_, _| {},
+                &mut StepControl::default(),
+            )
+            .unwrap();
             *s.y()
         };
         let reference = short(true, 1e-13);
