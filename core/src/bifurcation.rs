@@ -24,7 +24,7 @@ use serde::Serialize;
 use crate::analysis::Regime;
 use crate::physical::{Model, ModelError, StiffnessCache};
 use crate::preset::{KeyKind, Preset, PresetError, key_spec};
-use crate::simulate::{Control, SimulationError, SimulationSettings, simulate};
+use crate::simulate::{Control, Simulation, SimulationError, SimulationSettings, simulate};
 use crate::stiffness::quadrature::Guard;
 
 /// Values per continuation segment of a single-direction parallel sweep.
@@ -175,6 +175,41 @@ pub fn sweep_with(
     early_stop: bool,
     control: &Control,
 ) -> Result<Sweep, SweepError> {
+    let (vals, note) = checked_values(preset, spec)?;
+    let jobs = segments(&vals, spec);
+    let own_cache = StiffnessCache::new();
+    let runner = SegmentRunner {
+        preset,
+        spec,
+        early_stop,
+        control,
+        cache: control.stiffness.unwrap_or(&own_cache),
+        done: AtomicUsize::new(0),
+        total: jobs.iter().map(|(_, v)| v.len()).sum::<usize>() as f64,
+    };
+    let results = run_greedy(&jobs, |job| runner.run(job));
+    let mut sweep = Sweep {
+        param: spec.key.clone(),
+        points: Vec::with_capacity(runner.total as usize),
+        steps: 0,
+        rhs_evaluations: 0,
+        notes: note.into_iter().collect(),
+    };
+    for r in results {
+        let (pts, s, e) = r?;
+        sweep.points.extend(pts);
+        sweep.steps += s;
+        sweep.rhs_evaluations += e;
+    }
+    Ok(sweep)
+}
+
+/// The values of a sweep (integer keys rounded, with a note), after checking
+/// the step count, that the key is numeric and that both ends are accepted.
+fn checked_values(
+    preset: &Preset,
+    spec: &SweepSpec,
+) -> Result<(Vec<f64>, Option<String>), SweepError> {
     if spec.steps < 2 || spec.steps > MAX_STEPS {
         return Err(SweepError::Steps(spec.steps));
     }
@@ -192,131 +227,142 @@ pub fn sweep_with(
     for v in [vals[0], vals[vals.len() - 1]] {
         preset.clone().set_f64(&spec.key, v)?;
     }
-    let mut jobs: Vec<(Direction, Vec<f64>)> = Vec::new();
+    Ok((vals, note))
+}
+
+/// The continuation segments, in sweep order. `both`: one unbroken
+/// continuation per direction (hysteresis needs it). One direction:
+/// contiguous segments of [`SEGMENT`] values, so that the greedy schedule
+/// evens out cheap periodic and expensive chaotic stretches; the segmentation
+/// does not depend on the number of threads, so neither do the results.
+fn segments(vals: &[f64], spec: &SweepSpec) -> Vec<(Direction, Vec<f64>)> {
     let dirs: &[Direction] = match spec.direction {
         Direction::Up => &[Direction::Up],
         Direction::Down => &[Direction::Down],
         Direction::Both => &[Direction::Up, Direction::Down],
     };
-    // `both`: one unbroken continuation per direction (hysteresis needs it).
-    // One direction: contiguous segments of SEGMENT values, so that rayon's
-    // work stealing evens out cheap periodic and expensive chaotic stretches;
-    // the segmentation does not depend on the number of threads, so neither
-    // do the results.
     let per_dir = if spec.parallel && dirs.len() == 1 {
         vals.len().div_ceil(SEGMENT).max(1)
     } else {
         1
     };
+    let mut jobs = Vec::new();
     for &d in dirs {
         let ordered: Vec<f64> = match d {
             Direction::Down => vals.iter().rev().copied().collect(),
-            _ => vals.clone(),
+            _ => vals.to_vec(),
         };
         let len = ordered.len().div_ceil(per_dir);
         for chunk in ordered.chunks(len) {
             jobs.push((d, chunk.to_vec()));
         }
     }
-    let total = (vals.len() * dirs.len()) as f64;
-    let done = AtomicUsize::new(0);
-    let own_cache = StiffnessCache::new();
-    let cache = control.stiffness.unwrap_or(&own_cache);
-    let run =
-        |(dir, values): &(Direction, Vec<f64>)| -> Result<(Vec<SweepPoint>, u64, u64), SweepError> {
-            let mut out = Vec::with_capacity(values.len());
-            let mut state: Option<[f64; 2]> = None;
-            let (mut steps, mut rhs) = (0, 0);
-            for &value in values {
-                let mut p = preset.clone();
-                p.set_f64(&spec.key, value)?;
-                let guard = Guard {
-                    cancel: control.cancel,
-                    ..Guard::default()
-                };
-                let model =
-                    Model::from_preset_cached(&p, guard, Some(cache)).map_err(|source| {
-                        SweepError::Model {
-                            key: spec.key.clone(),
-                            value,
-                            source,
-                        }
-                    })?;
-                let mut settings = SimulationSettings::from_preset(&p);
-                settings.initial = state;
-                settings.trace_periods = 1;
-                settings.early_stop = early_stop;
-                let inner = Control {
-                    cancel: control.cancel,
-                    ..Control::default()
-                };
-                let sim = simulate(&model.params, &settings, &inner).map_err(|source| {
-                    SweepError::Simulation {
-                        key: spec.key.clone(),
-                        value,
-                        source,
-                    }
-                })?;
-                state = Some(sim.final_state);
-                steps += sim.stats.steps;
-                rhs += sim.stats.rhs_evaluations;
-                out.push(SweepPoint {
-                    value,
-                    direction: *dir,
-                    regime: sim.regime,
-                    poincare_x: sim.poincare.iter().map(|q| q[0]).collect(),
-                });
-                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                if let Some(f) = control.progress {
-                    f(n as f64 / total);
-                }
+    jobs
+}
+
+/// Runs one continuation segment: each value starts from the previous
+/// value's final state.
+struct SegmentRunner<'a> {
+    preset: &'a Preset,
+    spec: &'a SweepSpec,
+    early_stop: bool,
+    control: &'a Control<'a>,
+    cache: &'a StiffnessCache,
+    /// Values done over all segments, for the progress callback.
+    done: AtomicUsize,
+    total: f64,
+}
+
+impl SegmentRunner<'_> {
+    fn run(&self, (dir, values): &(Direction, Vec<f64>)) -> SegmentResult {
+        let mut out = Vec::with_capacity(values.len());
+        let mut state: Option<[f64; 2]> = None;
+        let (mut steps, mut rhs) = (0, 0);
+        for &value in values {
+            let sim = self.point(value, state)?;
+            state = Some(sim.final_state);
+            steps += sim.stats.steps;
+            rhs += sim.stats.rhs_evaluations;
+            out.push(SweepPoint {
+                value,
+                direction: *dir,
+                regime: sim.regime,
+                poincare_x: sim.poincare.iter().map(|q| q[0]).collect(),
+            });
+            let n = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+            if let Some(f) = self.control.progress {
+                f(n as f64 / self.total);
             }
-            Ok((out, steps, rhs))
-        };
-    // Each worker takes the next segment in sweep order: a greedy schedule
-    // that keeps both cores busy to the end (rayon's halving split of the
-    // list leaves one thread idle when the halves cost differently).
-    let results: Vec<_> = if jobs.len() > 1 {
-        let next = AtomicUsize::new(0);
-        let slots: Vec<Mutex<Option<SegmentResult>>> =
-            jobs.iter().map(|_| Mutex::new(None)).collect();
-        let workers = rayon::current_num_threads().clamp(1, jobs.len());
-        (0..workers).into_par_iter().for_each(|_| {
-            loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                if i >= jobs.len() {
-                    break;
-                }
-                let r = run(&jobs[i]);
-                if let Ok(mut slot) = slots[i].lock() {
-                    *slot = Some(r);
-                }
-            }
-        });
-        slots
-            .into_iter()
-            .map(|m| {
-                m.into_inner()
-                    .ok()
-                    .flatten()
-                    .expect("every segment is run exactly once")
-            })
-            .collect()
-    } else {
-        jobs.iter().map(run).collect()
-    };
-    let mut sweep = Sweep {
-        param: spec.key.clone(),
-        points: Vec::with_capacity(vals.len() * dirs.len()),
-        steps: 0,
-        rhs_evaluations: 0,
-        notes: note.into_iter().collect(),
-    };
-    for r in results {
-        let (pts, s, e) = r?;
-        sweep.points.extend(pts);
-        sweep.steps += s;
-        sweep.rhs_evaluations += e;
+        }
+        Ok((out, steps, rhs))
     }
-    Ok(sweep)
+
+    /// The simulation at `value`, started from `state` (the static
+    /// equilibrium when `None`).
+    fn point(&self, value: f64, state: Option<[f64; 2]>) -> Result<Simulation, SweepError> {
+        let key = &self.spec.key;
+        let mut p = self.preset.clone();
+        p.set_f64(key, value)?;
+        let guard = Guard {
+            cancel: self.control.cancel,
+            ..Guard::default()
+        };
+        let model = Model::from_preset_cached(&p, guard, Some(self.cache)).map_err(|source| {
+            SweepError::Model {
+                key: key.clone(),
+                value,
+                source,
+            }
+        })?;
+        let mut settings = SimulationSettings::from_preset(&p);
+        settings.initial = state;
+        settings.trace_periods = 1;
+        settings.early_stop = self.early_stop;
+        let inner = Control {
+            cancel: self.control.cancel,
+            ..Control::default()
+        };
+        simulate(&model.params, &settings, &inner).map_err(|source| SweepError::Simulation {
+            key: key.clone(),
+            value,
+            source,
+        })
+    }
+}
+
+/// Run `jobs` on the rayon pool, each worker taking the next job in order: a
+/// greedy schedule that keeps both cores busy to the end (rayon's halving
+/// split of the list leaves one thread idle when the halves cost
+/// differently). The results are in job order.
+fn run_greedy(
+    jobs: &[(Direction, Vec<f64>)],
+    run: impl Fn(&(Direction, Vec<f64>)) -> SegmentResult + Sync,
+) -> Vec<SegmentResult> {
+    if jobs.len() <= 1 {
+        return jobs.iter().map(run).collect();
+    }
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<SegmentResult>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
+    let workers = rayon::current_num_threads().clamp(1, jobs.len());
+    (0..workers).into_par_iter().for_each(|_| {
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            if i >= jobs.len() {
+                break;
+            }
+            let r = run(&jobs[i]);
+            if let Ok(mut slot) = slots[i].lock() {
+                *slot = Some(r);
+            }
+        }
+    });
+    slots
+        .into_iter()
+        .map(|m| {
+            m.into_inner()
+                .ok()
+                .flatten()
+                .expect("every segment is run exactly once")
+        })
+        .collect()
 }
