@@ -561,6 +561,11 @@ fn a_10000_key_burst_ends_on_the_final_result_with_bounded_memory_and_no_cpu() {
             "tmux send-keys: {}",
             String::from_utf8_lossy(&out.stderr)
         );
+        // 500 keys a command, 20 commands within ~0.2 s: still a burst for
+        // the explorer, but each command's keys reach tmux's pane before the
+        // next arrives (back to back, a whole command was seen to be lost in
+        // about 1 run of 6 under load).
+        std::thread::sleep(Duration::from_millis(10));
     }
     let burst = s.wait("the final parameters' result", 180, |t| {
         t.contains("0.74 mm") && t.contains("done in") && !t.contains("computing")
