@@ -52,7 +52,9 @@ fn degenerate_tooth_ends_with_an_error_instead_of_hanging() {
         "--set",
         "driven.pressure_angle_deg=36",
     ];
-    let err = refused(&args, &["driven.pressure_angle_deg = 36", "quadrature"]);
+    // The real tooth form refuses the geometry before any integral runs: at 36°
+    // the standard rack's rounded tips would make neighbouring fillets overlap.
+    let err = refused(&args, &["driven.pressure_angle_deg = 36", "fillets"]);
     assert!(
         start.elapsed() < Duration::from_secs(120),
         "bounded: {:?} {err}",

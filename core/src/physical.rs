@@ -528,11 +528,16 @@ mod tests {
         let mut p = Preset::builtin("spur-steel-20-20").unwrap();
         p.set("driver.pressure_angle_deg", "36").unwrap();
         p.set("driven.pressure_angle_deg", "36").unwrap();
+        // It now ends at once: the real tooth form finds the fillets of
+        // neighbouring teeth overlapping (a geometry error); a profile that
+        // passes that check and still defeats the integrals ends with a
+        // quadrature error (the budget itself is tested in `quadrature`).
         match Model::from_preset(&p) {
             Err(ModelError::Quadrature(e)) => {
                 assert!(!matches!(e, QuadratureError::Cancelled), "{e}")
             }
-            Err(other) => panic!("expected a quadrature error, got {other}"),
+            Err(ModelError::Geometry(e)) => assert!(e.to_string().contains("fillets"), "{e}"),
+            Err(other) => panic!("expected a geometry or quadrature error, got {other}"),
             Ok(m) => assert!(m.derived.km_n_per_m.is_finite() && m.params.validate().is_ok()),
         }
         // A set cancel flag stops the stiffness stage at once.
