@@ -355,3 +355,71 @@ fn stiffness_needs_only_the_geometry() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+/// Found by a hostile review: one command's two outputs, or an output and an
+/// input, naming the same file are refused instead of clobbering each other.
+#[test]
+fn outputs_never_clobber_each_other_or_an_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("same.svg");
+    let svg = svg.to_str().unwrap();
+    let mut args = vec!["simulate", "--output", svg, "--svg", svg];
+    args.extend(FAST);
+    refused(&args, &["--output and --svg name the same file"]);
+    assert!(!dir.path().join("same.svg").exists());
+    // merge: a part given twice, and an output that is one of the parts.
+    let part = dir.path().join("p0.json");
+    let part = part.to_str().unwrap();
+    let o = gearscope(&[
+        "map",
+        "--x",
+        "operating.error_amplitude",
+        "--x-range",
+        "0:0.1:2",
+        "--y",
+        "operating.damping_ratio",
+        "--y-range",
+        "0.05:0.1:2",
+        "--shard",
+        "0/2",
+        "--format",
+        "json",
+        "--output",
+        part,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let before = std::fs::read(part).unwrap();
+    refused(&["merge", part, part, "--format", "json"], &["given twice"]);
+    refused(
+        &["merge", part, "--format", "json", "--output", part],
+        &["is one of the inputs"],
+    );
+    assert_eq!(
+        std::fs::read(part).unwrap(),
+        before,
+        "the part is untouched"
+    );
+}
+
+/// `fe` honours `--format` and bounds its mesh spacing.
+#[test]
+fn fe_writes_json_and_bounds_the_mesh_spacing() {
+    let o = gearscope(&[
+        "fe",
+        "--preset",
+        "spur-steel-20-20",
+        "--radii",
+        "2",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    for r in rows {
+        let (fe, pem) = (r["fe_h2"].as_f64().unwrap(), r["pem"].as_f64().unwrap());
+        assert!(fe > 0.0 && pem > 0.0 && fe.is_finite() && pem.is_finite());
+    }
+    refused(&["fe", "--h", "1e-5"], &["--h 1e-5", "[0.01, 0.5]"]);
+}

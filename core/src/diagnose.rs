@@ -171,7 +171,9 @@ pub fn explain(preset: &Preset, error: &ModelError, set: &[String]) -> String {
     } else {
         format!("{key} = {value} is refused: {error}")
     };
-    if error.is_cancelled() {
+    // Cancelled, or out of the total work bound: the key's value is not
+    // what failed (sampling it on a coarse mesh would "pass" every value).
+    if error.is_cancelled() || error.is_work_bound() {
         return head;
     }
     match passing_range(preset, &key) {

@@ -118,6 +118,15 @@ impl ModelError {
     pub fn is_cancelled(&self) -> bool {
         matches!(self, ModelError::Quadrature(QuadratureError::Cancelled))
     }
+
+    /// Whether the stiffness computation ran out of its total work bound
+    /// (a setting of the mesh resolution, not a property of one key's value).
+    pub fn is_work_bound(&self) -> bool {
+        matches!(
+            self,
+            ModelError::Quadrature(QuadratureError::TotalBudget { .. })
+        )
+    }
 }
 
 /// `" from key = value, …"` for a derived parameter's message.

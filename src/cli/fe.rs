@@ -12,7 +12,9 @@ use gearscope::fe::{FeError, Plane, compliance};
 use gearscope::stiffness::components::member_compliance;
 use gearscope::stiffness::tooth::{Cutter, ToothProfile};
 
-use super::{CliError, Common, Sink, num};
+use serde::Serialize;
+
+use super::{CliError, Common, Format, Sink, num};
 
 #[derive(Debug, Args)]
 pub struct FeArgs {
@@ -69,7 +71,18 @@ fn run_grid(args: &FeArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The allowed `--h`, in modules: finer runs into millions of unknowns.
+const H_RANGE: (f64, f64) = (0.01, 0.5);
+
 pub fn run(args: &FeArgs) -> Result<(), CliError> {
+    if !(args.h >= H_RANGE.0 && args.h <= H_RANGE.1) {
+        return Err(CliError::Input(format!(
+            "--h {} is out of range (allowed: [{}, {}], a fraction of the module)",
+            gearscope::numfmt::msg_num(args.h),
+            H_RANGE.0,
+            H_RANGE.1
+        )));
+    }
     if args.grid {
         return run_grid(args);
     }
@@ -122,42 +135,117 @@ pub fn run(args: &FeArgs) -> Result<(), CliError> {
     } else {
         7.0
     };
+    let rows: Vec<FeRow> = radii
+        .iter()
+        .enumerate()
+        .map(|(i, &r)| {
+            let pem = member_compliance(&p, r, nu, hf, p.fillet_root_half_angle_rad).total() * 1e3
+                / e_pem;
+            FeRow {
+                r_mm: r,
+                fe_h: coarse.compliance[i],
+                fe_h2: fine.compliance[i],
+                pem,
+                pem_over_fe_minus_1: pem / fine.compliance[i] - 1.0,
+            }
+        })
+        .collect();
+    let report = FeReport {
+        preset: preset.name.clone(),
+        member: args.member.clone(),
+        virtual_teeth: zn,
+        module_mm: m.module_mm,
+        bore_radius_mm: bore,
+        plane: args.plane.clone(),
+        h_mm: h,
+        dofs: [coarse.dofs, fine.dofs],
+        units: "compliance in µm·mm/N (µm per N for 1 mm of face width), no Hertz term",
+        rows,
+    };
     let mut out = Sink::new(args.common.output.as_deref());
+    match args.common.format {
+        Format::Json => writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&report).unwrap_or_default()
+        )?,
+        Format::Csv => write_csv(&mut out, &report)?,
+        Format::Table => write_table(&mut out, &report)?,
+    }
+    out.finish()?;
+    Ok(())
+}
+
+/// One contact radius of the FE check.
+#[derive(Debug, Serialize)]
+struct FeRow {
+    r_mm: f64,
+    /// FE compliance at spacing h, µm·mm/N.
+    fe_h: f64,
+    /// FE compliance at h/2.
+    fe_h2: f64,
+    /// The potential energy method's compliance (no Hertz term).
+    pem: f64,
+    /// PEM / FE(h/2) − 1.
+    pem_over_fe_minus_1: f64,
+}
+
+/// The FE check of one member, as printed.
+#[derive(Debug, Serialize)]
+struct FeReport {
+    preset: String,
+    member: String,
+    virtual_teeth: f64,
+    module_mm: f64,
+    bore_radius_mm: f64,
+    plane: String,
+    h_mm: f64,
+    dofs: [usize; 2],
+    units: &'static str,
+    rows: Vec<FeRow>,
+}
+
+fn write_table(out: &mut Sink, r: &FeReport) -> std::io::Result<()> {
     writeln!(
         out,
-        "preset {} member {} (virtual spur z {}, m {} mm, bore {} mm, {} plane, h {} mm: {} dofs; h/2: {} dofs)",
-        preset.name,
-        args.member,
-        zn,
-        num(m.module_mm, 4),
-        num(bore, 5),
-        args.plane,
-        num(h, 4),
-        coarse.dofs,
-        fine.dofs
+        "preset {} member {} (virtual spur z {}, m {} mm, bore radius {} mm, {} plane, h {} mm: {} dofs; h/2: {} dofs)",
+        r.preset,
+        r.member,
+        r.virtual_teeth,
+        num(r.module_mm, 4),
+        num(r.bore_radius_mm, 5),
+        r.plane,
+        num(r.h_mm, 4),
+        r.dofs[0],
+        r.dofs[1]
     )?;
     writeln!(
         out,
         "{:>10} {:>12} {:>12} {:>12} {:>9}",
         "r (mm)", "FE h", "FE h/2", "PEM", "PEM/FE-1"
     )?;
-    for (i, &r) in radii.iter().enumerate() {
-        let pem =
-            member_compliance(&p, r, nu, hf, p.fillet_root_half_angle_rad).total() * 1e3 / e_pem;
+    for row in &r.rows {
         writeln!(
             out,
             "{:>10.4} {:>12.6} {:>12.6} {:>12.6} {:>8.2}%",
-            r,
-            coarse.compliance[i],
-            fine.compliance[i],
-            pem,
-            100.0 * (pem / fine.compliance[i] - 1.0)
+            row.r_mm,
+            row.fe_h,
+            row.fe_h2,
+            row.pem,
+            100.0 * row.pem_over_fe_minus_1
         )?;
     }
-    writeln!(
-        out,
-        "compliance in µm·mm/N (µm per N for 1 mm of face width), no Hertz term"
-    )?;
-    out.finish()?;
+    writeln!(out, "{}", r.units)
+}
+
+fn write_csv(out: &mut Sink, r: &FeReport) -> std::io::Result<()> {
+    writeln!(out, "r_mm,fe_h,fe_h2,pem,pem_over_fe_minus_1")?;
+    for row in &r.rows {
+        writeln!(
+            out,
+            "{},{},{},{},{}",
+            row.r_mm, row.fe_h, row.fe_h2, row.pem, row.pem_over_fe_minus_1
+        )?;
+    }
     Ok(())
 }

@@ -21,6 +21,19 @@ pub struct MergeArgs {
 pub fn run(args: &MergeArgs) -> Result<(), CliError> {
     super::check_output(args.common.output.as_deref(), "--output")?;
     super::check_output(args.common.svg.as_deref(), "--svg")?;
+    super::check_distinct(
+        args.common.output.as_deref(),
+        args.common.svg.as_deref(),
+        &args.parts,
+    )?;
+    for (i, p) in args.parts.iter().enumerate() {
+        if args.parts[..i].contains(p) {
+            return Err(CliError::Input(format!(
+                "part {} is given twice",
+                super::clean(&p.display().to_string())
+            )));
+        }
+    }
     if args.common.preset != "default" || !args.common.set.is_empty() {
         return Err(CliError::input(
             "merge takes the preset from the parts: --preset and --set do not apply",

@@ -91,12 +91,22 @@ pub struct Common {
     /// Also write a figure as SVG.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    /// The command's stiffness cache: the check of the preset and the
+    /// command's own model share one computation.
+    #[arg(skip)]
+    pub cache: std::sync::Arc<gearscope::physical::StiffnessCache>,
 }
 
 impl Common {
+    /// The model of `preset`, its stiffness from the command's cache.
+    pub fn model(&self, preset: &Preset) -> Result<Model, ModelError> {
+        Model::from_preset_cached(preset, Default::default(), Some(&self.cache))
+    }
+
     /// The preset with every `--set` applied, checked through the model (the
-    /// stiffness is cached, so the command's own model costs nothing more):
-    /// a refusal names the key the user set and a range of it that passes.
+    /// stiffness goes to the command's cache, so its own model costs nothing
+    /// more): a refusal names the key the user set and a range of it that
+    /// passes.
     pub fn preset(&self) -> Result<Preset, CliError> {
         self.checked(true)
     }
@@ -110,6 +120,7 @@ impl Common {
     fn checked(&self, dynamics: bool) -> Result<Preset, CliError> {
         check_output(self.output.as_deref(), "--output")?;
         check_output(self.svg.as_deref(), "--svg")?;
+        check_distinct(self.output.as_deref(), self.svg.as_deref(), &[])?;
         let mut p = load_preset(&self.preset)?;
         let mut set = Vec::new();
         for a in &self.set {
@@ -118,7 +129,7 @@ impl Common {
                 set.push(k.trim().to_string());
             }
         }
-        match Model::from_preset(&p) {
+        match self.model(&p) {
             Err(ModelError::Param { .. }) if !dynamics => {}
             Err(e) => return Err(CliError::Input(self.refusal(&p, &e, &set))),
             Ok(_) => {}
@@ -257,6 +268,46 @@ pub fn load_preset(spec: &str) -> Result<Preset, CliError> {
 /// Refuse an output path that cannot be written, before any computation:
 /// `-` is stdout; an existing path must be a regular file or a character
 /// device (written in place); the directory must exist and be writable.
+/// Refuse an `--output` and an `--svg` that name the same file, or either
+/// naming one of the command's `inputs` (one write would clobber the other,
+/// or the input).
+pub fn check_distinct(
+    output: Option<&std::path::Path>,
+    svg: Option<&std::path::Path>,
+    inputs: &[PathBuf],
+) -> Result<(), CliError> {
+    let same = |a: &std::path::Path, b: &std::path::Path| {
+        a == b
+            || matches!(
+                (std::fs::canonicalize(a), std::fs::canonicalize(b)),
+                (Ok(x), Ok(y)) if x == y
+            )
+    };
+    let outs = [("--output", output), ("--svg", svg)];
+    let outs = outs.iter().filter_map(|(f, p)| {
+        p.filter(|p| !output::is_stdout(p) && !p.starts_with("/dev/"))
+            .map(|p| (*f, p))
+    });
+    let outs: Vec<_> = outs.collect();
+    if let [(_, a), (_, b)] = outs[..]
+        && same(a, b)
+    {
+        return Err(CliError::Input(format!(
+            "--output and --svg name the same file {}",
+            clean(&a.display().to_string())
+        )));
+    }
+    for (flag, o) in &outs {
+        if let Some(i) = inputs.iter().find(|i| same(o, i)) {
+            return Err(CliError::Input(format!(
+                "{flag} {} is one of the inputs: choose another file",
+                clean(&i.display().to_string())
+            )));
+        }
+    }
+    Ok(())
+}
+
 pub fn check_output(path: Option<&std::path::Path>, flag: &str) -> Result<(), CliError> {
     use gearscope::atomic_write::{Target, target};
     let Some(path) = path.filter(|p| !output::is_stdout(p)) else {

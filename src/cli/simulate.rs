@@ -53,7 +53,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         ));
     }
     let preset = args.common.preset()?;
-    let model = Model::from_preset(&preset).map_err(CliError::input)?;
+    let model = args.common.model(&preset).map_err(CliError::input)?;
     let settings = SimulationSettings::from_preset(&preset);
     let sim = super::progress::run_simulation(&model, &settings, preset.solver.max_steps)?;
     let warnings: Vec<String> = model

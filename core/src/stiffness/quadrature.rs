@@ -74,6 +74,15 @@ pub enum QuadratureError {
         /// The budget, evaluations.
         budget: u64,
     },
+    /// The whole computation needed more integrand evaluations than its
+    /// total budget (a very fine mesh: many slices times many positions).
+    #[error(
+        "the stiffness computation needs more than {budget} integrand evaluations (its work bound); use fewer mesh.slices or mesh.positions"
+    )]
+    TotalBudget {
+        /// The total budget, evaluations.
+        budget: u64,
+    },
     /// The integrand was not finite on a panel.
     #[error(
         "the stiffness integrand is not finite at {at} (the tooth profile is degenerate: a pointed tooth or a contact outside the flank)"
@@ -186,7 +195,7 @@ fn charge(k_finite: bool, at: f64, call_used: &mut u64) -> bool {
         } else if !k_finite {
             Some(QuadratureError::NonFinite { at })
         } else if scope.left < 15 {
-            Some(QuadratureError::Budget {
+            Some(QuadratureError::TotalBudget {
                 budget: scope.budget,
             })
         } else {
@@ -377,7 +386,7 @@ mod tests {
             cancel: None,
         };
         let r = guarded(guard, || integrate(step, 0.0, 1.0, 0.0));
-        assert_eq!(r, Err(QuadratureError::Budget { budget: 10_000 }));
+        assert_eq!(r, Err(QuadratureError::TotalBudget { budget: 10_000 }));
         // And one integral alone may not spend more than its own bound.
         let r = guarded(Guard::default(), || integrate(step, 0.0, 1.0, 0.0));
         assert_eq!(
