@@ -124,8 +124,14 @@ pub fn run(args: &FeArgs) -> Result<(), CliError> {
     let (e, nu) = (m.material.youngs_modulus_mpa, m.material.poisson_ratio);
     let h = args.h * m.module_mm;
     let fe_err = |e: FeError| CliError::input(e);
-    let coarse = compliance(&args.member, &p, bore, e, nu, plane, &radii, h).map_err(fe_err)?;
-    let fine = compliance(&args.member, &p, bore, e, nu, plane, &radii, h / 2.0).map_err(fe_err)?;
+    let (coarse, fine) =
+        super::progress::with_spinner("solving the finite elements (h, h/2)", || {
+            Ok::<_, FeError>((
+                compliance(&args.member, &p, bore, e, nu, plane, &radii, h)?,
+                compliance(&args.member, &p, bore, e, nu, plane, &radii, h / 2.0)?,
+            ))
+        })
+        .map_err(fe_err)?;
     let e_pem = match plane {
         Plane::Stress => e,
         Plane::Strain => e / (1.0 - nu * nu),

@@ -129,7 +129,7 @@ impl Common {
                 set.push(k.trim().to_string());
             }
         }
-        match self.model(&p) {
+        match progress::with_spinner("computing the mesh stiffness", || self.model(&p)) {
             Err(ModelError::Param { .. }) if !dynamics => {}
             Err(e) => return Err(CliError::Input(self.refusal(&p, &e, &set))),
             Ok(_) => {}

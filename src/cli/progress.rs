@@ -77,3 +77,42 @@ pub fn check_sweep_budget(
     }
     Ok(())
 }
+
+/// Run `work` with a spinner and the elapsed time on stderr when it is a
+/// terminal and the work lasts longer than about a second (the stiffness
+/// curve and the FE check report no fraction done; the spinner shows that
+/// they are running and for how long).
+pub fn with_spinner<T>(what: &str, work: impl FnOnce() -> T) -> T {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::time::{Duration, Instant};
+    if !std::io::stderr().is_terminal() {
+        return work();
+    }
+    let done = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        scope.spawn(|| {
+            let start = Instant::now();
+            // Quick runs print nothing.
+            while start.elapsed().as_secs_f64() < SHOW_AFTER_S {
+                if done.load(Ordering::Relaxed) {
+                    return;
+                }
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            let bar = ProgressBar::new_spinner().with_elapsed(start.elapsed());
+            bar.set_style(
+                ProgressStyle::with_template("{spinner} {msg} {elapsed}")
+                    .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+            );
+            bar.set_message(what.to_string());
+            bar.enable_steady_tick(Duration::from_millis(120));
+            while !done.load(Ordering::Relaxed) {
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            bar.finish_and_clear();
+        });
+        let out = work();
+        done.store(true, Ordering::Relaxed);
+        out
+    })
+}

@@ -58,14 +58,31 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
     if args.tooth_model.as_deref() == Some("fillet") {
         settings.tooth_model = ToothModel::Fillet;
     }
-    let ms = compute_stiffness(&pair, &settings, Default::default()).map_err(CliError::input)?;
+    // The block tooth is what the preset check computed: take it from the
+    // command's cache; the real tooth is computed here.
+    let ms = if settings.tooth_model == ToothModel::Fillet {
+        let ms = super::progress::with_spinner("computing the mesh stiffness", || {
+            compute_stiffness(&pair, &settings, Default::default())
+        })
+        .map_err(CliError::input)?;
+        std::sync::Arc::new(ms)
+    } else {
+        args.common
+            .cache
+            .stiffness(&preset, Default::default())
+            .map_err(CliError::input)?
+    };
     let conv = if args.no_convergence {
         None
     } else {
         let mut fine = settings.clone();
         fine.slices *= 2;
         fine.positions *= 2;
-        let f = compute_stiffness(&pair, &fine, Default::default()).map_err(CliError::failure)?;
+        let f =
+            super::progress::with_spinner("convergence check (2× slices, 2× positions)", || {
+                compute_stiffness(&pair, &fine, Default::default())
+            })
+            .map_err(CliError::failure)?;
         Some(Convergence {
             slices: fine.slices,
             positions: fine.positions,
