@@ -29,7 +29,8 @@ fn main() -> ExitCode {
             };
         }
         Err(e) => {
-            let _ = writeln!(std::io::stderr(), "gearscope: {}", cli::one_line(&e));
+            let line = gearscope::numfmt::clean(&cli::one_line(&e));
+            let _ = writeln!(std::io::stderr(), "gearscope: {line}");
             return ExitCode::from(2);
         }
     };
@@ -39,7 +40,10 @@ fn main() -> ExitCode {
             if e.is_broken_pipe() {
                 return ExitCode::SUCCESS;
             }
-            let _ = writeln!(std::io::stderr(), "gearscope: {e}");
+            // Whatever a message quotes, no control character reaches the
+            // terminal raw (the one place every error passes).
+            let line = gearscope::numfmt::clean(&e.to_string());
+            let _ = writeln!(std::io::stderr(), "gearscope: {line}");
             ExitCode::from(e.exit_code())
         }
     }

@@ -423,3 +423,26 @@ fn fe_writes_json_and_bounds_the_mesh_spacing() {
     }
     refused(&["fe", "--h", "1e-5"], &["--h 1e-5", "[0.01, 0.5]"]);
 }
+
+/// Found by a hostile review: a preset name, a merge path or a `--param`
+/// with an escape sequence was echoed raw by some messages.
+#[test]
+fn no_message_echoes_a_raw_escape_sequence() {
+    let esc = "\u{1b}[31mred";
+    let param = "dimensionless.\u{1b}[2Jomega";
+    let cases: [&[&str]; 3] = [
+        &["simulate", "--preset", esc],
+        &["merge", esc, "--format", "json"],
+        &["continue", "--param", param, "--from", "0.5", "--to", "1"],
+    ];
+    for args in cases {
+        let o = gearscope(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(
+            !o.stderr.contains(&0x1b),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(stderr(&o).contains("\\e["), "{args:?}: {}", stderr(&o));
+    }
+}

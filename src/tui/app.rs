@@ -450,12 +450,14 @@ impl App {
         self.preset.get_f64(SLIDERS[i].key).unwrap_or(f64::NAN)
     }
 
+    // Messages quote file names and values: no control character reaches
+    // the terminal raw.
     fn info(&mut self, text: impl Into<String>) {
-        self.message = Some((text.into(), Level::Info));
+        self.message = Some((gearscope::numfmt::clean(&text.into()), Level::Info));
     }
 
     fn error(&mut self, text: impl Into<String>) {
-        self.message = Some((text.into(), Level::Error));
+        self.message = Some((gearscope::numfmt::clean(&text.into()), Level::Error));
     }
 
     fn resimulate(&mut self) -> Effect {
