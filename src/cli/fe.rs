@@ -93,24 +93,7 @@ pub fn run(args: &FeArgs) -> Result<(), CliError> {
     } else {
         &pair.driven
     };
-    let tf = pair.tooth_form;
-    let an = m.pressure_angle_deg.to_radians();
-    let b = m.helix_angle_deg.to_radians().abs();
-    let bb = (b.sin() * an.cos()).asin();
-    let zn = (m.teeth as f64 / (bb.cos().powi(2) * b.cos())).round();
-    let cutter = Cutter {
-        module_mm: m.module_mm,
-        alpha: an,
-        addendum: tf.addendum_coefficient,
-        dedendum: tf.dedendum_coefficient,
-        tip_radius: tf.tip_radius_coefficient,
-        shift: m.profile_shift,
-    };
-    let p = ToothProfile::gear(zn, &cutter, &args.member).map_err(CliError::input)?;
-    // Bore of the virtual gear: the same ratio r_f/r_bore as the real member.
-    let real_rf = m.teeth as f64 * m.module_mm / b.cos() / 2.0
-        - (tf.dedendum_coefficient - m.profile_shift) * m.module_mm;
-    let bore = m.bore_radius_mm * p.root_radius_mm / real_rf;
+    let (zn, p, bore) = virtual_spur(m, &pair.tooth_form, &args.member)?;
     let plane = if args.plane == "strain" {
         Plane::Strain
     } else {
@@ -254,4 +237,31 @@ fn write_csv(out: &mut Sink, r: &FeReport) -> std::io::Result<()> {
         )?;
     }
     Ok(())
+}
+
+/// The member as its normal-section virtual spur gear (teeth rounded to a
+/// whole number), its real tooth, and its bore at the real member's ratio
+/// r_f / r_bore.
+fn virtual_spur(
+    m: &gearscope::gear::Member,
+    tf: &gearscope::gear::ToothForm,
+    member: &str,
+) -> Result<(f64, ToothProfile, f64), CliError> {
+    let an = m.pressure_angle_deg.to_radians();
+    let b = m.helix_angle_deg.to_radians().abs();
+    let bb = (b.sin() * an.cos()).asin();
+    let zn = (m.teeth as f64 / (bb.cos().powi(2) * b.cos())).round();
+    let cutter = Cutter {
+        module_mm: m.module_mm,
+        alpha: an,
+        addendum: tf.addendum_coefficient,
+        dedendum: tf.dedendum_coefficient,
+        tip_radius: tf.tip_radius_coefficient,
+        shift: m.profile_shift,
+    };
+    let p = ToothProfile::gear(zn, &cutter, member).map_err(CliError::input)?;
+    let real_rf = m.teeth as f64 * m.module_mm / b.cos() / 2.0
+        - (tf.dedendum_coefficient - m.profile_shift) * m.module_mm;
+    let bore = m.bore_radius_mm * p.root_radius_mm / real_rf;
+    Ok((zn, p, bore))
 }

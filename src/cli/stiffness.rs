@@ -75,23 +75,7 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
     let conv = if args.no_convergence {
         None
     } else {
-        let mut fine = settings.clone();
-        fine.slices *= 2;
-        fine.positions *= 2;
-        let f =
-            super::progress::with_spinner("convergence check (2× slices, 2× positions)", || {
-                compute_stiffness(&pair, &fine, Default::default())
-            })
-            .map_err(CliError::failure)?;
-        Some(Convergence {
-            slices: fine.slices,
-            positions: fine.positions,
-            km_relative_change: rel(f.km, ms.km),
-            k1_change: f.k1 - ms.k1,
-            phi_change: f.phi - ms.phi,
-            single_tooth_relative_change: rel(f.single_tooth, ms.single_tooth),
-            double_tooth_relative_change: rel(f.double_tooth, ms.double_tooth),
-        })
+        Some(convergence(&pair, &settings, &ms)?)
     };
     let mut out = Sink::new(args.common.output.as_deref());
     match args.common.format {
@@ -104,41 +88,7 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
             serde_json::to_writer_pretty(&mut out, &r).map_err(CliError::failure)?;
             writeln!(out)?;
         }
-        Format::Csv => {
-            write!(out, "position,k,pairs")?;
-            for i in 1..=2 {
-                write!(
-                    out,
-                    ",radius_1_{i},radius_2_{i},hertz_{i},bending_1_{i},shear_1_{i},axial_1_{i},foundation_1_{i},bending_2_{i},shear_2_{i},axial_2_{i},foundation_2_{i},k_{i}"
-                )?;
-            }
-            writeln!(out)?;
-            for c in &ms.curve {
-                write!(out, "{},{},{}", c.position, c.k, c.pairs.len())?;
-                for i in 0..2 {
-                    match c.pairs.get(i) {
-                        Some(p) => write!(
-                            out,
-                            ",{},{},{},{},{},{},{},{},{},{},{},{}",
-                            p.radius_1,
-                            p.radius_2,
-                            p.hertz,
-                            p.bending_1,
-                            p.shear_1,
-                            p.axial_1,
-                            p.foundation_1,
-                            p.bending_2,
-                            p.shear_2,
-                            p.axial_2,
-                            p.foundation_2,
-                            p.k
-                        )?,
-                        None => write!(out, ",,,,,,,,,,,,")?,
-                    }
-                }
-                writeln!(out)?;
-            }
-        }
+        Format::Csv => write_csv(&mut out, &ms)?,
         Format::Table => write_table(&mut out, &preset.name, &ms, conv.as_ref())?,
     }
     if let Some(path) = &args.common.svg {
@@ -158,6 +108,31 @@ fn write_table(
     ms: &MeshStiffness,
     conv: Option<&Convergence>,
 ) -> std::io::Result<()> {
+    write_settings(out, name, ms)?;
+    write_members(out, ms)?;
+    write_summary(out, ms)?;
+    write_shares_and_iso(out, ms)?;
+    if let Some(c) = conv {
+        writeln!(
+            out,
+            "2x slices/positions ({} / {}): km {:+.2e} rel, k1 {:+.2e}, phi {:+.2e} rad, single {:+.2e} rel, double {:+.2e} rel",
+            c.slices,
+            c.positions,
+            c.km_relative_change,
+            c.k1_change,
+            c.phi_change,
+            c.single_tooth_relative_change,
+            c.double_tooth_relative_change
+        )?;
+    }
+    for w in &ms.warnings {
+        writeln!(out, "warning             {w}")?;
+    }
+    Ok(())
+}
+
+/// The preset, the mesh settings and, for the real tooth, its form.
+fn write_settings(out: &mut Sink, name: &str, ms: &MeshStiffness) -> std::io::Result<()> {
     let g = &ms.geometry;
     let s = &ms.settings;
     writeln!(out, "preset              {name} ({})", g.kind.as_str())?;
@@ -193,6 +168,12 @@ fn write_table(
             )?;
         }
     }
+    Ok(())
+}
+
+/// Each member's geometry.
+fn write_members(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
+    let g = &ms.geometry;
     for (label, m) in [("driver", &g.driver), ("driven", &g.driven)] {
         writeln!(
             out,
@@ -208,6 +189,12 @@ fn write_table(
             num(m.virtual_teeth, 4)
         )?;
     }
+    Ok(())
+}
+
+/// Contact ratio, the Fourier fit, the zones and the harmonics.
+fn write_summary(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
+    let g = &ms.geometry;
     let exact = g.contact_ratio_crossed_exact.map_or(String::new(), |e| {
         format!(" (exact crossed-axes geometry {})", num(e, 5))
     });
@@ -237,7 +224,11 @@ fn write_table(
         .iter()
         .map(|h| format!("{}: {} @ {}", h.order, num(h.amplitude, 3), num(h.phase, 3)))
         .collect();
-    writeln!(out, "harmonics (rel)     {}", h.join("  "))?;
+    writeln!(out, "harmonics (rel)     {}", h.join("  "))
+}
+
+/// The compliance shares and the ISO 6336-1 Method B cross-check.
+fn write_shares_and_iso(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
     let b = &ms.breakdown;
     writeln!(out, "compliance shares   hertz {}", pct(b.hertz))?;
     writeln!(
@@ -274,21 +265,68 @@ fn write_table(
             "  (outside ISO's scope: order of magnitude only)"
         }
     )?;
-    if let Some(c) = conv {
-        writeln!(
+    Ok(())
+}
+
+/// The curve as CSV: one row per mesh position, every component of up to
+/// two tooth pairs.
+fn write_csv(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
+    write!(out, "position,k,pairs")?;
+    for i in 1..=2 {
+        write!(
             out,
-            "2x slices/positions ({} / {}): km {:+.2e} rel, k1 {:+.2e}, phi {:+.2e} rad, single {:+.2e} rel, double {:+.2e} rel",
-            c.slices,
-            c.positions,
-            c.km_relative_change,
-            c.k1_change,
-            c.phi_change,
-            c.single_tooth_relative_change,
-            c.double_tooth_relative_change
+            ",radius_1_{i},radius_2_{i},hertz_{i},bending_1_{i},shear_1_{i},axial_1_{i},foundation_1_{i},bending_2_{i},shear_2_{i},axial_2_{i},foundation_2_{i},k_{i}"
         )?;
     }
-    for w in &ms.warnings {
-        writeln!(out, "warning             {w}")?;
+    writeln!(out)?;
+    for c in &ms.curve {
+        write!(out, "{},{},{}", c.position, c.k, c.pairs.len())?;
+        for i in 0..2 {
+            match c.pairs.get(i) {
+                Some(p) => write!(
+                    out,
+                    ",{},{},{},{},{},{},{},{},{},{},{},{}",
+                    p.radius_1,
+                    p.radius_2,
+                    p.hertz,
+                    p.bending_1,
+                    p.shear_1,
+                    p.axial_1,
+                    p.foundation_1,
+                    p.bending_2,
+                    p.shear_2,
+                    p.axial_2,
+                    p.foundation_2,
+                    p.k
+                )?,
+                None => write!(out, ",,,,,,,,,,,,")?,
+            }
+        }
+        writeln!(out)?;
     }
     Ok(())
+}
+
+/// The summary's change when the slices and positions are doubled.
+fn convergence(
+    pair: &gearscope::gear::GearPair,
+    settings: &gearscope::stiffness::MeshSettings,
+    ms: &MeshStiffness,
+) -> Result<Convergence, CliError> {
+    let mut fine = settings.clone();
+    fine.slices *= 2;
+    fine.positions *= 2;
+    let f = super::progress::with_spinner("convergence check (2× slices, 2× positions)", || {
+        compute_stiffness(pair, &fine, Default::default())
+    })
+    .map_err(CliError::failure)?;
+    Ok(Convergence {
+        slices: fine.slices,
+        positions: fine.positions,
+        km_relative_change: rel(f.km, ms.km),
+        k1_change: f.k1 - ms.k1,
+        phi_change: f.phi - ms.phi,
+        single_tooth_relative_change: rel(f.single_tooth, ms.single_tooth),
+        double_tooth_relative_change: rel(f.double_tooth, ms.double_tooth),
+    })
 }
