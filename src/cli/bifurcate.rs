@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 use gearscope::bifurcation::{Direction, Sweep, SweepSpec, sweep};
+use gearscope::preset::Preset;
 use gearscope::simulate::Control;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -84,43 +85,8 @@ pub fn run(args: &BifurcateArgs) -> Result<(), CliError> {
         return Err(CliError::input("--from and --to must be finite numbers"));
     }
     super::progress::check_sweep_budget(&preset, &args.param, [args.from, args.to])?;
-    let total = (args.steps
-        * if spec.direction == Direction::Both {
-            2
-        } else {
-            1
-        }) as u64;
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let b = ProgressBar::new(total);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{spinner} {msg} [{bar:40}] {pos}/{len} {elapsed} (eta {eta})",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        b.set_message(format!("sweeping {}", args.param));
-        b
-    });
-    let progress = |f: f64| {
-        if let Some(b) = &bar {
-            b.set_position((f * total as f64).round() as u64);
-        }
-    };
-    let control = Control {
-        cancel: None,
-        progress: Some(&progress),
-        stiffness: None,
-    };
     let start = Instant::now();
-    let result = sweep(&preset, &spec, &control);
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
-    let sw = result.map_err(|e| match e {
-        gearscope::bifurcation::SweepError::Simulation { .. } => CliError::failure(e),
-        other => CliError::input(other),
-    })?;
+    let sw = run_sweep(&preset, &spec, &args.param)?;
     for note in &sw.notes {
         let _ = writeln!(std::io::stderr(), "gearscope: note: {note}");
     }
@@ -138,26 +104,7 @@ pub fn run(args: &BifurcateArgs) -> Result<(), CliError> {
             serde_json::to_writer_pretty(&mut out, &r).map_err(CliError::failure)?;
             writeln!(out)?;
         }
-        Format::Csv => {
-            writeln!(
-                out,
-                "value,direction,regime,period,lyapunov,zero_one_k,poincare_x"
-            )?;
-            for p in &sw.points {
-                let period = p.regime.period.map_or(String::new(), |v| v.to_string());
-                let l = p.regime.lyapunov.map_or(String::new(), |v| v.to_string());
-                let k = p.regime.zero_one_k.map_or(String::new(), |v| v.to_string());
-                for x in &p.poincare_x {
-                    writeln!(
-                        out,
-                        "{},{},{},{period},{l},{k},{x}",
-                        p.value,
-                        p.direction.as_str(),
-                        p.regime.kind.as_str()
-                    )?;
-                }
-            }
-        }
+        Format::Csv => write_csv(&mut out, &sw)?,
         Format::Table => write_table(&mut out, &sw, seconds)?,
     }
     if let Some(path) = &args.common.svg {
@@ -223,4 +170,67 @@ fn distinct(xs: &[f64]) -> usize {
         }
     }
     n
+}
+
+/// The sweep, with a progress bar on a terminal.
+fn run_sweep(preset: &Preset, spec: &SweepSpec, param: &str) -> Result<Sweep, CliError> {
+    let total = (spec.steps
+        * if spec.direction == Direction::Both {
+            2
+        } else {
+            1
+        }) as u64;
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let b = ProgressBar::new(total);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{spinner} {msg} [{bar:40}] {pos}/{len} {elapsed} (eta {eta})",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        b.set_message(format!("sweeping {param}"));
+        b
+    });
+    let progress = |f: f64| {
+        if let Some(b) = &bar {
+            b.set_position((f * total as f64).round() as u64);
+        }
+    };
+    let control = Control {
+        cancel: None,
+        progress: Some(&progress),
+        stiffness: None,
+    };
+    let result = sweep(preset, spec, &control);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    result.map_err(|e| match e {
+        gearscope::bifurcation::SweepError::Simulation { .. } => CliError::failure(e),
+        other => CliError::input(other),
+    })
+}
+
+/// One CSV row per Poincaré point.
+fn write_csv(out: &mut Sink, sw: &Sweep) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "value,direction,regime,period,lyapunov,zero_one_k,poincare_x"
+    )?;
+    for p in &sw.points {
+        let period = p.regime.period.map_or(String::new(), |v| v.to_string());
+        let l = p.regime.lyapunov.map_or(String::new(), |v| v.to_string());
+        let k = p.regime.zero_one_k.map_or(String::new(), |v| v.to_string());
+        for x in &p.poincare_x {
+            writeln!(
+                out,
+                "{},{},{},{period},{l},{k},{x}",
+                p.value,
+                p.direction.as_str(),
+                p.regime.kind.as_str()
+            )?;
+        }
+    }
+    Ok(())
 }
