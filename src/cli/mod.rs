@@ -285,8 +285,16 @@ pub fn check_distinct(
     };
     let outs = [("--output", output), ("--svg", svg)];
     let outs = outs.iter().filter_map(|(f, p)| {
-        p.filter(|p| !output::is_stdout(p) && !p.starts_with("/dev/"))
-            .map(|p| (*f, p))
+        // stdout and character devices are written in place, never
+        // replaced: naming one twice clobbers nothing.
+        p.filter(|p| {
+            !output::is_stdout(p)
+                && !matches!(
+                    gearscope::atomic_write::target(p),
+                    Ok(gearscope::atomic_write::Target::CharDevice)
+                )
+        })
+        .map(|p| (*f, p))
     });
     let outs: Vec<_> = outs.collect();
     if let [(_, a), (_, b)] = outs[..]
