@@ -49,6 +49,10 @@ enum Command {
         /// Preset file or built-in name.
         #[arg(long, default_value = "default")]
         preset: String,
+        /// Leave the mouse to the terminal (text selection) instead of
+        /// clicking sliders, map cells and diagram columns.
+        #[arg(long)]
+        no_mouse: bool,
     },
     /// Simulate one operating point: regime, Poincaré map, spectrum, trace.
     Simulate(simulate::SimulateArgs),
@@ -351,8 +355,8 @@ pub fn check_output(path: Option<&std::path::Path>, flag: &str) -> Result<(), Cl
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
-        None => run_tui("default"),
-        Some(Command::Tui { preset }) => run_tui(&preset),
+        None => run_tui("default", true),
+        Some(Command::Tui { preset, no_mouse }) => run_tui(&preset, !no_mouse),
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Bifurcate(a)) => bifurcate::run(&a),
         Some(Command::Continue(a)) => continuation::run(&a),
@@ -365,9 +369,9 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     }
 }
 
-fn run_tui(preset: &str) -> Result<(), CliError> {
+fn run_tui(preset: &str, mouse: bool) -> Result<(), CliError> {
     let preset = load_preset(preset)?;
-    crate::tui::run(preset).map_err(|e| CliError::Failure(format!("{e:#}")))
+    crate::tui::run(preset, mouse).map_err(|e| CliError::Failure(format!("{e:#}")))
 }
 
 /// Format a number for tables: finite values with `digits` significant digits, else "—".

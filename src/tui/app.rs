@@ -274,6 +274,8 @@ pub struct App {
     pub sweep: SweepState,
     /// The map view (`M`, src/tui/map.rs).
     pub map: super::map::MapViews,
+    /// A drag in progress (src/tui/mouse.rs).
+    pub mouse: super::mouse::MouseState,
     /// The last status message.
     pub message: Option<(String, Level)>,
     /// Set when the user asked to quit.
@@ -291,6 +293,15 @@ pub enum Msg {
     Key(KeyEvent),
     /// The terminal was resized.
     Resize,
+    /// A mouse event on a screen of `width` × `height` (src/tui/mouse.rs).
+    Mouse {
+        /// The event.
+        event: crossterm::event::MouseEvent,
+        /// Screen width when it happened.
+        width: u16,
+        /// Screen height when it happened.
+        height: u16,
+    },
     /// The process got this signal: restore the terminal and exit.
     Signal(i32),
     /// Progress of simulation job `gen_`.
@@ -423,6 +434,7 @@ impl App {
             sim: SimState::default(),
             sweep: SweepState::default(),
             map: Default::default(),
+            mouse: Default::default(),
             message: None,
             quit: false,
             signal: None,
@@ -503,7 +515,7 @@ impl App {
     }
 
     /// After the preset or the focus changed: what to recompute.
-    fn after_change(&mut self, preset_changed: bool) -> Vec<Effect> {
+    pub(super) fn after_change(&mut self, preset_changed: bool) -> Vec<Effect> {
         let mut out = Vec::new();
         if preset_changed {
             out.push(self.resimulate());
@@ -569,7 +581,7 @@ impl App {
         }
     }
 
-    fn step(&mut self, coarse: bool, up: bool) -> Vec<Effect> {
+    pub(super) fn step(&mut self, coarse: bool, up: bool) -> Vec<Effect> {
         let def = *self.focused();
         let v = self.value(self.focus);
         let step = if coarse { def.coarse } else { def.fine };
@@ -620,6 +632,11 @@ impl App {
                 self.dirty = true;
                 Vec::new()
             }
+            Msg::Mouse {
+                event,
+                width,
+                height,
+            } => super::mouse::update(self, event, ratatui::layout::Rect::new(0, 0, width, height)),
             Msg::Signal(signo) => {
                 self.quit = true;
                 self.signal = Some(signo);

@@ -261,3 +261,34 @@ fn render_sweep(app: &App, both: bool, body: Rect, buf: &mut Buffer) {
         )
         .render(body, buf);
 }
+
+/// The swept value drawn in column `x`, row `y` of the diagram in the panel
+/// `area` (border included): the nearest value swept to the column's value
+/// (the mouse's click loads it); `None` off the plot or without a sweep of
+/// the focused parameter. Mirrors the chart's layout of `render_sweep`: the
+/// y labels (or the first x label's overhang, at most a third of the width),
+/// the y axis line, then the plot, whose column `c` of `w` is the value
+/// `from + c/(w − 1)·(to − from)`.
+pub fn value_at_column(app: &App, area: Rect, x: u16, y: u16) -> Option<f64> {
+    let view = app.sweep.result.as_ref()?;
+    let inner = panel(String::new()).inner(area);
+    let [_, body] = Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(inner);
+    if view.key != app.focused().key || !fits(body) || !body.contains((x, y).into()) {
+        return None;
+    }
+    let yb = bounds(view.points().map(|p| &p.1), 0.05);
+    let y_labels = labels(yb, body.height * 3).iter().map(Line::width).max();
+    let first_x = fmt_num(view.from).chars().count().saturating_sub(1);
+    let left = y_labels.unwrap_or(0).max(first_x) as u16;
+    let plot_x = body.x + left.min(body.width / 3) + 1;
+    let w = body.right().checked_sub(plot_x)?;
+    if x < plot_x || w < 2 {
+        return None;
+    }
+    let (lo, hi) = (view.from, view.to.max(view.from + 1e-12));
+    let v = lo + f64::from(x - plot_x) / f64::from(w - 1) * (hi - lo);
+    view.points()
+        .map(|p| p.0)
+        .filter(|p| p.is_finite())
+        .min_by(|a, b| (a - v).abs().total_cmp(&(b - v).abs()))
+}

@@ -304,7 +304,7 @@ pub fn key(app: &mut App, key: KeyEvent) -> Vec<Effect> {
 }
 
 /// Load the cursor's (x, y) into the sliders.
-fn load_cursor(app: &mut App) -> Vec<Effect> {
+pub(super) fn load_cursor(app: &mut App) -> Vec<Effect> {
     let Some(m) = app.map.open.as_ref() else {
         return Vec::new();
     };

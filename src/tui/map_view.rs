@@ -30,8 +30,9 @@ pub fn class_color(c: &Cell) -> (Color, &'static str) {
     theme::map_class(c.regime, c.period)
 }
 
-/// The evidence of the cursor cell: its class and numbers, then where it is.
-fn evidence(m: &MapState) -> [String; 3] {
+/// The evidence of the cursor cell as short items: its class and numbers
+/// (empty while not computed), then where it is.
+fn evidence(app: &App, m: &MapState) -> (Vec<String>, Vec<String>) {
     let (xd, yd) = (SLIDERS[m.xi], SLIDERS[m.yi]);
     let x = m.spec.x.values()[m.cursor.0];
     let y = m.spec.y.values()[m.cursor.1];
@@ -42,36 +43,92 @@ fn evidence(m: &MapState) -> [String; 3] {
             format!("{} {u}", fmt_num(v))
         }
     };
-    let at = format!(
-        "at {} {}, {} {}",
-        xd.label,
-        with_unit(x, xd.unit()),
-        yd.label,
-        with_unit(y, yd.unit())
-    );
+    let mut at = vec![
+        format!("{} {}", xd.label, with_unit(x, xd.unit())),
+        format!("{} {}", yd.label, with_unit(y, yd.unit())),
+    ];
+    if m.cursor == point(app, m) {
+        at.push("current point".to_string());
+    }
     let Some(c) = m.cursor_cell() else {
-        return ["not computed yet".to_string(), String::new(), at];
+        return (vec!["not computed yet".to_string()], at);
     };
     let class = match (c.regime, c.period) {
         (RegimeKind::Periodic, Some(p)) => format!("period-{p}"),
         (k, _) => k.as_str().to_string(),
     };
     let o = |v: Option<f64>, d: usize| {
-        v.map_or("—".to_string(), |v| format!("{v:.d$}").replace('-', "−"))
+        v.filter(|v| v.is_finite())
+            .map_or("—".to_string(), |v| format!("{v:.d$}").replace('-', "−"))
     };
-    [
-        format!(
-            "{class} · λ1 {} · K {}",
-            o(c.lyapunov, 3),
-            o(c.zero_one_k, 2)
-        ),
-        format!(
-            "impact {} · gap {:.0}%",
-            c.impact.as_str(),
-            100.0 * c.dead_zone_fraction
-        ),
-        at,
-    ]
+    let gap = if c.dead_zone_fraction.is_finite() {
+        format!("gap {:.0}%", 100.0 * c.dead_zone_fraction)
+    } else {
+        "gap —".to_string()
+    };
+    let what = vec![
+        class,
+        format!("λ1 {}", o(c.lyapunov, 3)),
+        format!("K {}", o(c.zero_one_k, 2)),
+        format!("impact {}", c.impact.as_str()),
+        gap,
+        format!("Poincaré x {}", o(c.poincare_x_mean, 3)),
+    ];
+    (what, at)
+}
+
+/// `items` joined by " · " into lines of at most `width` characters, whole
+/// items to a line (an item longer than a line is cut with "…").
+pub fn pack(items: &[String], width: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for item in items {
+        let item: String = if item.chars().count() > width {
+            let mut cut: String = item.chars().take(width.saturating_sub(1)).collect();
+            cut.push('…');
+            cut
+        } else {
+            item.clone()
+        };
+        let need = line.chars().count() + 3 + item.chars().count();
+        if line.is_empty() {
+            line = item;
+        } else if need <= width {
+            line = format!("{line} · {item}");
+        } else {
+            lines.push(std::mem::replace(&mut line, item));
+        }
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// Lines of evidence under the grid (the cell's numbers, then where it is).
+pub const EVIDENCE_LINES: u16 = 5;
+
+/// The evidence of the cursor cell in `area`: the numbers, then where.
+fn render_evidence(app: &App, m: &MapState, area: Rect, buf: &mut Buffer) {
+    let w = area.width as usize;
+    let (what, at) = evidence(app, m);
+    let mut lines: Vec<Line> = pack(&what, w)
+        .into_iter()
+        .map(|l| Line::styled(l, theme::VALUE))
+        .collect();
+    lines.extend(
+        pack(&at, w)
+            .into_iter()
+            .map(|l| Line::styled(l, theme::DIM)),
+    );
+    for (i, line) in lines.into_iter().take(area.height as usize).enumerate() {
+        let row = Rect {
+            y: area.y + i as u16,
+            height: 1,
+            ..area
+        };
+        line.render(row, buf);
+    }
 }
 
 /// The head line: progress while running, else the legend of classes present.
@@ -106,6 +163,10 @@ fn head(m: &MapState, area: Rect, buf: &mut Buffer) {
         spans.push(Span::styled("█", Style::new().fg(color)));
         spans.push(Span::raw(format!("{label} ")));
     }
+    for (color, label) in [(theme::MAP_CURSOR, "cursor "), (theme::MAP_POINT, "now ")] {
+        spans.push(Span::styled("█", Style::new().fg(color)));
+        spans.push(Span::styled(label, theme::DIM));
+    }
     if let Some(ms) = m.elapsed_ms {
         spans.push(Span::styled(
             format!("{:.1} s", ms as f64 / 1e3),
@@ -128,54 +189,149 @@ fn cell_color(m: &MapState, point: (usize, usize), ix: usize, iy: usize) -> Colo
         .map_or(theme::MAP_EMPTY, |c| class_color(c).0)
 }
 
-/// The grid with its axis labels.
-fn grid(app: &App, m: &MapState, area: Rect, buf: &mut Buffer) {
-    let (nx, ny) = (m.spec.x.n, m.spec.y.n);
-    let label_w = 6u16;
-    if area.width <= label_w + 4 || area.height < 3 {
-        note(area, buf, "enlarge the terminal", theme::DIM);
-        return;
-    }
-    let avail_w = (area.width - label_w) as usize;
-    let avail_h2 = 2 * (area.height as usize - 1); // half rows, one line for x labels
-    let sx = (avail_w / nx).max(1);
-    let hy = (avail_h2 / ny).max(1);
-    let cols = (nx * sx).min(avail_w);
-    let rows = (ny * hy).div_ceil(2).min(area.height as usize - 1);
-    let point = (
+/// The cell of the current parameters (the nearest one).
+fn point(app: &App, m: &MapState) -> (usize, usize) {
+    (
         nearest(&m.spec.x, app.preset.get_f64(&m.spec.x.key)),
         nearest(&m.spec.y, app.preset.get_f64(&m.spec.y.key)),
-    );
-    let x0 = area.x + label_w;
-    for r in 0..rows {
-        for c in 0..cols {
-            let ix = c / sx;
+    )
+}
+
+/// Width of the y labels left of the grid.
+const LABEL_W: u16 = 6;
+
+/// Where the cells lie in the grid area: `sx` columns per cell, `hy` half
+/// rows per cell, `cols` × `rows` characters from (`x0`, `y0`); the x labels
+/// on the row below.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Grid {
+    /// Column of the first cell.
+    pub x0: u16,
+    /// Row of the top cells.
+    pub y0: u16,
+    /// Characters per cell along x.
+    pub sx: usize,
+    /// Half rows per cell along y.
+    pub hy: usize,
+    /// Characters drawn along x.
+    pub cols: usize,
+    /// Character rows drawn.
+    pub rows: usize,
+    /// Cells along x.
+    pub nx: usize,
+    /// Cells along y.
+    pub ny: usize,
+}
+
+impl Grid {
+    /// The layout of `nx` × `ny` cells in `area`; `None` when it does not fit.
+    pub fn new(area: Rect, nx: usize, ny: usize) -> Option<Grid> {
+        if area.width <= LABEL_W + 4 || area.height < 3 || nx == 0 || ny == 0 {
+            return None;
+        }
+        let avail_w = (area.width - LABEL_W) as usize;
+        let avail_h2 = 2 * (area.height as usize - 1); // half rows, one line for x labels
+        let sx = (avail_w / nx).max(1);
+        let hy = (avail_h2 / ny).max(1);
+        Some(Grid {
+            x0: area.x + LABEL_W,
+            y0: area.y,
+            sx,
+            hy,
+            cols: (nx * sx).min(avail_w),
+            rows: (ny * hy).div_ceil(2).min(area.height as usize - 1),
+            nx,
+            ny,
+        })
+    }
+
+    /// The cell (ix, iy) drawn at character column `c` and half row `h`
+    /// (0 = the top half of the first row); `None` past the cells.
+    pub fn cell(&self, c: usize, h: usize) -> Option<(usize, usize)> {
+        let ix = c / self.sx;
+        (ix < self.nx && h < self.ny * self.hy).then(|| (ix, self.ny - 1 - h / self.hy))
+    }
+
+    /// The cells under the screen position (x, y): ix with the iy of the
+    /// character's upper and lower half (the same when a cell spans both).
+    pub fn at(&self, x: u16, y: u16) -> Option<(usize, usize, usize)> {
+        let c = usize::from(x.checked_sub(self.x0)?);
+        let r = usize::from(y.checked_sub(self.y0)?);
+        if c >= self.cols || r >= self.rows {
+            return None;
+        }
+        let (ix, upper) = self.cell(c, 2 * r)?;
+        let lower = self.cell(c, 2 * r + 1).map_or(upper, |(_, iy)| iy);
+        Some((ix, upper, lower))
+    }
+}
+
+/// The grid with its axis labels.
+fn grid(app: &App, m: &MapState, area: Rect, buf: &mut Buffer) {
+    let Some(g) = Grid::new(area, m.spec.x.n, m.spec.y.n) else {
+        note(area, buf, "enlarge the terminal", theme::DIM);
+        return;
+    };
+    let point = point(app, m);
+    for r in 0..g.rows {
+        for c in 0..g.cols {
             let half = |h: usize| -> Color {
-                if h >= ny * hy {
-                    return theme::MAP_EMPTY;
-                }
-                let iy = ny - 1 - h / hy;
-                cell_color(m, point, ix, iy)
+                g.cell(c, h)
+                    .map_or(theme::MAP_EMPTY, |(ix, iy)| cell_color(m, point, ix, iy))
             };
             let (top, bottom) = (half(2 * r), half(2 * r + 1));
-            if let Some(cell) = buf.cell_mut((x0 + c as u16, area.y + r as u16)) {
+            if let Some(cell) = buf.cell_mut((g.x0 + c as u16, g.y0 + r as u16)) {
                 cell.set_char('▀').set_fg(top).set_bg(bottom);
             }
         }
     }
+    let (nx, ny) = (g.nx, g.ny);
     let ys = m.spec.y.values();
     let xs = m.spec.x.values();
     let lab = |v: f64| {
         let s = fmt_num(v);
-        s.chars().take(label_w as usize - 1).collect::<String>()
+        s.chars().take(LABEL_W as usize - 1).collect::<String>()
     };
     buf.set_string(area.x, area.y, lab(ys[ny - 1]), theme::DIM);
-    buf.set_string(area.x, area.y + rows as u16 - 1, lab(ys[0]), theme::DIM);
-    let by = area.y + rows as u16;
-    buf.set_string(x0, by, fmt_num(xs[0]), theme::DIM);
+    buf.set_string(area.x, area.y + g.rows as u16 - 1, lab(ys[0]), theme::DIM);
+    let by = area.y + g.rows as u16;
+    buf.set_string(g.x0, by, fmt_num(xs[0]), theme::DIM);
     let last = fmt_num(xs[nx - 1]);
-    let lx = (x0 + cols as u16).saturating_sub(last.chars().count() as u16);
+    let lx = (g.x0 + g.cols as u16).saturating_sub(last.chars().count() as u16);
     buf.set_string(lx, by, last, theme::DIM);
+}
+
+/// Where the map panel's parts lie in the panel `area` (border included):
+/// the head line, the grid, the evidence. `None` when too small.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MapAreas {
+    /// Progress or legend.
+    pub head: Rect,
+    /// The grid with its axis labels ([`Grid::new`] places the cells).
+    pub grid: Rect,
+    /// The cursor cell's evidence.
+    pub evidence: Rect,
+}
+
+impl MapAreas {
+    /// The parts of the panel `area`.
+    pub fn new(area: Rect) -> Option<MapAreas> {
+        let inner = panel(String::new()).inner(area);
+        if inner.height < 3 + EVIDENCE_LINES {
+            return None;
+        }
+        let [head, grid, evidence] = Layout::vertical([
+            Constraint::Length(1),
+            Constraint::Fill(1),
+            Constraint::Length(EVIDENCE_LINES),
+        ])
+        .areas(inner);
+        Some(MapAreas {
+            head,
+            grid,
+            evidence,
+        })
+    }
 }
 
 impl Widget for MapPanel<'_> {
@@ -210,26 +366,13 @@ impl Widget for MapPanel<'_> {
         let block = panel(title).title_bottom(
             Line::styled(" ←→↑↓ cell · Enter load · x y axes · Esc ", theme::DIM).right_aligned(),
         );
-        let inner = block.inner(area);
         block.render(area, buf);
-        if inner.height < 6 {
+        let Some(parts) = MapAreas::new(area) else {
             return;
-        }
-        let [h, body, what, why, at] = Layout::vertical([
-            Constraint::Length(1),
-            Constraint::Fill(1),
-            Constraint::Length(1),
-            Constraint::Length(1),
-            Constraint::Length(1),
-        ])
-        .areas(inner);
-        head(m, h, buf);
-        grid(app, m, body, buf);
-        let [a, b, c] = evidence(m);
-        let cut = |s: String, w: u16| s.chars().take(w as usize).collect::<String>();
-        Line::styled(cut(a, what.width), theme::VALUE).render(what, buf);
-        Line::styled(cut(b, why.width), theme::VALUE).render(why, buf);
-        Line::styled(cut(c, at.width), theme::DIM).render(at, buf);
+        };
+        head(m, parts.head, buf);
+        grid(app, m, parts.grid, buf);
+        render_evidence(app, m, parts.evidence, buf);
     }
 }
 

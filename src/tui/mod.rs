@@ -37,6 +37,7 @@ mod keys;
 mod map;
 mod map_view;
 mod map_worker;
+mod mouse;
 mod open_dialog;
 mod physics;
 mod regime;
@@ -59,7 +60,7 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::time::Instant;
 
 use anyhow::Context;
-use crossterm::event::{self, Event, KeyEventKind};
+use crossterm::event::{self, Event, KeyEventKind, MouseEventKind};
 use gearscope::preset::Preset;
 use ratatui::Terminal;
 use ratatui::backend::Backend;
@@ -67,11 +68,15 @@ use ratatui::backend::Backend;
 use app::{App, Effect, Msg};
 pub use runtime::presets_dir;
 
-/// Open the explorer on `preset`; returns when the user quits. On a signal
-/// the process exits here, with 128 + the signal's number.
-pub fn run(preset: Preset) -> anyhow::Result<()> {
+/// Open the explorer on `preset`, with the mouse captured when `mouse`;
+/// returns when the user quits. On a signal the process exits here, with
+/// 128 + the signal's number.
+pub fn run(preset: Preset, mouse: bool) -> anyhow::Result<()> {
     let mut terminal = ratatui::try_init().context("cannot open the terminal")?;
     install_panic_hook();
+    if mouse && std::env::var_os("GEARSCOPE_NO_MOUSE").is_none_or(|v| v.is_empty()) {
+        let _ = crossterm::execute!(std::io::stdout(), crossterm::event::EnableMouseCapture);
+    }
     let (tx, rx) = mpsc::channel::<Msg>();
     let signal = signals::forward(tx.clone());
     spawn_input_thread(tx.clone());
@@ -92,8 +97,9 @@ pub fn run(preset: Preset) -> anyhow::Result<()> {
     result.map(|_| ())
 }
 
-/// Raw mode off, alternate screen left, cursor shown.
+/// Mouse reporting off, raw mode off, alternate screen left, cursor shown.
 pub(crate) fn restore_terminal() {
+    let _ = crossterm::execute!(std::io::stdout(), crossterm::event::DisableMouseCapture);
     ratatui::restore();
     let _ = crossterm::execute!(std::io::stdout(), crossterm::cursor::Show);
 }
@@ -107,6 +113,7 @@ fn install_panic_hook() {
         if name.as_deref().is_some_and(|n| n.starts_with("gearscope-")) {
             return; // reported through the job's result
         }
+        let _ = crossterm::execute!(std::io::stdout(), crossterm::event::DisableMouseCapture);
         restore_and_report(info);
     }));
 }
@@ -119,6 +126,14 @@ fn spawn_input_thread(tx: Sender<Msg>) {
                 let msg = match event::read() {
                     Ok(Event::Key(k)) if k.kind != KeyEventKind::Release => Msg::Key(k),
                     Ok(Event::Resize(..)) => Msg::Resize,
+                    Ok(Event::Mouse(m)) if m.kind != MouseEventKind::Moved => {
+                        let (width, height) = crossterm::terminal::size().unwrap_or((0, 0));
+                        Msg::Mouse {
+                            event: m,
+                            width,
+                            height,
+                        }
+                    }
                     Ok(_) => continue,
                     Err(_) => break,
                 };

@@ -1,5 +1,5 @@
 //! Signals: SIGTERM, SIGINT, SIGHUP and SIGQUIT become a [`Msg::Signal`] in
-//! the UI thread's inbox; the UI thread restores the terminal (raw mode off,
+//! the UI thread's inbox; the UI thread restores the terminal (mouse off, raw mode off,
 //! alternate screen left, cursor shown) and the process exits with
 //! 128 + the signal's number, as a shell expects. Should the UI thread not
 //! get there within [`GRACE`], this thread restores the terminal and exits.

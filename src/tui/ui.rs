@@ -22,6 +22,51 @@ pub const MIN_WIDTH: u16 = 80;
 /// Smallest terminal the explorer draws its screen in.
 pub const MIN_HEIGHT: u16 = 24;
 
+/// The panels' rectangles on a screen of `area`: the one layout that both
+/// the drawing and the mouse's hit testing (`mouse.rs`) use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Screen {
+    /// Everything above the two bottom lines (dialogs draw over it).
+    pub body: Rect,
+    /// The stiffness line.
+    pub physics: Rect,
+    /// The status line.
+    pub status: Rect,
+    /// The slider panel (top left).
+    pub sliders: Rect,
+    /// The regime panel (bottom left).
+    pub regime: Rect,
+    /// The charts, the bifurcation diagram or the map (right).
+    pub right: Rect,
+}
+
+/// The layout of a screen of `area`; `None` when it is too small to draw.
+pub fn screen(area: Rect) -> Option<Screen> {
+    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+        return None;
+    }
+    let [body, physics, status] = Layout::vertical([
+        Constraint::Fill(1),
+        Constraint::Length(1),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    let left_w = if area.width >= 100 { 38 } else { 36 };
+    let [left, right] =
+        Layout::horizontal([Constraint::Length(left_w), Constraint::Fill(1)]).areas(body);
+    let slider_h = if body.height >= 28 { 16 } else { 15 };
+    let [sliders, regime] =
+        Layout::vertical([Constraint::Length(slider_h), Constraint::Fill(1)]).areas(left);
+    Some(Screen {
+        body,
+        physics,
+        status,
+        sliders,
+        regime,
+        right,
+    })
+}
+
 impl Widget for &App {
     fn render(self, area: Rect, buf: &mut Buffer) {
         if area.is_empty() {
@@ -51,18 +96,17 @@ impl Widget for &App {
                 );
             return;
         }
-        let [body, physics, status] = Layout::vertical([
-            Constraint::Fill(1),
-            Constraint::Length(1),
-            Constraint::Length(1),
-        ])
-        .areas(area);
-        let left_w = if area.width >= 100 { 38 } else { 36 };
-        let [left, right] =
-            Layout::horizontal([Constraint::Length(left_w), Constraint::Fill(1)]).areas(body);
-        let slider_h = if body.height >= 28 { 16 } else { 15 };
-        let [sliders, regime] =
-            Layout::vertical([Constraint::Length(slider_h), Constraint::Fill(1)]).areas(left);
+        let Some(Screen {
+            body,
+            physics,
+            status,
+            sliders,
+            regime,
+            right,
+        }) = screen(area)
+        else {
+            return;
+        };
         Sliders(self).render(sliders, buf);
         RegimePanel(self).render(regime, buf);
         match self.view {
