@@ -163,6 +163,7 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
             .trim(),
         "1"
     );
+    assert_eq!(s.mouse_flags(), "10011", "mouse reporting on while running");
     for want in [
         "backlash b",
         "0.5 mm",
@@ -315,6 +316,7 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
             .trim(),
         "0"
     );
+    s.assert_mouse_off("quit");
 }
 
 #[test]
@@ -340,14 +342,20 @@ fn ctrl_c_during_a_two_way_sweep_restores_the_terminal() {
             .trim(),
         "0"
     );
+    s.assert_mouse_off("Ctrl-C");
 }
 
 /// A new detached W×H session running the test shell in `config`.
 fn session(tag: &str, config: &std::path::Path) -> Session {
+    session_sized(tag, config, W, H)
+}
+
+/// A new detached `w`×`h` session running the test shell in `config`.
+fn session_sized(tag: &str, config: &std::path::Path, w: usize, h: usize) -> Session {
     let s = Session {
         name: format!("gearscope-e2e-{tag}-{}", std::process::id()),
     };
-    let (w, h) = (W.to_string(), H.to_string());
+    let (w, h) = (w.to_string(), h.to_string());
     let shell = shell_command(config);
     let out = Command::new("tmux")
         .args([
@@ -384,6 +392,36 @@ impl Session {
         self.wait("the first result", 60, |t| {
             t.contains("done in") && t.contains("x(τ)")
         });
+    }
+
+    /// The pane's mouse reporting modes (any motion, button motion, standard,
+    /// SGR, all): what the explorer switches on, and off when it ends.
+    fn mouse_flags(&self) -> String {
+        self.format(
+            "#{mouse_any_flag}#{mouse_button_flag}#{mouse_standard_flag}#{mouse_sgr_flag}#{mouse_all_flag}",
+        )
+    }
+
+    /// The terminal reports no mouse events any more.
+    fn assert_mouse_off(&self, what: &str) {
+        assert_eq!(
+            self.mouse_flags(),
+            "00000",
+            "{what}: mouse reporting left on"
+        );
+    }
+
+    /// A left click at the 0-based cell (x, y): an SGR press and release, as
+    /// a terminal sends them in the explorer's mouse mode.
+    fn click(&self, x: usize, y: usize) {
+        self.mouse_sgr(0, x, y, 'M');
+        self.mouse_sgr(0, x, y, 'm');
+    }
+
+    /// One SGR mouse report (`button` 0 left, 32 + 0 a drag, 64 wheel up).
+    fn mouse_sgr(&self, button: u8, x: usize, y: usize, end: char) {
+        let seq = format!("\x1b[<{button};{};{}{end}", x + 1, y + 1);
+        self.type_text(&seq);
     }
 
     fn format(&self, f: &str) -> String {
@@ -429,6 +467,7 @@ impl Session {
             "{what}: alternate screen"
         );
         assert_eq!(self.format("#{cursor_flag}"), "1", "{what}: cursor shown");
+        self.assert_mouse_off(what);
         let file = std::env::temp_dir().join(format!("{}-stty.txt", self.name));
         self.type_text(&format!("stty -a > '{}'; echo STTY-DONE", file.display()));
         self.keys(&["Enter"]);
@@ -613,6 +652,124 @@ fn a_10000_key_burst_ends_on_the_final_result_with_bounded_memory_and_no_cpu() {
         region(&want, 0, W, 0, H - 1),
         "after the burst vs a fresh start at backlash 0.74"
     );
+    s.keys(&["q"]);
+    assert_eq!(s.exit_code().0, 0);
+}
+
+/// Row and column of the first character of `needle` on `screen` (0-based).
+fn find(screen: &str, needle: &str) -> Option<(usize, usize)> {
+    screen
+        .lines()
+        .enumerate()
+        .find_map(|(y, l)| l.find(needle).map(|b| (l[..b].chars().count(), y)))
+}
+
+/// The value shown on the label line of the slider `label`.
+fn slider_value(screen: &str, label: &str) -> String {
+    let left = screen
+        .lines()
+        .map(|l| l.chars().take(35).collect::<String>())
+        .find(|l| l.contains(label))
+        .unwrap_or_else(|| panic!("no {label:?} line:\n{screen}"));
+    let after = left.split_once(label).unwrap().1;
+    after.trim().trim_end_matches('│').trim().to_string()
+}
+
+#[test]
+fn the_mouse_sets_sliders_loads_map_cells_and_diagram_columns_at_80x24() {
+    if !tmux_available() {
+        return;
+    }
+    let config = tempfile::tempdir().unwrap();
+    let s = session_sized("mouse", config.path(), 80, 24);
+    s.launch("", "");
+    assert_eq!(s.mouse_flags(), "10011", "mouse reporting on");
+    // Click the speed bar's last cell (just left of its "9000" label).
+    let screen = s.screen();
+    let (x9000, y) = find(&screen, " 9000│").expect("the speed bar");
+    s.click(x9000 - 1, y);
+    let screen = s.wait("speed at its maximum", 60, |t| {
+        t.contains("▶ speed n") && slider_value(t, "speed n") == "9000 rpm" && t.contains("done in")
+    });
+    // Drag the backlash knob from the bar's first cell to past its end.
+    let (x0, y0) = find(&screen, "│  0 ━").expect("the backlash bar");
+    let first = x0 + 5;
+    s.mouse_sgr(0, first, y0, 'M');
+    s.wait("backlash at 0", 30, |t| {
+        slider_value(t, "backlash b") == "0 mm"
+    });
+    s.mouse_sgr(32, first + 10, y0 + 1, 'M');
+    s.mouse_sgr(32, 34, y0 + 3, 'M');
+    s.mouse_sgr(0, 34, y0 + 3, 'm');
+    s.wait("backlash dragged to 0.8", 60, |t| {
+        slider_value(t, "backlash b") == "0.8 mm" && t.contains("▶ backlash b")
+    });
+    // The wheel over the damping line steps it (0.1 → 0.105), focused.
+    let (_, yd) = find(&s.screen(), "damping ζ").unwrap();
+    s.mouse_sgr(64, 10, yd, 'M');
+    s.wait("damping stepped", 30, |t| {
+        slider_value(t, "damping ζ") == "0.105" && t.contains("▶ damping ζ")
+    });
+    // The bifurcation view of error amplitude: click a column of the plot.
+    let (_, ye) = find(&s.screen(), "error ampl. fe").unwrap();
+    s.click(10, ye);
+    s.keys(&["b"]);
+    let diagram = s.wait("the sweep", 180, |t| t.contains("values in"));
+    let before = slider_value(&diagram, "error ampl. fe");
+    s.click(70, 12);
+    let after = s.wait("the column's value", 60, |t| {
+        slider_value(t, "error ampl. fe") != before
+    });
+    let now = slider_value(&after, "error ampl. fe");
+    assert!(
+        after.contains(&format!("now {now}")),
+        "the diagram's marker is at the loaded value {now}:\n{after}"
+    );
+    let v: f64 = now.parse().unwrap();
+    assert!(
+        v > 0.15 && v <= 0.3,
+        "a column right of the middle: {v}\n{after}"
+    );
+    s.keys(&["b"]);
+    // The map view: a click on a cell loads its point into the sliders.
+    s.wait("the charts", 30, |t| t.contains("x(τ)"));
+    s.keys(&["M"]);
+    let map = s.wait("the map view", 30, |t| t.contains("map: error ampl. fe"));
+    let (gx, gy) = find(&map, "▀").expect("the map's grid");
+    s.click(gx + 2, gy + 1);
+    let loaded = s.wait("the loaded cell", 60, |t| {
+        slider_value(t, "error ampl. fe") != now && t.contains("current point")
+    });
+    // The evidence names the cell's x as the slider now shows it.
+    let fe = slider_value(&loaded, "error ampl. fe");
+    assert!(
+        loaded.contains(&format!("error ampl. fe {fe}")),
+        "the slider shows the cell's x {fe}:\n{loaded}"
+    );
+    s.keys(&["Escape"]);
+    s.wait("the map closed", 30, |t| t.contains("x(τ)"));
+    s.keys(&["q"]);
+    let (code, after) = s.exit_code();
+    assert_eq!(code, 0, "{after}");
+    s.assert_restored("quit after the mouse");
+}
+
+#[test]
+fn no_mouse_leaves_the_mouse_to_the_terminal() {
+    if !tmux_available() {
+        return;
+    }
+    let config = tempfile::tempdir().unwrap();
+    let s = session_sized("no-mouse", config.path(), 80, 24);
+    s.launch("", "tui --no-mouse");
+    assert_eq!(s.mouse_flags(), "00000", "tui --no-mouse");
+    s.keys(&["q"]);
+    assert_eq!(s.exit_code().0, 0);
+    s.type_text("clear");
+    s.keys(&["Enter"]);
+    s.wait("a clear screen", 30, |t| !t.contains("EXIT-CODE=0"));
+    s.launch("GEARSCOPE_NO_MOUSE=1", "");
+    assert_eq!(s.mouse_flags(), "00000", "GEARSCOPE_NO_MOUSE=1");
     s.keys(&["q"]);
     assert_eq!(s.exit_code().0, 0);
 }

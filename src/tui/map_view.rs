@@ -17,7 +17,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{LineGauge, Widget};
 
 use super::app::{App, SLIDERS};
-use super::charts::{note, panel};
+use super::charts::{fit_items, note, panel};
 use super::data::fmt_num;
 use super::map::{MapState, nearest};
 use super::theme;
@@ -158,22 +158,26 @@ fn head(m: &MapState, area: Rect, buf: &mut Buffer) {
     }
     let order = ["1", "2", "3", "4", "5-8", ">8", "QP", "chaos", "?"];
     seen.sort_by_key(|(_, l)| order.iter().position(|o| o == l));
-    let mut spans: Vec<Span> = Vec::new();
-    for (color, label) in seen {
-        spans.push(Span::styled("█", Style::new().fg(color)));
-        spans.push(Span::raw(format!("{label} ")));
-    }
-    for (color, label) in [(theme::MAP_CURSOR, "cursor "), (theme::MAP_POINT, "now ")] {
-        spans.push(Span::styled("█", Style::new().fg(color)));
-        spans.push(Span::styled(label, theme::DIM));
+    // Whole items only, the classes first, then the time, then the
+    // cursor's and the current point's colours.
+    let swatch = |color: Color, label: String, style: Style| {
+        vec![
+            Span::styled("█", Style::new().fg(color)),
+            Span::styled(label, style),
+        ]
+    };
+    let mut items: Vec<(u8, Vec<Span<'static>>)> = seen
+        .into_iter()
+        .map(|(color, label)| (0, swatch(color, label.to_string(), Style::new())))
+        .collect();
+    for (color, label) in [(theme::MAP_CURSOR, "cursor"), (theme::MAP_POINT, "now")] {
+        items.push((2, swatch(color, label.to_string(), theme::DIM)));
     }
     if let Some(ms) = m.elapsed_ms {
-        spans.push(Span::styled(
-            format!("{:.1} s", ms as f64 / 1e3),
-            theme::DIM,
-        ));
+        let time = format!("{:.1} s", ms as f64 / 1e3);
+        items.push((1, vec![Span::styled(time, theme::DIM)]));
     }
-    Line::from(spans).render(area, buf);
+    fit_items(items, Span::raw(" "), area.width as usize).render(area, buf);
 }
 
 /// The colour of cell (ix, iy), with the cursor and the current point marked.
