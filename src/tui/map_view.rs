@@ -386,7 +386,72 @@ mod tests {
     use ratatui::backend::TestBackend;
     use ratatui::style::Color;
 
-    use crate::tui::map::tests::app_with_map;
+    use super::{evidence, pack};
+    use crate::tui::app::{App, SLIDERS};
+    use crate::tui::map::tests::{app_with_map, fake_row};
+    use crate::tui::map::{MAP_NX, MAP_NY, MapState};
+
+    fn screen_text(app: &App, w: u16, h: u16) -> String {
+        let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
+        t.draw(|f| f.render_widget(app, f.area())).unwrap();
+        let buf = t.backend().buffer();
+        (0..h)
+            .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>() + "\n")
+            .collect()
+    }
+
+    #[test]
+    fn map_view_80x24() {
+        let app = app_with_map();
+        let mut t = Terminal::new(TestBackend::new(80, 24)).unwrap();
+        t.draw(|f| f.render_widget(&app, f.area())).unwrap();
+        insta::assert_snapshot!(t.backend());
+    }
+
+    /// Every item of the evidence is on the screen whole at 80 × 24, for
+    /// every pair of axes (the inertias' labels and units are the longest).
+    #[test]
+    fn the_evidence_fits_whole_at_80x24_on_every_pair_of_axes() {
+        let mut app = app_with_map();
+        for xi in 0..SLIDERS.len() {
+            for yi in (0..SLIDERS.len()).filter(|&y| y != xi) {
+                let mut m = MapState::new(1, xi, yi, &app.preset);
+                for iy in 0..MAP_NY {
+                    for c in fake_row(&m.spec, iy).cells {
+                        let i = iy * MAP_NX + c.ix;
+                        m.cells[i] = Some(c);
+                    }
+                }
+                m.running = false;
+                m.cursor = (MAP_NX - 1, MAP_NY - 1);
+                app.map.open = Some(m);
+                let text = screen_text(&app, 80, 24);
+                let (what, at) = evidence(&app, app.map.open.as_ref().unwrap());
+                assert!(what.len() >= 6 && at.len() >= 2);
+                for item in what.iter().chain(&at) {
+                    assert!(
+                        text.contains(item.as_str()),
+                        "{xi}×{yi}: {item:?} cut\n{text}"
+                    );
+                }
+                assert!(!text.contains("NaN"), "{text}");
+            }
+        }
+    }
+
+    #[test]
+    fn pack_keeps_items_whole_and_cuts_only_an_item_longer_than_a_line() {
+        let items: Vec<String> = ["period-1", "λ1 −0.060", "K 0.00", "impact single-sided"]
+            .map(String::from)
+            .to_vec();
+        assert_eq!(
+            pack(&items, 30),
+            vec!["period-1 · λ1 −0.060 · K 0.00", "impact single-sided"]
+        );
+        assert_eq!(pack(&items, 200).len(), 1);
+        assert_eq!(pack(&["abcdef".to_string()], 4), vec!["abc…"]);
+        assert!(pack(&[], 10).is_empty());
+    }
 
     #[test]
     fn the_map_fits_80x24_in_half_blocks_with_evidence() {
