@@ -439,6 +439,46 @@ mod tests {
         }
     }
 
+    /// The cursor starts on the current point (white, "current point" in the
+    /// evidence); moved away, the point stays marked in grey.
+    #[test]
+    fn the_current_point_is_marked_where_the_cursor_is_not() {
+        let mut app = app_with_map();
+        let colours_at = |app: &App, (ix, iy): (usize, usize)| {
+            let mut t = Terminal::new(TestBackend::new(80, 24)).unwrap();
+            t.draw(|f| f.render_widget(app, f.area())).unwrap();
+            let right = crate::tui::ui::screen(t.backend().buffer().area)
+                .unwrap()
+                .right;
+            let parts = super::MapAreas::new(right).unwrap();
+            let g = super::Grid::new(parts.grid, MAP_NX, MAP_NY).unwrap();
+            let buf = t.backend().buffer();
+            let mut found = Vec::new();
+            for r in 0..g.rows {
+                for c in 0..g.cols {
+                    let cell = &buf[(g.x0 + c as u16, g.y0 + r as u16)];
+                    if g.cell(c, 2 * r) == Some((ix, iy)) {
+                        found.push(cell.fg);
+                    }
+                    if g.cell(c, 2 * r + 1) == Some((ix, iy)) {
+                        found.push(cell.bg);
+                    }
+                }
+            }
+            found
+        };
+        let m = app.map.open.as_ref().unwrap();
+        let point = super::point(&app, m);
+        assert_eq!(m.cursor, point);
+        assert!(colours_at(&app, point).iter().all(|c| *c == Color::White));
+        assert!(screen_text(&app, 80, 24).contains("current point"));
+        app.map.open.as_mut().unwrap().cursor = (0, 0);
+        let at_point = colours_at(&app, point);
+        assert!(!at_point.is_empty() && at_point.iter().all(|c| *c == Color::Gray));
+        assert!(colours_at(&app, (0, 0)).iter().all(|c| *c == Color::White));
+        assert!(!screen_text(&app, 80, 24).contains("current point"));
+    }
+
     #[test]
     fn pack_keeps_items_whole_and_cuts_only_an_item_longer_than_a_line() {
         let items: Vec<String> = ["period-1", "λ1 −0.060", "K 0.00", "impact single-sided"]
