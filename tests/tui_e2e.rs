@@ -163,7 +163,7 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
             .trim(),
         "1"
     );
-    assert_eq!(s.mouse_flags(), "10011", "mouse reporting on while running");
+    assert_eq!(s.mouse_flags(), "11010", "mouse reporting on while running");
     for want in [
         "backlash b",
         "0.5 mm",
@@ -683,7 +683,7 @@ fn the_mouse_sets_sliders_loads_map_cells_and_diagram_columns_at_80x24() {
     let config = tempfile::tempdir().unwrap();
     let s = session_sized("mouse", config.path(), 80, 24);
     s.launch("", "");
-    assert_eq!(s.mouse_flags(), "10011", "mouse reporting on");
+    assert_eq!(s.mouse_flags(), "11010", "mouse reporting on");
     // Click the speed bar's last cell (just left of its "9000" label).
     let screen = s.screen();
     let (x9000, y) = find(&screen, " 9000│").expect("the speed bar");

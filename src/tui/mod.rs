@@ -75,7 +75,7 @@ pub fn run(preset: Preset, mouse: bool) -> anyhow::Result<()> {
     let mut terminal = ratatui::try_init().context("cannot open the terminal")?;
     install_panic_hook();
     if mouse && std::env::var_os("GEARSCOPE_NO_MOUSE").is_none_or(|v| v.is_empty()) {
-        let _ = crossterm::execute!(std::io::stdout(), crossterm::event::EnableMouseCapture);
+        enable_mouse();
     }
     let (tx, rx) = mpsc::channel::<Msg>();
     let signal = signals::forward(tx.clone());
@@ -95,6 +95,17 @@ pub fn run(preset: Preset, mouse: bool) -> anyhow::Result<()> {
         std::process::exit(signals::exit_code(signo));
     }
     result.map(|_| ())
+}
+
+/// Mouse reporting on: presses and releases (1000), motion with a button
+/// held (1002), in SGR coordinates (1006). Unlike crossterm's
+/// `EnableMouseCapture` no motion without a button (1003): the terminal
+/// sends nothing while the pointer merely moves (no traffic over SSH, no
+/// wake-ups). `DisableMouseCapture` switches all of these off.
+fn enable_mouse() {
+    let mut out = std::io::stdout();
+    let _ = out.write_all(b"\x1b[?1000h\x1b[?1002h\x1b[?1006h");
+    let _ = out.flush();
 }
 
 /// Mouse reporting off, raw mode off, alternate screen left, cursor shown.
