@@ -453,6 +453,9 @@ mod tests {
             let parts = super::MapAreas::new(right).unwrap();
             let g = super::Grid::new(parts.grid, MAP_NX, MAP_NY).unwrap();
             let buf = t.backend().buffer();
+            // The 16 named colours (and the terminal's default) only, both halves.
+            let named = |c: Color| !matches!(c, Color::Rgb(..) | Color::Indexed(_));
+            assert!(buf.content().iter().all(|c| named(c.fg) && named(c.bg)));
             let mut found = Vec::new();
             for r in 0..g.rows {
                 for c in 0..g.cols {
