@@ -5,8 +5,8 @@
 //! `&App` (one file each); the keys are one table ([`keys::KEYS`]). This
 //! module is the event loop:
 //!
-//! - One inbox (`mpsc`) for the UI thread: key and resize events from a small
-//!   input thread, signals ([`signals`]), progress and results from two
+//! - One inbox (`mpsc`) for the UI thread: key, mouse and resize events from a
+//!   small input thread, signals ([`signals`]), progress and results from two
 //!   latest-wins workers ([`runtime::Runtime`]: the live response and the
 //!   bifurcation sweep).
 //! - The UI thread blocks on the inbox; after each message it drains whatever
