@@ -274,6 +274,8 @@ pub struct App {
     pub sweep: SweepState,
     /// The map view (`M`, src/tui/map.rs).
     pub map: super::map::MapViews,
+    /// The continuation overlay of the bifurcation view (`c`, src/tui/continuation.rs).
+    pub cont: super::continuation::ContState,
     /// The last status message.
     pub message: Option<(String, Level)>,
     /// Set when the user asked to quit.
@@ -333,6 +335,8 @@ pub enum Msg {
     Saved(Result<PathBuf, String>),
     /// Progress or end of a map job (src/tui/map.rs).
     Map(super::map::MapMsg),
+    /// Progress, a part or the end of a continuation job (src/tui/continuation.rs).
+    Cont(super::continuation::ContMsg),
 }
 
 /// What the runtime must do for the model.
@@ -377,6 +381,15 @@ pub enum Effect {
     },
     /// Cancel the running map job.
     CancelMap,
+    /// Continue the current orbit as job `gen_` (latest wins).
+    Continue {
+        /// Job generation.
+        gen_: u64,
+        /// What to continue.
+        job: Box<super::continuation::ContJob>,
+    },
+    /// Cancel the running continuation.
+    CancelContinue,
     /// List built-in and saved presets, answer with [`Msg::PresetList`].
     ListPresets,
     /// Read a preset, answer with [`Msg::Loaded`].
@@ -423,6 +436,7 @@ impl App {
             sim: SimState::default(),
             sweep: SweepState::default(),
             map: Default::default(),
+            cont: Default::default(),
             message: None,
             quit: false,
             signal: None,
@@ -452,11 +466,11 @@ impl App {
 
     // Messages quote file names and values: no control character reaches
     // the terminal raw.
-    fn info(&mut self, text: impl Into<String>) {
+    pub(super) fn info(&mut self, text: impl Into<String>) {
         self.message = Some((gearscope::numfmt::clean(&text.into()), Level::Info));
     }
 
-    fn error(&mut self, text: impl Into<String>) {
+    pub(super) fn error(&mut self, text: impl Into<String>) {
         self.message = Some((gearscope::numfmt::clean(&text.into()), Level::Error));
     }
 
@@ -511,6 +525,7 @@ impl App {
         if self.view == View::Bifurcation && !self.sweep_is_current() {
             out.push(self.start_sweep());
         }
+        out.extend(super::continuation::after_change(self));
         out
     }
 
@@ -650,6 +665,7 @@ impl App {
                 elapsed_ms,
             } => self.sweep_done(gen_, result, elapsed_ms),
             Msg::Map(m) => super::map::update(self, m),
+            Msg::Cont(m) => super::continuation::update(self, m),
             Msg::PresetList(entries) => self.preset_list(entries),
             Msg::Loaded(result) => self.loaded(*result),
             Msg::Saved(result) => self.saved(result),
@@ -735,14 +751,14 @@ impl App {
     /// Back from the bifurcation view to the charts, cancelling a running sweep.
     fn close_bifurcation(&mut self) -> Vec<Effect> {
         self.view = View::Charts;
+        let mut out = super::continuation::cancel(self);
         if self.sweep.running {
             self.sweep.running = false;
             self.sweep.gen_ += 1; // drop its result
             self.sweep.basis = None;
-            vec![Effect::CancelSweep]
-        } else {
-            Vec::new()
+            out.insert(0, Effect::CancelSweep);
         }
+        out
     }
 
     fn key(&mut self, key: KeyEvent) -> Vec<Effect> {
@@ -777,6 +793,7 @@ impl App {
     fn act(&mut self, action: Action) -> Vec<Effect> {
         let n = SLIDERS.len();
         match action {
+            Action::Back if self.cont.running => super::continuation::cancel(self),
             Action::Back if self.view == View::Bifurcation => self.close_bifurcation(),
             Action::Back | Action::Quit | Action::ForceQuit => {
                 self.quit = true;
@@ -800,6 +817,7 @@ impl App {
             }
             Action::Bifurcation => self.toggle_bifurcation(),
             Action::Direction => self.cycle_direction(),
+            Action::Continue => super::continuation::toggle(self),
             Action::Save => {
                 self.dialog = Some(Dialog::Save(SaveDialog::new(self.save_name())));
                 Vec::new()
@@ -828,7 +846,7 @@ impl App {
         }
     }
 
-    fn toggle_bifurcation(&mut self) -> Vec<Effect> {
+    pub(super) fn toggle_bifurcation(&mut self) -> Vec<Effect> {
         match self.view {
             View::Charts => {
                 self.view = View::Bifurcation;

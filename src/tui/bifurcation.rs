@@ -4,6 +4,10 @@
 //! branch with its own marker in the normal (dimmer) colours, and the upward
 //! branch over it in the bright ones, so that the stretches where the
 //! branches differ (hysteresis) show the down branch.
+//!
+//! Over the sweep go the branches continued from the current orbit (`c`,
+//! [`super::branch_overlay`]): a status row under the legend, the branches
+//! on the plot and the list of special points below it.
 
 use gearscope::bifurcation::Direction;
 use ratatui::buffer::Buffer;
@@ -14,10 +18,12 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, LineGauge, Widget};
 
 use super::app::{App, direction_label};
+use super::branch_overlay as overlay;
+use super::branches::BranchesView;
 use super::charts::{bounds, fit_items, fits, labels, note, panel};
 use gearscope::analysis::RegimeKind;
 
-use super::data::{REGIME_KINDS, fmt_num};
+use super::data::{REGIME_KINDS, SweepView, fmt_num};
 use super::theme;
 
 /// The bifurcation panel of `app`.
@@ -86,14 +92,32 @@ impl Widget for BifurcationPanel<'_> {
         if inner.is_empty() {
             return;
         }
-        let [head, body] =
-            Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(inner);
+        let branches = overlay::current(app);
+        let status_h = u16::from(overlay::has_status(app) && inner.height >= 8);
+        let list_h = overlay::list_rows(
+            branches.as_ref(),
+            inner.width,
+            inner.height.saturating_sub(1 + status_h),
+        );
+        let [head, status, body, list] = Layout::vertical([
+            Constraint::Length(1),
+            Constraint::Length(status_h),
+            Constraint::Fill(1),
+            Constraint::Length(list_h),
+        ])
+        .areas(inner);
         let both = s
             .result
             .as_ref()
             .is_some_and(|v| v.direction == Direction::Both);
         render_head(app, both, head, buf);
-        render_sweep(app, both, body, buf);
+        if status_h > 0 {
+            overlay::render_status(app, branches.as_ref(), status, buf);
+        }
+        render_sweep(app, both, body, buf, branches.as_ref());
+        if let Some(b) = &branches {
+            overlay::render_list(b, list, buf);
+        }
     }
 }
 
@@ -192,31 +216,19 @@ fn legend(app: &App, both: bool, room: usize) -> Line<'static> {
             Span::styled(" direction", theme::DIM),
         ],
     ));
+    items.push((
+        5,
+        vec![
+            Span::styled("c", theme::KEY),
+            Span::styled(" continue", theme::DIM),
+        ],
+    ));
     fit_items(items, Span::styled(" · ", theme::DIM), room)
 }
 
-/// The diagram: both branches by regime, and the current value's line.
-fn render_sweep(app: &App, both: bool, body: Rect, buf: &mut Buffer) {
-    let s = &app.sweep;
-    let def = app.focused();
-    let up_marker = app.marker();
-    let Some(view) = &s.result else {
-        if !s.running && s.error.is_none() {
-            note(body, buf, "press b to sweep", theme::DIM);
-        }
-        return;
-    };
-    if view.key != def.key {
-        return note(body, buf, "sweeping the focused parameter…", theme::DIM);
-    }
-    if !fits(body) {
-        return;
-    }
-    let xb = [view.from, view.to.max(view.from + 1e-12)];
-    let yb = bounds(view.points().map(|p| &p.1), 0.05);
-    let now = app.value(app.focus);
-    let marker_line = [(now, yb[0]), (now, yb[1])];
-    // The down branch first, so that the up branch is drawn over it.
+/// The datasets of a sweep: both branches by regime (down first, so that
+/// the up branch is drawn over it).
+fn sweep_sets(view: &SweepView, both: bool, up_marker: Marker) -> Vec<Dataset<'_>> {
     let down = if both {
         down_marker(up_marker)
     } else {
@@ -237,6 +249,77 @@ fn render_sweep(app: &App, both: bool, body: Rect, buf: &mut Buffer) {
             }
         }
     }
+    sets
+}
+
+/// The swept range of the focused parameter (as the sweep and the
+/// continuation use it).
+fn focused_range(app: &App) -> [f64; 2] {
+    let def = app.focused();
+    let r = def.range();
+    let lo = def.explore.0.max(r.min);
+    [lo, def.explore.1.min(r.max).max(lo + 1e-12)]
+}
+
+/// The diagram: the sweep by regime, the continued branches over it, and
+/// the current value's line.
+fn render_sweep(
+    app: &App,
+    both: bool,
+    body: Rect,
+    buf: &mut Buffer,
+    branches: Option<&BranchesView>,
+) {
+    let s = &app.sweep;
+    let def = app.focused();
+    let up_marker = app.marker();
+    let view = s.result.as_ref().filter(|v| v.key == def.key);
+    if view.is_none() && branches.is_none() {
+        match &s.result {
+            None if !s.running && s.error.is_none() => {
+                note(body, buf, "press b to sweep", theme::DIM)
+            }
+            Some(_) => note(body, buf, "sweeping the focused parameter…", theme::DIM),
+            None => {}
+        }
+        return;
+    }
+    if !fits(body) {
+        return;
+    }
+    let xb = view.map_or_else(
+        || focused_range(app),
+        |v| [v.from, v.to.max(v.from + 1e-12)],
+    );
+    let swept = view.into_iter().flat_map(|v| v.points());
+    let continued = branches.into_iter().flat_map(|b| b.xy());
+    let yb = bounds(swept.chain(continued).map(|p| &p.1), 0.05);
+    let now = app.value(app.focus);
+    let marker_line = [(now, yb[0]), (now, yb[1])];
+    let ylabels = labels(yb, body.height * 3);
+    let xlabels = vec![
+        Line::from(fmt_num(xb[0])),
+        Line::from(format!("now {}", fmt_num(now))),
+        Line::from(fmt_num(xb[1])),
+    ];
+    let graph = overlay::graph_area(
+        body,
+        ylabels.iter().map(Line::width).max().unwrap_or(0) as u16,
+        xlabels[0].width() as u16,
+    );
+    let dotted: Vec<Vec<(f64, f64)>> = branches
+        .iter()
+        .flat_map(|b| b.runs.iter().filter(|r| !r.stable))
+        .map(|r| overlay::dots(&r.points, graph, xb, yb))
+        .collect();
+    let mut sets = view.map_or_else(Vec::new, |v| sweep_sets(v, both, up_marker));
+    if let Some(b) = branches {
+        sets.extend(overlay::datasets(
+            b,
+            &dotted,
+            overlay::solid_marker(up_marker),
+        ));
+    }
     if now.is_finite() && now >= xb[0] && now <= xb[1] {
         sets.push(
             Dataset::default()
@@ -246,18 +329,11 @@ fn render_sweep(app: &App, both: bool, body: Rect, buf: &mut Buffer) {
                 .data(&marker_line),
         );
     }
-    let xlabels = vec![
-        Line::from(fmt_num(xb[0])),
-        Line::from(format!("now {}", fmt_num(now))),
-        Line::from(fmt_num(xb[1])),
-    ];
     Chart::new(sets)
         .x_axis(Axis::default().bounds(xb).labels(xlabels).style(theme::DIM))
-        .y_axis(
-            Axis::default()
-                .bounds(yb)
-                .labels(labels(yb, body.height * 3))
-                .style(theme::DIM),
-        )
+        .y_axis(Axis::default().bounds(yb).labels(ylabels).style(theme::DIM))
         .render(body, buf);
+    if let Some(b) = branches {
+        overlay::render_marks(b, graph, xb, yb, buf);
+    }
 }

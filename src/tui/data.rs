@@ -110,6 +110,8 @@ pub struct Response {
     pub spectrum: Vec<(f64, f64)>,
     /// min and max of x over the recording.
     pub x_range: [f64; 2],
+    /// The periodic orbit the recording stopped on (its Floquet data), if any.
+    pub orbit: Option<super::branches::OrbitSummary>,
 }
 
 /// Mesh periods shown in the time trace.
@@ -196,6 +198,10 @@ impl Response {
             poincare,
             spectrum,
             x_range: sim.x_range,
+            orbit: sim
+                .orbit
+                .as_ref()
+                .map(super::branches::OrbitSummary::from_orbit),
         }
     }
 }
@@ -348,6 +354,14 @@ pub(crate) mod tests {
             poincare,
             spectrum,
             x_range: [1.01, 1.13],
+            // λ1 = ln|μ|/T with T = 2π/1.1: a complex pair of modulus e^{−0.1225·T}.
+            orbit: Some(super::super::branches::OrbitSummary {
+                period: 1,
+                y: [1.12, 0.0],
+                multipliers: [[0.3007, 0.3953], [0.3007, -0.3953]],
+                exponents: [-0.1225, -0.1225],
+                stable: true,
+            }),
         }
     }
 

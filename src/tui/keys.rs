@@ -24,6 +24,8 @@ pub enum Action {
     Bifurcation,
     /// Cycle the sweep direction.
     Direction,
+    /// Continue the current orbit in the bifurcation view's parameter (or cancel).
+    Continue,
     /// Open the regime map of the focused parameter × the next.
     Map,
     /// Toggle the phase plane under the Poincaré points.
@@ -192,6 +194,10 @@ pub const KEYS: &[KeyRow] = &[
         help: "sweep direction: up → down → both",
     },
     KeyRow {
+        groups: &[&[(ch('c'), A::Continue)]],
+        help: "continue the current orbit in the swept parameter",
+    },
+    KeyRow {
         groups: &[&[(ch('M'), A::Map)]],
         help: "regime map of the focused parameter × the next",
     },
@@ -229,7 +235,7 @@ pub const KEYS: &[KeyRow] = &[
             &[(key(K::Esc), A::Back)],
             &[(ctrl('c'), A::ForceQuit), (ctrl('q'), A::ForceQuit)],
         ],
-        help: "quit (Esc closes a dialog or the sweep first)",
+        help: "quit (Esc closes a dialog, stops a continuation or closes the sweep first)",
     },
 ];
 

@@ -28,7 +28,11 @@
 
 mod app;
 mod bifurcation;
+mod branch_overlay;
+mod branches;
 mod charts;
+mod continuation;
+mod continuation_worker;
 mod data;
 pub(crate) mod dialog;
 mod edit_dialog;

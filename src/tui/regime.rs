@@ -1,5 +1,8 @@
 //! The regime badge with its evidence, and the dimensionless parameters the
-//! sliders produce.
+//! sliders produce. When the simulation stopped on a periodic orbit that
+//! Newton confirmed, the evidence shows its Floquet multipliers as modulus
+//! and argument, `|μ|∠arg°`, and its exponents `ln|μ|/(pT)`; otherwise it
+//! says there is no orbit (the exponents are then finite-time averages).
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -11,6 +14,8 @@ use gearscope::analysis::Regime;
 use gearscope::dimensionless::DimensionlessParams;
 
 use super::app::App;
+use super::branches::{OrbitSummary, polar};
+use super::charts::fit_items;
 use super::data::{badge, fmt_num, fmt_opt, impact_label};
 use super::theme;
 
@@ -50,10 +55,50 @@ fn badge_line(g: &Regime, stale: bool) -> Line<'static> {
     Line::from(spans)
 }
 
-/// The evidence: each number on its own row when tall, packed when not.
-fn evidence(g: &Regime, p: &DimensionlessParams, tall: bool, cramped: bool) -> Vec<Line<'static>> {
-    if tall {
-        return vec![
+/// A multiplier as `|μ|∠arg°`.
+fn mu_text(z: [f64; 2]) -> String {
+    let (m, a) = polar(z);
+    if a.is_finite() {
+        format!("{}∠{a:.0}°", fmt_num(m))
+    } else {
+        fmt_num(m)
+    }
+}
+
+/// The orbit's multipliers: `μ |μ0|∠arg |μ1|∠arg`.
+fn multipliers(o: &OrbitSummary) -> Vec<Span<'static>> {
+    vec![
+        Span::styled("μ ", theme::DIM),
+        Span::styled(
+            format!(
+                "{} {}",
+                mu_text(o.multipliers[0]),
+                mu_text(o.multipliers[1])
+            ),
+            theme::VALUE,
+        ),
+    ]
+}
+
+/// The orbit's Floquet exponents: `λ1 e0 λ2 e1`.
+fn exponents(o: &OrbitSummary) -> Vec<Span<'static>> {
+    vec![
+        Span::styled("λ1 ", theme::DIM),
+        Span::styled(fmt_num(o.exponents[0]), theme::VALUE),
+        Span::styled(" λ2 ", theme::DIM),
+        Span::styled(fmt_num(o.exponents[1]), theme::VALUE),
+    ]
+}
+
+/// The tall panel's exponent rows: the orbit's multipliers and Floquet
+/// exponents, or the finite-time exponents with "no orbit".
+fn orbit_rows(g: &Regime, orbit: Option<&OrbitSummary>) -> Vec<Line<'static>> {
+    match orbit {
+        Some(o) => vec![
+            Line::from([pair("p ", period_text(g)), multipliers(o)].concat()),
+            Line::from([exponents(o), vec![Span::styled(" = ln|μ|/pT", theme::DIM)]].concat()),
+        ],
+        None => vec![
             Line::from(
                 [
                     pair("p ", period_text(g)),
@@ -65,36 +110,86 @@ fn evidence(g: &Regime, p: &DimensionlessParams, tall: bool, cramped: bool) -> V
                 [
                     pair("λ1", fmt_opt(g.lyapunov)),
                     pair("Σλ", fmt_opt(g.lyapunov_sum)),
+                    vec![Span::styled("no orbit", theme::DIM)],
                 ]
                 .concat(),
             ),
-            Line::from(vec![
-                Span::styled("impact ", theme::DIM),
-                Span::styled(impact_label(g.impact), theme::VALUE),
-                gap(g),
-            ]),
-            Line::styled(g.reason.clone(), theme::DIM),
-            Line::styled("dimensionless", theme::TITLE),
-        ];
+        ],
     }
-    let mut impact = vec![Span::styled(impact_label(g.impact), theme::VALUE), gap(g)];
+}
+
+/// The packed evidence: two rows (p with the multipliers or λ1 and K; the
+/// exponents or "no orbit" with the impact class).
+fn packed(
+    g: &Regime,
+    orbit: Option<&OrbitSummary>,
+    p: &DimensionlessParams,
+    cramped: bool,
+    width: usize,
+) -> Vec<Line<'static>> {
+    let first = match orbit {
+        Some(o) => [pair("p", period_text(g)), multipliers(o)].concat(),
+        None => [
+            pair("p", period_text(g)),
+            pair("λ1", fmt_opt(g.lyapunov)),
+            pair("K", fmt_opt(g.zero_one_k)),
+        ]
+        .concat(),
+    };
+    let head = match orbit {
+        Some(o) => exponents(o),
+        None => vec![Span::styled("no orbit", theme::DIM)],
+    };
+    let mut items = vec![
+        (0, head),
+        (1, vec![Span::styled(impact_label(g.impact), theme::VALUE)]),
+        (
+            4,
+            vec![Span::styled(
+                format!("gap {:.0}%", 100.0 * g.dead_zone_fraction),
+                theme::DIM,
+            )],
+        ),
+    ];
     if cramped {
         // No row for β and φ: β joins this line; φ is on the physics
         // line when it is wide enough.
-        impact.push(Span::styled(" · β ", theme::DIM));
-        impact.push(Span::styled(fmt_num(p.backlash), theme::VALUE));
+        items.push((
+            2,
+            vec![
+                Span::styled("β ", theme::DIM),
+                Span::styled(fmt_num(p.backlash), theme::VALUE),
+            ],
+        ));
     }
     vec![
-        Line::from(
-            [
-                pair("p", period_text(g)),
-                pair("λ1", fmt_opt(g.lyapunov)),
-                pair("K", fmt_opt(g.zero_one_k)),
-            ]
-            .concat(),
-        ),
-        Line::from(impact),
+        Line::from(first),
+        fit_items(items, Span::styled(" · ", theme::DIM), width),
     ]
+}
+
+/// The evidence: each number on its own row when tall, packed when not.
+fn evidence(
+    g: &Regime,
+    orbit: Option<&OrbitSummary>,
+    p: &DimensionlessParams,
+    (tall, cramped): (bool, bool),
+    width: usize,
+) -> Vec<Line<'static>> {
+    if !tall {
+        return packed(g, orbit, p, cramped, width);
+    }
+    let mut lines = orbit_rows(g, orbit);
+    lines.extend([
+        Line::from(vec![
+            Span::styled("impact ", theme::DIM),
+            Span::styled(impact_label(g.impact), theme::VALUE),
+            gap(g),
+        ]),
+        Line::styled(g.reason.clone(), theme::DIM),
+        Line::styled("dimensionless", theme::TITLE),
+    ]);
+    lines
 }
 
 /// The dimensionless parameters, three a row (β and φ left out when cramped).
@@ -150,7 +245,14 @@ impl Widget for RegimePanel<'_> {
         let tall = inner.height >= 10;
         // 80×24: five rows for badge, evidence and the parameters.
         let cramped = !tall && inner.height < 6;
-        let mut lines = evidence(&r.regime, &r.params, tall, cramped);
+        let orbit = r.orbit.as_ref();
+        let mut lines = evidence(
+            &r.regime,
+            orbit,
+            &r.params,
+            (tall, cramped),
+            inner.width as usize,
+        );
         lines.extend(parameters(&r.params, cramped));
         // The badge on its own row (a wrapped paragraph would trim its padding).
         badge_line(&r.regime, stale).render(Rect { height: 1, ..inner }, buf);

@@ -62,7 +62,11 @@ fn answer(tx: &Sender<Msg>, effect: Effect) {
             source.label()
         )))),
         Effect::Save { name, .. } => Msg::Saved(Ok(format!("/cfg/presets/{name}.toml").into())),
-        Effect::CancelSweep | Effect::Map { .. } | Effect::CancelMap => return,
+        Effect::CancelSweep
+        | Effect::Map { .. }
+        | Effect::CancelMap
+        | Effect::Continue { .. }
+        | Effect::CancelContinue => return,
     };
     let _ = tx.send(msg);
 }

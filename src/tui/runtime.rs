@@ -218,6 +218,7 @@ pub struct Runtime {
     sim: Worker<Box<Preset>>,
     sweeper: Worker<SweepJob>,
     mapper: Worker<super::map_worker::MapJob>,
+    cont: Worker<super::continuation::ContJob>,
     presets_dir: Option<PathBuf>,
 }
 
@@ -228,6 +229,7 @@ impl Runtime {
             sim: spawn_sim_worker(tx.clone()),
             sweeper: spawn_sweep_worker(tx.clone()),
             mapper: super::map_worker::spawn(tx.clone()),
+            cont: super::continuation_worker::spawn(tx.clone()),
             tx,
             presets_dir,
         }
@@ -271,6 +273,8 @@ impl Runtime {
                 },
             ),
             Effect::CancelMap => self.mapper.cancel(),
+            Effect::Continue { gen_, job } => self.cont.submit(gen_, *job),
+            Effect::CancelContinue => self.cont.cancel(),
             Effect::ListPresets => {
                 let list = list_presets(self.presets_dir.as_deref());
                 let _ = self.tx.send(Msg::PresetList(list));

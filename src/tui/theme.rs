@@ -44,6 +44,15 @@ pub const NOW: Color = Color::Yellow;
 pub const UP_BRANCH: Color = Color::White;
 /// The legend glyph of the down branch (both directions drawn).
 pub const DOWN_BRANCH: Color = Color::Gray;
+/// A continued branch where its orbit is stable (drawn solid).
+pub const STABLE_ORBIT: Color = Color::White;
+/// A continued branch where its orbit is unstable (drawn dotted).
+pub const UNSTABLE_ORBIT: Color = Color::LightBlue;
+/// The numbered marks of special points (LP, PD, NS, grazing), on the plot and in the list.
+pub const SPECIAL_MARK: Style = Style::new()
+    .fg(Color::Black)
+    .bg(Color::LightYellow)
+    .add_modifier(Modifier::BOLD);
 
 /// The map view's cursor cell.
 pub const MAP_CURSOR: Color = Color::White;
