@@ -49,16 +49,20 @@ pub fn render_status(app: &App, view: Option<&BranchesView>, area: Rect, buf: &m
             (done as f64 / total as f64).clamp(0.0, 1.0)
         };
         let got = view.map_or(0, |v| v.points);
+        let secs = c.elapsed_ms as f64 / 1e3;
+        // The longest label that leaves room for a bit of the gauge.
+        let label = [
+            format!("continuing {done}/{total} · {got} orbits · {secs:.1} s · c/Esc stops "),
+            format!("continuing {done}/{total} · {got} orbits · {secs:.1} s "),
+            format!("continuing {done}/{total} · {secs:.1} s "),
+        ]
+        .into_iter()
+        .find(|l| l.chars().count() + 4 <= area.width as usize)
+        .unwrap_or_default();
         LineGauge::default()
             .filled_style(theme::BUSY)
             .unfilled_style(theme::DIM)
-            .label(Line::styled(
-                format!(
-                    "continuing {done}/{total} · {got} orbits · {:.1} s · c/Esc stops ",
-                    c.elapsed_ms as f64 / 1e3
-                ),
-                theme::BUSY,
-            ))
+            .label(Line::styled(label, theme::BUSY))
             .ratio(ratio)
             .render(area, buf);
         return;
@@ -85,7 +89,7 @@ fn legend(v: &BranchesView, cancelled: bool, ms: u128, room: usize) -> Line<'sta
             ],
         ),
         (
-            1,
+            2,
             vec![Span::styled(format!("{} branches", v.branches), theme::DIM)],
         ),
         (
@@ -97,7 +101,7 @@ fn legend(v: &BranchesView, cancelled: bool, ms: u128, room: usize) -> Line<'sta
         ),
     ];
     if cancelled {
-        items.push((2, vec![Span::styled("cancelled", theme::BUSY)]));
+        items.push((1, vec![Span::styled("cancelled", theme::BUSY)]));
     }
     fit_items(items, Span::styled(" · ", theme::DIM), room)
 }

@@ -80,6 +80,11 @@ fn multipliers(o: &OrbitSummary) -> Vec<Span<'static>> {
     ]
 }
 
+/// The width of `spans` in cells.
+fn span_width(spans: &[Span]) -> usize {
+    spans.iter().map(Span::width).sum()
+}
+
 /// The orbit's Floquet exponents: `λ1 e0 λ2 e1`.
 fn exponents(o: &OrbitSummary) -> Vec<Span<'static>> {
     vec![
@@ -136,7 +141,16 @@ fn packed(
         ]
         .concat(),
     };
+    let impact_w = impact_label(g.impact).chars().count() + 3;
     let head = match orbit {
+        // Without the λ2 label when both would not fit beside the impact class.
+        Some(o) if span_width(&exponents(o)) + impact_w > width => vec![
+            Span::styled("λ ", theme::DIM),
+            Span::styled(
+                format!("{} {}", fmt_num(o.exponents[0]), fmt_num(o.exponents[1])),
+                theme::VALUE,
+            ),
+        ],
         Some(o) => exponents(o),
         None => vec![Span::styled("no orbit", theme::DIM)],
     };
@@ -264,5 +278,53 @@ impl Widget for RegimePanel<'_> {
         Paragraph::new(lines)
             .wrap(Wrap { trim: true })
             .render(rest, buf);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tui::app::Msg;
+    use crate::tui::data::tests::fixed_response;
+    use gearscope::preset::Preset;
+
+    fn panel_text(orbit: bool, w: u16, h: u16) -> String {
+        let mut app = App::new(Preset::default());
+        app.start();
+        let mut r = fixed_response();
+        if !orbit {
+            r.orbit = None;
+        }
+        app.update(Msg::SimDone {
+            gen_: 1,
+            result: Ok(Box::new(r)),
+            elapsed_ms: 1,
+        });
+        let area = Rect::new(0, 0, w, h);
+        let mut buf = Buffer::empty(area);
+        RegimePanel(&app).render(area, &mut buf);
+        (0..h)
+            .map(|y| (0..w).map(|x| buf[(x, y)].symbol()).collect::<String>() + "\n")
+            .collect()
+    }
+
+    #[test]
+    fn multipliers_and_exponents_of_the_orbit_or_no_orbit() {
+        // 80×24 (cramped: 7 rows) and 100×30 (tall: 12 rows).
+        for (w, h) in [(36, 7), (38, 12)] {
+            let s = panel_text(true, w, h);
+            // |μ| = e^{λ1 T} with T = 2π/1.1, arg ±53°: a complex pair
+            assert!(s.contains("μ 0.4967∠53° 0.4967∠-53°"), "{s}");
+            assert!(s.contains("λ1 -0.1225 λ2 -0.1225"), "{s}");
+            assert!(s.contains("no impact"), "{s}");
+            assert!(!s.contains("no orbit"), "{s}");
+            let s = panel_text(false, w, h);
+            assert!(s.contains("no orbit"), "{s}");
+            assert!(s.contains("λ1 -0.1225") && !s.contains('μ'), "{s}");
+        }
+        let (m, a) = polar([0.3007, 0.3953]);
+        let t = std::f64::consts::TAU / 1.1;
+        assert!((m - (-0.1225 * t).exp()).abs() < 1e-4, "{m}");
+        assert!((a - 52.74).abs() < 0.01, "{a}");
     }
 }
