@@ -423,25 +423,17 @@ mod tests {
 
 #[cfg(test)]
 mod screen_tests {
-    use crate::tui::app::{App, Msg, View};
+    use crate::tui::app::{App, View};
     use crate::tui::branches::BranchesView;
     use crate::tui::branches::tests::fixed_continuation;
-    use crate::tui::data::tests::{fixed_response, fixed_sweep};
-    use gearscope::preset::Preset;
-    use ratatui::Terminal;
-    use ratatui::backend::TestBackend;
+    use crate::tui::continuation::tests::ready_app;
+    use crate::tui::data::tests::fixed_sweep;
+    use crate::tui::ui::tests::{render, text};
 
     /// The bifurcation view of the error amplitude with a finished sweep and
     /// a continued branch (period 1 through a PD, its period-2 branch).
     fn continued_app() -> App {
-        let mut app = App::new(Preset::default());
-        app.start();
-        app.update(Msg::SimDone {
-            gen_: 1,
-            result: Ok(Box::new(fixed_response())),
-            elapsed_ms: 42,
-        });
-        app.focus = 1;
+        let mut app = ready_app();
         app.view = View::Bifurcation;
         app.sweep.result = Some(fixed_sweep());
         app.sweep.elapsed_ms = Some(800);
@@ -450,12 +442,6 @@ mod screen_tests {
         app.cont.sides[0] = Some(BranchesView::from_continuation(&fixed_continuation()));
         app.cont.elapsed_ms = 2300;
         app
-    }
-
-    fn render(app: &App, w: u16, h: u16) -> Terminal<TestBackend> {
-        let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
-        t.draw(|f| f.render_widget(app, f.area())).unwrap();
-        t
     }
 
     #[test]
@@ -468,11 +454,7 @@ mod screen_tests {
         let mut app = continued_app();
         app.cont.running = true;
         app.cont.stages = (1, 4);
-        let t = render(&app, 80, 24);
-        let buf = t.backend().buffer();
-        let screen: String = (0..24)
-            .map(|y| (0..80).map(|x| buf[(x, y)].symbol()).collect::<String>() + "\n")
-            .collect();
+        let screen = text(&render(&app, 80, 24));
         assert!(screen.contains("continuing 1/4"), "{screen}");
         assert!(screen.contains("2.3 s"), "{screen}");
         // what streamed in so far is drawn: the list is there
@@ -480,11 +462,7 @@ mod screen_tests {
         // a stale overlay (another parameter focused) is not drawn
         app.focus = 0;
         app.cont.running = false;
-        let t = render(&app, 80, 24);
-        let buf = t.backend().buffer();
-        let screen: String = (0..24)
-            .map(|y| (0..80).map(|x| buf[(x, y)].symbol()).collect::<String>() + "\n")
-            .collect();
+        let screen = text(&render(&app, 80, 24));
         assert!(!screen.contains("PD 0.1"), "{screen}");
     }
 }

@@ -257,7 +257,7 @@ pub fn update(app: &mut App, msg: ContMsg) -> Vec<Effect> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::tui::app::Msg;
     use crate::tui::data::tests::fixed_response;
@@ -267,7 +267,9 @@ mod tests {
         Msg::Key(KeyEvent::new(c, KeyModifiers::NONE))
     }
 
-    fn ready_app() -> App {
+    /// The default preset with the fixed (periodic) response, the error
+    /// amplitude focused.
+    pub(crate) fn ready_app() -> App {
         let mut app = App::new(Preset::default());
         app.start();
         app.update(Msg::SimDone {

@@ -284,22 +284,12 @@ impl Widget for RegimePanel<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tui::app::Msg;
-    use crate::tui::data::tests::fixed_response;
-    use gearscope::preset::Preset;
 
     fn panel_text(orbit: bool, w: u16, h: u16) -> String {
-        let mut app = App::new(Preset::default());
-        app.start();
-        let mut r = fixed_response();
-        if !orbit {
+        let mut app = crate::tui::continuation::tests::ready_app();
+        if !orbit && let Some(r) = app.sim.result.as_mut() {
             r.orbit = None;
         }
-        app.update(Msg::SimDone {
-            gen_: 1,
-            result: Ok(Box::new(r)),
-            elapsed_ms: 1,
-        });
         let area = Rect::new(0, 0, w, h);
         let mut buf = Buffer::empty(area);
         RegimePanel(&app).render(area, &mut buf);

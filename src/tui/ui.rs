@@ -106,7 +106,7 @@ impl Widget for &App {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use ratatui::Terminal;
     use ratatui::backend::TestBackend;
     use ratatui::buffer::Buffer;
@@ -143,13 +143,13 @@ mod tests {
         app
     }
 
-    fn render(app: &App, w: u16, h: u16) -> Terminal<TestBackend> {
+    pub(crate) fn render(app: &App, w: u16, h: u16) -> Terminal<TestBackend> {
         let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
         t.draw(|f| f.render_widget(app, f.area())).unwrap();
         t
     }
 
-    fn text(t: &Terminal<TestBackend>) -> String {
+    pub(crate) fn text(t: &Terminal<TestBackend>) -> String {
         let buf = t.backend().buffer();
         let mut s = String::new();
         for y in 0..buf.area.height {
