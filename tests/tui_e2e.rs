@@ -13,7 +13,8 @@
 //! running explorer (exit code 128 + n, terminal modes and alternate screen
 //! restored), a panic on the UI thread, `o j j Enter` typed in one burst, and
 //! a 10 000-key burst (the final parameters' result on screen, memory within
-//! 2× of the start, no CPU once settled).
+//! 2× of the start, no CPU once settled), and `c` continuing the current orbit
+//! in the background (the explorer answering keys meanwhile, Esc stopping it).
 //!
 //! Without tmux the tests print a note and pass — except under CI (`CI` set),
 //! where they fail: `.ci/run` installs tmux.
@@ -613,6 +614,39 @@ fn a_10000_key_burst_ends_on_the_final_result_with_bounded_memory_and_no_cpu() {
         region(&want, 0, W, 0, H - 1),
         "after the burst vs a fresh start at backlash 0.74"
     );
+    s.keys(&["q"]);
+    assert_eq!(s.exit_code().0, 0);
+}
+
+#[test]
+fn c_continues_the_current_orbit_in_the_background_and_esc_stops_it() {
+    if !tmux_available() {
+        return;
+    }
+    let config = tempfile::tempdir().unwrap();
+    let s = session("continue", config.path());
+    s.launch("", "");
+    // Focus the error amplitude; c opens its bifurcation view and continues
+    // the default point's period-1 orbit both ways.
+    s.keys(&["j", "c"]);
+    s.wait("the continuation running", 60, |t| {
+        t.contains("continuing ")
+    });
+    // The explorer stays responsive: a slider step is answered meanwhile.
+    s.keys(&["l"]);
+    s.wait("the stepped value", 60, |t| {
+        t.contains("now 0.045") && t.contains("continuing ")
+    });
+    // The starting branch's period doubling (at fe ≈ 0.048) streams into the list.
+    s.wait("the PD in the list", 180, |t| t.contains("PD 0.048"));
+    // Esc stops the continuation first (the branches stay), then closes the view.
+    s.keys(&["Escape"]);
+    let t = s.wait("the continuation stopped", 30, |t| {
+        t.contains("continuation cancelled") && !t.contains("continuing ")
+    });
+    assert!(t.contains("bifurcation") && t.contains("PD 0.048"), "{t}");
+    s.keys(&["Escape"]);
+    s.wait("the charts", 30, |t| t.contains("x(τ)"));
     s.keys(&["q"]);
     assert_eq!(s.exit_code().0, 0);
 }
