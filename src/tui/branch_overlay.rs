@@ -445,6 +445,26 @@ mod screen_tests {
     }
 
     #[test]
+    fn the_overlay_survives_tiny_areas_and_non_finite_points() {
+        use ratatui::buffer::Buffer;
+        use ratatui::layout::Rect;
+        use ratatui::widgets::Widget;
+        let mut app = continued_app();
+        if let Some(v) = app.cont.sides[0].as_mut() {
+            v.runs[0].points.push((f64::NAN, 1.0));
+            v.runs[0].points.push((0.2, f64::INFINITY));
+        }
+        app.cont.running = true;
+        for (w, h) in [(0, 0), (1, 1), (5, 3), (12, 5), (20, 8), (30, 12)] {
+            let area = Rect::new(0, 0, w, h);
+            let mut buf = Buffer::empty(area);
+            crate::tui::bifurcation::BifurcationPanel(&app).render(area, &mut buf);
+        }
+        let s = text(&render(&app, 80, 24));
+        assert!(!s.contains("NaN") && !s.contains("inf"), "{s}");
+    }
+
+    #[test]
     fn bifurcation_view_with_a_continued_branch_80x24() {
         insta::assert_snapshot!(render(&continued_app(), 80, 24).backend());
     }
