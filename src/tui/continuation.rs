@@ -8,9 +8,10 @@
 //!   point at phase 0 and its period) at the parameter's current value and
 //!   continues it to both ends of the view's range, one side each.
 //! - Latest wins: every job has a generation; `c` again or Esc cancels the
-//!   running one (its parts so far stay on screen, marked cancelled); a
-//!   change of any other parameter, or of the focused one, makes the overlay
-//!   stale: it is dropped and a running job cancelled.
+//!   running one (its parts so far stay on screen, marked cancelled). The
+//!   overlay is drawn while its parameter is focused (focusing another one
+//!   hides it, coming back shows it again); a change of any other
+//!   parameter makes it stale: it is dropped and a running job cancelled.
 //! - Errors (no orbit at the current point, Newton failing at the start) are
 //!   messages, never a panic.
 
@@ -119,9 +120,10 @@ pub fn is_current(app: &App) -> bool {
     }
 }
 
-/// The `c` key: cancel the running job, else start one from the current orbit.
+/// The `c` key: cancel the running job of the focused parameter, else start
+/// one from the current orbit (which replaces a job of another parameter).
 pub fn toggle(app: &mut App) -> Vec<Effect> {
-    if app.cont.running {
+    if app.cont.running && is_current(app) {
         return cancel(app);
     }
     let mut effects = Vec::new();
@@ -197,11 +199,13 @@ pub fn cancel(app: &mut App) -> Vec<Effect> {
     vec![Effect::CancelContinue]
 }
 
-/// After the preset or the focus changed: a stale overlay is dropped and a
-/// running job for it cancelled.
+/// After the preset or the focus changed: an overlay whose preset changed
+/// (apart from its own parameter's value) is dropped and a running job for
+/// it cancelled.
 pub fn after_change(app: &mut App) -> Vec<Effect> {
-    if app.cont.basis.is_none() || is_current(app) {
-        return Vec::new();
+    match &app.cont.basis {
+        Some((key, base)) if !same_except(base, &app.preset, key) => {}
+        _ => return Vec::new(),
     }
     let running = app.cont.running;
     app.cont = ContState {
@@ -372,8 +376,14 @@ pub(crate) mod tests {
         // moving the continued parameter keeps the overlay…
         app.update(press(KeyCode::Right));
         assert!(app.cont.basis.is_some());
-        // …moving another one drops it
+        // …focusing another one hides it, coming back shows it again…
         app.update(press(KeyCode::Up));
+        assert!(app.cont.basis.is_some() && !is_current(&app));
+        app.update(press(KeyCode::Down));
+        assert!(is_current(&app));
+        // …changing another one drops it
+        app.update(press(KeyCode::Up));
+        app.update(press(KeyCode::Right));
         assert!(app.cont.basis.is_none());
         // a running job is cancelled when its overlay goes stale
         app.update(Msg::SimDone {
@@ -383,8 +393,20 @@ pub(crate) mod tests {
         });
         app.update(press(KeyCode::Char('c')));
         assert!(app.cont.running);
-        let fx = app.update(press(KeyCode::Down));
+        app.update(press(KeyCode::Down));
+        assert!(
+            app.cont.running,
+            "focusing another parameter does not cancel"
+        );
+        // c there starts a job for that parameter (the worker drops the old one)
+        let g = app.cont.gen_;
+        let fx = app.update(press(KeyCode::Char('c')));
+        let (n, job) = cont_job(&fx).expect("a new job");
+        assert_eq!((n, job.key.as_str()), (g + 1, "operating.error_amplitude"));
+        assert!(app.cont.running && is_current(&app));
+        app.update(press(KeyCode::Up));
+        let fx = app.update(press(KeyCode::Right));
         assert!(fx.contains(&Effect::CancelContinue));
-        assert!(!app.cont.running);
+        assert!(!app.cont.running && app.cont.basis.is_none());
     }
 }
