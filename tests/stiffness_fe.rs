@@ -83,9 +83,9 @@ fn real_tooth_pem_against_reference_fe() {
         );
         worst = worst.max((pem / fe - 1.0).abs());
     }
-    // Measured: +6.2 % at the lowest contact, −2.0 % at the tip (the beam over
-    // the fillet is too compliant near the root, Sainsot slightly too stiff high up).
-    assert!(worst < 0.065, "worst PEM/FE deviation {worst}");
+    // Measured: −4.5 % at the lowest contact, −2.1 % at the tip (this gear has
+    // r_f/r_bore = 2, between the fit grid's 1.5 and 3; it is not in the fit).
+    assert!(worst < 0.05, "worst PEM/FE deviation {worst}");
 }
 
 #[test]
@@ -119,84 +119,92 @@ fn built_in_fe_reproduces_reference_fe() {
     assert!(worst < 0.01, "worst {worst}");
 }
 
-/// The grid table of `gearscope fe --grid` (tests/data/fe-grid.csv).
-fn grid_table() -> Vec<(u32, f64, f64, f64, f64)> {
-    let s = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/fe-grid.csv"
-    ))
-    .unwrap();
-    s.lines()
-        .skip(1)
-        .map(|l| {
-            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
-            (v[0] as u32, v[1], v[2], v[3], v[4])
-        })
-        .collect()
+/// A cached grid table: tests/data/fe-grid.csv (`gearscope fe --grid
+/// --output tests/data/fe-grid.csv`) or tests/data/fe-holdout.csv (`gearscope
+/// fe --grid --holdout --output tests/data/fe-holdout.csv`).
+fn table(name: &str) -> Vec<gearscope::fe::grid::GridRow> {
+    let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    gearscope::fe::grid::parse_table(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
-#[test]
-fn grid_table_is_the_built_in_fe() {
-    use gearscope::fe::{Plane, compliance, grid};
-    let table = grid_table();
-    assert_eq!(table.len(), grid::cases().len() * 15);
-    // Re-solve two cases and compare with the cached table.
-    for c in [grid::cases()[0], grid::cases()[40]] {
-        let p = grid::tooth(&c).unwrap();
-        let radii = grid::path_radii(&p, 15);
-        let bore = p.root_radius_mm / c.bore_ratio;
-        let fe = compliance(
-            "driven",
-            &p,
-            bore,
-            grid::E_MPA,
-            grid::NU,
-            Plane::Stress,
-            &radii,
-            0.1,
-        )
-        .unwrap();
-        let rows: Vec<_> = table
-            .iter()
-            .filter(|t| t.0 == c.teeth && t.1 == c.shift && t.2 == c.bore_ratio)
-            .collect();
-        for ((r, f), row) in radii.iter().zip(&fe.compliance).zip(rows) {
-            assert!((r - row.3).abs() < 1e-8 && (f / row.4 - 1.0).abs() < 1e-6);
+/// Re-solve `cases` with the built-in FE and compare with the cached table.
+fn table_is_the_built_in_fe(name: &str, cases: &[gearscope::fe::grid::GridCase]) {
+    use gearscope::fe::grid;
+    let rows = table(name);
+    for c in cases {
+        let (radii, fe, tooth) = grid::solve(c).unwrap();
+        let mine: Vec<_> = rows.iter().filter(|r| r.case == *c).collect();
+        assert_eq!(mine.len(), grid::RADII);
+        for (i, row) in mine.iter().enumerate() {
+            assert!((radii[i] - row.r_mm).abs() < 1e-8);
+            assert!((fe[i] / row.fe - 1.0).abs() < 1e-6, "{c:?} {i}");
+            assert!((tooth[i] / row.fe_tooth - 1.0).abs() < 1e-6, "{c:?} {i}");
         }
     }
 }
 
 #[test]
-fn real_tooth_pem_against_the_grid_fe() {
+fn grid_table_is_the_built_in_fe() {
     use gearscope::fe::grid;
-    let table = grid_table();
-    // Issue 9 asks for 5 % everywhere; the real-tooth PEM is not there yet
-    // (docs/model-stiffness-fe.md): measured worst 33.8 % over the whole grid
-    // (thin rims r_f/r_bore = 1.5 too compliant near the root, 6 too stiff),
-    // 10.1 % at r_f/r_bore = 3. These bounds guard the current state.
+    assert_eq!(
+        table("fe-grid.csv").len(),
+        grid::cases().len() * grid::RADII
+    );
+    table_is_the_built_in_fe("fe-grid.csv", &[grid::cases()[0], grid::cases()[40]]);
+}
+
+#[test]
+fn holdout_table_is_the_built_in_fe() {
+    use gearscope::fe::grid;
+    let h = grid::holdout_cases();
+    assert_eq!(table("fe-holdout.csv").len(), h.len() * grid::RADII);
+    // No hold-out gear is in the fit grid.
+    assert!(h.iter().all(|c| !grid::cases().contains(c)));
+    table_is_the_built_in_fe("fe-holdout.csv", &[h[0], h[7]]);
+}
+
+#[test]
+fn fitted_table_is_the_fit_of_the_cached_grid() {
+    use gearscope::stiffness::components::FILLET_FIT;
+    let f = gearscope::fe::fit::fit(&table("fe-grid.csv")).unwrap();
+    for (a, b) in f
+        .body
+        .iter()
+        .flatten()
+        .zip(FILLET_FIT.body.iter().flatten())
+    {
+        assert!((a - b).abs() <= 1e-8 * a.abs().max(1e-3), "{a} vs {b}");
+    }
+    for (a, b) in f.tooth.iter().zip(&FILLET_FIT.tooth) {
+        assert!((a - b).abs() <= 1e-8 * a.abs(), "{a} vs {b}");
+    }
+}
+
+/// Worst |PEM/FE − 1| of the real-tooth PEM (as the stiffness computes it)
+/// over a cached table, printing each gear's range.
+fn pem_against(name: &str) -> f64 {
+    use gearscope::fe::grid;
     let mut worst: f64 = 0.0;
-    let mut worst_mid: f64 = 0.0;
-    for c in grid::cases() {
+    let rows = table(name);
+    for chunk in rows.chunks(grid::RADII) {
+        let c = chunk[0].case;
         let p = grid::tooth(&c).unwrap();
-        let rows: Vec<_> = table
-            .iter()
-            .filter(|t| t.0 == c.teeth && t.1 == c.shift && t.2 == c.bore_ratio)
-            .collect();
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for row in &rows {
+        for row in chunk {
+            assert_eq!(row.case, c);
             let mc = member_compliance(
                 &p,
-                row.3,
+                row.r_mm,
                 grid::NU,
                 c.bore_ratio,
                 p.fillet_root_half_angle_rad,
             );
-            let d = mc.total() * 1e3 / grid::E_MPA / row.4 - 1.0;
+            let d = mc.total() * 1e3 / grid::E_MPA / row.fe - 1.0;
             lo = lo.min(d);
             hi = hi.max(d);
         }
         println!(
-            "z {:3} x {:+.1} rf/rb {:.1}: PEM/FE − 1 from {:+.1} % to {:+.1} %",
+            "z {:3} x {:+.2} rf/rb {:.1}: PEM/FE − 1 from {:+.2} % to {:+.2} %",
             c.teeth,
             c.shift,
             c.bore_ratio,
@@ -204,11 +212,21 @@ fn real_tooth_pem_against_the_grid_fe() {
             100.0 * hi
         );
         worst = worst.max(lo.abs()).max(hi.abs());
-        if c.bore_ratio == 3.0 {
-            worst_mid = worst_mid.max(lo.abs()).max(hi.abs());
-        }
     }
-    println!("worst |PEM/FE − 1| over the grid: {:.1} %", 100.0 * worst);
-    assert!(worst < 0.35, "worst {worst}");
-    assert!(worst_mid < 0.11, "worst at r_f/r_bore = 3: {worst_mid}");
+    println!("{name}: worst |PEM/FE − 1| = {:.2} %", 100.0 * worst);
+    worst
+}
+
+#[test]
+fn real_tooth_pem_against_the_grid_fe() {
+    // Issue 9: within 5 % at every contact radius of the grid (measured 4.86 %).
+    let worst = pem_against("fe-grid.csv");
+    assert!(worst < 0.05, "worst {worst}");
+}
+
+#[test]
+fn real_tooth_pem_against_the_holdout_fe() {
+    // Gears not used in the fit.
+    let worst = pem_against("fe-holdout.csv");
+    assert!(worst < 0.05, "worst {worst}");
 }

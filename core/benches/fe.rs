@@ -12,7 +12,7 @@ fn fe_one_gear(c: &mut Criterion) {
         bore_ratio: 2.0,
     };
     let p = grid::tooth(&case).unwrap();
-    let radii = grid::path_radii(&p, 15);
+    let radii = grid::path_radii(&p, 15, 0.1);
     let bore = p.root_radius_mm / case.bore_ratio;
     let mut g = c.benchmark_group("fe");
     g.sample_size(10);

@@ -36,37 +36,73 @@ pub struct FeArgs {
     /// (regenerates tests/data/fe-grid.csv with `--output`).
     #[arg(long)]
     pub grid: bool,
+    /// With --grid: the hold-out grid (not used in the fit; regenerates
+    /// tests/data/fe-holdout.csv with `--output`).
+    #[arg(long, requires = "grid")]
+    pub holdout: bool,
+    /// Instead: fit the real tooth's foundation and root correction to a grid
+    /// table (`--input`, e.g. tests/data/fe-grid.csv) and print the Rust table
+    /// of `components::FILLET_FIT` with the fit's deviations.
+    #[arg(long, conflicts_with = "grid")]
+    pub fit_foundation: bool,
+    /// The grid table read by --fit-foundation.
+    #[arg(long, requires = "fit_foundation")]
+    pub input: Option<std::path::PathBuf>,
 }
 
-/// The validation grid's FE table: z, x, r_f/r_bore, r, FE compliance (µm·mm/N).
+/// A validation grid's FE table: z, x, r_f/r_bore, r, FE compliance and the
+/// tooth-alone part (µm·mm/N).
 fn run_grid(args: &FeArgs) -> Result<(), CliError> {
     use gearscope::fe::grid;
+    let cases = if args.holdout {
+        grid::holdout_cases()
+    } else {
+        grid::cases()
+    };
     let mut out = Sink::new(args.common.output.as_deref());
-    writeln!(out, "teeth,shift,bore_ratio,r_mm,fe_um_mm_per_n")?;
-    for c in grid::cases() {
-        let p = grid::tooth(&c).map_err(CliError::input)?;
-        let radii = grid::path_radii(&p, 15);
-        let bore = p.root_radius_mm / c.bore_ratio;
-        let h = args.h * p.module_mm;
-        let fe = compliance(
-            "driven",
-            &p,
-            bore,
-            grid::E_MPA,
-            grid::NU,
-            Plane::Stress,
-            &radii,
-            h,
-        )
-        .map_err(CliError::input)?;
-        for (r, f) in radii.iter().zip(&fe.compliance) {
+    writeln!(out, "{}", grid::TABLE_HEADER)?;
+    for c in cases {
+        let (radii, fe, tooth) = grid::solve(&c).map_err(CliError::Input)?;
+        for ((r, f), t) in radii.iter().zip(&fe).zip(&tooth) {
             writeln!(
                 out,
-                "{},{},{},{r:.10},{f:.10}",
+                "{},{},{},{r:.10},{f:.10},{t:.10}",
                 c.teeth, c.shift, c.bore_ratio
             )?;
         }
     }
+    out.finish()?;
+    Ok(())
+}
+
+/// Fit `components::FILLET_FIT` to a grid table and print it.
+fn run_fit(args: &FeArgs) -> Result<(), CliError> {
+    use gearscope::fe::{fit, grid};
+    let path = args
+        .input
+        .as_deref()
+        .ok_or_else(|| CliError::Input("--fit-foundation needs --input <grid table CSV>".into()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::Input(format!("--input {}: {e}", path.display())))?;
+    let rows = grid::parse_table(&text)
+        .map_err(|e| CliError::Input(format!("--input {}: {e}", path.display())))?;
+    let f = fit::fit(&rows).map_err(CliError::Input)?;
+    let mut out = Sink::new(args.common.output.as_deref());
+    write!(out, "{}", fit::rust_source(&f))?;
+    let mut worst: f64 = 0.0;
+    for (c, lo, hi) in fit::deviations(&rows, &f).map_err(CliError::Input)? {
+        writeln!(
+            out,
+            "// z {:3} x {:+.2} r_f/r_bore {:.1}: PEM/FE - 1 from {:+.2} % to {:+.2} %",
+            c.teeth,
+            c.shift,
+            c.bore_ratio,
+            100.0 * lo,
+            100.0 * hi
+        )?;
+        worst = worst.max(lo.abs()).max(hi.abs());
+    }
+    writeln!(out, "// worst |PEM/FE - 1|: {:.2} %", 100.0 * worst)?;
     out.finish()?;
     Ok(())
 }
@@ -77,7 +113,7 @@ const H_RANGE: (f64, f64) = (0.01, 0.5);
 pub fn run(args: &FeArgs) -> Result<(), CliError> {
     if !(args.h >= H_RANGE.0 && args.h <= H_RANGE.1) {
         return Err(CliError::Input(format!(
-            "--h {} is out of range (allowed: [{}, {}], a fraction of the module)",
+            "--h {} is out of range (allowed: [{}, {}] modules)",
             gearscope::numfmt::msg_num(args.h),
             H_RANGE.0,
             H_RANGE.1
@@ -86,6 +122,26 @@ pub fn run(args: &FeArgs) -> Result<(), CliError> {
     if args.grid {
         return run_grid(args);
     }
+    if args.fit_foundation {
+        return run_fit(args);
+    }
+    let report = check(args)?;
+    let mut out = Sink::new(args.common.output.as_deref());
+    match args.common.format {
+        Format::Json => writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&report).unwrap_or_default()
+        )?,
+        Format::Csv => write_csv(&mut out, &report)?,
+        Format::Table => write_table(&mut out, &report)?,
+    }
+    out.finish()?;
+    Ok(())
+}
+
+/// The FE check of the preset's member at h and h/2 beside the PEM.
+fn check(args: &FeArgs) -> Result<FeReport, CliError> {
     let preset = args.common.preset()?;
     let pair = preset.gear_pair();
     let m = if args.member == "driver" {
@@ -106,7 +162,6 @@ pub fn run(args: &FeArgs) -> Result<(), CliError> {
         .collect();
     let (e, nu) = (m.material.youngs_modulus_mpa, m.material.poisson_ratio);
     let h = args.h * m.module_mm;
-    let fe_err = |e: FeError| CliError::input(e);
     let (coarse, fine) =
         super::progress::with_spinner("solving the finite elements (h, h/2)", || {
             Ok::<_, FeError>((
@@ -114,7 +169,7 @@ pub fn run(args: &FeArgs) -> Result<(), CliError> {
                 compliance(&args.member, &p, bore, e, nu, plane, &radii, h / 2.0)?,
             ))
         })
-        .map_err(fe_err)?;
+        .map_err(CliError::input)?;
     let e_pem = match plane {
         Plane::Stress => e,
         Plane::Strain => e / (1.0 - nu * nu),
@@ -139,7 +194,7 @@ pub fn run(args: &FeArgs) -> Result<(), CliError> {
             }
         })
         .collect();
-    let report = FeReport {
+    Ok(FeReport {
         preset: preset.name.clone(),
         member: args.member.clone(),
         virtual_teeth: zn,
@@ -150,19 +205,7 @@ pub fn run(args: &FeArgs) -> Result<(), CliError> {
         dofs: [coarse.dofs, fine.dofs],
         units: "compliance in µm·mm/N (µm per N for 1 mm of face width), no Hertz term",
         rows,
-    };
-    let mut out = Sink::new(args.common.output.as_deref());
-    match args.common.format {
-        Format::Json => writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&report).unwrap_or_default()
-        )?,
-        Format::Csv => write_csv(&mut out, &report)?,
-        Format::Table => write_table(&mut out, &report)?,
-    }
-    out.finish()?;
-    Ok(())
+    })
 }
 
 /// One contact radius of the FE check.

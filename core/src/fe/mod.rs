@@ -13,6 +13,7 @@
 //! which the Hertz term covers) — the `fe_cl` measure of the project's
 //! reference FE.
 
+pub mod fit;
 pub mod grid;
 pub mod mesh;
 
@@ -187,6 +188,17 @@ pub struct FeResult {
     pub triangles: usize,
 }
 
+/// What is held fixed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Clamp {
+    /// The bore circle (tooth + body: the gear's compliance).
+    Bore,
+    /// Every node inside or on the root circle (the tooth alone, the
+    /// `fe_tooth_cl` measure of the reference FE); the body part of the
+    /// compliance is the difference from [`Clamp::Bore`].
+    RootCircle,
+}
+
 /// Solve the whole-gear problem for unit loads at `radii` (flank radii of
 /// tooth 0's involute). `h` is the boundary spacing on the loaded tooth (mm).
 #[allow(clippy::too_many_arguments)]
@@ -200,6 +212,20 @@ pub fn compliance(
     radii: &[f64],
     h: f64,
 ) -> Result<FeResult, FeError> {
+    compliance_clamped(member, p, bore, (e, nu, plane), radii, h, Clamp::Bore)
+}
+
+/// [`compliance`] with a choice of what is clamped; `material` = (E, ν, plane).
+pub fn compliance_clamped(
+    member: &str,
+    p: &ToothProfile,
+    bore: f64,
+    material: (f64, f64, Plane),
+    radii: &[f64],
+    h: f64,
+    clamp: Clamp,
+) -> Result<FeResult, FeError> {
+    let (e, nu, plane) = material;
     if !(bore > 0.0 && bore < p.root_radius_mm) {
         return Err(FeError::Bore {
             member: member.into(),
@@ -223,7 +249,11 @@ pub fn compliance(
     // Dof numbering without the clamped nodes.
     let mut map = vec![usize::MAX; m.nodes.len()];
     let mut n = 0;
-    let clamped: std::collections::HashSet<usize> = m.clamped.iter().copied().collect();
+    let mut clamped: std::collections::HashSet<usize> = m.clamped.iter().copied().collect();
+    if clamp == Clamp::RootCircle {
+        let rf = p.root_radius_mm * (1.0 + 1e-9);
+        clamped.extend((0..m.nodes.len()).filter(|&i| m.nodes[i][0].hypot(m.nodes[i][1]) <= rf));
+    }
     for (i, slot) in map.iter_mut().enumerate() {
         if !clamped.contains(&i) {
             *slot = n;
@@ -298,7 +328,7 @@ fn loads(
         let dir = [-a1.cos(), -a1.sin()];
         let c = [hc, xc];
         // Flank nodes near the contact, elliptic weights.
-        let half = (0.05 * p.module_mm).max(1.6 * h);
+        let half = load_half_width(p, h);
         let mut w = Vec::new();
         for (i, q) in m.nodes.iter().enumerate() {
             let dist = (q[0] - c[0]).hypot(q[1] - c[1]);
@@ -322,6 +352,12 @@ fn loads(
         measure.push(([0.0, xc], dir));
     }
     Ok((rhs, measure))
+}
+
+/// Half-width of the load's elliptic pressure along the flank, mm: 0.05 m,
+/// or 1.6 h where the mesh is coarser (at least three flank nodes).
+pub fn load_half_width(p: &ToothProfile, h: f64) -> f64 {
+    (0.05 * p.module_mm).max(1.6 * h)
 }
 
 /// Whether q lies on tooth 0's right involute flank (within round-off of the mesh).

@@ -221,7 +221,7 @@ pub fn real_tooth(p: &ToothProfile, r: f64, nu: f64) -> (ToothCompliance, f64) {
 }
 
 /// Dimensionless compliances `E·L/k` of one member of the real tooth at one
-/// contact: tooth (bending, shear, axial) and Sainsot's fillet foundation.
+/// contact: tooth (bending, shear, axial) and the fillet foundation.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct MemberCompliance {
     /// Tooth part.
@@ -237,12 +237,30 @@ impl MemberCompliance {
     }
 }
 
+/// Where the load of a real-tooth contact at flank radius `r` (rack: height)
+/// meets the tooth's root: α1, the load line's crossing of the centre line
+/// above the root circle u_L/S_f, the contact's centre-line coordinate above
+/// it u_c/S_f, with S_f the root chord (2 r_f θ_f; rack: 2 u_c).
+pub fn root_lever(p: &ToothProfile, r: f64) -> (f64, f64, f64) {
+    let (xc, hc, a1) = p.contact(r);
+    let xl = xc - hc * a1.tan();
+    let sf = match p.kind {
+        ToothKind::Rack => 2.0 * p.root_half_width_mm,
+        ToothKind::Gear => 2.0 * p.root_radius_mm * p.fillet_root_half_angle_rad,
+    };
+    (
+        a1,
+        (xl - p.root_radius_mm) / sf,
+        (xc - p.root_radius_mm) / sf,
+    )
+}
+
 /// The member compliance of the real tooth at flank radius `r` (rack:
-/// height): [`real_tooth`] plus Sainsot's foundation with u_f from the root
-/// circle (rack: root line) to the load line's crossing of the centre line and
-/// S_f = 2 r_f θ_f at the fillet–root junction (rack: the root width 2 u_c).
-/// `h_f` = r_f/r_bore and `theta_f` are passed as used (clamped or not) by
-/// the caller.
+/// height): [`real_tooth`] with the FE-fitted root correction
+/// ([`root_correction`], in the shear term) plus the FE-fitted fillet
+/// foundation [`fitted_foundation`]. `h_f` = r_f/r_bore and `theta_f` (the
+/// fillet–root junction's half angle) are clamped to the fit's box
+/// ([`FIT_HF`], [`FIT_THETA`]).
 pub fn member_compliance(
     p: &ToothProfile,
     r: f64,
@@ -250,17 +268,128 @@ pub fn member_compliance(
     h_f: f64,
     theta_f: f64,
 ) -> MemberCompliance {
-    let (tooth, xl) = real_tooth(p, r, nu);
-    let (_, _, a1) = p.contact(r);
-    let sf = match p.kind {
-        ToothKind::Rack => 2.0 * p.root_half_width_mm,
-        ToothKind::Gear => 2.0 * p.root_radius_mm * p.fillet_root_half_angle_rad,
-    };
+    let (mut tooth, _) = real_tooth(p, r, nu);
+    let (a1, q_l, q_c) = root_lever(p, r);
+    let (h_f, theta_f) = (
+        h_f.clamp(FIT_HF.0, FIT_HF.1),
+        theta_f.clamp(FIT_THETA.0, FIT_THETA.1),
+    );
+    // The correction is negative; it never takes more than 90 % of the shear.
+    tooth.shear = (tooth.shear + root_correction(&FILLET_FIT, a1, theta_f)).max(0.1 * tooth.shear);
     MemberCompliance {
         tooth,
-        foundation: foundation(a1, xl - p.root_radius_mm, sf, h_f, theta_f),
+        foundation: fitted_foundation(&FILLET_FIT, a1, q_l, q_c, h_f, theta_f),
     }
 }
+
+/// Coefficients of the real tooth's FE-fitted foundation and root correction
+/// (see [`fitted_foundation`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FoundationFit {
+    /// Rows L*, M*, P*, R* over the basis [`fit_basis`].
+    pub body: [[f64; 6]; 4],
+    /// Root correction c0 + c1 θ_f (× cos²α1).
+    pub tooth: [f64; 2],
+}
+
+/// The basis of every fitted coefficient, Sainsot et al.'s (2004):
+/// [1/θ_f², h_f², h_f/θ_f, 1/θ_f, h_f, 1].
+pub fn fit_basis(h_f: f64, theta_f: f64) -> [f64; 6] {
+    [
+        1.0 / (theta_f * theta_f),
+        h_f * h_f,
+        h_f / theta_f,
+        1.0 / theta_f,
+        h_f,
+        1.0,
+    ]
+}
+
+/// The load terms of the fitted foundation, [cos²α1 q_L q_c,
+/// cos²α1 (q_L + q_c)/2, cos²α1, sin²α1], multiplying L*, M*, P*, R*.
+pub fn foundation_terms(alpha1: f64, q_l: f64, q_c: f64) -> [f64; 4] {
+    let (s, c) = alpha1.sin_cos();
+    [c * c * q_l * q_c, c * c * 0.5 * (q_l + q_c), c * c, s * s]
+}
+
+/// Sainsot-type fillet foundation fitted against the built-in FE's body part
+/// (dimensionless, × 1/(E L)):
+/// cos²α1 {L* q_L q_c + M* (q_L + q_c)/2 + P*} + R* sin²α1,
+/// with q_L = u_L/S_f (the load line's crossing of the centre line, Sainsot's
+/// u_f/S_f) and q_c = u_c/S_f (the centre-line point where the FE measures).
+/// With q_c = q_L and R* = P* Q* it is Sainsot's form exactly; the product
+/// q_L q_c is the work of the root rotation (caused by the moment at u_L) on
+/// the measured point's lever u_c.
+pub fn fitted_foundation(
+    fit: &FoundationFit,
+    alpha1: f64,
+    q_l: f64,
+    q_c: f64,
+    h_f: f64,
+    theta_f: f64,
+) -> f64 {
+    let phi = fit_basis(h_f, theta_f);
+    let terms = foundation_terms(alpha1, q_l, q_c);
+    terms
+        .iter()
+        .zip(&fit.body)
+        .map(|(t, row)| t * row.iter().zip(&phi).map(|(a, b)| a * b).sum::<f64>())
+        .sum()
+}
+
+/// The beam's root correction (dimensionless, negative): cos²α1 (c0 + c1 θ_f),
+/// fitted against the built-in FE's tooth part (every node inside the root
+/// circle clamped). The beam over the real section, clamped at the root chord,
+/// is too compliant by this load-height independent amount.
+pub fn root_correction(fit: &FoundationFit, alpha1: f64, theta_f: f64) -> f64 {
+    alpha1.cos().powi(2) * (fit.tooth[0] + fit.tooth[1] * theta_f)
+}
+
+/// The fit of `gearscope fe --fit-foundation --input tests/data/fe-grid.csv`
+/// (generated by [`crate::fe::fit::rust_source`]; the test
+/// `fitted_table_is_the_fit_of_the_cached_grid` re-fits and compares).
+pub const FILLET_FIT: FoundationFit = FoundationFit {
+    body: [
+        [
+            8.0421686036e-3,
+            -8.8999052374e-3,
+            -2.9086497944e-2,
+            -3.0154611336e-1,
+            7.7631000924e-1,
+            9.1628238168e0,
+        ],
+        [
+            -2.1638922524e-3,
+            6.9205486164e-2,
+            -2.5603966830e-2,
+            1.4281321795e-1,
+            4.3481357985e-1,
+            -6.9292403386e-1,
+        ],
+        [
+            -8.0942815558e-4,
+            1.3564043651e-1,
+            -1.7982946706e-3,
+            7.3577543515e-2,
+            7.7262323968e-1,
+            -1.3516570372e-1,
+        ],
+        [
+            -1.3822377630e-3,
+            -9.4787081312e-2,
+            2.4565797356e-2,
+            4.0362409582e-2,
+            5.5768630282e-1,
+            -1.4244702656e0,
+        ],
+    ],
+    tooth: [-3.1365690939e-1, -5.2154672755e-1],
+};
+
+/// Validity box of [`FILLET_FIT`] in h_f = r_f/r_bore (the fit grid's).
+pub const FIT_HF: (f64, f64) = (1.5, 6.0);
+/// Validity box of [`FILLET_FIT`] in θ_f, rad (the fit grid's, rounded out).
+pub const FIT_THETA: (f64, f64) = (0.03, 0.19);
 
 /// Straight-sided rack tooth (the worm thread in its normal section) loaded at
 /// height `y_c` above the pitch line; `y_root` < `y_c` is the root line,
