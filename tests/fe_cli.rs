@@ -52,9 +52,17 @@ fn fe_bad_input_names_member_and_value() {
         !ok && err.contains("driven.bore_radius_mm") && err.contains("17.6"),
         "{err}"
     );
+    // --h is in modules, and so is its error (no mixed units).
     let (ok, _, err) = run(&["fe", "--preset", "spur-steel-20-20", "--h", "0.5"]);
     assert!(
-        !ok && err.contains("driven") && err.contains("does not resolve the fillet"),
+        !ok && err.contains("--h 0.5 modules does not resolve the driven fillet")
+            && err.contains("[0.01, 0.2533] modules")
+            && !err.contains("mm"),
+        "{err}"
+    );
+    let (ok, _, err) = run(&["fe", "--preset", "spur-steel-20-20", "--h", "0.7"]);
+    assert!(
+        !ok && err.contains("[0.01, 0.5] modules") && !err.contains("mm"),
         "{err}"
     );
     let (ok, _, err) = run(&[
@@ -67,4 +75,89 @@ fn fe_bad_input_names_member_and_value() {
         "driver.profile_shift=1.2",
     ]);
     assert!(!ok && err.contains("driver.profile_shift"), "{err}");
+}
+
+#[test]
+fn fe_refuses_teeth_it_cannot_mesh_or_cut() {
+    // Too many teeth to mesh the whole gear: key, value and allowed range.
+    let (ok, _, err) = run(&[
+        "fe",
+        "--preset",
+        "spur-steel-20-20",
+        "--set",
+        "driven.teeth=2000",
+    ]);
+    assert!(
+        !ok && err.contains("driven.teeth = 2000") && err.contains("[1, 300]"),
+        "{err}"
+    );
+    // So undercut that no fillet meets the involute.
+    let (ok, _, err) = run(&[
+        "fe",
+        "--preset",
+        "spur-steel-20-20",
+        "--set",
+        "driven.teeth=6",
+    ]);
+    assert!(
+        !ok && err.contains("driven.teeth = 6") && err.contains("undercut"),
+        "{err}"
+    );
+    // Tip rounding so large that neighbouring fillets overlap.
+    let (ok, _, err) = run(&[
+        "fe",
+        "--preset",
+        "spur-steel-20-20",
+        "--set",
+        "tooth_form.tip_radius_coefficient=0.45",
+        "--set",
+        "tooth_form.dedendum_coefficient=2",
+    ]);
+    assert!(
+        !ok && err.contains("tooth_form.tip_radius_coefficient = 0.45")
+            && err.contains("neighbouring fillets do not overlap"),
+        "{err}"
+    );
+}
+
+#[test]
+fn fe_warns_on_a_thin_rim() {
+    // r_f = 17.5 mm, bore 15 mm: r_f/r_bore = 1.167 < 1.5.
+    let (ok, _, err) = run(&[
+        "fe",
+        "--preset",
+        "spur-steel-20-20",
+        "--radii",
+        "2",
+        "--set",
+        "driven.bore_radius_mm=15",
+    ]);
+    assert!(
+        ok && err.contains("warning: driven: thin rim, r_f/r_bore = 1.167"),
+        "{err}"
+    );
+    let (ok, _, err) = run(&["fe", "--preset", "spur-steel-20-20", "--radii", "2"]);
+    assert!(ok && !err.contains("warning"), "{err}");
+}
+
+#[test]
+fn fit_foundation_reproduces_the_source_table() {
+    // The coefficient table in components.rs is this command's output.
+    let grid = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe-grid.csv");
+    let (ok, out, err) = run(&["fe", "--fit-foundation", "--input", grid]);
+    assert!(ok, "{err}");
+    let src = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/core/src/stiffness/components.rs"
+    ))
+    .unwrap();
+    let table: String = out
+        .lines()
+        .filter(|l| !l.starts_with("//"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert!(src.contains(&table), "{table}");
+    assert!(out.contains("// worst |PEM/FE - 1|: 4.86 %"), "{out}");
+    let (ok, _, err) = run(&["fe", "--fit-foundation", "--input", "/nonexistent.csv"]);
+    assert!(!ok && err.contains("--input /nonexistent.csv"), "{err}");
 }

@@ -162,6 +162,17 @@ fn check(args: &FeArgs) -> Result<FeReport, CliError> {
         .collect();
     let (e, nu) = (m.material.youngs_modulus_mpa, m.material.poisson_ratio);
     let h = args.h * m.module_mm;
+    let max_h = gearscope::fe::max_spacing(&p) / m.module_mm;
+    if args.h > max_h {
+        return Err(CliError::Input(format!(
+            "--h {} modules does not resolve the {} fillet (allowed: [{}, {}] modules)",
+            gearscope::numfmt::msg_num(args.h),
+            args.member,
+            H_RANGE.0,
+            num(max_h, 4)
+        )));
+    }
+    warn_outside_fit(&args.member, &p, bore);
     let (coarse, fine) =
         super::progress::with_spinner("solving the finite elements (h, h/2)", || {
             Ok::<_, FeError>((
@@ -206,6 +217,39 @@ fn check(args: &FeArgs) -> Result<FeReport, CliError> {
         units: "compliance in µm·mm/N (µm per N for 1 mm of face width), no Hertz term",
         rows,
     })
+}
+
+/// Warn (stderr) when the member lies outside the PEM foundation fit's box:
+/// the FE column stays exact, the PEM column is extrapolated.
+fn warn_outside_fit(member: &str, p: &ToothProfile, bore: f64) {
+    use gearscope::stiffness::components::{FIT_HF, FIT_THETA};
+    let hf = p.root_radius_mm / bore;
+    if hf < FIT_HF.0 {
+        eprintln!(
+            "warning: {member}: thin rim, r_f/r_bore = {} is below {} (the PEM foundation fit's range [{}, {}]); the PEM column is extrapolated",
+            num(hf, 4),
+            FIT_HF.0,
+            FIT_HF.0,
+            FIT_HF.1
+        );
+    } else if hf > FIT_HF.1 {
+        eprintln!(
+            "warning: {member}: r_f/r_bore = {} is above the PEM foundation fit's range [{}, {}] (evaluated at {})",
+            num(hf, 4),
+            FIT_HF.0,
+            FIT_HF.1,
+            FIT_HF.1
+        );
+    }
+    let th = p.fillet_root_half_angle_rad;
+    if !(FIT_THETA.0..=FIT_THETA.1).contains(&th) {
+        eprintln!(
+            "warning: {member}: theta_f = {} rad is outside the PEM foundation fit's range [{}, {}] rad (evaluated at the nearest end)",
+            num(th, 4),
+            FIT_THETA.0,
+            FIT_THETA.1
+        );
+    }
 }
 
 /// One contact radius of the FE check.

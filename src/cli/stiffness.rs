@@ -149,7 +149,7 @@ fn write_settings(out: &mut Sink, name: &str, ms: &MeshStiffness) -> std::io::Re
     if s.tooth_model == ToothModel::Fillet {
         writeln!(
             out,
-            "tooth model         fillet (involute + trochoidal fillet, Sainsot at the fillet–root junction)"
+            "tooth model         fillet (involute + trochoidal fillet, FE-fitted foundation at the fillet–root junction; rack heights from the pitch line)"
         )?;
         for (label, m) in [("driver", &g.driver), ("driven", &g.driven)] {
             let t = &m.section.tooth;

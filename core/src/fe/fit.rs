@@ -106,13 +106,16 @@ pub fn fit(rows: &[GridRow]) -> Result<FoundationFit, String> {
     })
 }
 
-/// The fit as Rust source for `components::FILLET_FIT`.
+/// The fit as Rust source for `components::FILLET_FIT` (as rustfmt lays it out).
 pub fn rust_source(f: &FoundationFit) -> String {
     let mut s =
         String::from("pub const FILLET_FIT: FoundationFit = FoundationFit {\n    body: [\n");
     for row in &f.body {
-        let v: Vec<String> = row.iter().map(|x| format!("{x:.10e}")).collect();
-        s.push_str(&format!("        [{}],\n", v.join(", ")));
+        s.push_str("        [\n");
+        for x in row {
+            s.push_str(&format!("            {x:.10e},\n"));
+        }
+        s.push_str("        ],\n");
     }
     s.push_str(&format!(
         "    ],\n    tooth: [{:.10e}, {:.10e}],\n}};\n",

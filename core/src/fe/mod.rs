@@ -57,6 +57,18 @@ pub enum FeError {
         /// Largest allowed.
         max_mm: f64,
     },
+    /// Too many teeth for meshing the whole gear.
+    #[error(
+        "{member}.teeth = {teeth} is outside the FE check's range [1, {max}] (the whole gear is meshed)"
+    )]
+    Teeth {
+        /// Member.
+        member: String,
+        /// Teeth of the (virtual) spur gear.
+        teeth: f64,
+        /// Largest allowed.
+        max: u32,
+    },
     /// Meshing or factorisation failed.
     #[error("{member}: {what}")]
     Numerics {
@@ -188,6 +200,15 @@ pub struct FeResult {
     pub triangles: usize,
 }
 
+/// Most teeth of a gear the FE check meshes whole.
+pub const MAX_TEETH: u32 = 300;
+
+/// The coarsest boundary spacing (mm) that resolves the fillet:
+/// max(ρ, 0.05 m)/1.5.
+pub fn max_spacing(p: &ToothProfile) -> f64 {
+    p.cutter_tip_radius_mm.max(0.05 * p.module_mm) / 1.5
+}
+
 /// What is held fixed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Clamp {
@@ -233,7 +254,14 @@ pub fn compliance_clamped(
             root_mm: p.root_radius_mm,
         });
     }
-    let max_h = p.cutter_tip_radius_mm.max(0.05 * p.module_mm) / 1.5;
+    if !(p.teeth >= 1.0 && p.teeth <= MAX_TEETH as f64) {
+        return Err(FeError::Teeth {
+            member: member.into(),
+            teeth: p.teeth,
+            max: MAX_TEETH,
+        });
+    }
+    let max_h = max_spacing(p);
     if !(h > 0.0 && h <= max_h) {
         return Err(FeError::TooCoarse {
             member: member.into(),

@@ -106,6 +106,10 @@ pub struct ToothProfile {
     pub alpha2_rad: f64,
     /// Whether the cutter undercuts the involute.
     pub undercut: bool,
+    /// What the `*_radius_mm` fields are measured from: the gear centre
+    /// (radii), or for a rack the pitch line (heights, negative below it:
+    /// the rack's form "radius" is the height of the flank/rounding junction).
+    pub radii_from: &'static str,
     /// Rolling parameter t of the form point (gear), mm.
     #[serde(skip)]
     t_form: f64,
@@ -132,24 +136,7 @@ impl ToothProfile {
         let rb = r * a.cos();
         let ra = r + (c.addendum + c.shift) * m;
         let rf = r - (c.dedendum - c.shift) * m;
-        let uc = PI * m / 4.0 + c.dedendum * m * a.tan() + rho * (1.0 - a.sin()) / a.cos();
-        let vc = (c.shift - c.dedendum) * m + rho;
-        if vc >= 0.0 {
-            return Err(fillet_error(
-                who,
-                "profile_shift",
-                c.shift,
-                "below dedendum − tip radius coefficient (the cutter's tip rounding must cut below the pitch circle)",
-            ));
-        }
-        if uc >= PI * m / 2.0 {
-            return Err(fillet_error(
-                who,
-                "tooth_form.tip_radius_coefficient",
-                c.tip_radius,
-                "small enough that neighbouring fillets do not overlap at the root",
-            ));
-        }
+        let (uc, vc) = Self::tip_centre(c, who)?;
         let a2 = (PI / 2.0 + 2.0 * c.shift * a.tan()) / z + inv(a);
         let mut p = ToothProfile {
             kind: ToothKind::Gear,
@@ -173,26 +160,11 @@ impl ToothProfile {
             },
             alpha2_rad: a2,
             undercut: false,
+            radii_from: "gear centre",
             t_form: uc - vc / a.tan(),
             centre: (uc, vc),
         };
-        let v_t = vc - rho * a.sin();
-        let roll = r * a.sin() + v_t / a.sin();
-        if roll >= 0.0 {
-            p.form_radius_mm = (rb * rb + roll * roll).sqrt();
-        } else {
-            p.undercut = true;
-            let (t, rf_form) = p.undercut_crossing().ok_or_else(|| {
-                fillet_error(
-                    who,
-                    "teeth",
-                    z,
-                    "enough teeth (or profile shift) that the undercut fillet still meets the involute",
-                )
-            })?;
-            p.t_form = t;
-            p.form_radius_mm = rf_form;
-        }
+        p.find_form_radius(who)?;
         if p.involute_half_angle(ra) <= 0.0 {
             return Err(fillet_error(
                 who,
@@ -210,6 +182,60 @@ impl ToothProfile {
             ));
         }
         Ok(p)
+    }
+
+    /// Centre (u_c, v_c) of the cutter's tip rounding in the rack frame, or
+    /// the error of a cutter that cannot cut a fillet.
+    fn tip_centre(c: &Cutter, who: &str) -> Result<(f64, f64), GeometryError> {
+        let (m, a) = (c.module_mm, c.alpha);
+        let rho = c.tip_radius * m;
+        let uc = PI * m / 4.0 + c.dedendum * m * a.tan() + rho * (1.0 - a.sin()) / a.cos();
+        let vc = (c.shift - c.dedendum) * m + rho;
+        if vc >= 0.0 {
+            return Err(fillet_error(
+                who,
+                "profile_shift",
+                c.shift,
+                "below dedendum − tip radius coefficient (the cutter's tip rounding must cut below the pitch circle)",
+            ));
+        }
+        if uc >= PI * m / 2.0 {
+            return Err(fillet_error(
+                who,
+                "tooth_form.tip_radius_coefficient",
+                c.tip_radius,
+                "small enough that neighbouring fillets do not overlap at the root",
+            ));
+        }
+        Ok((uc, vc))
+    }
+
+    /// The form radius: the straight flank's tangent point, or (undercut) the
+    /// trochoid's crossing of the involute.
+    fn find_form_radius(&mut self, who: &str) -> Result<(), GeometryError> {
+        let (r, a, rb) = (
+            self.pitch_radius_mm,
+            self.pressure_angle_rad,
+            self.base_radius_mm,
+        );
+        let v_t = self.centre.1 - self.cutter_tip_radius_mm * a.sin();
+        let roll = r * a.sin() + v_t / a.sin();
+        if roll >= 0.0 {
+            self.form_radius_mm = (rb * rb + roll * roll).sqrt();
+        } else {
+            self.undercut = true;
+            let (t, rf_form) = self.undercut_crossing().ok_or_else(|| {
+                fillet_error(
+                    who,
+                    "teeth",
+                    self.teeth,
+                    "enough teeth (or profile shift) that the undercut fillet still meets the involute",
+                )
+            })?;
+            self.t_form = t;
+            self.form_radius_mm = rf_form;
+        }
+        Ok(())
     }
 
     /// The rack tooth (worm normal section) of the same cutter data.
@@ -238,6 +264,7 @@ impl ToothProfile {
             involute_half_angle_at_root_rad: 0.0,
             alpha2_rad: 0.0,
             undercut: false,
+            radii_from: "rack pitch line (heights)",
             t_form: 0.0,
             centre: (uc, yc),
         }
