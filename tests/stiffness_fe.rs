@@ -3,6 +3,7 @@
 //! shared reference data; the file says how it was made).
 
 use gearscope::stiffness::components::member_compliance;
+use gearscope::stiffness::quadrature::WorkBudget;
 use gearscope::stiffness::tooth::{Cutter, ToothProfile};
 
 fn reference() -> serde_json::Value {
@@ -70,7 +71,14 @@ fn real_tooth_pem_against_reference_fe() {
         let r = row["r"].as_f64().unwrap();
         let (_, _, a1) = p.contact(r);
         assert!((a1 - row["alpha1"].as_f64().unwrap()).abs() < 1e-8);
-        let mc = member_compliance(&p, r, nu, hf, p.fillet_root_half_angle_rad);
+        let mc = member_compliance(
+            &WorkBudget::unguarded(),
+            &p,
+            r,
+            nu,
+            hf,
+            p.fillet_root_half_angle_rad,
+        );
         let fe = row["fe_cl"].as_f64().unwrap();
         let pem = mc.total() * to_um;
         let tooth = (mc.tooth.bending + mc.tooth.shear + mc.tooth.axial) * to_um;
@@ -185,6 +193,7 @@ fn real_tooth_pem_against_the_grid_fe() {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for row in &rows {
             let mc = member_compliance(
+                &WorkBudget::unguarded(),
                 &p,
                 row.3,
                 grid::NU,

@@ -29,7 +29,7 @@ use crate::numfmt::msg_num;
 use crate::preset::Preset;
 use crate::stiffness::quadrature::{Guard, QuadratureError, guarded};
 use crate::stiffness::{
-    GeometryError, HertzModel, MeshSettings, MeshStiffness, mesh_stiffness,
+    GeometryError, HertzModel, MeshSettings, MeshStiffness, mesh_stiffness_within,
     normal_force_from_gear_torque,
 };
 
@@ -234,7 +234,7 @@ pub fn compute_stiffness(
     settings: &MeshSettings,
     guard: Guard<'_>,
 ) -> Result<MeshStiffness, ModelError> {
-    let result = guarded(guard, || mesh_stiffness(pair, settings))??;
+    let result = guarded(guard, |work| mesh_stiffness_within(pair, settings, work))??;
     Ok(result)
 }
 
@@ -523,8 +523,10 @@ mod tests {
             // The CLI's convergence check doubles both.
             settings.slices *= 2;
             settings.positions *= 2;
-            let (r, used) = guarded_counting(Guard::default(), || mesh_stiffness(&pair, &settings))
-                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            let (r, used) = guarded_counting(Guard::default(), |work| {
+                mesh_stiffness_within(&pair, &settings, work)
+            })
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
             r.unwrap();
             eprintln!("{name}: {used} evaluations");
             assert!(used * 10 < DEFAULT_EVALUATIONS, "{name}: {used}");

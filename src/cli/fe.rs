@@ -10,6 +10,7 @@ use std::io::Write;
 use clap::Args;
 use gearscope::fe::{FeError, Plane, compliance};
 use gearscope::stiffness::components::member_compliance;
+use gearscope::stiffness::quadrature::WorkBudget;
 use gearscope::stiffness::tooth::{Cutter, ToothProfile};
 
 use serde::Serialize;
@@ -128,7 +129,16 @@ pub fn run(args: &FeArgs) -> Result<(), CliError> {
         .iter()
         .enumerate()
         .map(|(i, &r)| {
-            let pem = member_compliance(&p, r, nu, hf, p.fillet_root_half_angle_rad).total() * 1e3
+            let pem = member_compliance(
+                &WorkBudget::unguarded(),
+                &p,
+                r,
+                nu,
+                hf,
+                p.fillet_root_half_angle_rad,
+            )
+            .total()
+                * 1e3
                 / e_pem;
             FeRow {
                 r_mm: r,

@@ -15,7 +15,7 @@
 //!   starts at α5 = α2 − √(r_f²/r_b² − 1) and there is no block.
 //! - Hertz stiffnesses are returned in N/m directly (they need E* and L anyway).
 
-use super::quadrature::{REL_TOL, integrate};
+use super::quadrature::{REL_TOL, WorkBudget, integrate};
 use super::tooth::{ToothKind, ToothProfile};
 
 /// Dimensionless compliances `E·L/k` of one tooth (bending, shear, axial).
@@ -128,9 +128,16 @@ pub fn alpha1(r_b: f64, r: f64, alpha2: f64) -> f64 {
 
 /// The base-circle cantilever integrals from α = `lower` (= −α1) to `upper`
 /// (α2, or α5 when the root lies above the base circle).
-pub fn involute_integrals(alpha1: f64, alpha2: f64, upper: f64, nu: f64) -> ToothCompliance {
+pub fn involute_integrals(
+    work: &WorkBudget<'_>,
+    alpha1: f64,
+    alpha2: f64,
+    upper: f64,
+    nu: f64,
+) -> ToothCompliance {
     let (s1, c1) = alpha1.sin_cos();
     let v = integrate(
+        work,
         |a: f64| {
             let p = alpha2 - a;
             let (sa, ca) = a.sin_cos();
@@ -179,16 +186,23 @@ pub fn block_terms(r_b: f64, r_f: f64, alpha1: f64, alpha2: f64, nu: f64) -> Too
 }
 
 /// Full tooth compliance of an involute tooth (cantilever + block or α5 start).
-pub fn involute_tooth(r_b: f64, r_f: f64, alpha1: f64, alpha2: f64, nu: f64) -> ToothCompliance {
+pub fn involute_tooth(
+    work: &WorkBudget<'_>,
+    r_b: f64,
+    r_f: f64,
+    alpha1: f64,
+    alpha2: f64,
+    nu: f64,
+) -> ToothCompliance {
     if r_f <= r_b {
-        involute_integrals(alpha1, alpha2, alpha2, nu)
+        involute_integrals(work, alpha1, alpha2, alpha2, nu)
             .add(block_terms(r_b, r_f, alpha1, alpha2, nu))
     } else {
         let a5 = alpha2 - ((r_f / r_b).powi(2) - 1.0).sqrt();
         if -alpha1 >= a5 {
             return ToothCompliance::default();
         }
-        involute_integrals(alpha1, alpha2, a5, nu)
+        involute_integrals(work, alpha1, alpha2, a5, nu)
     }
 }
 
@@ -199,11 +213,16 @@ pub fn involute_tooth(r_b: f64, r_f: f64, alpha1: f64, alpha2: f64, nu: f64) -> 
 /// at x_L = x_c − h_c tan α1,
 /// bending ∫ 3 cos²α1 (x_L − x)²/(2 h³) dx, shear ∫ 1.2(1+ν) cos²α1/h dx,
 /// axial ∫ sin²α1/(2h) dx (all × 1/(E L)).
-pub fn real_tooth(p: &ToothProfile, r: f64, nu: f64) -> (ToothCompliance, f64) {
+pub fn real_tooth(
+    work: &WorkBudget<'_>,
+    p: &ToothProfile,
+    r: f64,
+    nu: f64,
+) -> (ToothCompliance, f64) {
     let (xc, hc, a1) = p.contact(r);
     let xl = xc - hc * a1.tan();
     let (s1, c1) = a1.sin_cos();
-    let v = p.integrate_section(r, |x, h| {
+    let v = p.integrate_section(work, r, |x, h| {
         [
             1.5 * c1 * c1 * (xl - x).powi(2) / (h * h * h),
             1.2 * (1.0 + nu) * c1 * c1 / h,
@@ -244,13 +263,14 @@ impl MemberCompliance {
 /// `h_f` = r_f/r_bore and `theta_f` are passed as used (clamped or not) by
 /// the caller.
 pub fn member_compliance(
+    work: &WorkBudget<'_>,
     p: &ToothProfile,
     r: f64,
     nu: f64,
     h_f: f64,
     theta_f: f64,
 ) -> MemberCompliance {
-    let (tooth, xl) = real_tooth(p, r, nu);
+    let (tooth, xl) = real_tooth(work, p, r, nu);
     let (_, _, a1) = p.contact(r);
     let sf = match p.kind {
         ToothKind::Rack => 2.0 * p.root_half_width_mm,
@@ -267,11 +287,19 @@ pub fn member_compliance(
 /// `h0` the half thickness on the pitch line, α the flank angle:
 /// h(y) = h0 − y tan α, M(y) = F[(y_c − y) cos α − h_c sin α];
 /// bending ∫ M²/(F²·(2/3)h³) dy, shear ∫ 1.2(1+ν) cos²α/h dy, axial ∫ sin²α/(2h) dy.
-pub fn rack_tooth(y_c: f64, y_root: f64, h0: f64, alpha: f64, nu: f64) -> ToothCompliance {
+pub fn rack_tooth(
+    work: &WorkBudget<'_>,
+    y_c: f64,
+    y_root: f64,
+    h0: f64,
+    alpha: f64,
+    nu: f64,
+) -> ToothCompliance {
     let (sa, ca) = alpha.sin_cos();
     let t = alpha.tan();
     let hc = h0 - y_c * t;
     let v = integrate(
+        work,
         |y: f64| {
             let h = h0 - y * t;
             let m = (y_c - y) * ca - hc * sa;
@@ -416,6 +444,7 @@ mod tests {
         let a3 = (rb * a2.sin() / rf).asin();
         let (x0, x1) = (rf * a3.cos(), rb * a2.cos());
         let q = integrate(
+            &WorkBudget::unguarded(),
             |x: f64| {
                 let m = rb - x * a1.cos();
                 [
@@ -457,7 +486,7 @@ mod tests {
     #[test]
     fn involute_integrals_converge_and_match_fixed_panels() {
         let (a1, a2, nu) = (0.27, 0.0934, 0.3);
-        let c = involute_integrals(a1, a2, a2, nu);
+        let c = involute_integrals(&WorkBudget::unguarded(), a1, a2, a2, nu);
         let f = |a: f64| {
             let p = a2 - a;
             let d = a.sin() + p * a.cos();
@@ -478,7 +507,7 @@ mod tests {
         let (yc, yr) = (0.5, -1.25);
         let t = al.tan();
         let lnr = ((h0 - yr * t) / (h0 - yc * t)).ln() / t;
-        let c = rack_tooth(yc, yr, h0, al, nu);
+        let c = rack_tooth(&WorkBudget::unguarded(), yc, yr, h0, al, nu);
         assert_relative_eq!(
             c.shear,
             1.2 * (1.0 + nu) * al.cos().powi(2) * lnr,
@@ -486,7 +515,7 @@ mod tests {
         );
         assert_relative_eq!(c.axial, al.sin().powi(2) * lnr / 2.0, max_relative = 1e-10);
         // Straight beam limit (α → 0): bending = ∫ 1.5 (y_c−y)²/h0³ = 0.5 (y_c−y_r)³/h0³.
-        let c0 = rack_tooth(yc, yr, h0, 0.0, nu);
+        let c0 = rack_tooth(&WorkBudget::unguarded(), yc, yr, h0, 0.0, nu);
         assert_relative_eq!(
             c0.bending,
             0.5 * (yc - yr).powi(3) / h0.powi(3),

@@ -27,6 +27,7 @@
 use super::components::{self as c, ToothCompliance};
 use super::geometry::{self, Derived, SectionGeometry, SectionKind};
 use super::iso6336::{self, Iso6336, Iso6336Input};
+use super::quadrature::WorkBudget;
 use super::{GeometryError, HertzModel, LoadWidth, MeshSettings, ToothModel};
 use crate::gear::{GearPair, PairKind};
 use serde::Serialize;
@@ -169,7 +170,13 @@ struct MemberContact {
 /// One member at a contact with the real tooth (`ToothModel::Fillet`, see
 /// [`c::member_compliance`]); the contact is kept on the active flank (above
 /// the form radius, below the tip).
-fn member_at_fillet(sec: &SectionGeometry, rho: f64, y_rack: f64, nu: f64) -> MemberContact {
+fn member_at_fillet(
+    work: &WorkBudget<'_>,
+    sec: &SectionGeometry,
+    rho: f64,
+    y_rack: f64,
+    nu: f64,
+) -> MemberContact {
     let p = &sec.tooth;
     let (r, radius) = if sec.kind == SectionKind::Rack {
         let y = y_rack.clamp(p.form_radius_mm, p.tip_radius_mm);
@@ -182,7 +189,7 @@ fn member_at_fillet(sec: &SectionGeometry, rho: f64, y_rack: f64, nu: f64) -> Me
             .max(p.form_radius_mm);
         (r, r)
     };
-    let mc = c::member_compliance(p, r, nu, sec.h_f, sec.theta_f_fillet_rad);
+    let mc = c::member_compliance(work, p, r, nu, sec.h_f, sec.theta_f_fillet_rad);
     MemberContact {
         tooth: mc.tooth,
         foundation: mc.foundation,
@@ -191,14 +198,20 @@ fn member_at_fillet(sec: &SectionGeometry, rho: f64, y_rack: f64, nu: f64) -> Me
     }
 }
 
-fn member_at(sec: &SectionGeometry, rho: f64, y_rack: f64, nu: f64) -> MemberContact {
+fn member_at(
+    work: &WorkBudget<'_>,
+    sec: &SectionGeometry,
+    rho: f64,
+    y_rack: f64,
+    nu: f64,
+) -> MemberContact {
     if sec.kind == SectionKind::Rack {
         let an = sec.pressure_angle_deg.to_radians();
         let t = an.tan();
         let y_tip = sec.tip_radius_mm - sec.pitch_radius_mm;
         let y = y_rack.clamp(sec.rack_root_mm + 1e-9, y_tip);
         let h0 = sec.rack_half_thickness_mm;
-        let tooth = c::rack_tooth(y, sec.rack_root_mm, h0, an, nu);
+        let tooth = c::rack_tooth(work, y, sec.rack_root_mm, h0, an, nu);
         let hc = h0 - y * t;
         let yi = y - hc * t;
         let uf = yi - sec.rack_root_mm;
@@ -217,7 +230,7 @@ fn member_at(sec: &SectionGeometry, rho: f64, y_rack: f64, nu: f64) -> MemberCon
         let a2 = sec.alpha2_rad;
         let a1 = rho / rb - a2;
         let rf = sec.root_radius_mm;
-        let tooth = c::involute_tooth(rb, rf, a1, a2, nu);
+        let tooth = c::involute_tooth(work, rb, rf, a1, a2, nu);
         let uf = rb / a1.cos() - rf;
         let sf = 2.0 * rf * sec.theta_f_rad;
         MemberContact {
@@ -306,9 +319,32 @@ struct Ctx<'a> {
     nu: [f64; 2],
     e_star: f64,
     settings: &'a MeshSettings,
+    work: &'a WorkBudget<'a>,
 }
 
-impl Ctx<'_> {
+impl<'a> Ctx<'a> {
+    fn new(
+        d: &'a Derived,
+        pair: &GearPair,
+        settings: &'a MeshSettings,
+        work: &'a WorkBudget<'a>,
+    ) -> Self {
+        let (m1, m2) = (&pair.driver.material, &pair.driven.material);
+        Ctx {
+            d,
+            e: [m1.youngs_modulus_mpa, m2.youngs_modulus_mpa],
+            nu: [m1.poisson_ratio, m2.poisson_ratio],
+            e_star: c::effective_modulus(
+                m1.youngs_modulus_mpa,
+                m1.poisson_ratio,
+                m2.youngs_modulus_mpa,
+                m2.poisson_ratio,
+            ),
+            settings,
+            work,
+        }
+    }
+
     fn secs(&self) -> (&SectionGeometry, &SectionGeometry) {
         (
             &self.d.geometry.driver.section,
@@ -328,8 +364,8 @@ impl Ctx<'_> {
             ToothModel::Fillet => member_at_fillet,
         };
         (
-            at(s1, rho1, y_rack, self.nu[0]),
-            at(s2, rho2, 0.0, self.nu[1]),
+            at(self.work, s1, rho1, y_rack, self.nu[0]),
+            at(self.work, s2, rho2, 0.0, self.nu[1]),
         )
     }
 
@@ -665,23 +701,12 @@ fn iso_check(
 pub(crate) fn compute(
     pair: &GearPair,
     settings: &MeshSettings,
+    work: &WorkBudget<'_>,
 ) -> Result<MeshStiffness, GeometryError> {
     check_settings(settings)?;
     let mut warnings = Vec::new();
     let d = geometry::derive(pair, settings.worm_model, &mut warnings)?;
-    let (m1, m2) = (&pair.driver.material, &pair.driven.material);
-    let ctx = Ctx {
-        d: &d,
-        e: [m1.youngs_modulus_mpa, m2.youngs_modulus_mpa],
-        nu: [m1.poisson_ratio, m2.poisson_ratio],
-        e_star: c::effective_modulus(
-            m1.youngs_modulus_mpa,
-            m1.poisson_ratio,
-            m2.youngs_modulus_mpa,
-            m2.poisson_ratio,
-        ),
-        settings,
-    };
+    let ctx = Ctx::new(&d, pair, settings, work);
     let crossed = pair.kind == PairKind::WormHelical;
     let mut warn_point = false;
     let curve = curve_of(&ctx, crossed, &mut warn_point);

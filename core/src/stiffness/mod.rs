@@ -231,10 +231,21 @@ pub fn normal_force_from_gear_torque(pair: &GearPair, torque_nm: f64) -> f64 {
     torque_nm * 1e3 / (r * m.pressure_angle_deg.to_radians().cos() * b.cos())
 }
 
-/// Compute the time-varying mesh stiffness of `pair`.
+/// Compute the time-varying mesh stiffness of `pair` (unguarded: each
+/// integral has its own work bound, see [`quadrature`]).
 pub fn mesh_stiffness(
     pair: &GearPair,
     settings: &MeshSettings,
 ) -> Result<MeshStiffness, GeometryError> {
-    mesh::compute(pair, settings)
+    mesh::compute(pair, settings, &quadrature::WorkBudget::unguarded())
+}
+
+/// [`mesh_stiffness`], every integral charged to `work` (see
+/// [`quadrature::guarded`]).
+pub fn mesh_stiffness_within(
+    pair: &GearPair,
+    settings: &MeshSettings,
+    work: &quadrature::WorkBudget<'_>,
+) -> Result<MeshStiffness, GeometryError> {
+    mesh::compute(pair, settings, work)
 }

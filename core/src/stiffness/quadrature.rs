@@ -9,17 +9,18 @@
 //! a finite integrand; a non-finite integrand value propagates (the callers
 //! only integrate bounded expressions).
 //!
-//! Work bound: every computation that integrates runs inside a [`Guard`]
-//! (see [`guarded`]), a per-thread scope holding a total budget of integrand
-//! evaluations and an optional cancel flag. [`integrate`] charges each panel
-//! to it; once the budget is spent, the flag is set, or a panel is not
-//! finite, the remaining panels are not subdivided and [`guarded`] returns a
-//! typed [`QuadratureError`] instead of the (then meaningless) result. Outside
-//! a guard [`PER_CALL_EVALUATIONS`] applies to each call, whose result is
-//! then NaN on failure.
+//! Work bound: every computation that integrates is handed a [`WorkBudget`]
+//! (made from a [`Guard`] by [`guarded`]), passed down explicitly: a total
+//! budget of integrand evaluations and an optional cancel flag. [`integrate`]
+//! charges each panel to it; once the budget is spent, the flag is set, or a
+//! panel is not finite, the remaining panels are not subdivided and
+//! [`guarded`] returns a typed [`QuadratureError`] instead of the (then
+//! meaningless) result. With [`WorkBudget::unguarded`] only
+//! [`PER_CALL_EVALUATIONS`] applies, to each call, whose result is then NaN on
+//! failure.
 
-use std::cell::RefCell;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 /// Kronrod nodes (non-negative half) of the 15-point rule.
 const XGK: [f64; 8] = [
@@ -114,105 +115,114 @@ impl Default for Guard<'_> {
     }
 }
 
-struct Scope {
-    left: u64,
+/// The running work bound of one guarded computation, passed down to every
+/// [`integrate`] call of it (shareable between threads).
+#[derive(Debug)]
+pub struct WorkBudget<'a> {
+    /// `false`: no total bound; each integral has its own per-call bound
+    /// and reports failure as NaN.
+    bounded: bool,
+    left: AtomicU64,
     budget: u64,
-    cancel: Option<*const AtomicBool>,
-    failed: Option<QuadratureError>,
+    cancel: Option<&'a AtomicBool>,
+    failed: OnceLock<QuadratureError>,
 }
 
-thread_local! {
-    static SCOPE: RefCell<Option<Scope>> = const { RefCell::new(None) };
+impl<'a> WorkBudget<'a> {
+    /// A budget with the limits of `guard`.
+    pub fn new(guard: Guard<'a>) -> Self {
+        WorkBudget {
+            bounded: true,
+            left: AtomicU64::new(guard.evaluations),
+            budget: guard.evaluations,
+            cancel: guard.cancel,
+            failed: OnceLock::new(),
+        }
+    }
+
+    /// No total bound: each integral alone is bounded by
+    /// [`PER_CALL_EVALUATIONS`] and gives NaN when it fails.
+    pub fn unguarded() -> WorkBudget<'static> {
+        WorkBudget {
+            bounded: false,
+            ..WorkBudget::new(Guard::default())
+        }
+    }
+
+    /// Integrand evaluations charged so far.
+    pub fn used(&self) -> u64 {
+        self.budget - self.left.load(Ordering::Relaxed)
+    }
+
+    /// The first failure, if any.
+    pub fn failure(&self) -> Option<&QuadratureError> {
+        self.failed.get()
+    }
+
+    /// Record `e` as the failure (the first one is kept).
+    fn fail(&self, e: QuadratureError) {
+        let _ = self.failed.set(e);
+    }
 }
 
-/// Run `f` with the work bound of `guard` on this thread: `Err` when the
-/// budget ran out, the cancel flag was set or an integrand was not finite.
-pub fn guarded<T>(guard: Guard<'_>, f: impl FnOnce() -> T) -> Result<T, QuadratureError> {
+/// Run `f` with the work bound of `guard`: `Err` when the budget ran out, the
+/// cancel flag was set or an integrand was not finite.
+pub fn guarded<T>(
+    guard: Guard<'_>,
+    f: impl FnOnce(&WorkBudget<'_>) -> T,
+) -> Result<T, QuadratureError> {
     guarded_counting(guard, f).map(|(v, _)| v)
 }
 
 /// [`guarded`], also returning the integrand evaluations used.
 pub fn guarded_counting<T>(
     guard: Guard<'_>,
-    f: impl FnOnce() -> T,
+    f: impl FnOnce(&WorkBudget<'_>) -> T,
 ) -> Result<(T, u64), QuadratureError> {
-    let outer = SCOPE.with(|s| {
-        s.borrow_mut().replace(Scope {
-            left: guard.evaluations,
-            budget: guard.evaluations,
-            cancel: guard.cancel.map(|c| c as *const AtomicBool),
-            failed: None,
-        })
-    });
-    // Restores the outer scope even if `f` unwinds, so no pointer outlives it.
-    struct Restore(Option<Option<Scope>>);
-    impl Drop for Restore {
-        fn drop(&mut self) {
-            if let Some(outer) = self.0.take() {
-                SCOPE.with(|s| *s.borrow_mut() = outer);
-            }
-        }
-    }
-    let mut restore = Restore(Some(outer));
-    let value = f();
-    let outer = restore.0.take().unwrap_or(None);
-    let scope = SCOPE.with(|s| std::mem::replace(&mut *s.borrow_mut(), outer));
-    match scope {
-        Some(Scope {
-            failed: Some(e), ..
-        }) => Err(e),
-        Some(s) => Ok((value, s.budget - s.left)),
-        None => Ok((value, 0)),
+    let work = WorkBudget::new(guard);
+    let value = f(&work);
+    match work.failed.into_inner() {
+        Some(e) => Err(e),
+        None => Ok((value, work.budget - work.left.into_inner())),
     }
 }
 
-/// Charge one panel (15 evaluations) to the guard; `false` stops subdividing.
+/// Charge one panel (15 evaluations) to `work`; `false` stops subdividing.
 /// `call_used` counts this integral's evaluations.
-fn charge(k_finite: bool, at: f64, call_used: &mut u64) -> bool {
+fn charge(work: &WorkBudget<'_>, k_finite: bool, at: f64, call_used: &mut u64) -> bool {
     *call_used += 15;
     if *call_used > PER_CALL_EVALUATIONS {
-        fail(QuadratureError::Budget {
+        work.fail(QuadratureError::Budget {
             budget: PER_CALL_EVALUATIONS,
         });
         return false;
     }
-    SCOPE.with(|s| {
-        let mut s = s.borrow_mut();
-        let Some(scope) = s.as_mut() else {
-            return k_finite;
-        };
-        if scope.failed.is_some() {
-            return false;
+    if work.failed.get().is_some() {
+        return false;
+    }
+    let cancelled = work.cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+    let failed = if cancelled {
+        Some(QuadratureError::Cancelled)
+    } else if !k_finite {
+        Some(QuadratureError::NonFinite { at })
+    } else if work
+        .left
+        .fetch_update(Ordering::Relaxed, Ordering::Relaxed, |l| l.checked_sub(15))
+        .is_err()
+    {
+        Some(QuadratureError::TotalBudget {
+            budget: work.budget,
+        })
+    } else {
+        None
+    };
+    match failed {
+        Some(e) => {
+            work.fail(e);
+            false
         }
-        // SAFETY: the pointer comes from a reference that outlives the
-        // `guarded` call, and the scope is removed before that call returns.
-        #[allow(unsafe_code)]
-        let cancelled = scope
-            .cancel
-            .is_some_and(|c| unsafe { &*c }.load(Ordering::Relaxed));
-        scope.failed = if cancelled {
-            Some(QuadratureError::Cancelled)
-        } else if !k_finite {
-            Some(QuadratureError::NonFinite { at })
-        } else if scope.left < 15 {
-            Some(QuadratureError::TotalBudget {
-                budget: scope.budget,
-            })
-        } else {
-            scope.left -= 15;
-            None
-        };
-        scope.failed.is_none()
-    })
-}
-
-/// Record `e` as the guard's failure (the first one is kept).
-fn fail(e: QuadratureError) {
-    SCOPE.with(|s| {
-        if let Some(scope) = s.borrow_mut().as_mut() {
-            scope.failed.get_or_insert(e);
-        }
-    });
+        None => true,
+    }
 }
 
 /// One 15-point Kronrod panel on [a, b]: (K15, |K15 − G7| per component).
@@ -268,8 +278,9 @@ pub fn fixed_panels<const N: usize>(
 }
 
 /// Adaptive Gauss–Kronrod integral of a vector integrand over [a, b]
-/// (a > b allowed: the sign flips; a == b gives 0).
+/// (a > b allowed: the sign flips; a == b gives 0), charged to `work`.
 pub fn integrate<const N: usize>(
+    work: &WorkBudget<'_>,
     f: impl Fn(f64) -> [f64; N],
     a: f64,
     b: f64,
@@ -284,24 +295,25 @@ pub fn integrate<const N: usize>(
         scale[i] = (rel_tol * whole[i].abs()).max(1e-300);
     }
     let mut acc = ([0.0; N], 0);
-    let outside_guard = SCOPE.with(|s| s.borrow().is_none());
-    if outside_guard {
-        // Outside a guard: a per-call bound, never an unbounded recursion.
+    if !work.bounded {
+        // Unguarded: a per-call bound, never an unbounded recursion.
         let per_call = Guard {
             evaluations: PER_CALL_EVALUATIONS,
             cancel: None,
         };
-        return guarded(per_call, || {
-            recurse(&f, a, b, &scale, (b - a).abs(), 0, &mut acc);
+        return guarded(per_call, |w| {
+            recurse(w, &f, a, b, &scale, (b - a).abs(), 0, &mut acc);
             acc.0
         })
         .unwrap_or([f64::NAN; N]);
     }
-    recurse(&f, a, b, &scale, (b - a).abs(), 0, &mut acc);
+    recurse(work, &f, a, b, &scale, (b - a).abs(), 0, &mut acc);
     acc.0
 }
 
+#[allow(clippy::too_many_arguments)]
 fn recurse<const N: usize>(
+    work: &WorkBudget<'_>,
     f: &impl Fn(f64) -> [f64; N],
     a: f64,
     b: f64,
@@ -313,7 +325,12 @@ fn recurse<const N: usize>(
     let (k, err) = gk15(f, a, b);
     let frac = (b - a).abs() / total;
     let ok = (0..N).all(|i| err[i] <= scale[i] * frac.max(1e-3));
-    let go_on = charge(k.iter().all(|v| v.is_finite()), 0.5 * (a + b), &mut acc.1);
+    let go_on = charge(
+        work,
+        k.iter().all(|v| v.is_finite()),
+        0.5 * (a + b),
+        &mut acc.1,
+    );
     if ok || depth >= 40 || !go_on {
         for (o, v) in acc.0.iter_mut().zip(k) {
             *o += v;
@@ -321,13 +338,19 @@ fn recurse<const N: usize>(
         return;
     }
     let m = 0.5 * (a + b);
-    recurse(f, a, m, scale, total, depth + 1, acc);
-    recurse(f, m, b, scale, total, depth + 1, acc);
+    recurse(work, f, a, m, scale, total, depth + 1, acc);
+    recurse(work, f, m, b, scale, total, depth + 1, acc);
 }
 
 /// Scalar convenience wrapper around [`integrate`].
-pub fn integrate_scalar(f: impl Fn(f64) -> f64, a: f64, b: f64, rel_tol: f64) -> f64 {
-    integrate(|x| [f(x)], a, b, rel_tol)[0]
+pub fn integrate_scalar(
+    work: &WorkBudget<'_>,
+    f: impl Fn(f64) -> f64,
+    a: f64,
+    b: f64,
+    rel_tol: f64,
+) -> f64 {
+    integrate(work, |x| [f(x)], a, b, rel_tol)[0]
 }
 
 #[cfg(test)]
@@ -350,13 +373,14 @@ mod tests {
 
     #[test]
     fn analytic_integrands() {
+        let free = WorkBudget::unguarded();
         assert_relative_eq!(
-            integrate_scalar(f64::sin, 0.0, std::f64::consts::PI, 1e-12),
+            integrate_scalar(&free, f64::sin, 0.0, std::f64::consts::PI, 1e-12),
             2.0,
             max_relative = 1e-13
         );
         assert_relative_eq!(
-            integrate_scalar(f64::exp, 0.0, 3.0, 1e-12),
+            integrate_scalar(&free, f64::exp, 0.0, 3.0, 1e-12),
             3f64.exp() - 1.0,
             max_relative = 1e-13
         );
@@ -364,13 +388,13 @@ mod tests {
         let eps: f64 = 1e-4;
         let exact = 2.0 / eps.sqrt() * (1.0 / eps.sqrt()).atan();
         assert_relative_eq!(
-            integrate_scalar(|x| 1.0 / (eps + x * x), -1.0, 1.0, 1e-10),
+            integrate_scalar(&free, |x| 1.0 / (eps + x * x), -1.0, 1.0, 1e-10),
             exact,
             max_relative = 1e-9
         );
         // Reversed limits.
         assert_relative_eq!(
-            integrate_scalar(|x| x, 1.0, 0.0, 1e-12),
+            integrate_scalar(&free, |x| x, 1.0, 0.0, 1e-12),
             -0.5,
             max_relative = 1e-14
         );
@@ -385,22 +409,31 @@ mod tests {
             evaluations: 10_000,
             cancel: None,
         };
-        let r = guarded(guard, || integrate(step, 0.0, 1.0, 0.0));
+        let r = guarded(guard, |w| integrate(w, step, 0.0, 1.0, 0.0));
         assert_eq!(r, Err(QuadratureError::TotalBudget { budget: 10_000 }));
         // And one integral alone may not spend more than its own bound.
-        let r = guarded(Guard::default(), || integrate(step, 0.0, 1.0, 0.0));
+        let r = guarded(Guard::default(), |w| integrate(w, step, 0.0, 1.0, 0.0));
         assert_eq!(
             r,
             Err(QuadratureError::Budget {
                 budget: PER_CALL_EVALUATIONS
             })
         );
-        let r = guarded(Guard::default(), || {
-            integrate(|x: f64| [1.0 / (x - 0.5)], 0.0, 1.0, 1e-10)
+        let r = guarded(Guard::default(), |w| {
+            integrate(w, |x: f64| [1.0 / (x - 0.5)], 0.0, 1.0, 1e-10)
         });
         assert!(matches!(r, Err(QuadratureError::NonFinite { .. })), "{r:?}");
         // Outside a guard the per-call bound applies and NaN reports it.
-        assert!(integrate(|x: f64| [1.0 / (x - 0.5)], 0.0, 1.0, 1e-10)[0].is_nan());
+        assert!(
+            integrate(
+                &WorkBudget::unguarded(),
+                |x: f64| [1.0 / (x - 0.5)],
+                0.0,
+                1.0,
+                1e-10
+            )[0]
+            .is_nan()
+        );
     }
 
     #[test]
@@ -410,10 +443,10 @@ mod tests {
             evaluations: u64::MAX,
             cancel: Some(&flag),
         };
-        let r = guarded(guard, || integrate_scalar(f64::sin, 0.0, 1.0, 1e-12));
+        let r = guarded(guard, |w| integrate_scalar(w, f64::sin, 0.0, 1.0, 1e-12));
         assert_eq!(r, Err(QuadratureError::Cancelled));
         flag.store(false, Ordering::Relaxed);
-        let r = guarded(guard, || integrate_scalar(f64::sin, 0.0, 1.0, 1e-12)).unwrap();
+        let r = guarded(guard, |w| integrate_scalar(w, f64::sin, 0.0, 1.0, 1e-12)).unwrap();
         assert_relative_eq!(r, 1.0 - 1f64.cos(), max_relative = 1e-13);
     }
 

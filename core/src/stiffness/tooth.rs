@@ -34,7 +34,7 @@
 
 use super::GeometryError;
 use super::geometry::inv;
-use super::quadrature::{REL_TOL, integrate};
+use super::quadrature::{REL_TOL, WorkBudget, integrate};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -361,6 +361,7 @@ impl ToothProfile {
     /// then the fillet down to the root junction.
     pub fn integrate_section<const N: usize>(
         &self,
+        work: &WorkBudget<'_>,
         r_c: f64,
         f: impl Fn(f64, f64) -> [f64; N],
     ) -> [f64; N] {
@@ -374,6 +375,7 @@ impl ToothProfile {
             ToothKind::Gear => {
                 let r0 = self.form_radius_mm.min(r_c);
                 let flank = integrate(
+                    work,
                     |r: f64| {
                         let psi = self.involute_half_angle(r);
                         let ar = (self.base_radius_mm / r).clamp(-1.0, 1.0).acos();
@@ -389,6 +391,7 @@ impl ToothProfile {
                 add(&mut out, flank);
                 let (t0, t1) = self.fillet_range();
                 let fil = integrate(
+                    work,
                     |t: f64| {
                         let (x, h) = self.fillet_point(t);
                         f(x, h).map(|q| q * self.fillet_dx_dt(t).abs())
@@ -402,7 +405,7 @@ impl ToothProfile {
             ToothKind::Rack => {
                 let yf = self.form_radius_mm.min(r_c);
                 let g = |y: f64| f(y, self.rack_half_thickness(y));
-                add(&mut out, integrate(g, yf, r_c, REL_TOL));
+                add(&mut out, integrate(work, g, yf, r_c, REL_TOL));
                 // Substitute y = y_root + ρ(1 − cos s) on the rounding to remove
                 // the square-root end point.
                 let rho = self.cutter_tip_radius_mm;
@@ -410,6 +413,7 @@ impl ToothProfile {
                     .clamp(-1.0, 1.0)
                     .acos();
                 let arc = integrate(
+                    work,
                     |s: f64| {
                         let y = self.root_radius_mm + rho * (1.0 - s.cos());
                         g(y).map(|q| q * rho * s.sin())
@@ -581,10 +585,10 @@ mod tests {
         let p = ToothProfile::gear(40.0, &cutter(0.0), "d").unwrap();
         let r = 40.5;
         let (xc, _, _) = p.contact(r);
-        let [len] = p.integrate_section(r, |_, _| [1.0]);
+        let [len] = p.integrate_section(&WorkBudget::unguarded(), r, |_, _| [1.0]);
         assert_relative_eq!(len, xc - p.root_section_x_mm, max_relative = 1e-8);
         let q = ToothProfile::rack(&cutter(0.0));
-        let [len] = q.integrate_section(0.5, |_, _| [1.0]);
+        let [len] = q.integrate_section(&WorkBudget::unguarded(), 0.5, |_, _| [1.0]);
         assert_relative_eq!(len, 0.5 - q.root_radius_mm, max_relative = 1e-8);
         // Rack rounding: continuous half thickness at the junction, u_c at the root.
         let yf = q.form_radius_mm;
