@@ -386,17 +386,7 @@ impl Model {
             omega: omega_h / omega_n,
             backlash: op.backlash_mm / op.characteristic_length_mm,
         };
-        let mut overridden = Vec::new();
-        for (name, v) in preset.dimensionless.as_array() {
-            if let (Some(v), Some(slot)) = (v, params.get_mut(name)) {
-                *slot = v;
-                overridden.push(name);
-            }
-        }
-        params.validate().map_err(|error| ModelError::Param {
-            causes: causes_of(preset, error.field),
-            error,
-        })?;
+        let overridden = apply_overrides(preset, &mut params)?;
         let warnings = stiffness
             .as_ref()
             .map(|s| s.warnings.clone())
@@ -425,6 +415,26 @@ impl Model {
             warnings,
         })
     }
+}
+
+/// The `[dimensionless]` overrides of `preset` written into `params`, which
+/// are then validated; returns the overridden names.
+fn apply_overrides(
+    preset: &Preset,
+    params: &mut DimensionlessParams,
+) -> Result<Vec<&'static str>, ModelError> {
+    let mut overridden = Vec::new();
+    for (name, v) in preset.dimensionless.as_array() {
+        if let (Some(v), Some(slot)) = (v, params.get_mut(name)) {
+            *slot = v;
+            overridden.push(name);
+        }
+    }
+    params.validate().map_err(|error| ModelError::Param {
+        causes: causes_of(preset, error.field),
+        error,
+    })?;
+    Ok(overridden)
 }
 
 type StiffnessPart = (Option<Arc<MeshStiffness>>, [f64; 4], String);

@@ -241,16 +241,9 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
     let period = evidence.period.filter(|&p| p > 0);
     let lam = evidence.lyapunov.filter(|v| v.is_finite());
     let k = evidence.zero_one_k.filter(|v| v.is_finite());
-    let k_text = match k {
-        Some(k) => format!("0–1 test K = {}", num(k)),
-        None => "0–1 test not available".to_string(),
-    };
-    let d = num(delta);
-
     let mut label_period = evidence.period;
-    let (kind, reason) = match (period, lam) {
-        (None, Some(l)) if l < 0.0 && evidence.converging.is_some() => {
-            let (p, ratio) = evidence.converging.unwrap_or((0, 1.0));
+    let (kind, reason) = match (period, lam, evidence.converging) {
+        (None, Some(l), Some((p, ratio))) if l < 0.0 => {
             label_period = Some(p);
             (
                 RegimeKind::Periodic,
@@ -261,25 +254,56 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
                 ),
             )
         }
-        (Some(p), None) => (
+        (Some(p), _, _) => with_period(p, lam, delta),
+        (None, _, _) => without_period(lam, k, delta),
+    };
+    Regime {
+        kind,
+        period: label_period,
+        lyapunov: evidence.lyapunov,
+        lyapunov_sum: evidence.lyapunov_sum,
+        zero_one_k: evidence.zero_one_k,
+        impact: evidence.impact,
+        dead_zone_fraction: evidence.dead_zone_fraction,
+        reason,
+    }
+}
+
+/// Rules 1 and 2: a period `p` was detected; `lam` = λ1 (finite or unknown).
+fn with_period(p: usize, lam: Option<f64>, delta: f64) -> (RegimeKind, String) {
+    match lam {
+        None => (
             RegimeKind::Periodic,
             format!("period-{p}: Poincaré points repeat every {p} periods; λ1 not available"),
         ),
-        (Some(p), Some(l)) if l < 0.0 => (
+        Some(l) if l < 0.0 => (
             RegimeKind::Periodic,
             format!(
                 "period-{p}: Poincaré points repeat every {p} periods; λ1 = {} < 0",
                 num(l)
             ),
         ),
-        (Some(p), Some(l)) => (
+        Some(l) => (
             RegimeKind::Unresolved,
             format!(
-                "Poincaré points repeat every {p} periods but λ1 = {} ≥ 0 (δ = {d})",
-                num(l)
+                "Poincaré points repeat every {p} periods but λ1 = {} ≥ 0 (δ = {})",
+                num(l),
+                num(delta)
             ),
         ),
-        (None, Some(l)) if l > delta => match k {
+    }
+}
+
+/// Rules 3 to 5: no period; `lam` = λ1 and `k` = the 0–1 test's K (finite
+/// or unknown).
+fn without_period(lam: Option<f64>, k: Option<f64>, delta: f64) -> (RegimeKind, String) {
+    let k_text = match k {
+        Some(k) => format!("0–1 test K = {}", num(k)),
+        None => "0–1 test not available".to_string(),
+    };
+    let d = num(delta);
+    match lam {
+        Some(l) if l > delta => match k {
             Some(kv) if kv <= K_CHAOS => (
                 RegimeKind::Unresolved,
                 format!(
@@ -292,7 +316,7 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
                 format!("chaotic: no period; λ1 = {} > δ = {d}; {k_text}", num(l)),
             ),
         },
-        (None, Some(l)) if l >= -delta => match k {
+        Some(l) if l >= -delta => match k {
             Some(kv) if kv >= K_CHAOS => (
                 RegimeKind::Unresolved,
                 format!(
@@ -308,7 +332,7 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
                 ),
             ),
         },
-        (None, Some(l)) => (
+        Some(l) => (
             RegimeKind::Unresolved,
             format!(
                 "no period detected but λ1 = {} < −δ = {}: a longer period or an unsettled transient; {k_text}",
@@ -316,20 +340,10 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
                 num(-delta)
             ),
         ),
-        (None, None) => (
+        None => (
             RegimeKind::Unresolved,
             format!("no period detected and λ1 not available; {k_text}"),
         ),
-    };
-    Regime {
-        kind,
-        period: label_period,
-        lyapunov: evidence.lyapunov,
-        lyapunov_sum: evidence.lyapunov_sum,
-        zero_one_k: evidence.zero_one_k,
-        impact: evidence.impact,
-        dead_zone_fraction: evidence.dead_zone_fraction,
-        reason,
     }
 }
 

@@ -448,6 +448,42 @@ fn h_ratio(m: &Member, rf: f64) -> Option<f64> {
     }
 }
 
+/// The tooth form shared by both members: addendum, dedendum and tip-radius
+/// coefficients, normal module (mm) and normal pressure angle (rad).
+#[derive(Debug, Clone, Copy)]
+struct PairForm {
+    ha: f64,
+    hf: f64,
+    rho: f64,
+    mn: f64,
+    an: f64,
+}
+
+/// `Err(Mismatch)` unless `b` equals `a` (to 1e-9 relative).
+fn same(field: &str, a: f64, b: f64) -> Result<(), GeometryError> {
+    if (a - b).abs() <= 1e-9 * a.abs().max(1.0) {
+        Ok(())
+    } else {
+        Err(GeometryError::Mismatch {
+            field: field.into(),
+            value: b,
+            expected: a,
+        })
+    }
+}
+
+/// `Err(ContactRatio)` unless the contact ratio is at least one.
+fn contact_ratio_at_least_one(eps: f64) -> Result<(), GeometryError> {
+    if eps.is_nan() || eps < 1.0 {
+        return Err(GeometryError::ContactRatio {
+            field: "contact_ratio".into(),
+            value: eps,
+            allowed: ">= 1".into(),
+        });
+    }
+    Ok(())
+}
+
 /// Validate the pair and derive its geometry and contact kinematics.
 pub(crate) fn derive(
     pair: &GearPair,
@@ -456,6 +492,17 @@ pub(crate) fn derive(
 ) -> Result<Derived, GeometryError> {
     validate_member("driver", &pair.driver)?;
     validate_member("driven", &pair.driven)?;
+    let form = validate_tooth_form(pair)?;
+    validate_pair_kind(pair)?;
+    match pair.kind {
+        PairKind::Spur | PairKind::Helical => derive_parallel(pair, &form, warnings),
+        PairKind::WormHelical => derive_crossed(pair, worm, &form, warnings),
+    }
+}
+
+/// The tooth-form coefficients (finite, in range) and the shared module and
+/// pressure angle.
+fn validate_tooth_form(pair: &GearPair) -> Result<PairForm, GeometryError> {
     let tf = pair.tooth_form;
     finite("tooth_form.addendum_coefficient", tf.addendum_coefficient)?;
     finite("tooth_form.dedendum_coefficient", tf.dedendum_coefficient)?;
@@ -482,30 +529,25 @@ pub(crate) fn derive(
         "[0, 0.5)",
     )?;
     let (d1, d2) = (&pair.driver, &pair.driven);
-    let same = |field: &str, a: f64, b: f64| {
-        if (a - b).abs() <= 1e-9 * a.abs().max(1.0) {
-            Ok(())
-        } else {
-            Err(GeometryError::Mismatch {
-                field: field.into(),
-                value: b,
-                expected: a,
-            })
-        }
-    };
     same("driven.module_mm", d1.module_mm, d2.module_mm)?;
     same(
         "driven.pressure_angle_deg",
         d1.pressure_angle_deg,
         d2.pressure_angle_deg,
     )?;
-    let (ha, hf, rho) = (
-        tf.addendum_coefficient,
-        tf.dedendum_coefficient,
-        tf.tip_radius_coefficient,
-    );
-    let mn = d1.module_mm;
-    let an = d1.pressure_angle_deg.to_radians();
+    Ok(PairForm {
+        ha: tf.addendum_coefficient,
+        hf: tf.dedendum_coefficient,
+        rho: tf.tip_radius_coefficient,
+        mn: d1.module_mm,
+        an: d1.pressure_angle_deg.to_radians(),
+    })
+}
+
+/// The helix angles the pair kind requires: 0 (spur), equal and non-zero
+/// (helical), summing to 90° (crossed).
+fn validate_pair_kind(pair: &GearPair) -> Result<(), GeometryError> {
+    let (d1, d2) = (&pair.driver, &pair.driven);
     match pair.kind {
         PairKind::Spur => {
             range(
@@ -546,22 +588,22 @@ pub(crate) fn derive(
             }
         }
     }
-    match pair.kind {
-        PairKind::Spur | PairKind::Helical => derive_parallel(pair, ha, hf, rho, mn, an, warnings),
-        PairKind::WormHelical => derive_crossed(pair, worm, ha, hf, rho, mn, an, warnings),
-    }
+    Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
-fn derive_parallel(
+/// Both members of a parallel pair in the transverse section.
+fn parallel_members(
     pair: &GearPair,
-    ha: f64,
-    hf: f64,
-    rho: f64,
-    mn: f64,
-    an: f64,
+    form: &PairForm,
     warnings: &mut Vec<String>,
-) -> Result<Derived, GeometryError> {
+) -> Result<(MemberGeometry, MemberGeometry), GeometryError> {
+    let PairForm {
+        ha,
+        hf,
+        rho,
+        mn,
+        an,
+    } = *form;
     let (d1, d2) = (&pair.driver, &pair.driven);
     let beta = d1.helix_angle_deg.to_radians().abs();
     let mt = mn / beta.cos();
@@ -588,6 +630,46 @@ fn derive_parallel(
     let s2 = mk(d2, "driven", warnings)?;
     let g1 = member_geometry("driver", d1, ha, hf, rho, s1)?;
     let g2 = member_geometry("driven", d2, ha, hf, rho, s2)?;
+    Ok((g1, g2))
+}
+
+/// Start of contact (driver root): ρ1 = loa − ρ2_tip must stay above the
+/// driver's base circle and root circle (no interference), and likewise for
+/// the driven member.
+fn parallel_interference(
+    loa: f64,
+    (rho1_tip, rho2_tip): (f64, f64),
+    g1: &MemberGeometry,
+    g2: &MemberGeometry,
+) -> Result<(), GeometryError> {
+    let (rb1, rb2) = (g1.base_radius_mm, g2.base_radius_mm);
+    for (name, rho_start, rb, rf) in [
+        ("driver.teeth", loa - rho2_tip, rb1, g1.root_radius_mm),
+        ("driven.teeth", loa - rho1_tip, rb2, g2.root_radius_mm),
+    ] {
+        let r_start = (rb * rb + rho_start.max(0.0).powi(2)).sqrt();
+        if rho_start < 0.0 || r_start < rf {
+            return Err(GeometryError::Interference {
+                field: name.into(),
+                value: rho_start,
+                allowed: "contact must start above the base and root circles".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn derive_parallel(
+    pair: &GearPair,
+    form: &PairForm,
+    warnings: &mut Vec<String>,
+) -> Result<Derived, GeometryError> {
+    let PairForm { mn, an, .. } = *form;
+    let (d1, d2) = (&pair.driver, &pair.driven);
+    let beta = d1.helix_angle_deg.to_radians().abs();
+    let mt = mn / beta.cos();
+    let at = (an.tan() / beta.cos()).atan();
+    let (g1, g2) = parallel_members(pair, form, warnings)?;
     let (z1, z2) = (d1.teeth as f64, d2.teeth as f64);
     let invw = inv(at) + 2.0 * an.tan() * (d1.profile_shift + d2.profile_shift) / (z1 + z2);
     if invw <= 0.0 {
@@ -605,30 +687,10 @@ fn derive_parallel(
     let rho2_tip = (g2.tip_radius_mm.powi(2) - rb2 * rb2).sqrt();
     let loa = aw * aw_t.sin();
     let g = rho1_tip + rho2_tip - loa;
-    // Start of contact (driver root): ρ1 = loa − ρ2_tip must stay above the driver's
-    // base circle and root circle (no interference).
-    for (name, rho_start, rb, rf) in [
-        ("driver.teeth", loa - rho2_tip, rb1, g1.root_radius_mm),
-        ("driven.teeth", loa - rho1_tip, rb2, g2.root_radius_mm),
-    ] {
-        let r_start = (rb * rb + rho_start.max(0.0).powi(2)).sqrt();
-        if rho_start < 0.0 || r_start < rf {
-            return Err(GeometryError::Interference {
-                field: name.into(),
-                value: rho_start,
-                allowed: "contact must start above the base and root circles".into(),
-            });
-        }
-    }
+    parallel_interference(loa, (rho1_tip, rho2_tip), &g1, &g2)?;
     let pbt = PI * mt * at.cos();
     let eps_a = g / pbt;
-    if eps_a.is_nan() || eps_a < 1.0 {
-        return Err(GeometryError::ContactRatio {
-            field: "contact_ratio".into(),
-            value: eps_a,
-            allowed: ">= 1".into(),
-        });
-    }
+    contact_ratio_at_least_one(eps_a)?;
     let width = d1.face_width_mm.min(d2.face_width_mm);
     let eps_b = width * beta.sin() / (PI * mn);
     let bb = (beta.sin() * an.cos()).asin();
@@ -658,17 +720,21 @@ fn derive_parallel(
     })
 }
 
-#[allow(clippy::too_many_arguments)]
-fn derive_crossed(
+/// Both members of a crossed pair in the normal section: the gear as its
+/// virtual spur gear, the worm as a rack or its virtual spur gear.
+fn crossed_members(
     pair: &GearPair,
     worm: WormModel,
-    ha: f64,
-    hf: f64,
-    rho: f64,
-    mn: f64,
-    an: f64,
+    form: &PairForm,
     warnings: &mut Vec<String>,
-) -> Result<Derived, GeometryError> {
+) -> Result<(MemberGeometry, MemberGeometry), GeometryError> {
+    let PairForm {
+        ha,
+        hf,
+        rho,
+        mn,
+        an,
+    } = *form;
     let (d1, d2) = (&pair.driver, &pair.driven);
     let vz = |m: &Member| {
         let b = m.helix_angle_deg.to_radians().abs();
@@ -723,6 +789,31 @@ fn derive_crossed(
     }
     let g1 = member_geometry("driver", d1, ha, hf, rho, s1)?;
     let g2 = member_geometry("driven", d2, ha, hf, rho, s2)?;
+    Ok((g1, g2))
+}
+
+/// Exact crossed-helical contact ratio: each member's share measured along
+/// the common normal.
+fn crossed_exact_ratio(g1: &MemberGeometry, g2: &MemberGeometry, pbn: f64) -> f64 {
+    let exact = |mg: &MemberGeometry| {
+        let at = mg.transverse_pressure_angle_deg.to_radians();
+        let bb = mg.base_helix_angle_deg.to_radians();
+        ((mg.tip_radius_mm.powi(2) - mg.base_radius_mm.powi(2)).sqrt()
+            - mg.pitch_radius_mm * at.sin())
+            / bb.cos()
+    };
+    (exact(g1) + exact(g2)) / pbn
+}
+
+fn derive_crossed(
+    pair: &GearPair,
+    worm: WormModel,
+    form: &PairForm,
+    warnings: &mut Vec<String>,
+) -> Result<Derived, GeometryError> {
+    let PairForm { ha, mn, an, .. } = *form;
+    let (d1, d2) = (&pair.driver, &pair.driven);
+    let (g1, g2) = crossed_members(pair, worm, form, warnings)?;
     let sec2 = &g2.section;
     let rho2_tip = (sec2.tip_radius_mm.powi(2) - sec2.base_radius_mm.powi(2)).sqrt();
     let rho2_pitch = sec2.base_radius_mm * an.tan();
@@ -741,22 +832,8 @@ fn derive_crossed(
     }
     let pbn = PI * mn * an.cos();
     let eps = g / pbn;
-    if eps.is_nan() || eps < 1.0 {
-        return Err(GeometryError::ContactRatio {
-            field: "contact_ratio".into(),
-            value: eps,
-            allowed: ">= 1".into(),
-        });
-    }
-    // Exact crossed-helical path: each member's share measured along the common normal.
-    let exact = |mg: &MemberGeometry| {
-        let at = mg.transverse_pressure_angle_deg.to_radians();
-        let bb = mg.base_helix_angle_deg.to_radians();
-        ((mg.tip_radius_mm.powi(2) - mg.base_radius_mm.powi(2)).sqrt()
-            - mg.pitch_radius_mm * at.sin())
-            / bb.cos()
-    };
-    let eps_exact = (exact(&g1) + exact(&g2)) / pbn;
+    contact_ratio_at_least_one(eps)?;
+    let eps_exact = crossed_exact_ratio(&g1, &g2, pbn);
     let bb = [
         g1.base_helix_angle_deg.to_radians(),
         g2.base_helix_angle_deg.to_radians(),
