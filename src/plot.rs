@@ -31,6 +31,7 @@
 //!   50 000 points stay compact. The same figure always gives the same bytes.
 //!   Text uses a generic font-family list; nothing here needs fonts.
 
+use crate::numfmt::{fixed, push_tenths, push_tenths_count, tenths as num};
 use std::collections::HashSet;
 use std::fmt::Write;
 
@@ -400,15 +401,6 @@ fn linear_labels(ticks: &[f64], e: i32) -> Vec<String> {
     }
 }
 
-fn fixed(v: f64, d: usize) -> String {
-    let s = format!("{v:.d$}");
-    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
-        s[1..].to_string()
-    } else {
-        s
-    }
-}
-
 /// Estimated width of a text in px (no font metrics available).
 fn text_width(s: &str, font: f64) -> f64 {
     s.chars().count() as f64 * font * 0.6
@@ -430,18 +422,6 @@ pub fn escape_xml(s: &str) -> String {
         }
     }
     out
-}
-
-/// A number rounded to 0.1, written without a trailing `.0` (integer maths,
-/// so the bytes are stable).
-fn num(v: f64) -> String {
-    let mut s = String::new();
-    push_num(&mut s, v);
-    s
-}
-
-fn push_num(s: &mut String, v: f64) {
-    push_tenths(s, (v * 10.0).round() as i64);
 }
 
 /// Tick labels and positions for one axis.
@@ -722,19 +702,19 @@ fn render_grid(s: &mut String, l: &PanelLayout) {
     let mut grid = String::new();
     for (p, _) in &l.x_ticks.major {
         grid.push('M');
-        push_num(&mut grid, *p);
+        push_tenths(&mut grid, *p);
         grid.push(' ');
-        push_num(&mut grid, l.top);
+        push_tenths(&mut grid, l.top);
         grid.push('v');
-        push_num(&mut grid, l.plot_h);
+        push_tenths(&mut grid, l.plot_h);
     }
     for (p, _) in &l.y_ticks.major {
         grid.push('M');
-        push_num(&mut grid, l.left);
+        push_tenths(&mut grid, l.left);
         grid.push(' ');
-        push_num(&mut grid, *p);
+        push_tenths(&mut grid, *p);
         grid.push('h');
-        push_num(&mut grid, l.plot_w);
+        push_tenths(&mut grid, l.plot_w);
     }
     if !grid.is_empty() {
         let _ = writeln!(
@@ -786,17 +766,17 @@ fn render_tick_marks(s: &mut String, l: &PanelLayout) {
     let mut marks = String::new();
     for (p, _) in &l.x_ticks.major {
         marks.push('M');
-        push_num(&mut marks, *p);
+        push_tenths(&mut marks, *p);
         marks.push(' ');
-        push_num(&mut marks, l.top + l.plot_h);
+        push_tenths(&mut marks, l.top + l.plot_h);
         marks.push_str("v5");
     }
     let y_marks = l.y_ticks.major.iter().map(|(p, _)| (p, "h-5"));
     for (p, tail) in y_marks.chain(l.y_ticks.minor.iter().map(|p| (p, "h-3"))) {
         marks.push('M');
-        push_num(&mut marks, l.left);
+        push_tenths(&mut marks, l.left);
         marks.push(' ');
-        push_num(&mut marks, *p);
+        push_tenths(&mut marks, *p);
         marks.push_str(tail);
     }
     if !marks.is_empty() {
@@ -951,11 +931,11 @@ fn line_path(points: impl Iterator<Item = Option<(i64, i64)>>, steps: bool) -> S
                 let delta = (q.0 - pr.0, q.1 - pr.1);
                 if delta.0 != 0 {
                     d.push('h');
-                    push_tenths(&mut d, delta.0);
+                    push_tenths_count(&mut d, delta.0);
                 }
                 if delta.1 != 0 {
                     d.push('v');
-                    push_tenths(&mut d, delta.1);
+                    push_tenths_count(&mut d, delta.1);
                 }
             }
             Some(pr) => {
@@ -1003,29 +983,18 @@ fn push_rel_pair(d: &mut String, (dx, dy): (i64, i64), need_sep: bool) {
     if need_sep && dx >= 0 {
         d.push(' ');
     }
-    push_tenths(d, dx);
+    push_tenths_count(d, dx);
     if dy >= 0 {
         d.push(' ');
     }
-    push_tenths(d, dy);
+    push_tenths_count(d, dy);
 }
 
 /// Writes `x y` given in tenths of a px.
 fn push_pair(d: &mut String, (x, y): (i64, i64)) {
-    push_tenths(d, x);
+    push_tenths_count(d, x);
     d.push(' ');
-    push_tenths(d, y);
-}
-
-fn push_tenths(d: &mut String, t: i64) {
-    if t < 0 {
-        d.push('-');
-    }
-    let a = t.unsigned_abs();
-    let _ = write!(d, "{}", a / 10);
-    if a % 10 != 0 {
-        let _ = write!(d, ".{}", a % 10);
-    }
+    push_tenths_count(d, y);
 }
 
 /// Draws the legend in the inner corner of the plot area that covers the

@@ -377,20 +377,11 @@ impl Reproduction {
     }
 }
 
-/// A value as `--set` text.
-fn value_text(v: f64) -> String {
-    if v.fract() == 0.0 && v.abs() < 1e15 {
-        format!("{}", v as i64)
-    } else {
-        format!("{v:?}")
-    }
-}
-
 /// `base` with the source's nominal values applied.
 pub fn nominal(base: &Preset) -> Result<Preset, PresetError> {
     let mut p = base.clone();
     for (k, v) in NOMINAL {
-        p.set(k, &value_text(v))?;
+        p.set(k, &crate::numfmt::literal(v))?;
     }
     Ok(p)
 }
@@ -398,7 +389,7 @@ pub fn nominal(base: &Preset) -> Result<Preset, PresetError> {
 /// The preset of a named point: `base`, nominal values, the point's value.
 pub fn point_preset(base: &Preset, point: &NamedPoint) -> Result<Preset, PresetError> {
     let mut p = nominal(base)?;
-    p.set(study(point.study).key, &value_text(point.value))?;
+    p.set(study(point.study).key, &crate::numfmt::literal(point.value))?;
     Ok(p)
 }
 
@@ -525,7 +516,7 @@ fn clearance_amplitudes(
         .par_iter()
         .map(|&b| {
             let mut p = base.clone();
-            p.set(s.key, &value_text(b))?;
+            p.set(s.key, &crate::numfmt::literal(b))?;
             let sim = simulate_preset(&p, control)?;
             let mean = sim.spectrum.mean;
             Ok((b, 0.5 * (sim.x_range[1] - sim.x_range[0]), mean))

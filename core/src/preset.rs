@@ -1244,13 +1244,7 @@ pub fn sweep_values(key: &str, values: Vec<f64>) -> (Vec<f64>, Option<String>) {
 /// `v` as TOML text that reads back exactly: integral values as integers,
 /// others in the shortest round-tripping form.
 pub fn number_literal(v: f64) -> String {
-    if !v.is_finite() {
-        crate::numfmt::sig(v, 1)
-    } else if v.fract() == 0.0 && v.abs() < 1e15 {
-        format!("{}", v as i64)
-    } else {
-        format!("{v:?}")
-    }
+    crate::numfmt::literal(v)
 }
 
 /// Format a float for messages (6 significant digits, NaN spelled out).

@@ -2,30 +2,18 @@
 //! censuses and intervals of a sweep, the branches at a value, and the values
 //! where the up and down branches differ (coexisting attractors).
 //!
-//! Conventions: numbers use a proper minus sign `−` (U+2212); labels are the
+//! Conventions: numbers are [`crate::numfmt::report`]'s (a proper minus sign `−`, U+2212); labels are the
 //! short forms `P2`, `QP`, `chaotic`, `unresolved`; sweep values are matched
 //! with a relative tolerance of 1e-9.
 
 use crate::analysis::{Regime, RegimeKind};
 use crate::bifurcation::{Direction, Sweep, SweepPoint};
 
-pub(super) fn num(v: f64) -> String {
-    let a = v.abs();
-    if v.fract() == 0.0 && (1.0..1e6).contains(&a) {
-        return format!("{v:.0}").replace('-', "\u{2212}");
-    }
-    let s = if v == 0.0 {
-        "0".to_string()
-    } else if (0.01..1e4).contains(&a) {
-        format!("{v:.3}")
-    } else {
-        format!("{v:.2e}")
-    };
-    s.replace('-', "\u{2212}")
-}
+pub(super) use crate::numfmt::report as num;
 
+/// The 0–1 test's K with 2 decimals and a minus sign `−`.
 pub(super) fn k_text(k: f64) -> String {
-    format!("{k:.2}").replace('-', "\u{2212}")
+    crate::numfmt::true_minus(&format!("{k:.2}"))
 }
 
 pub(super) fn opt(v: Option<f64>) -> String {

@@ -262,25 +262,10 @@ impl SweepView {
     }
 }
 
-/// Format a number compactly; non-finite values are "—".
+/// Format a number compactly ([`gearscope::numfmt::compact`]); non-finite
+/// values are "—".
 pub fn fmt_num(v: f64) -> String {
-    if !v.is_finite() {
-        return "—".into();
-    }
-    let a = v.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if !(1e-3..1e5).contains(&a) {
-        format!("{v:.2e}").replace(".00e", "e")
-    } else {
-        let digits = 4 - (a.log10().floor() as i32 + 1);
-        let s = format!("{v:.*}", digits.clamp(0, 6) as usize);
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    }
+    gearscope::numfmt::compact(v)
 }
 
 /// Format an optional number; None is "—".

@@ -14,7 +14,8 @@
 //!   `period` of `Some(0)` is treated as no period.
 //! * [`Regime`] copies the evidence verbatim (so `period` may be `Some` for an
 //!   unresolved regime); `kind` is the verdict and `reason` the sentence that
-//!   justifies it, numbers printed with a proper minus sign `−`.
+//!   justifies it, numbers printed by [`crate::numfmt::prose`] (3 decimals,
+//!   minus sign `−`).
 //!
 //! # Rule ([`classify`], in this order)
 //!
@@ -29,6 +30,7 @@
 //! 5. No period and `λ1 < −δ` (a stable orbit of period > max_period, or a
 //!    transient not yet settled), or no period and `λ1` unknown → unresolved.
 
+use crate::numfmt::prose as num;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -212,20 +214,6 @@ impl Regime {
             (kind, _) => kind.as_str().to_string(),
         }
     }
-}
-
-/// Number formatting for reasons: 3 decimals in `[0.01, 10⁴)`, else 3
-/// significant digits in exponent form; minus sign `−` (U+2212).
-fn num(v: f64) -> String {
-    let a = v.abs();
-    let s = if v == 0.0 {
-        "0".to_string()
-    } else if (0.01..1e4).contains(&a) {
-        format!("{v:.3}")
-    } else {
-        format!("{v:.2e}")
-    };
-    s.replace('-', "\u{2212}")
 }
 
 /// Decide the regime from `evidence` with Lyapunov threshold `threshold` = δ
