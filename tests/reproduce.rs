@@ -2,7 +2,8 @@
 //! that the committed report (reproduction/REPRODUCTION.md) marks as a match
 //! must hold here too, and every claim must appear in the report.
 //!
-//! Run with `cargo test --release` (a few seconds); in a debug build the
+//! Run with `cargo test --release` (a few seconds; the byte-for-byte
+//! regeneration of the whole report ≈ 10 s); in a debug build the
 //! studies take minutes, so the study test is skipped there.
 
 use std::path::Path;
@@ -106,6 +107,55 @@ fn reduced_studies_reproduce_the_matching_claims() {
             (sum - expect).abs() < 1e-6 * expect.abs().max(1.0),
             "{}",
             p.point.preset
+        );
+    }
+}
+
+/// `gearscope reproduce` regenerates the committed report and every figure
+/// byte for byte (the full resolution, ≈ 10 s in a release build): nothing in
+/// them depends on the wall time, the output folder, the thread count or a
+/// hash order. The committed CALIBRATION.md is copied in first, as the report
+/// links the scan when the folder holds one.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "minutes in a debug build; run cargo test --release"
+)]
+fn reproduce_regenerates_the_committed_report_byte_for_byte() {
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("reproduction");
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        committed.join("CALIBRATION.md"),
+        dir.path().join("CALIBRATION.md"),
+    )
+    .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(["reproduce", "--output"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut files = vec![std::path::PathBuf::from("REPRODUCTION.md")];
+    for e in std::fs::read_dir(committed.join("figures")).unwrap() {
+        files.push(Path::new("figures").join(e.unwrap().file_name()));
+    }
+    let new_figures = std::fs::read_dir(dir.path().join("figures"))
+        .unwrap()
+        .count();
+    assert_eq!(new_figures, files.len() - 1, "figure count");
+    for f in &files {
+        let (a, b) = (
+            std::fs::read(committed.join(f)).unwrap(),
+            std::fs::read(dir.path().join(f)).unwrap(),
+        );
+        assert!(
+            a == b,
+            "{} differs from the committed one: rerun `gearscope reproduce` and commit",
+            f.display()
         );
     }
 }

@@ -74,9 +74,8 @@ fn command_line(args: &ReproduceArgs, calibrate: bool) -> String {
     if args.preset != "default" {
         c.push_str(&format!(" --preset {}", args.preset));
     }
-    if args.output != Path::new("reproduction") {
-        c.push_str(&format!(" --output {}", args.output.display()));
-    }
+    // Not the output folder: the report is the same wherever it is written
+    // (and its wall time goes to stderr), so it regenerates byte for byte.
     c
 }
 

@@ -46,7 +46,6 @@ pub fn report_markdown(r: &Reproduction, results: &[ClaimResult], info: &ReportI
     let mut vars = vec![
         ("command", info.command.clone()),
         ("resolution", r.resolution.name.to_string()),
-        ("seconds", format!("{:.1}", r.seconds)),
         ("matched", matched.to_string()),
         ("total", results.len().to_string()),
         ("calibration_command", info.calibration_command.clone()),
@@ -349,7 +348,9 @@ mod tests {
         let md = report_markdown(&r, &[result("1.1", false), result("1.2", true)], &info);
         assert!(!md.contains("{{"), "unfilled placeholder:\n{md}");
         assert!(md.starts_with("# Reproduction of the source's parameter studies\n\n"));
-        assert!(md.contains("`gearscope reproduce --quick` (reduced resolution, 1.5 s)"));
+        // No wall time in the report (it would not regenerate byte for byte).
+        assert!(md.contains("`gearscope reproduce --quick` (reduced resolution). Do not edit"));
+        assert!(!md.contains("1.5 s"));
         assert!(md.contains("**1 of 2 claims"));
         assert!(md.contains("(scan: [CALIBRATION.md](CALIBRATION.md))."));
         assert!(md.contains("| 1.2 | claim 1.2 | a \\| b | ours | **match** |\n"));
