@@ -597,13 +597,7 @@ fn parallel_members(
     form: &PairForm,
     warnings: &mut Vec<String>,
 ) -> Result<(MemberGeometry, MemberGeometry), GeometryError> {
-    let PairForm {
-        ha,
-        hf,
-        rho,
-        mn,
-        an,
-    } = *form;
+    let PairForm { hf, mn, an, .. } = *form;
     let (d1, d2) = (&pair.driver, &pair.driven);
     let beta = d1.helix_angle_deg.to_radians().abs();
     let mt = mn / beta.cos();
@@ -619,17 +613,28 @@ fn parallel_members(
             an,
             mn,
             m.profile_shift,
-            ha,
+            form.ha,
             hf,
             h_ratio(m, rf),
-            (who, who, rho),
+            (who, who, form.rho),
             warnings,
         )
     };
     let s1 = mk(d1, "driver", warnings)?;
     let s2 = mk(d2, "driven", warnings)?;
-    let g1 = member_geometry("driver", d1, ha, hf, rho, s1)?;
-    let g2 = member_geometry("driven", d2, ha, hf, rho, s2)?;
+    both_members(pair, form, s1, s2)
+}
+
+/// The geometry of both members from their evaluation sections.
+fn both_members(
+    pair: &GearPair,
+    form: &PairForm,
+    s1: SectionGeometry,
+    s2: SectionGeometry,
+) -> Result<(MemberGeometry, MemberGeometry), GeometryError> {
+    let PairForm { ha, hf, rho, .. } = *form;
+    let g1 = member_geometry("driver", &pair.driver, ha, hf, rho, s1)?;
+    let g2 = member_geometry("driven", &pair.driven, ha, hf, rho, s2)?;
     Ok((g1, g2))
 }
 
@@ -787,9 +792,7 @@ fn crossed_members(
             shift: d1.profile_shift,
         });
     }
-    let g1 = member_geometry("driver", d1, ha, hf, rho, s1)?;
-    let g2 = member_geometry("driven", d2, ha, hf, rho, s2)?;
-    Ok((g1, g2))
+    both_members(pair, form, s1, s2)
 }
 
 /// Exact crossed-helical contact ratio: each member's share measured along
