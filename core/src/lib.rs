@@ -2,8 +2,10 @@
 //! stiffness, the dimensionless gear equation, its solver, analysis, sweeps and
 //! presets as typed data (the model is stated in `docs/model.md`).
 //!
-//! The library is pure: it never prints and never touches a terminal. Errors
-//! are typed (`thiserror`) with the offending field, value and allowed range.
+//! The library is pure: it never prints and never touches a terminal, and it
+//! forbids `unsafe` code (its `[lints]`). Errors are typed (`thiserror`) with
+//! the offending field, value and allowed range. Every number it formats goes
+//! through [`numfmt`].
 //!
 //! The path from a preset to a labelled response:
 //!
@@ -52,4 +54,5 @@ pub use physical::{Model, ModelError, StiffnessCache};
 pub use preset::{Preset, PresetError};
 pub use regime_map::{MapControl, MapError, MapSpec, compute_rows};
 pub use simulate::{Control, Simulation, SimulationError, SimulationSettings, simulate};
-pub use stiffness::{MeshSettings, MeshStiffness, mesh_stiffness};
+pub use stiffness::quadrature::{Guard, QuadratureError, WorkBudget};
+pub use stiffness::{MeshSettings, MeshStiffness, mesh_stiffness, mesh_stiffness_within};
