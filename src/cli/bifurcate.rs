@@ -1,16 +1,15 @@
 //! `gearscope bifurcate`: sweep one preset key, up, down or both, and record
 //! the Poincaré x and the regime of each value.
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 use gearscope::bifurcation::{Direction, Sweep, SweepSpec, sweep};
 use gearscope::preset::Preset;
-use gearscope::simulate::Control;
-use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
+use super::progress::{COUNT_TEMPLATE, terminal_bar, with_bar};
 use super::{CliError, Common, Format, Sink, figures, opt};
 
 #[derive(Debug, Args)]
@@ -180,32 +179,8 @@ fn run_sweep(preset: &Preset, spec: &SweepSpec, param: &str) -> Result<Sweep, Cl
         } else {
             1
         }) as u64;
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let b = ProgressBar::new(total);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{spinner} {msg} [{bar:40}] {pos}/{len} {elapsed} (eta {eta})",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        b.set_message(format!("sweeping {param}"));
-        b
-    });
-    let progress = |f: f64| {
-        if let Some(b) = &bar {
-            b.set_position((f * total as f64).round() as u64);
-        }
-    };
-    let control = Control {
-        cancel: None,
-        progress: Some(&progress),
-        stiffness: None,
-    };
-    let result = sweep(preset, spec, &control);
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+    let bar = terminal_bar(total, COUNT_TEMPLATE, format!("sweeping {param}"));
+    let result = with_bar(bar, |control| sweep(preset, spec, control));
     result.map_err(|e| match e {
         gearscope::bifurcation::SweepError::Simulation { .. } => CliError::failure(e),
         other => CliError::input(other),

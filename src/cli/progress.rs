@@ -1,6 +1,6 @@
-//! One simulation from the CLI: the work budget checked up front, and a
-//! progress bar on a terminal when the run is estimated to take more than
-//! about a second.
+//! Progress bars of the CLI's runs, and one simulation from the CLI: the
+//! work budget checked up front, and a progress bar on a terminal when the
+//! run is estimated to take more than about a second.
 
 use std::io::IsTerminal;
 
@@ -14,6 +14,45 @@ use super::CliError;
 /// Estimated seconds above which a progress bar is shown.
 const SHOW_AFTER_S: f64 = 1.0;
 
+/// Bar of a run counted in items (a sweep's values, the reproduction's runs).
+pub const COUNT_TEMPLATE: &str = "{spinner} {msg} [{bar:40}] {pos}/{len} {elapsed} (eta {eta})";
+
+/// An indicatif bar of `total` steps drawn with `template` and `msg` when
+/// stderr is a terminal; `None` otherwise.
+pub fn terminal_bar(total: u64, template: &str, msg: String) -> Option<ProgressBar> {
+    std::io::stderr().is_terminal().then(|| {
+        let b = ProgressBar::new(total);
+        b.set_style(
+            ProgressStyle::with_template(template)
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+        b.set_message(msg);
+        b
+    })
+}
+
+/// Run `f` with a [`Control`] whose progress (the fraction done) moves `bar`
+/// over its length; the bar is cleared afterwards.
+pub fn with_bar<T>(bar: Option<ProgressBar>, f: impl FnOnce(&Control) -> T) -> T {
+    let progress = |x: f64| {
+        if let Some(b) = &bar {
+            let len = b.length().unwrap_or(0) as f64;
+            b.set_position((x.clamp(0.0, 1.0) * len).round() as u64);
+        }
+    };
+    let control = Control {
+        cancel: None,
+        progress: Some(&progress),
+        stiffness: None,
+    };
+    let result = f(&control);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    result
+}
+
 /// Run `model` with `settings` within `max_steps` estimated solver steps;
 /// bad parameters and an over-budget run are input errors.
 pub fn run_simulation(
@@ -22,31 +61,16 @@ pub fn run_simulation(
     max_steps: i64,
 ) -> Result<Simulation, CliError> {
     let estimate = budget::check(&model.params, settings, max_steps).map_err(CliError::input)?;
-    let bar = (std::io::stderr().is_terminal() && estimate.seconds > SHOW_AFTER_S).then(|| {
-        let b = ProgressBar::new(1000);
-        b.set_style(
-            ProgressStyle::with_template(
+    let bar = (estimate.seconds > SHOW_AFTER_S)
+        .then(|| {
+            terminal_bar(
+                1000,
                 "{spinner} simulating [{bar:40}] {percent}% {elapsed} (eta {eta})",
+                String::new(),
             )
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        b
-    });
-    let progress = |f: f64| {
-        if let Some(b) = &bar {
-            b.set_position((f.clamp(0.0, 1.0) * 1000.0).round() as u64);
-        }
-    };
-    let control = Control {
-        cancel: None,
-        progress: Some(&progress),
-        stiffness: None,
-    };
-    let result = simulate(&model.params, settings, &control);
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+        })
+        .flatten();
+    let result = with_bar(bar, |control| simulate(&model.params, settings, control));
     result.map_err(|e| match e {
         SimulationError::Param(_) | SimulationError::Setting { .. } => CliError::input(e),
         other => CliError::failure(other),

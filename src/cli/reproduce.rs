@@ -2,7 +2,7 @@
 //! their figures and the Markdown claims report; `--calibrate` scans the
 //! attached inertia (as ω at 1000 rpm) and scores each candidate.
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
@@ -13,8 +13,8 @@ use gearscope::reproduce::{
     default_candidates, evaluate, report_markdown, score_candidate,
 };
 use gearscope::simulate::{Control, Simulation};
-use indicatif::{ProgressBar, ProgressStyle};
 
+use super::progress::{COUNT_TEMPLATE, terminal_bar, with_bar};
 use super::{CliError, figures, output::write_atomic};
 
 /// Poincaré points per value kept in the bifurcation figures (the last ones).
@@ -37,21 +37,6 @@ pub struct ReproduceArgs {
     /// Base preset file or built-in name.
     #[arg(long, default_value = "default")]
     pub preset: String,
-}
-
-fn bar(total: u64, msg: String) -> Option<ProgressBar> {
-    std::io::stderr().is_terminal().then(|| {
-        let b = ProgressBar::new(total);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{spinner} {msg} [{bar:40}] {pos}/{len} {elapsed} (eta {eta})",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        b.set_message(msg);
-        b
-    })
 }
 
 pub fn run(args: &ReproduceArgs) -> Result<(), CliError> {
@@ -86,21 +71,12 @@ fn report(args: &ReproduceArgs, base: &Preset) -> Result<(), CliError> {
         Resolution::FULL
     };
     let total = res.simulations() as u64;
-    let pb = bar(total, format!("reproducing ({} resolution)", res.name));
-    let progress = |f: f64| {
-        if let Some(b) = &pb {
-            b.set_position((f * total as f64).round() as u64);
-        }
-    };
-    let control = Control {
-        cancel: None,
-        progress: Some(&progress),
-        stiffness: None,
-    };
-    let result = reproduce::run(base, &res, &control);
-    if let Some(b) = &pb {
-        b.finish_and_clear();
-    }
+    let pb = terminal_bar(
+        total,
+        COUNT_TEMPLATE,
+        format!("reproducing ({} resolution)", res.name),
+    );
+    let result = with_bar(pb, |control| reproduce::run(base, &res, control));
     let r = result.map_err(CliError::failure)?;
     let claims = evaluate(&r);
     let dir = &args.output;
@@ -172,7 +148,11 @@ fn write_figures(r: &Reproduction, dir: &Path) -> Result<(), CliError> {
 fn calibrate(args: &ReproduceArgs, base: &Preset) -> Result<(), CliError> {
     let res = Resolution::REDUCED;
     let candidates = default_candidates();
-    let pb = bar(candidates.len() as u64, "calibrating the inertia".into());
+    let pb = terminal_bar(
+        candidates.len() as u64,
+        COUNT_TEMPLATE,
+        "calibrating the inertia".into(),
+    );
     let mut rows: Vec<CalibrationRow> = Vec::new();
     let mut out = std::io::stdout().lock();
     writeln!(
