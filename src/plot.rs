@@ -871,41 +871,37 @@ fn render_series(s: &mut String, series: &Series, index: usize, xa: &Axis, ya: &
         Some(((a * 10.0).round() as i64, (b * 10.0).round() as i64))
     };
     let tenths = series.points.iter().map(px);
-    match series.style {
+    let (d, stroke_width, join) = match series.style {
         Style::Line { width } | Style::Steps { width } => {
             let steps = matches!(series.style, Style::Steps { .. });
-            let d = line_path(tenths, steps);
-            if d.is_empty() {
-                return;
-            }
             let width = if width.is_finite() && width > 0.0 {
                 width
             } else {
                 1.5
             };
-            let _ = writeln!(
-                s,
-                "<path class=\"series\" d=\"{d}\" fill=\"none\" stroke=\"{color}\" stroke-width=\"{}\" stroke-linejoin=\"round\" stroke-linecap=\"round\"/>",
-                num(width)
-            );
+            (
+                line_path(tenths, steps),
+                width,
+                " stroke-linejoin=\"round\"",
+            )
         }
         Style::Scatter { radius } => {
-            let d = scatter_path(tenths);
-            if d.is_empty() {
-                return;
-            }
             let r = if radius.is_finite() && radius > 0.0 {
                 radius
             } else {
                 1.2
             };
-            let _ = writeln!(
-                s,
-                "<path class=\"series\" d=\"{d}\" fill=\"none\" stroke=\"{color}\" stroke-width=\"{}\" stroke-linecap=\"round\"/>",
-                num(2.0 * r)
-            );
+            (scatter_path(tenths), 2.0 * r, "")
         }
+    };
+    if d.is_empty() {
+        return;
     }
+    let _ = writeln!(
+        s,
+        "<path class=\"series\" d=\"{d}\" fill=\"none\" stroke=\"{color}\" stroke-width=\"{}\"{join} stroke-linecap=\"round\"/>",
+        num(stroke_width)
+    );
 }
 
 /// The path data of a line (or post-step staircase) through points given in

@@ -297,7 +297,12 @@ fn clearance_concentrated_poincare(r: &Reproduction) -> (String, bool) {
 
 /// 2.1: every point with 0.01 ≤ f_e ≤ 0.06 regular.
 fn error_regular_low(r: &Reproduction) -> (String, bool) {
-    let pts = within(&r.study(StudyId::ErrorAmplitude).sweep, 0.01, 0.06);
+    all_regular_within(&r.study(StudyId::ErrorAmplitude).sweep, 0.01, 0.06)
+}
+
+/// Every point (up and down) with `lo` ≤ value ≤ `hi` regular, with the census.
+fn all_regular_within(sw: &Sweep, lo: f64, hi: f64) -> (String, bool) {
+    let pts = within(sw, lo, hi);
     let ok = pts.iter().all(|p| is_regular(p.regime.kind));
     (format!("up + down: {}", census(&pts)), ok)
 }
@@ -378,9 +383,7 @@ fn speed_mostly_chaotic(r: &Reproduction) -> (String, bool) {
 
 /// 3.2: every point with 3400 ≤ n ≤ 5100 rpm regular.
 fn speed_regular_window(r: &Reproduction) -> (String, bool) {
-    let pts = within(&r.study(StudyId::Speed).sweep, 3400.0, 5100.0);
-    let ok = pts.iter().all(|p| is_regular(p.regime.kind));
-    (format!("up + down: {}", census(&pts)), ok)
+    all_regular_within(&r.study(StudyId::Speed).sweep, 3400.0, 5100.0)
 }
 
 /// 4.1: some chaotic point with ζ < 0.1 and none with ζ ≥ 0.15.
