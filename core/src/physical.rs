@@ -29,7 +29,7 @@ use crate::numfmt::msg_num;
 use crate::preset::Preset;
 use crate::stiffness::quadrature::{Guard, QuadratureError, guarded};
 use crate::stiffness::{
-    GeometryError, HertzModel, MeshSettings, MeshStiffness, mesh_stiffness,
+    GeometryError, HertzModel, MeshSettings, MeshStiffness, mesh_stiffness_within,
     normal_force_from_gear_torque,
 };
 
@@ -234,7 +234,7 @@ pub fn compute_stiffness(
     settings: &MeshSettings,
     guard: Guard<'_>,
 ) -> Result<MeshStiffness, ModelError> {
-    let result = guarded(guard, || mesh_stiffness(pair, settings))??;
+    let result = guarded(guard, |work| mesh_stiffness_within(pair, settings, work))??;
     Ok(result)
 }
 
@@ -386,17 +386,7 @@ impl Model {
             omega: omega_h / omega_n,
             backlash: op.backlash_mm / op.characteristic_length_mm,
         };
-        let mut overridden = Vec::new();
-        for (name, v) in preset.dimensionless.as_array() {
-            if let (Some(v), Some(slot)) = (v, params.get_mut(name)) {
-                *slot = v;
-                overridden.push(name);
-            }
-        }
-        params.validate().map_err(|error| ModelError::Param {
-            causes: causes_of(preset, error.field),
-            error,
-        })?;
+        let overridden = apply_overrides(preset, &mut params)?;
         let warnings = stiffness
             .as_ref()
             .map(|s| s.warnings.clone())
@@ -425,6 +415,26 @@ impl Model {
             warnings,
         })
     }
+}
+
+/// The `[dimensionless]` overrides of `preset` written into `params`, which
+/// are then validated; returns the overridden names.
+fn apply_overrides(
+    preset: &Preset,
+    params: &mut DimensionlessParams,
+) -> Result<Vec<&'static str>, ModelError> {
+    let mut overridden = Vec::new();
+    for (name, v) in preset.dimensionless.as_array() {
+        if let (Some(v), Some(slot)) = (v, params.get_mut(name)) {
+            *slot = v;
+            overridden.push(name);
+        }
+    }
+    params.validate().map_err(|error| ModelError::Param {
+        causes: causes_of(preset, error.field),
+        error,
+    })?;
+    Ok(overridden)
 }
 
 type StiffnessPart = (Option<Arc<MeshStiffness>>, [f64; 4], String);
@@ -523,8 +533,10 @@ mod tests {
             // The CLI's convergence check doubles both.
             settings.slices *= 2;
             settings.positions *= 2;
-            let (r, used) = guarded_counting(Guard::default(), || mesh_stiffness(&pair, &settings))
-                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            let (r, used) = guarded_counting(Guard::default(), |work| {
+                mesh_stiffness_within(&pair, &settings, work)
+            })
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
             r.unwrap();
             eprintln!("{name}: {used} evaluations");
             assert!(used * 10 < DEFAULT_EVALUATIONS, "{name}: {used}");

@@ -14,7 +14,8 @@
 //!   `period` of `Some(0)` is treated as no period.
 //! * [`Regime`] copies the evidence verbatim (so `period` may be `Some` for an
 //!   unresolved regime); `kind` is the verdict and `reason` the sentence that
-//!   justifies it, numbers printed with a proper minus sign `−`.
+//!   justifies it, numbers printed by [`crate::numfmt::prose`] (3 decimals,
+//!   minus sign `−`).
 //!
 //! # Rule ([`classify`], in this order)
 //!
@@ -29,6 +30,7 @@
 //! 5. No period and `λ1 < −δ` (a stable orbit of period > max_period, or a
 //!    transient not yet settled), or no period and `λ1` unknown → unresolved.
 
+use crate::numfmt::prose as num;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -214,20 +216,6 @@ impl Regime {
     }
 }
 
-/// Number formatting for reasons: 3 decimals in `[0.01, 10⁴)`, else 3
-/// significant digits in exponent form; minus sign `−` (U+2212).
-fn num(v: f64) -> String {
-    let a = v.abs();
-    let s = if v == 0.0 {
-        "0".to_string()
-    } else if (0.01..1e4).contains(&a) {
-        format!("{v:.3}")
-    } else {
-        format!("{v:.2e}")
-    };
-    s.replace('-', "\u{2212}")
-}
-
 /// Decide the regime from `evidence` with Lyapunov threshold `threshold` = δ
 /// (per unit τ, normally [`lyapunov_threshold`]); see the
 /// [module docs](self) for the rule. A non-finite or non-positive threshold
@@ -241,16 +229,9 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
     let period = evidence.period.filter(|&p| p > 0);
     let lam = evidence.lyapunov.filter(|v| v.is_finite());
     let k = evidence.zero_one_k.filter(|v| v.is_finite());
-    let k_text = match k {
-        Some(k) => format!("0–1 test K = {}", num(k)),
-        None => "0–1 test not available".to_string(),
-    };
-    let d = num(delta);
-
     let mut label_period = evidence.period;
-    let (kind, reason) = match (period, lam) {
-        (None, Some(l)) if l < 0.0 && evidence.converging.is_some() => {
-            let (p, ratio) = evidence.converging.unwrap_or((0, 1.0));
+    let (kind, reason) = match (period, lam, evidence.converging) {
+        (None, Some(l), Some((p, ratio))) if l < 0.0 => {
             label_period = Some(p);
             (
                 RegimeKind::Periodic,
@@ -261,25 +242,56 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
                 ),
             )
         }
-        (Some(p), None) => (
+        (Some(p), _, _) => with_period(p, lam, delta),
+        (None, _, _) => without_period(lam, k, delta),
+    };
+    Regime {
+        kind,
+        period: label_period,
+        lyapunov: evidence.lyapunov,
+        lyapunov_sum: evidence.lyapunov_sum,
+        zero_one_k: evidence.zero_one_k,
+        impact: evidence.impact,
+        dead_zone_fraction: evidence.dead_zone_fraction,
+        reason,
+    }
+}
+
+/// Rules 1 and 2: a period `p` was detected; `lam` = λ1 (finite or unknown).
+fn with_period(p: usize, lam: Option<f64>, delta: f64) -> (RegimeKind, String) {
+    match lam {
+        None => (
             RegimeKind::Periodic,
             format!("period-{p}: Poincaré points repeat every {p} periods; λ1 not available"),
         ),
-        (Some(p), Some(l)) if l < 0.0 => (
+        Some(l) if l < 0.0 => (
             RegimeKind::Periodic,
             format!(
                 "period-{p}: Poincaré points repeat every {p} periods; λ1 = {} < 0",
                 num(l)
             ),
         ),
-        (Some(p), Some(l)) => (
+        Some(l) => (
             RegimeKind::Unresolved,
             format!(
-                "Poincaré points repeat every {p} periods but λ1 = {} ≥ 0 (δ = {d})",
-                num(l)
+                "Poincaré points repeat every {p} periods but λ1 = {} ≥ 0 (δ = {})",
+                num(l),
+                num(delta)
             ),
         ),
-        (None, Some(l)) if l > delta => match k {
+    }
+}
+
+/// Rules 3 to 5: no period; `lam` = λ1 and `k` = the 0–1 test's K (finite
+/// or unknown).
+fn without_period(lam: Option<f64>, k: Option<f64>, delta: f64) -> (RegimeKind, String) {
+    let k_text = match k {
+        Some(k) => format!("0–1 test K = {}", num(k)),
+        None => "0–1 test not available".to_string(),
+    };
+    let d = num(delta);
+    match lam {
+        Some(l) if l > delta => match k {
             Some(kv) if kv <= K_CHAOS => (
                 RegimeKind::Unresolved,
                 format!(
@@ -292,7 +304,7 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
                 format!("chaotic: no period; λ1 = {} > δ = {d}; {k_text}", num(l)),
             ),
         },
-        (None, Some(l)) if l >= -delta => match k {
+        Some(l) if l >= -delta => match k {
             Some(kv) if kv >= K_CHAOS => (
                 RegimeKind::Unresolved,
                 format!(
@@ -308,7 +320,7 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
                 ),
             ),
         },
-        (None, Some(l)) => (
+        Some(l) => (
             RegimeKind::Unresolved,
             format!(
                 "no period detected but λ1 = {} < −δ = {}: a longer period or an unsettled transient; {k_text}",
@@ -316,20 +328,10 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
                 num(-delta)
             ),
         ),
-        (None, None) => (
+        None => (
             RegimeKind::Unresolved,
             format!("no period detected and λ1 not available; {k_text}"),
         ),
-    };
-    Regime {
-        kind,
-        period: label_period,
-        lyapunov: evidence.lyapunov,
-        lyapunov_sum: evidence.lyapunov_sum,
-        zero_one_k: evidence.zero_one_k,
-        impact: evidence.impact,
-        dead_zone_fraction: evidence.dead_zone_fraction,
-        reason,
     }
 }
 

@@ -19,6 +19,7 @@ use super::grid::{self, GridRow};
 use crate::stiffness::components::{
     FoundationFit, fit_basis, fitted_foundation, foundation_terms, real_tooth, root_lever,
 };
+use crate::stiffness::quadrature::WorkBudget;
 use faer::Mat;
 use faer::linalg::solvers::SolveLstsq;
 
@@ -55,7 +56,7 @@ fn prepare(rows: &[GridRow]) -> Result<Vec<Prepared>, String> {
     rows.iter()
         .map(|row| {
             let p = grid::tooth(&row.case).map_err(|e| e.to_string())?;
-            let (t, _) = real_tooth(&p, row.r_mm, grid::NU);
+            let (t, _) = real_tooth(&WorkBudget::unguarded(), &p, row.r_mm, grid::NU);
             let (a1, q_l, q_c) = root_lever(&p, row.r_mm);
             Ok(Prepared {
                 a1,
