@@ -329,6 +329,29 @@ fn bad_geometry_gets_a_clear_error() {
 }
 
 #[test]
+fn the_preset_s_tooth_model_reaches_the_stiffness_and_the_flag_overrides_it() {
+    let km = |args: &[&str]| {
+        let mut a = vec!["stiffness", "--no-convergence", "--format", "json"];
+        a.extend(["--set", "mesh.positions=64", "--set", "mesh.slices=8"]);
+        a.extend(args);
+        let o = gearscope(&a);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v["km"].as_f64().unwrap()
+    };
+    let block = km(&[]);
+    let fillet = km(&["--set", "mesh.tooth_model=fillet"]);
+    // The real tooth is stiffer than the block (docs/model.md §11) and the
+    // key, the flag and the two together agree.
+    assert!(fillet > 1.05 * block, "fillet {fillet} vs block {block}");
+    assert_eq!(km(&["--tooth-model", "fillet"]), fillet);
+    let back = ["--set", "mesh.tooth_model=fillet", "--tooth-model", "block"];
+    assert_eq!(km(&back), block);
+    let o = gearscope(&["simulate", "--set", "mesh.tooth_model=real"]);
+    assert_input_error(&o, &["mesh.tooth_model", "real", "block", "fillet"]);
+}
+
+#[test]
 fn stiffness_json_has_the_contract_keys() {
     let o = gearscope(&["stiffness", "--format", "json"]);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -222,7 +222,7 @@ pub fn mesh_settings(preset: &Preset, load_n: f64) -> MeshSettings {
         load_n,
         worm_model: preset.mesh.worm_model,
         load_width: preset.mesh.load_width,
-        ..MeshSettings::default()
+        tooth_model: preset.mesh.tooth_model,
     }
 }
 

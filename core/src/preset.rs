@@ -24,7 +24,7 @@ use crate::gear::{GearPair, Material, Member, MemberSpec, PairKind, ToothForm};
 use crate::numfmt::{clean, echo, escape, msg_num};
 use crate::preset_access::{self as access, Literal};
 use crate::simulate::SimulationSettings;
-use crate::stiffness::{HertzModel, LoadWidth, MeshSettings, WormModel};
+use crate::stiffness::{HertzModel, LoadWidth, MeshSettings, ToothModel, WormModel};
 
 /// The preset format version this build reads and writes.
 pub const VERSION: i64 = 1;
@@ -127,6 +127,9 @@ pub struct MeshSection {
     pub worm_model: WormModel,
     /// Loaded width of the crossed pair: `dispersed`, `ellipse` or `full-face`.
     pub load_width: LoadWidth,
+    /// Tooth of the potential energy method: `block` or `fillet` (the real
+    /// tooth, fitted to the built-in FE; docs/model.md §11).
+    pub tooth_model: ToothModel,
 }
 
 impl Default for MeshSection {
@@ -139,6 +142,7 @@ impl Default for MeshSection {
             hertz: d.hertz,
             worm_model: d.worm_model,
             load_width: d.load_width,
+            tooth_model: d.tooth_model,
         }
     }
 }
@@ -554,9 +558,11 @@ pub const HERTZ_NAMES: &[&str] = &["yang-sun", "source", "point"];
 pub const WORM_NAMES: &[&str] = &["rack", "virtual-spur"];
 /// Preset spellings of [`LoadWidth`].
 pub const LOAD_WIDTH_NAMES: &[&str] = &["dispersed", "ellipse", "full-face"];
+/// Preset spellings of [`ToothModel`].
+pub const TOOTH_NAMES: &[&str] = &["block", "fillet"];
 const DRIVER_KEYS: [KeySpec; 8] = member_keys!("driver");
 const DRIVEN_KEYS: [KeySpec; 8] = member_keys!("driven");
-const OTHER_KEYS: [KeySpec; 42] = [
+const OTHER_KEYS: [KeySpec; 43] = [
     key(
         "version",
         KeyKind::Int(Range::closed(1.0, 1.0)),
@@ -690,6 +696,12 @@ const OTHER_KEYS: [KeySpec; 42] = [
         KeyKind::Choice(LOAD_WIDTH_NAMES),
         "",
         "loaded width of the crossed pair",
+    ),
+    key(
+        "mesh.tooth_model",
+        KeyKind::Choice(TOOTH_NAMES),
+        "",
+        "tooth of the potential energy method",
     ),
     key(
         "stiffness.km_n_per_m",
@@ -1428,11 +1440,13 @@ mod tests {
         check::<HertzModel>(HERTZ_NAMES);
         check::<WormModel>(WORM_NAMES);
         check::<LoadWidth>(LOAD_WIDTH_NAMES);
+        check::<ToothModel>(TOOTH_NAMES);
         check::<PairKind>(PAIR_NAMES);
         // The defaults are the engine's and the simulation's.
         let m = MeshSettings::default();
         assert_eq!(MeshSection::default().positions, m.positions as i64);
         assert_eq!(MeshSection::default().hertz, m.hertz);
+        assert_eq!(MeshSection::default().tooth_model, m.tooth_model);
         let s = SimulationSettings::default();
         assert_eq!(SolverSection::default().rtol, s.rtol);
         assert_eq!(

@@ -13,7 +13,7 @@
 
 use crate::gear::PairKind;
 use crate::preset::{KeyKind, Preset};
-use crate::stiffness::{HertzModel, LoadWidth, WormModel};
+use crate::stiffness::{HertzModel, LoadWidth, ToothModel, WormModel};
 
 /// A mutable reference to the field behind one key.
 pub(crate) enum Slot<'a> {
@@ -35,6 +35,8 @@ pub(crate) enum Slot<'a> {
     Worm(&'a mut WormModel),
     /// `mesh.load_width`.
     Width(&'a mut LoadWidth),
+    /// `mesh.tooth_model`.
+    Tooth(&'a mut ToothModel),
 }
 
 /// A parsed value of one key.
@@ -88,6 +90,7 @@ pub(crate) fn slot<'a>(p: &'a mut Preset, key: &str) -> Option<Slot<'a>> {
             "hertz" => Hertz(&mut p.mesh.hertz),
             "worm_model" => Worm(&mut p.mesh.worm_model),
             "load_width" => Width(&mut p.mesh.load_width),
+            "tooth_model" => Tooth(&mut p.mesh.tooth_model),
             _ => return None,
         },
         ("stiffness", f) => OptF64(match f {
@@ -158,6 +161,7 @@ pub(crate) fn read(s: Slot<'_>) -> Option<toml::Value> {
         Slot::Hertz(v) => word(V::try_from(*v))?,
         Slot::Worm(v) => word(V::try_from(*v))?,
         Slot::Width(v) => word(V::try_from(*v))?,
+        Slot::Tooth(v) => word(V::try_from(*v))?,
     })
 }
 
@@ -185,6 +189,10 @@ pub(crate) fn write(s: Slot<'_>, lit: &Literal) -> bool {
             None => return false,
         },
         (Slot::Width(v), Literal::Word(x)) => match parse(x) {
+            Some(k) => *v = k,
+            None => return false,
+        },
+        (Slot::Tooth(v), Literal::Word(x)) => match parse(x) {
             Some(k) => *v = k,
             None => return false,
         },

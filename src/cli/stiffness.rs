@@ -19,9 +19,10 @@ pub struct StiffnessArgs {
     /// Skip the convergence check (recomputing with 2× slices and 2× positions).
     #[arg(long)]
     pub no_convergence: bool,
-    /// Tooth of the potential energy method: `block` (base-circle cantilever +
-    /// rectangular block, the default) or `fillet` (the real tooth: involute +
-    /// trochoidal fillet, Sainsot at the fillet–root junction).
+    /// Tooth of the potential energy method, overriding the preset's
+    /// `mesh.tooth_model`: `block` (base-circle cantilever + rectangular block,
+    /// the default) or `fillet` (the real tooth: involute + trochoidal fillet,
+    /// the FE-fitted foundation at the fillet–root junction).
     #[arg(long, value_parser = ["block", "fillet"])]
     pub tooth_model: Option<String>,
 }
@@ -55,12 +56,16 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
     let pair = preset.gear_pair();
     let load = normal_force_from_gear_torque(&pair, preset.operating.torque_nm);
     let mut settings = mesh_settings(&preset, load);
-    if args.tooth_model.as_deref() == Some("fillet") {
-        settings.tooth_model = ToothModel::Fillet;
+    if let Some(t) = &args.tooth_model {
+        settings.tooth_model = if t == "fillet" {
+            ToothModel::Fillet
+        } else {
+            ToothModel::Block
+        };
     }
-    // The block tooth is what the preset check computed: take it from the
-    // command's cache; the real tooth is computed here.
-    let ms = if settings.tooth_model == ToothModel::Fillet {
+    // The preset's own tooth is what the preset check computed: take it from
+    // the command's cache; a tooth chosen by the flag is computed here.
+    let ms = if settings.tooth_model != preset.mesh.tooth_model {
         let ms = super::progress::with_spinner("computing the mesh stiffness", || {
             compute_stiffness(&pair, &settings, Default::default())
         })

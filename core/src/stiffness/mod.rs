@@ -90,7 +90,8 @@ pub enum ToothModel {
     Block,
     /// The real tooth: involute then the trochoidal fillet down to the
     /// fillet–root junction, Sainsot's θ_f, S_f, u_f at that junction
-    /// (docs/model-stiffness-fe.md).
+    /// (docs/model.md §11), with the foundation and root
+    /// correction fitted to the built-in FE (`fe::fit`).
     Fillet,
 }
 
