@@ -15,6 +15,8 @@
 
 pub mod grid;
 pub mod mesh;
+pub mod solid;
+pub mod solid_gear;
 
 use crate::stiffness::tooth::ToothProfile;
 use faer::Side;
@@ -325,7 +327,7 @@ fn loads(
 }
 
 /// Whether q lies on tooth 0's right involute flank (within round-off of the mesh).
-fn on_flank(p: &ToothProfile, q: [f64; 2]) -> bool {
+pub(crate) fn on_flank(p: &ToothProfile, q: [f64; 2]) -> bool {
     let r = q[0].hypot(q[1]);
     if r < p.form_radius_mm || r > p.tip_radius_mm || q[0] <= 0.0 {
         return false;
