@@ -9,6 +9,7 @@ mod bifurcate;
 mod continuation;
 mod continuation_figure;
 mod fe;
+mod fe3d;
 mod figures;
 mod map;
 mod map_output;
@@ -64,6 +65,8 @@ enum Command {
     Stiffness(stiffness::StiffnessArgs),
     /// 2-D finite-element check of one member's tooth + body compliance beside the real-tooth PEM.
     Fe(fe::FeArgs),
+    /// 3-D finite-element check of the worm pair's helical gear beside the PEM.
+    Fe3d(fe3d::Fe3dArgs),
     /// Reproduce the source's four parameter studies: figures and a claims report.
     Reproduce(reproduce::ReproduceArgs),
     /// List the built-in presets, or print one.
@@ -360,6 +363,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Map(a)) => map::run(&a),
         Some(Command::Merge(a)) => merge::run(&a),
         Some(Command::Fe(a)) => fe::run(&a),
+        Some(Command::Fe3d(a)) => fe3d::run(&a),
         Some(Command::Presets { action }) => presets::run(action),
         Some(Command::Reproduce(a)) => reproduce::run(&a),
     }

@@ -25,11 +25,11 @@
 
 use super::solid::{self, Solid};
 use super::{FeError, mesh, on_flank};
-use crate::gear::GearPair;
+use crate::gear::{GearPair, PairKind};
 use crate::stiffness::components::hertz_point;
 use crate::stiffness::geometry::{Derived, derive};
 use crate::stiffness::tooth::{Cutter, ToothProfile};
-use crate::stiffness::{MeshSettings, MeshStiffness};
+use crate::stiffness::{MeshSettings, MeshStiffness, PairContact};
 use std::collections::HashMap;
 
 /// Discretisation of the 3-D check.
@@ -47,7 +47,7 @@ impl Default for SolidSettings {
     fn default() -> Self {
         SolidSettings {
             h_over_module: 0.1,
-            dz_over_module: 0.3,
+            dz_over_module: 0.5,
             growth: 1.6,
         }
     }
@@ -105,17 +105,23 @@ pub fn path_positions(pem: &MeshStiffness, n: usize) -> Vec<(f64, usize)> {
         .collect()
 }
 
-/// The PEM's gear (member 2) compliance at path position `s`, µm/N: the
-/// series sum of its bending, shear, axial and foundation stiffnesses (no
-/// Hertz). None if the curve has no contact at `s`.
-pub fn pem_gear(pem: &MeshStiffness, s: f64) -> Option<f64> {
+/// The PEM's tooth pair at path position `s` (None if its curve has no
+/// contact there).
+pub fn pem_pair(pem: &MeshStiffness, s: f64) -> Option<&PairContact> {
     pem.curve
         .iter()
         .flat_map(|c| c.pairs.iter())
         .find(|p| (p.path_mm - s).abs() < 1e-9)
-        .map(|p| {
-            1e6 * (1.0 / p.bending_2 + 1.0 / p.shear_2 + 1.0 / p.axial_2 + 1.0 / p.foundation_2)
-        })
+}
+
+/// The PEM's gear (member 2) compliance at path position `s`, µm/N: the
+/// series sum of its bending, shear, axial and foundation stiffnesses (no
+/// Hertz). Every term scales as 1/(E·loaded width), so the width that would
+/// make the PEM match a compliance c is `loaded_width_mm · pem / c`.
+pub fn pem_gear(pem: &MeshStiffness, s: f64) -> Option<f64> {
+    pem_pair(pem, s).map(|p| {
+        1e6 * (1.0 / p.bending_2 + 1.0 / p.shear_2 + 1.0 / p.axial_2 + 1.0 / p.foundation_2)
+    })
 }
 
 /// The gear's real transverse tooth (the transverse rack: coefficients scaled
@@ -406,6 +412,12 @@ pub fn helical_gear(
         member: "driven".into(),
         what,
     };
+    if pair.kind != PairKind::WormHelical {
+        return Err(num(format!(
+            "pair.kind = {:?}: the 3-D check is for the crossed pair (allowed: worm-helical)",
+            pair.kind
+        )));
+    }
     let mut warnings = Vec::new();
     let d = derive(pair, settings.worm_model, &mut warnings).map_err(|e| num(e.to_string()))?;
     let p = transverse_tooth(pair)?;
