@@ -498,6 +498,34 @@ mod tests {
     use crate::fe::{Plane, compliance};
     use crate::stiffness::tooth::Cutter;
 
+    /// The normal of the swept flank is the involute helicoid's: its axial
+    /// component is sin β_b = sin β cos α_n at every radius and section.
+    #[test]
+    fn swept_flank_normal_has_the_base_helix_angle() {
+        let pair = crate::preset::Preset::builtin("default")
+            .unwrap()
+            .gear_pair();
+        let p = transverse_tooth(&pair).unwrap();
+        let m = &pair.driven;
+        let (b, an) = (
+            m.helix_angle_deg.to_radians(),
+            m.pressure_angle_deg.to_radians(),
+        );
+        let twist = b.tan() / p.pitch_radius_mm;
+        for (r, z) in [
+            (p.form_radius_mm + 0.01, 0.0),
+            (p.pitch_radius_mm, 1.3),
+            (p.tip_radius_mm - 0.01, 2.5),
+        ] {
+            let (_, n, _) = flank_frame(&p, twist, r, z);
+            assert!(
+                (n[2].abs() - b.sin() * an.cos()).abs() < 1e-7,
+                "r {r}: n_z {}",
+                n[2]
+            );
+        }
+    }
+
     /// A zero-helix gear extruded over 1 mm with u_z = 0 on both faces and a
     /// z-uniform line load is in plane strain: the 3-D FE must reproduce the
     /// 2-D FE (same transverse mesh, same nodal load weights) to round-off.
