@@ -55,6 +55,25 @@ struct Row {
     fe_implied_width_mm: f64,
 }
 
+impl Row {
+    /// The columns in output order (pairs as a number).
+    fn fields(&self) -> [f64; 11] {
+        [
+            self.s_mm,
+            self.pairs as f64,
+            self.radius_mm,
+            self.z_mm,
+            self.semi_axes_mm[0],
+            self.semi_axes_mm[1],
+            self.fe_um_per_n,
+            self.pem_block_um_per_n,
+            self.pem_fillet_um_per_n,
+            self.pem_width_mm,
+            self.fe_implied_width_mm,
+        ]
+    }
+}
+
 #[derive(Debug, Serialize)]
 struct Report {
     preset: String,
@@ -153,18 +172,20 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
         units: "compliance of the gear along the common normal in µm/N (whole gear), no Hertz term",
         rows,
     };
+    let write: fn(&mut Sink, &Report) -> std::io::Result<()> = match args.common.format {
+        Format::Json => write_json,
+        Format::Csv => write_csv,
+        Format::Table => write_table,
+    };
     let mut out = Sink::new(args.common.output.as_deref());
-    match args.common.format {
-        Format::Json => writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&report).unwrap_or_default()
-        )?,
-        Format::Csv => write_csv(&mut out, &report)?,
-        Format::Table => write_table(&mut out, &report)?,
-    }
+    write(&mut out, &report)?;
     out.finish()?;
     Ok(())
+}
+
+fn write_json(out: &mut Sink, r: &Report) -> std::io::Result<()> {
+    let text = serde_json::to_string_pretty(r).unwrap_or_default();
+    writeln!(out, "{text}")
 }
 
 fn pct(pem: f64, fe: f64) -> String {
@@ -210,22 +231,12 @@ fn write_table(out: &mut Sink, r: &Report) -> std::io::Result<()> {
         "width PEM, FE"
     )?;
     for row in &r.rows {
+        let [s, pairs, r, z, a, b, fe, pb, pf, wp, wf] = row.fields();
         writeln!(
             out,
-            "{:>8.4} {:>5} {:>8.4} {:>7.4} {:>7.4},{:>7.4} {:>10.5} {:>10.5} {:>8} {:>10.5} {:>8} {:>7.3},{:>7.3}",
-            row.s_mm,
-            row.pairs,
-            row.radius_mm,
-            row.z_mm,
-            row.semi_axes_mm[0],
-            row.semi_axes_mm[1],
-            row.fe_um_per_n,
-            row.pem_block_um_per_n,
-            pct(row.pem_block_um_per_n, row.fe_um_per_n),
-            row.pem_fillet_um_per_n,
-            pct(row.pem_fillet_um_per_n, row.fe_um_per_n),
-            row.pem_width_mm,
-            row.fe_implied_width_mm,
+            "{s:>8.4} {pairs:>5} {r:>8.4} {z:>7.4} {a:>7.4},{b:>7.4} {fe:>10.5} {pb:>10.5} {:>8} {pf:>10.5} {:>8} {wp:>7.3},{wf:>7.3}",
+            pct(pb, fe),
+            pct(pf, fe),
         )?;
     }
     writeln!(out, "{}", r.units)?;
@@ -241,21 +252,9 @@ fn write_csv(out: &mut Sink, r: &Report) -> std::io::Result<()> {
         "s_mm,pairs,radius_mm,z_mm,semi_major_mm,semi_minor_mm,fe_um_per_n,pem_block_um_per_n,pem_fillet_um_per_n,pem_width_mm,fe_implied_width_mm"
     )?;
     for row in &r.rows {
-        writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{},{},{}",
-            row.s_mm,
-            row.pairs,
-            row.radius_mm,
-            row.z_mm,
-            row.semi_axes_mm[0],
-            row.semi_axes_mm[1],
-            row.fe_um_per_n,
-            row.pem_block_um_per_n,
-            row.pem_fillet_um_per_n,
-            row.pem_width_mm,
-            row.fe_implied_width_mm
-        )?;
+        let fields = row.fields();
+        let line: Vec<String> = fields.iter().map(|v| v.to_string()).collect();
+        writeln!(out, "{}", line.join(","))?;
     }
     Ok(())
 }

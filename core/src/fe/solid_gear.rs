@@ -400,6 +400,28 @@ fn gauss8() -> ([f64; 8], [f64; 8]) {
     (x, w)
 }
 
+/// The boundary spacing h (mm) on the loaded tooth, after checking the bore
+/// and that h resolves the fillet (the 2-D check's bounds).
+fn checked_spacing(p: &ToothProfile, bore: f64, h_over_module: f64) -> Result<f64, FeError> {
+    if !(bore > 0.0 && bore < p.root_radius_mm) {
+        return Err(FeError::Bore {
+            member: "driven".into(),
+            bore_mm: bore,
+            root_mm: p.root_radius_mm,
+        });
+    }
+    let h = h_over_module * p.module_mm;
+    let max_h = p.cutter_tip_radius_mm.max(0.05 * p.module_mm) / 1.5;
+    if !(h > 0.0 && h <= max_h) {
+        return Err(FeError::TooCoarse {
+            member: "driven".into(),
+            h_mm: h,
+            max_mm: max_h,
+        });
+    }
+    Ok(h)
+}
+
 /// Solve the 3-D check of the crossed pair's gear at the path positions `at`
 /// (from [`path_positions`]).
 pub fn helical_gear(
@@ -414,8 +436,8 @@ pub fn helical_gear(
     };
     if pair.kind != PairKind::WormHelical {
         return Err(num(format!(
-            "pair.kind = {:?}: the 3-D check is for the crossed pair (allowed: worm-helical)",
-            pair.kind
+            "pair.kind = {}: the 3-D check is for the crossed pair (allowed: worm-helical)",
+            pair.kind.as_str()
         )));
     }
     let mut warnings = Vec::new();
@@ -423,22 +445,7 @@ pub fn helical_gear(
     let p = transverse_tooth(pair)?;
     let m = &pair.driven;
     let bore = m.bore_radius_mm;
-    if !(bore > 0.0 && bore < p.root_radius_mm) {
-        return Err(FeError::Bore {
-            member: "driven".into(),
-            bore_mm: bore,
-            root_mm: p.root_radius_mm,
-        });
-    }
-    let h = fe.h_over_module * p.module_mm;
-    let max_h = p.cutter_tip_radius_mm.max(0.05 * p.module_mm) / 1.5;
-    if !(h > 0.0 && h <= max_h) {
-        return Err(FeError::TooCoarse {
-            member: "driven".into(),
-            h_mm: h,
-            max_mm: max_h,
-        });
-    }
+    let h = checked_spacing(&p, bore, fe.h_over_module)?;
     let twist = m.helix_angle_deg.to_radians().tan() / p.pitch_radius_mm;
     let cs = cases(&d, pair, settings, &p, twist, at);
     let reach = cs.iter().map(|c| c.ab[0]).fold(0.0, f64::max) + p.module_mm;
