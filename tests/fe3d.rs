@@ -70,3 +70,41 @@ fn a_parallel_pair_is_refused() {
         "{err}"
     );
 }
+
+/// `gearscope fe3d` writes its table as JSON (FE and both PEMs, finite and
+/// positive) and refuses a layer spacing out of range, naming the flag.
+#[test]
+fn fe3d_command_writes_json_and_bounds_its_spacing() {
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let o = run(&[
+        "fe3d",
+        "--h",
+        "0.24",
+        "--dz",
+        "1",
+        "--positions",
+        "1",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 1);
+    for k in ["fe_um_per_n", "pem_block_um_per_n", "pem_fillet_um_per_n"] {
+        let x = rows[0][k].as_f64().unwrap();
+        assert!(x.is_finite() && x > 0.0, "{k} = {x}");
+    }
+    assert!(v["dofs"].as_u64().unwrap() > 10_000);
+    let o = run(&["fe3d", "--dz", "5"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("--dz 5") && err.contains("[0.05, 1]"),
+        "{err}"
+    );
+}
