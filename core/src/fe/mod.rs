@@ -16,6 +16,8 @@
 pub mod fit;
 pub mod grid;
 pub mod mesh;
+pub mod solid;
+pub mod solid_gear;
 
 use crate::stiffness::tooth::ToothProfile;
 use faer::Side;
@@ -389,7 +391,7 @@ pub fn load_half_width(p: &ToothProfile, h: f64) -> f64 {
 }
 
 /// Whether q lies on tooth 0's right involute flank (within round-off of the mesh).
-fn on_flank(p: &ToothProfile, q: [f64; 2]) -> bool {
+pub(crate) fn on_flank(p: &ToothProfile, q: [f64; 2]) -> bool {
     let r = q[0].hypot(q[1]);
     if r < p.form_radius_mm || r > p.tip_radius_mm || q[0] <= 0.0 {
         return false;
