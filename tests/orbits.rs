@@ -277,3 +277,166 @@ fn cli_continue_outputs_and_refuses_bad_arguments() {
         assert!(err.contains(needle), "{all:?}: {err}");
     }
 }
+
+#[test]
+fn period_two_start_on_a_period_one_orbit_is_continued_at_period_one() {
+    let p = Preset::builtin("jump-hysteresis").unwrap();
+    let family = PresetFamily::new(&p, "dimensionless.omega").unwrap();
+    let s = ContinuationSettings {
+        from: 0.6,
+        to: 1.0,
+        period: 2,
+        ..ContinuationSettings::default()
+    };
+    let c = continuation(&family, &s, None).unwrap();
+    let note = c.note.clone().unwrap_or_default();
+    assert_eq!(c.start_period, 1, "{note}");
+    assert!(note.contains("minimal period 1"), "{note}");
+    assert_eq!(c.branches[0].period, 1);
+    // The folds of P are folds (μ = +1 of P), not period doublings of a
+    // period-2 orbit (μ² = +1 of P²), and the branch goes on through them.
+    let folds = special(&c, SpecialKind::Fold);
+    assert_eq!(folds.len(), 2, "{:?}", c.special);
+    assert!(special(&c, SpecialKind::PeriodDoubling).is_empty());
+    assert!(
+        c.branches[0].end.starts_with("reached"),
+        "{}",
+        c.branches[0].end
+    );
+    // A genuine period-1 start keeps its period and has no note.
+    let c1 = continuation(&family, &ContinuationSettings { period: 1, ..s }, None).unwrap();
+    assert_eq!((c1.start_period, c1.note.as_deref()), (1, None));
+    let folds1 = special(&c1, SpecialKind::Fold);
+    for (a, b) in folds.iter().zip(&folds1) {
+        assert!((a - b).abs() < 1e-7, "{folds:?} vs {folds1:?}");
+    }
+}
+
+#[test]
+fn branches_end_exactly_on_the_range_end_or_say_where_they_stopped() {
+    let p = Preset::builtin("jump-hysteresis").unwrap();
+    let family = PresetFamily::new(&p, "dimensionless.omega").unwrap();
+    for (from, to) in [(0.6, 1.0), (1.0, 0.6), (1.1, 1.4)] {
+        let s = ContinuationSettings {
+            from,
+            to,
+            ..ContinuationSettings::default()
+        };
+        let c = continuation(&family, &s, None).unwrap();
+        let b = &c.branches[0];
+        let last = b.points.last().unwrap().value;
+        assert!(
+            (last - to).abs() <= 1e-12 * to,
+            "{from} → {to}: last {last}, {}",
+            b.end
+        );
+        assert!(
+            b.end
+                .starts_with(&format!("reached dimensionless.omega = {to}")),
+            "{}",
+            b.end
+        );
+    }
+    // A bound on the points: the reason says where and why.
+    let s = ContinuationSettings {
+        from: 0.6,
+        to: 1.0,
+        max_points: 5,
+        ..ContinuationSettings::default()
+    };
+    let c = continuation(&family, &s, None).unwrap();
+    let b = &c.branches[0];
+    let last = b.points.last().unwrap().value;
+    assert!(
+        b.end
+            .starts_with(&format!("stopped at dimensionless.omega = {last}:"))
+            && b.end.contains("5 points"),
+        "{}",
+        b.end
+    );
+}
+
+fn gearscope(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn cli_continue_names_the_key_its_kind_and_the_continuable_keys() {
+    for (key, kind) in [
+        ("operating.nope", "is not a preset key"),
+        (
+            "mesh.hertz",
+            "it is a choice (one of yang-sun, source, point)",
+        ),
+        (
+            "mesh.slices",
+            "it is an integer key (an integer in [1, 2000])",
+        ),
+        ("driver.teeth", "it is an integer key"),
+        ("solver.rtol", "it is a solver setting"),
+    ] {
+        let o = gearscope(&["continue", "--param", key, "--from", "1", "--to", "2"]);
+        assert_eq!(o.status.code(), Some(2), "{key}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(key) && err.contains(kind), "{key}: {err}");
+        assert!(
+            err.contains("keys that can be continued: driver.module_mm")
+                && err.contains("operating.speed_rpm")
+                && err.contains("dimensionless.omega")
+                && !err.contains("mesh.slices,")
+                && !err.contains("NaN"),
+            "{key}: {err}"
+        );
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+    let o = gearscope(&[
+        "continue",
+        "--param",
+        "operating.speed_rpm",
+        "--from",
+        "-5",
+        "--to",
+        "100",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err.contains("--from")
+            && err.contains("operating.speed_rpm = -5")
+            && err.contains("(0, 1e5] rpm"),
+        "{err}"
+    );
+    let o = gearscope(&[
+        "continue",
+        "--param",
+        "dimensionless.fe",
+        "--from",
+        "0.1",
+        "--to",
+        "2000",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--to") && err.contains("[0, 1000]"), "{err}");
+    // A run without special points says so instead of an empty heading.
+    let o = gearscope(&[
+        "continue",
+        "--preset",
+        "jump-hysteresis",
+        "--param",
+        "dimensionless.omega",
+        "--from",
+        "1.2",
+        "--to",
+        "1.5",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("no special points") && !out.contains("special points:"),
+        "{out}"
+    );
+    assert!(out.contains("1 branch, 0 special points"), "{out}");
+}

@@ -111,9 +111,10 @@ pub fn run(args: &ContinueArgs) -> Result<(), CliError> {
     let s = settings(args)?;
     let family = PresetFamily::new(&preset, &args.param).map_err(CliError::input)?;
     // Both ends must be values the schema accepts.
-    for v in [s.from, s.to] {
-        let mut p = preset.clone();
-        p.set_f64(&args.param, v).map_err(CliError::input)?;
+    for (flag, v) in [("--from", s.from), ("--to", s.to)] {
+        family
+            .check_range(v)
+            .map_err(|e| CliError::Input(format!("{flag}: {e}")))?;
     }
     let start = Instant::now();
     let result = match continuation(&family, &s, None) {
@@ -124,6 +125,9 @@ pub fn run(args: &ContinueArgs) -> Result<(), CliError> {
         Err(e) => return Err(CliError::failure(e)),
     };
     let seconds = start.elapsed().as_secs_f64();
+    if let Some(note) = &result.note {
+        eprintln!("gearscope continue: note: {note}");
+    }
     if let Some(path) = &args.common.svg {
         let svg = continuation_figure::figure(&result, &preset.name);
         super::output::write_atomic(path, svg.as_bytes())?;
@@ -215,7 +219,14 @@ fn write_table(out: &mut Sink, c: &Continuation, seconds: f64) -> std::io::Resul
         }
         writeln!(out, "  end: {}", b.end)?;
     }
-    writeln!(out, "special points:")?;
+    if let Some(note) = &c.note {
+        writeln!(out, "note: {note}")?;
+    }
+    if c.special.is_empty() {
+        writeln!(out, "no special points")?;
+    } else {
+        writeln!(out, "special points:")?;
+    }
     for s in &c.special {
         let m = mods(&s.multipliers);
         writeln!(
@@ -231,11 +242,13 @@ fn write_table(out: &mut Sink, c: &Continuation, seconds: f64) -> std::io::Resul
             super::num(m[1], 5)
         )?;
     }
+    let plural =
+        |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
     writeln!(
         out,
-        "{} branches, {} special points, {} solver steps, {seconds:.2} s",
-        c.branches.len(),
-        c.special.len(),
+        "{}, {}, {} solver steps, {seconds:.2} s",
+        plural(c.branches.len(), "branch", "branches"),
+        plural(c.special.len(), "special point", "special points"),
         c.solver_steps
     )
 }

@@ -30,7 +30,9 @@ use serde::Serialize;
 
 use crate::analysis::ImpactClass;
 use crate::orbit::family::{FamilyError, PresetFamily};
-use crate::orbit::floquet::{Complex, eigenvalues, eigenvector, flip_test, fold_test, torus_test};
+use crate::orbit::floquet::{
+    Complex, eigenvalues, eigenvector, flip_test, fold_test, modulus, torus_test,
+};
 use crate::orbit::shooting::{
     MAX_PERIOD, PeriodicOrbit, ShootingError, ShootingOptions, find_orbit, stroboscopic_map,
 };
@@ -192,6 +194,11 @@ pub struct Continuation {
     pub special: Vec<SpecialPoint>,
     /// Accepted solver steps in all.
     pub solver_steps: u64,
+    /// Minimal period of the converged starting orbit, the period branch 0
+    /// is continued at (it divides `settings.period`).
+    pub start_period: usize,
+    /// Why the start period differs from the one asked for, if it does.
+    pub note: Option<String>,
 }
 
 /// Why a continuation could not start.
@@ -392,9 +399,11 @@ impl Problem<'_> {
     ) -> Result<Solved, StepFailure> {
         let mut u = u_pred;
         let mut steps = 0;
+        let mut residual = f64::NAN;
         for it in 0..12 {
             let (orbit, f, jac, st) = self.evaluate(u)?;
             steps += st;
+            residual = orbit.residual;
             let g = dot(t, [u[0] - u_pred[0], u[1] - u_pred[1], u[2] - u_pred[2]]);
             if orbit.residual <= self.opts.tol && g.abs() <= 1e-10 {
                 let mut tn = unit(cross(jac[0], jac[1]));
@@ -421,9 +430,10 @@ impl Problem<'_> {
             }
             u = [u[0] + d[0], u[1] + d[1], u[2] + d[2]];
         }
-        Err(StepFailure::Newton(
-            "corrector did not converge in 12 iterations".into(),
-        ))
+        Err(StepFailure::Newton(format!(
+            "the corrector did not converge in 12 iterations: residual {residual:.1e}, tolerance {:.0e}",
+            self.opts.tol
+        )))
     }
 }
 
@@ -470,6 +480,10 @@ struct BranchRun {
     seeds: Vec<Seed>,
     steps: u64,
     cancelled: bool,
+    /// The seed's point and tangent (to recognise a closed branch).
+    first: ([f64; 3], [f64; 3]),
+    /// The branch was switched onto at a PD (it may rejoin its parent).
+    doubled: bool,
 }
 
 /// Continue periodic orbits of `family` from `settings.from` toward `settings.to`.
@@ -494,29 +508,10 @@ pub fn continuation(
         }
     };
     let orbit = find_orbit(&p0, guess, s.period, &s.shooting, cancel).map_err(start_err)?;
-    let prob = Problem {
-        family,
-        from: s.from,
-        scale: (s.to - s.from).abs(),
-        period: s.period,
-        opts: s.shooting,
-        cancel,
-    };
-    let u0 = [orbit.y[0], orbit.y[1], 0.0];
-    let first = match prob.evaluate(u0) {
-        Ok((o, _, jac, steps)) => {
-            let mut t = unit(cross(jac[0], jac[1]));
-            if t[2] * (s.to - s.from) < 0.0 {
-                t = [-t[0], -t[1], -t[2]];
-            }
-            Solved {
-                u: u0,
-                point: to_point(&o, s.from),
-                t,
-                iterations: 0,
-                steps,
-            }
-        }
+    let (orbit, note) = minimal_start(&p0, orbit, &s.shooting, cancel, family.key(), s.from);
+    let period = orbit.period;
+    let first = match first_point(&problem(family, s, period, cancel), &orbit, s) {
+        Ok(f) => f,
         Err(StepFailure::Cancelled) => {
             return Err(ContinuationError::Cancelled(Box::new(empty(family, s))));
         }
@@ -531,8 +526,10 @@ pub fn continuation(
     };
     let mut out = empty(family, s);
     out.solver_steps = orbit.stats.steps;
+    out.start_period = period;
+    out.note = note;
     let mut queue = std::collections::VecDeque::from([Seed {
-        period: s.period,
+        period,
         parent: None,
         origin: None,
         first,
@@ -554,6 +551,59 @@ pub fn continuation(
     Ok(out)
 }
 
+/// The first branch point at the orbit, with the tangent pointing toward `to`.
+fn first_point(
+    prob: &Problem,
+    orbit: &PeriodicOrbit,
+    s: &ContinuationSettings,
+) -> Result<Solved, StepFailure> {
+    let u0 = [orbit.y[0], orbit.y[1], 0.0];
+    let (o, _, jac, steps) = prob.evaluate(u0)?;
+    let mut t = unit(cross(jac[0], jac[1]));
+    if t[2] * (s.to - s.from) < 0.0 {
+        t = [-t[0], -t[1], -t[2]];
+    }
+    Ok(Solved {
+        u: u0,
+        point: to_point(&o, s.from),
+        t,
+        iterations: 0,
+        steps,
+    })
+}
+
+/// The orbit at its minimal period: a solution of `P^p(y) = y` that is a
+/// fixed point of `P^d` for a divisor `d < p` (confirmed by Newton on `P^d`)
+/// is continued as the period-`d` orbit, so that its special points are
+/// labelled from the multipliers of `P^d` (a fold of `P` is also a zero of
+/// `det(DP^{2} − I)` and would pass for a period doubling). The note says so.
+fn minimal_start(
+    p: &crate::dimensionless::DimensionlessParams,
+    orbit: PeriodicOrbit,
+    opts: &ShootingOptions,
+    cancel: Option<&AtomicBool>,
+    key: &str,
+    value: f64,
+) -> (PeriodicOrbit, Option<String>) {
+    let n = orbit.period;
+    for d in (1..n).filter(|d| n % d == 0) {
+        let gap = crate::orbit::shooting::residual(orbit.y, orbit.points[d - 1]);
+        if gap > 1e-6 {
+            continue;
+        }
+        let Ok(o) = find_orbit(p, orbit.y, d, opts, cancel) else {
+            continue;
+        };
+        if crate::orbit::shooting::residual(orbit.y, o.y) <= 1e-7 {
+            let note = format!(
+                "the period-{n} start at {key} = {value} converged onto an orbit of minimal period {d} (|P^{d}(y) − y| = {gap:.1e}): continued at period {d}"
+            );
+            return (o, Some(note));
+        }
+    }
+    (orbit, None)
+}
+
 fn empty(family: &PresetFamily, s: &ContinuationSettings) -> Continuation {
     Continuation {
         key: family.key().to_string(),
@@ -561,6 +611,8 @@ fn empty(family: &PresetFamily, s: &ContinuationSettings) -> Continuation {
         branches: Vec::new(),
         special: Vec::new(),
         solver_steps: 0,
+        start_period: s.period,
+        note: None,
     }
 }
 
@@ -638,16 +690,23 @@ fn run_branch(
         seeds: Vec::new(),
         steps: seed.first.steps,
         cancelled: false,
+        first: (seed.first.u, seed.first.t),
+        doubled: seed.parent.is_some(),
     };
-    let first = (seed.first.u, seed.first.t);
     let mut cur = seed.first;
     let mut ds = s.ds;
     run.branch.end = loop {
         if run.branch.points.len() >= s.max_points {
-            break format!("{} points computed (the limit)", s.max_points);
+            break format!(
+                "stopped at {} = {}: {} points computed (the limit max_points)",
+                family.key(),
+                cur.point.value,
+                s.max_points
+            );
         }
-        let next = match step(&prob, s, &cur, &mut ds) {
-            Step::Accepted(n) => *n,
+        let (next, sigma, last) = match step(&prob, s, &cur, &mut ds) {
+            Step::Accepted(n) => (*n, ds, None),
+            Step::Last(n, sigma, reason) => (*n, sigma, Some(reason)),
             Step::Retry => continue,
             Step::End(reason) => break reason,
             Step::Cancelled => {
@@ -656,31 +715,11 @@ fn run_branch(
             }
         };
         run.steps += next.steps;
-        match detect(&prob, s, &cur, &next, ds, &mut run) {
-            Err(()) => {
-                run.cancelled = true;
-                break "cancelled".into();
-            }
-            Ok(Some(reason)) => break reason,
-            Ok(None) => {}
+        if let Some(reason) = accept(&prob, s, &cur, &next, sigma, &mut run) {
+            break reason;
         }
-        let lam = next.point.value;
-        if seed.parent.is_some() && half_period_gap(&next.point, seed.period) < 1e-7 {
-            break format!(
-                "rejoined the period-{} orbit ({} = {lam})",
-                seed.period / 2,
-                family.key()
-            );
-        }
-        run.branch.points.push(next.point.clone());
-        if run.branch.points.len() > 5
-            && dist(next.u, first.0) < ds.max(1e-4)
-            && dot(next.t, first.1) > 0.0
-        {
-            break format!(
-                "the branch closed on itself (an isola) at {} = {lam}",
-                family.key()
-            );
+        if let Some(reason) = last {
+            break reason;
         }
         if next.iterations <= 2 {
             ds = (ds * 1.5).min(s.ds_max);
@@ -692,10 +731,48 @@ fn run_branch(
     run
 }
 
+/// Detect special points between `cur` and `next` (a step `sigma`), then add
+/// `next` to the branch; `Some(reason)` when the branch ends there.
+fn accept(
+    prob: &Problem,
+    s: &ContinuationSettings,
+    cur: &Solved,
+    next: &Solved,
+    sigma: f64,
+    run: &mut BranchRun,
+) -> Option<String> {
+    match detect(prob, s, cur, next, sigma, run) {
+        Err(()) => {
+            run.cancelled = true;
+            return Some("cancelled".into());
+        }
+        Ok(Some(reason)) => return Some(reason),
+        Ok(None) => {}
+    }
+    let (key, lam) = (prob.family.key(), next.point.value);
+    if run.doubled && half_period_gap(&next.point, prob.period) < 1e-7 {
+        let half = prob.period / 2;
+        return Some(format!("rejoined the period-{half} orbit ({key} = {lam})"));
+    }
+    run.branch.points.push(next.point.clone());
+    if run.branch.points.len() > 5
+        && dist(next.u, run.first.0) < sigma.max(1e-4)
+        && dot(next.t, run.first.1) > 0.0
+    {
+        return Some(format!(
+            "the branch closed on itself (an isola) at {key} = {lam}"
+        ));
+    }
+    None
+}
+
 /// The outcome of one predictor–corrector step.
 enum Step {
     /// A new point.
     Accepted(Box<Solved>),
+    /// The last point, exactly on an end of the range, the step length that
+    /// reached it and why the branch ends there.
+    Last(Box<Solved>, f64, String),
     /// The step was halved; try again.
     Retry,
     /// The branch ends, for this reason.
@@ -704,51 +781,91 @@ enum Step {
     Cancelled,
 }
 
-/// One predictor–corrector step of size `ds` from `cur`; halves `ds` on failure.
+/// Halve the step; below `ds_min` the branch ends, stopped at `value` for `why`.
+fn halve(prob: &Problem, s: &ContinuationSettings, ds: &mut f64, value: f64, why: &str) -> Step {
+    *ds *= 0.5;
+    if *ds < s.ds_min {
+        Step::End(format!(
+            "stopped at {} = {value}: {why} (at the smallest step {:e})",
+            prob.family.key(),
+            s.ds_min
+        ))
+    } else {
+        Step::Retry
+    }
+}
+
+/// One predictor–corrector step of size `ds` from `cur`; halves `ds` on
+/// failure. A step that would leave `[from, to]` lands exactly on its end.
 fn step(prob: &Problem, s: &ContinuationSettings, cur: &Solved, ds: &mut f64) -> Step {
     let (lo, hi) = (s.from.min(s.to), s.from.max(s.to));
-    let key = prob.family.key();
     let pred = add(cur.u, *ds, cur.t);
     let lam_pred = prob.lambda(pred[2]);
-    let margin = 0.5 * *ds * prob.scale;
-    let end = || Step::End(format!("reached the end of the range [{lo}, {hi}]"));
-    if lam_pred < lo - margin || lam_pred > hi + margin {
-        return end();
+    let edge = |lam: f64| if lam > hi { hi } else { lo };
+    if lam_pred < lo || lam_pred > hi {
+        return land(prob, s, cur, ds, edge(lam_pred));
     }
-    let halve = |ds: &mut f64, why: String| {
-        *ds *= 0.5;
-        if *ds < s.ds_min {
-            Step::End(why)
-        } else {
-            Step::Retry
-        }
-    };
     let value = cur.point.value;
     let next = match prob.correct(pred, cur.t, cur.t) {
         Ok(n) => n,
         Err(StepFailure::Cancelled) => return Step::Cancelled,
         Err(StepFailure::Newton(m)) => {
-            let why =
-                format!("the corrector failed at {key} = {value} below the smallest step ({m})");
-            return halve(ds, why);
+            let mu = modulus(cur.point.multipliers[0]);
+            let why = format!("{m} (largest multiplier |μ| = {mu:.3e} at the last point)");
+            return halve(prob, s, ds, value, &why);
         }
-        Err(StepFailure::Family(_)) if lam_pred < lo || lam_pred > hi => return end(),
         Err(StepFailure::Family(e)) => {
-            return halve(ds, format!("the branch leaves the parameter range: {e}"));
+            let why = format!("the branch leaves the parameter range: {e}");
+            return halve(prob, s, ds, value, &why);
         }
     };
     // A corrector that wandered far from the predictor, or a tangent that
     // turned sharply, may have jumped to another branch: shorter step.
     if dist(next.u, pred) > 0.5 * *ds + 1e-9 || dot(next.t, cur.t) < 0.9 {
-        let why =
-            format!("the branch turns too sharply at {key} = {value} (below the smallest step)");
-        return halve(ds, why);
+        return halve(prob, s, ds, value, "the branch turns too sharply");
     }
-    let slack = 1e-12 * (hi - lo);
-    if next.point.value < lo - slack || next.point.value > hi + slack {
-        return end();
+    if next.point.value < lo || next.point.value > hi {
+        return land(prob, s, cur, ds, edge(next.point.value));
     }
     Step::Accepted(Box::new(next))
+}
+
+/// The last point of the branch, exactly at `λ = edge` (an end of the
+/// range): the predictor where the tangent reaches `edge`, corrected with λ
+/// held there. On failure the step is halved, so the branch approaches the
+/// end with shorter steps and tries again.
+fn land(prob: &Problem, s: &ContinuationSettings, cur: &Solved, ds: &mut f64, edge: f64) -> Step {
+    let (lo, hi) = (s.from.min(s.to), s.from.max(s.to));
+    let key = prob.family.key();
+    let value = cur.point.value;
+    let s_edge = (edge - prob.from) / prob.scale;
+    let sigma = (s_edge - cur.u[2]) / cur.t[2];
+    if !(sigma.is_finite() && sigma >= 0.0 && sigma <= 1.5 * *ds) {
+        return halve(
+            prob,
+            s,
+            ds,
+            value,
+            &format!("the branch does not reach {edge}"),
+        );
+    }
+    let mut pred = add(cur.u, sigma, cur.t);
+    pred[2] = s_edge;
+    let which = if edge == s.to { "end" } else { "start" };
+    match prob.correct(pred, [0.0, 0.0, 1.0], cur.t) {
+        Ok(n) if dist(n.u, pred) <= 0.5 * sigma.max(*ds) + 1e-9 && dot(n.t, cur.t) >= 0.9 => {
+            let reason = format!("reached {key} = {edge}, the {which} of the range [{lo}, {hi}]");
+            Step::Last(Box::new(n), sigma, reason)
+        }
+        Err(StepFailure::Cancelled) => Step::Cancelled,
+        _ => halve(
+            prob,
+            s,
+            ds,
+            value,
+            &format!("the corrector could not land on {edge}"),
+        ),
+    }
 }
 
 fn add(u: [f64; 3], ds: f64, t: [f64; 3]) -> [f64; 3] {

@@ -6,21 +6,49 @@
 //! [`Preset::set_f64`] and the equation rebuilt with [`Model::from_preset`]
 //! (the mesh stiffness is cached, so only the cheap derivation is repeated).
 //! A key under `[dimensionless]` is set directly on the parameters.
+//! Only real-valued keys of the equation can be continued: integer keys
+//! (teeth, slices), words, switches and the solver's own settings are refused
+//! with the list of the keys that can ([`continuable_keys`]).
 
 use crate::dimensionless::DimensionlessParams;
 use crate::physical::Model;
-use crate::preset::{KeyKind, Preset, key_spec};
+use crate::preset::{KeyKind, KeySpec, Preset, key_spec, keys};
 
 /// Why the family has no equation at a value.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FamilyError {
-    /// The key is not a numeric preset key.
-    #[error("{key} is not a numeric preset key")]
+    /// The key is not in the preset schema.
+    #[error("{key} is not a preset key; keys that can be continued: {continuable}")]
+    Unknown {
+        /// The key.
+        key: String,
+        /// The keys that can be continued, comma separated.
+        continuable: String,
+    },
+    /// The key is not a real number of the equation (an integer, a word, a
+    /// switch, text or a solver setting).
+    #[error(
+        "{key} cannot be continued: it is {kind}, and continuation needs a real-valued parameter of the equation; keys that can be continued: {continuable}"
+    )]
     NotNumeric {
         /// The key.
         key: String,
+        /// What kind of key it is, with its allowed values.
+        kind: String,
+        /// The keys that can be continued, comma separated.
+        continuable: String,
     },
-    /// The value is refused by the schema or the model.
+    /// The value is outside the key's range in the schema.
+    #[error("{key} = {value} is not allowed: expected {allowed}")]
+    OutOfRange {
+        /// The key.
+        key: String,
+        /// The value.
+        value: f64,
+        /// The allowed range, with its unit.
+        allowed: String,
+    },
+    /// The value is refused by the model.
     #[error("{key} = {value}: {message}")]
     Value {
         /// The key.
@@ -32,11 +60,34 @@ pub enum FamilyError {
     },
 }
 
+/// Why a schema key cannot be a continuation parameter (`None`: it can).
+fn not_continuable(spec: &KeySpec) -> Option<String> {
+    let allowed = spec.allowed();
+    match spec.kind {
+        _ if spec.path.starts_with("solver.") => Some(format!("a solver setting ({allowed})")),
+        KeyKind::Float(_) => None,
+        KeyKind::Int(_) => Some(format!("an integer key ({allowed})")),
+        KeyKind::Choice(_) => Some(format!("a choice ({allowed})")),
+        KeyKind::Bool => Some("a switch (true or false)".into()),
+        KeyKind::Text => Some("a text key".into()),
+    }
+}
+
+/// The keys of the schema that can be continued (real-valued parameters of
+/// the equation), in schema order; `materials.*` stands for any material.
+pub fn continuable_keys() -> Vec<&'static str> {
+    keys()
+        .filter(|k| not_continuable(k).is_none())
+        .map(|k| k.path)
+        .collect()
+}
+
 /// The equation of `preset` with `key` set to a value.
 #[derive(Debug, Clone)]
 pub struct PresetFamily {
     preset: Preset,
     key: String,
+    spec: &'static KeySpec,
     /// Field of [`DimensionlessParams`] when the key is `dimensionless.*`
     /// (set directly on the base parameters).
     direct: Option<(&'static str, DimensionlessParams)>,
@@ -45,20 +96,19 @@ pub struct PresetFamily {
 impl PresetFamily {
     /// The family of `preset` in `key`; fails when the key is unknown or not numeric.
     pub fn new(preset: &Preset, key: &str) -> Result<Self, FamilyError> {
-        match key_spec(key).map(|k| k.kind) {
-            Some(KeyKind::Float(_)) | Some(KeyKind::Int(_)) => {}
-            _ => {
-                if let Err(e) = preset.clone().set(key, "0") {
-                    return Err(FamilyError::Value {
-                        key: key.to_string(),
-                        value: f64::NAN,
-                        message: e.to_string(),
-                    });
-                }
-                return Err(FamilyError::NotNumeric {
-                    key: key.to_string(),
-                });
-            }
+        let continuable = || continuable_keys().join(", ");
+        let Some(spec) = key_spec(key) else {
+            return Err(FamilyError::Unknown {
+                key: key.to_string(),
+                continuable: continuable(),
+            });
+        };
+        if let Some(kind) = not_continuable(spec) {
+            return Err(FamilyError::NotNumeric {
+                key: key.to_string(),
+                kind,
+                continuable: continuable(),
+            });
         }
         let direct = key.strip_prefix("dimensionless.").and_then(|f| {
             let field = DimensionlessParams::FIELDS.iter().find(|n| **n == f)?;
@@ -68,6 +118,7 @@ impl PresetFamily {
         Ok(PresetFamily {
             preset: preset.clone(),
             key: key.to_string(),
+            spec,
             direct,
         })
     }
@@ -77,8 +128,21 @@ impl PresetFamily {
         &self.key
     }
 
+    /// `Err` when `value` is outside the key's range in the schema.
+    pub fn check_range(&self, value: f64) -> Result<(), FamilyError> {
+        match self.spec.kind {
+            KeyKind::Float(r) if !r.contains(value) => Err(FamilyError::OutOfRange {
+                key: self.key.clone(),
+                value,
+                allowed: self.spec.allowed(),
+            }),
+            _ => Ok(()),
+        }
+    }
+
     /// The parameters at `value`.
     pub fn params(&self, value: f64) -> Result<DimensionlessParams, FamilyError> {
+        self.check_range(value)?;
         let err = |message: String| FamilyError::Value {
             key: self.key.clone(),
             value,
