@@ -294,7 +294,87 @@ fn resume_after_a_kill_gives_the_same_map() {
             out.to_str().unwrap(),
         ],
     );
-    assert_input_error(&o, &["different map", "x axes"]);
+    // The error names the file that was read (the finished map: its
+    // checkpoint is gone) and what differs.
+    assert_input_error(
+        &o,
+        &[
+            "resumed.json: a part of a different map than the map asked for",
+            "x axes differ (operating.speed_rpm 600:1400:6 vs operating.speed_rpm 600:1400:7)",
+        ],
+    );
+    assert!(!stderr(&o).contains(".partial"), "{}", stderr(&o));
+}
+
+#[test]
+fn axes_setting_one_parameter_are_refused_naming_both_keys() {
+    for (x, y, parameter) in [
+        ("operating.speed_rpm", "dimensionless.omega", "omega"),
+        ("dimensionless.fe", "operating.error_amplitude", "fe"),
+        ("operating.damping_ratio", "dimensionless.zeta", "zeta"),
+    ] {
+        let o = gearscope(&[
+            "map",
+            "--x",
+            x,
+            "--x-range",
+            "0.1:0.2:3",
+            "--y",
+            y,
+            "--y-range",
+            "0.1:0.2:2",
+        ]);
+        assert_input_error(
+            &o,
+            &[
+                &format!("the x axis {x} and the y axis {y} both set"),
+                &format!("parameter {parameter}"),
+            ],
+        );
+    }
+    let o = gearscope(&[
+        "map",
+        "--x",
+        "operating.speed_rpm",
+        "--x-range",
+        "500:900:3",
+        "--y",
+        "operating.speed_rpm",
+        "--y-range",
+        "600:700:2",
+    ]);
+    assert_input_error(&o, &["both operating.speed_rpm"]);
+}
+
+#[test]
+fn merge_takes_no_preset_and_counts_are_singular_for_one() {
+    let o = gearscope(&["merge", "--help"]);
+    ok(&o);
+    let help = String::from_utf8_lossy(&o.stdout);
+    assert!(help.contains("--format") && help.contains("--output") && help.contains("--svg"));
+    assert!(
+        !help.contains("--preset") && !help.contains("--set"),
+        "{help}"
+    );
+    let o = gearscope(&["merge", "--preset", "default", "p.json"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    // One row: "1 row", not "1 rows".
+    let mut args: Vec<&str> = vec![
+        "map",
+        "--x",
+        "operating.speed_rpm",
+        "--x-range",
+        "600:900:2",
+        "--y",
+        "operating.error_amplitude",
+        "--y-range",
+        "0.05:0.05:1",
+    ];
+    args.extend(FAST);
+    let o = gearscope(&args);
+    ok(&o);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("2 cells, 1 row, "), "{out}");
 }
 
 #[test]

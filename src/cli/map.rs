@@ -152,17 +152,18 @@ fn resumed_rows(output: &Path, header: &MapHeader) -> Result<Vec<Row>, CliError>
     let ck = checkpoint_path(output);
     let read = |p: &Path| std::fs::read_to_string(p).ok();
     let name = |p: &Path| p.display().to_string();
-    let (found, rows) = if let Some(text) = read(&ck) {
+    // The file actually read names the error: the checkpoint of a killed
+    // run, else the finished map.
+    let (found, rows, file) = if let Some(text) = read(&ck) {
         let (h, rows) = read_checkpoint(&text, &name(&ck)).map_err(CliError::input)?;
-        (h, rows)
+        (h, rows, name(&ck))
     } else if let Some(text) = read(output) {
         let doc = MapDocument::parse(&text, &name(output)).map_err(CliError::input)?;
-        (doc.header.clone(), doc.into_rows())
+        (doc.header.clone(), doc.into_rows(), name(output))
     } else {
         return Ok(Vec::new());
     };
-    let ours = format!("this map ({})", name(output));
-    same_map(&found, &name(&ck), header, &ours)
+    same_map(&found, &file, header, "the map asked for")
         .map_err(|e| CliError::Input(format!("--resume: {e} (remove it to start afresh)")))?;
     Ok(rows)
 }
@@ -247,9 +248,9 @@ fn plan(
         .collect();
     if args.resume {
         eprintln!(
-            "gearscope map: resuming: {} of {} rows present, computing {}",
+            "gearscope map: resuming: {} of {} present, computing {}",
             kept.len(),
-            mine.len(),
+            super::map_progress::counted(mine.len() as u64, "row", "rows"),
             todo.len()
         );
     }
@@ -302,13 +303,15 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     let cells = rows.iter().map(|r| r.cells.len()).sum::<usize>();
     kept.extend(rows);
     let doc = MapDocument::from_rows(header, shard, kept);
-    super::map_output::write(&doc, &args.common)?;
+    let c = &args.common;
+    super::map_output::write(&doc, c.format, c.output.as_deref(), c.svg.as_deref())?;
     if let Some(p) = &ck_path {
         let _ = std::fs::remove_file(p);
     }
     if args.common.output.is_some() || args.common.format != Format::Table {
         eprintln!(
-            "gearscope map: {cells} cells in {seconds:.1} s ({:.1} cells/s)",
+            "gearscope map: {} in {seconds:.1} s ({:.1} cells/s)",
+            super::map_progress::counted(cells as u64, "cell", "cells"),
             cells as f64 / seconds.max(1e-9)
         );
     }

@@ -9,20 +9,28 @@ use gearscope::analysis::RegimeKind;
 use gearscope::regime_map::part::MapDocument;
 use gearscope::regime_map::{Branch, Cell};
 
-use super::{CliError, Common, Format, Sink, opt};
+use std::path::Path;
+
+use super::{CliError, Format, Sink, opt};
 
 /// Widest map drawn as a character grid in the table output.
 const GRID_MAX: usize = 160;
 
-/// Write `doc` as `common` asks (format, `--output`, `--svg`).
-pub fn write(doc: &MapDocument, common: &Common) -> Result<(), CliError> {
-    let mut out = Sink::new(common.output.as_deref());
-    match common.format {
+/// Write `doc` in `format` to `output` (stdout when `None`), and the heat
+/// map to `svg` when given.
+pub fn write(
+    doc: &MapDocument,
+    format: Format,
+    output: Option<&Path>,
+    svg: Option<&Path>,
+) -> Result<(), CliError> {
+    let mut out = Sink::new(output);
+    match format {
         Format::Json => out.write_all(doc.to_json().as_bytes())?,
         Format::Csv => write_csv(&mut out, doc)?,
         Format::Table => write_table(&mut out, doc)?,
     }
-    if let Some(path) = &common.svg {
+    if let Some(path) = svg {
         let svg = super::map_svg::heat_map(doc);
         super::output::write_atomic(path, svg.as_bytes())?;
     }
@@ -125,13 +133,15 @@ fn write_table(out: &mut Sink, doc: &MapDocument) -> std::io::Result<()> {
         *counts.entry(class_name(c)).or_default() += 1;
     }
     for (k, n) in &counts {
-        writeln!(out, "  {k:<15} {n:>7} cells")?;
+        let noun = if *n == 1 { "cell" } else { "cells" };
+        writeln!(out, "  {k:<15} {n:>7} {noun}")?;
     }
     if m.direction == Branch::Both {
+        let n = differing(doc);
         writeln!(
             out,
-            "  up ≠ down       {:>7} cells (coexisting attractors: another class, or the Poincaré x mean off by > 1 % of its spread)",
-            differing(doc)
+            "  up ≠ down       {n:>7} {} (coexisting attractors: another class, or the Poincaré x mean off by > 1 % of its spread)",
+            if n == 1 { "cell" } else { "cells" }
         )?;
     }
     let lam = doc
@@ -170,10 +180,11 @@ fn write_table(out: &mut Sink, doc: &MapDocument) -> std::io::Result<()> {
         }
     }
     let steps: u64 = doc.rows.iter().map(|r| r.steps).sum();
+    let counted = super::map_progress::counted;
     writeln!(
         out,
-        "{} cells, {} rows, {steps} solver steps",
-        doc.cells.len(),
-        doc.rows.len()
+        "{}, {}, {steps} solver steps",
+        counted(doc.cells.len() as u64, "cell", "cells"),
+        counted(doc.rows.len() as u64, "row", "rows")
     )
 }

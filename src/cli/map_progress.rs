@@ -31,6 +31,11 @@ fn duration(s: f64) -> String {
     }
 }
 
+/// `n` and the noun, singular for one: `1 cell`, `2 cells`, `1 row`.
+pub fn counted(n: u64, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
 /// One plain progress line.
 fn line(what: &str, done: u64, total: u64, elapsed: f64) -> String {
     let rate = done as f64 / elapsed.max(1e-9);
@@ -40,7 +45,8 @@ fn line(what: &str, done: u64, total: u64, elapsed: f64) -> String {
         "?".into()
     };
     let pct = 100.0 * done as f64 / (total.max(1)) as f64;
-    format!("gearscope {what}: {done}/{total} cells ({pct:.1}%), {rate:.2} cells/s, {left} left")
+    let total = counted(total, "cell", "cells");
+    format!("gearscope {what}: {done}/{total} ({pct:.1}%), {rate:.2} cells/s, {left} left")
 }
 
 impl Progress {
@@ -120,6 +126,9 @@ mod tests {
         );
         assert!(line("map", 0, 100, 1.0).ends_with("? left"));
         assert_eq!(duration(3725.0), "1h02m");
+        assert!(line("map", 0, 1, 1.0).starts_with("gearscope map: 0/1 cell (0.0%)"));
+        assert_eq!(counted(1, "row", "rows"), "1 row");
+        assert_eq!(counted(0, "row", "rows"), "0 rows");
         assert_eq!(duration(245.0), "4m05s");
     }
 }

@@ -7,25 +7,31 @@ use std::path::PathBuf;
 use clap::Args;
 use gearscope::regime_map::part::{MapDocument, merge};
 
-use super::{CliError, Common};
+use super::{CliError, Format};
 
+/// The parts and the outputs; the preset and the map's parameters come from
+/// the parts, so merge takes no `--preset` or `--set`.
 #[derive(Debug, Args)]
 pub struct MergeArgs {
     /// The parts (JSON files written by `gearscope map --shard K/N --format json`).
     #[arg(value_name = "PART", required = true)]
     pub parts: Vec<PathBuf>,
-    #[command(flatten)]
-    pub common: Common,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Write the merged map to FILE instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Also write the heat map as SVG.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
 }
 
 pub fn run(args: &MergeArgs) -> Result<(), CliError> {
-    super::check_output(args.common.output.as_deref(), "--output")?;
-    super::check_output(args.common.svg.as_deref(), "--svg")?;
-    super::check_distinct(
-        args.common.output.as_deref(),
-        args.common.svg.as_deref(),
-        &args.parts,
-    )?;
+    let (output, svg) = (args.output.as_deref(), args.svg.as_deref());
+    super::check_output(output, "--output")?;
+    super::check_output(svg, "--svg")?;
+    super::check_distinct(output, svg, &args.parts)?;
     for (i, p) in args.parts.iter().enumerate() {
         if args.parts[..i].contains(p) {
             return Err(CliError::Input(format!(
@@ -33,11 +39,6 @@ pub fn run(args: &MergeArgs) -> Result<(), CliError> {
                 super::clean(&p.display().to_string())
             )));
         }
-    }
-    if args.common.preset != "default" || !args.common.set.is_empty() {
-        return Err(CliError::input(
-            "merge takes the preset from the parts: --preset and --set do not apply",
-        ));
     }
     let mut docs = Vec::with_capacity(args.parts.len());
     for p in &args.parts {
@@ -50,5 +51,5 @@ pub fn run(args: &MergeArgs) -> Result<(), CliError> {
         ));
     }
     let doc = merge(docs).map_err(CliError::input)?;
-    super::map_output::write(&doc, &args.common)
+    super::map_output::write(&doc, args.format, output, svg)
 }

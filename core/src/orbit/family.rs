@@ -82,6 +82,42 @@ pub fn continuable_keys() -> Vec<&'static str> {
         .collect()
 }
 
+/// Physical keys whose effect on the equation is one dimensionless
+/// parameter, by that parameter (`dimensionless.NAME` overrides the value
+/// they derive, docs/model.md §5).
+const SOLE_SOURCES: [(&str, &str); 7] = [
+    ("omega", "operating.speed_rpm"),
+    ("zeta", "operating.damping_ratio"),
+    ("fe", "operating.error_amplitude"),
+    ("backlash", "operating.backlash_mm"),
+    ("fn", "operating.torque_nm"),
+    ("k1", "stiffness.k1"),
+    ("phi", "stiffness.phi_rad"),
+];
+
+/// The dimensionless parameter that two different keys `a` and `b` both
+/// set, if they do: a `dimensionless.NAME` override and the physical key it
+/// overrides (e.g. `operating.speed_rpm` and
+/// `dimensionless.omega`: with the override set, the speed no longer reaches
+/// the equation).
+pub fn shared_parameter(a: &str, b: &str) -> Option<&'static str> {
+    let field = |k: &str| {
+        let name = k.strip_prefix("dimensionless.")?;
+        DimensionlessParams::FIELDS
+            .iter()
+            .copied()
+            .find(|f| *f == name)
+    };
+    let pair = |d: &str, physical: &str| {
+        let f = field(d)?;
+        SOLE_SOURCES
+            .iter()
+            .any(|(name, k)| *name == f && *k == physical)
+            .then_some(f)
+    };
+    pair(a, b).or_else(|| pair(b, a))
+}
+
 /// The equation of `preset` with `key` set to a value.
 #[derive(Debug, Clone)]
 pub struct PresetFamily {

@@ -210,6 +210,18 @@ pub enum MapError {
         /// Key.
         key: String,
     },
+    /// Two keys that set the same parameter of the equation.
+    #[error(
+        "the x axis {x} and the y axis {y} both set the dimensionless parameter {parameter} (dimensionless.{parameter} overrides the value the other key derives): choose two independent keys"
+    )]
+    SameParameter {
+        /// x key.
+        x: String,
+        /// y key.
+        y: String,
+        /// The parameter both set.
+        parameter: &'static str,
+    },
     /// Number of values out of range.
     #[error(
         "{axis} axis ({key}): the number of values {n} is not allowed: expected an integer in [{min}, {max}]"
@@ -371,6 +383,13 @@ pub fn validate(preset: &Preset, spec: &MapSpec, nx: i64, ny: i64) -> Result<(),
     if spec.x.key == spec.y.key {
         return Err(MapError::SameKey {
             key: spec.x.key.clone(),
+        });
+    }
+    if let Some(parameter) = crate::orbit::family::shared_parameter(&spec.x.key, &spec.y.key) {
+        return Err(MapError::SameParameter {
+            x: spec.x.key.clone(),
+            y: spec.y.key.clone(),
+            parameter,
         });
     }
     Ok(())

@@ -198,12 +198,28 @@ pub fn same_map(a: &MapHeader, part: &str, b: &MapHeader, first: &str) -> Result
             format!("{} format {}", b.gearscope, b.version),
         ));
     }
-    if a != b {
+    if a.units != b.units {
         return Err(differ(
-            "headers",
-            "(units or preset point)".into(),
-            "(the first part's)".into(),
+            "units",
+            format!("{:?}", a.units),
+            format!("{:?}", b.units),
         ));
+    }
+    if a.preset_point != b.preset_point {
+        return Err(differ(
+            "preset points",
+            format!("{:?}", a.preset_point),
+            format!("{:?}", b.preset_point),
+        ));
+    }
+    if a != b {
+        let other = |h: &MapHeader| {
+            format!(
+                "{} format {:?}, preset {}",
+                h.format, h.version, h.preset_name
+            )
+        };
+        return Err(differ("headers", other(a), other(b)));
     }
     Ok(())
 }
