@@ -428,7 +428,7 @@ fn cli_continue_names_the_key_its_kind_and_the_continuable_keys() {
         "--param",
         "dimensionless.omega",
         "--from",
-        "1.2",
+        "1.45",
         "--to",
         "1.5",
     ]);
@@ -439,4 +439,74 @@ fn cli_continue_names_the_key_its_kind_and_the_continuable_keys() {
         "{out}"
     );
     assert!(out.contains("1 branch, 0 special points"), "{out}");
+}
+
+/// Grazing: located where an exact extremum of x (a zero of v, found by the
+/// solver's root finder, not sampled) equals β_b, so the location does not
+/// depend on the continuation step, and the crossing counts on either side
+/// differ in independent shooting runs.
+#[test]
+fn grazing_is_where_an_extremum_touches_the_contact_for_any_step() {
+    use gearscope::orbit::turning::{crossings, turning_points};
+    let p = Preset::builtin("jump-hysteresis").unwrap();
+    let family = PresetFamily::new(&p, "dimensionless.omega").unwrap();
+    let grazings = |ds_max: f64| {
+        let s = ContinuationSettings {
+            from: 0.6,
+            to: 1.45,
+            ds: 0.01f64.min(ds_max),
+            ds_max,
+            ..ContinuationSettings::default()
+        };
+        let c = continuation(&family, &s, None).unwrap();
+        let mut g: Vec<(f64, [f64; 2])> = c
+            .special
+            .iter()
+            .filter(|q| q.kind == SpecialKind::Grazing)
+            .map(|q| (q.value, q.y))
+            .collect();
+        g.sort_by(|a, b| a.0.total_cmp(&b.0));
+        g
+    };
+    let base = grazings(0.02);
+    assert_eq!(base.len(), 2, "{base:?}");
+    for ds_max in [0.05, 0.007] {
+        let other = grazings(ds_max);
+        assert_eq!(other.len(), base.len(), "ds_max {ds_max}: {other:?}");
+        for (a, b) in base.iter().zip(&other) {
+            assert!(
+                (a.0 - b.0).abs() < 1e-6,
+                "ds_max {ds_max}: {} vs {}",
+                a.0,
+                b.0
+            );
+        }
+    }
+    let opts = ShootingOptions::default();
+    for &(value, y) in &base {
+        let params = family.params(value).unwrap();
+        let beta = params.backlash;
+        let o = find_orbit(&params, y, 1, &opts, None).unwrap();
+        let tp = turning_points(&params, o.y, 1, &opts, None).unwrap();
+        let touch = tp
+            .iter()
+            .map(|q| (q[1].abs() - beta).abs())
+            .fold(f64::INFINITY, f64::min);
+        eprintln!("grazing at ω = {value}: min |x_extremum| − β_b = {touch:.2e}");
+        assert!(
+            touch < 1e-8,
+            "no extremum on ±β_b at the grazing {value}: {tp:?}"
+        );
+        // Either side: the orbit's contact pattern differs.
+        let side = |v: f64| {
+            let q = family.params(v).unwrap();
+            let o = find_orbit(&q, y, 1, &opts, None).unwrap();
+            let tp = turning_points(&q, o.y, 1, &opts, None).unwrap();
+            (crossings(&tp, beta), o.crossings)
+        };
+        let (below, above) = (side(value - 1e-4), side(value + 1e-4));
+        assert_ne!(below.0, above.0, "grazing {value}");
+        // The solver's own located crossings agree away from the grazing.
+        assert_eq!((below.0, above.0), (below.1, above.1), "grazing {value}");
+    }
 }

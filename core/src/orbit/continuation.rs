@@ -36,6 +36,7 @@ use crate::orbit::floquet::{
 use crate::orbit::shooting::{
     MAX_PERIOD, PeriodicOrbit, ShootingError, ShootingOptions, find_orbit, stroboscopic_map,
 };
+use crate::orbit::turning::{crossings, kind, nearest, turning_points, x_range};
 
 /// Continuation settings.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -140,6 +141,11 @@ pub struct BranchPoint {
     pub poincare_x: Vec<f64>,
     /// Special-point label, if this point is one.
     pub label: Option<SpecialKind>,
+    /// Turning points `[phase, x]` of the orbit (extrema of x, exact; the
+    /// phase τ/(pT) in (0, 1]), from which `crossings`, `x_range` and
+    /// `impact` are computed.
+    #[serde(skip)]
+    pub turning: Vec<[f64; 2]>,
     /// Monodromy matrix (row-major), for the test functions.
     #[serde(skip)]
     pub monodromy: [[f64; 2]; 2],
@@ -390,6 +396,33 @@ impl Problem<'_> {
         Ok((orbit, f, jac, steps))
     }
 
+    /// The branch point of `orbit` at `s`, its contact data from the exact
+    /// turning points ([`super::turning`]), not from the solver's steps.
+    fn exact_point(&self, orbit: &PeriodicOrbit, s: f64) -> Result<BranchPoint, StepFailure> {
+        let lam = self.lambda(s);
+        let p = self.family.params(lam).map_err(StepFailure::Family)?;
+        let turning = turning_points(&p, orbit.y, self.period, &self.opts, self.cancel)?;
+        let mut point = to_point(orbit, lam);
+        if let Some(r) = x_range(&turning) {
+            point.x_range = r;
+        }
+        point.crossings = crossings(&turning, p.backlash);
+        // Phases in (0, 1] of the orbit, comparable across values of ω.
+        let period_tau = self.period as f64 * p.period();
+        let turning = turning
+            .into_iter()
+            .map(|[t, x]| [t / period_tau, x])
+            .collect();
+        point.impact = crate::simulate::impact(
+            point.x_range[0],
+            point.x_range[1],
+            p.backlash,
+            point.crossings,
+        );
+        point.turning = turning;
+        Ok(point)
+    }
+
     /// Newton on `F(u) = 0`, `t·(u − u_pred) = 0`.
     fn correct(
         &self,
@@ -410,7 +443,7 @@ impl Problem<'_> {
                 if dot(tn, t_prev) < 0.0 {
                     tn = [-tn[0], -tn[1], -tn[2]];
                 }
-                let point = to_point(&orbit, self.lambda(u[2]));
+                let point = self.exact_point(&orbit, u[2])?;
                 return Ok(Solved {
                     u,
                     point,
@@ -449,6 +482,7 @@ fn to_point(o: &PeriodicOrbit, value: f64) -> BranchPoint {
         x_range: o.x_range,
         poincare_x: o.points.iter().map(|q| q[0]).collect(),
         label: None,
+        turning: Vec::new(),
         monodromy: o.monodromy,
     }
 }
@@ -565,7 +599,7 @@ fn first_point(
     }
     Ok(Solved {
         u: u0,
-        point: to_point(&o, s.from),
+        point: prob.exact_point(&o, 0.0)?,
         t,
         iterations: 0,
         steps,
@@ -1015,7 +1049,12 @@ fn locate(
     })
 }
 
-/// Bisection on the step length for the change of the contact pattern.
+/// Locate the grazing between `cur` and `next` (a step `ds`), whose contact
+/// crossings differ. When exactly one turning point moved across `±β_b`, it
+/// is followed (same kind, nearest phase) and `x_i − level`, a smooth
+/// function of the step, is solved by [`locate`]: the grazing is where the
+/// extremum equals `±β_b`, to the location tolerance. Otherwise: bisection
+/// on the change of the crossing counts.
 fn locate_grazing(
     prob: &Problem,
     s: &ContinuationSettings,
@@ -1023,6 +1062,19 @@ fn locate_grazing(
     next: &Solved,
     ds: f64,
 ) -> Result<Option<(Solved, f64)>, StepFailure> {
+    let beta = prob
+        .family
+        .params(cur.point.value)
+        .map_err(StepFailure::Family)?
+        .backlash;
+    if let Some((phase, k, level)) = grazing_turn(&cur.point, &next.point, beta) {
+        let test =
+            |p: &BranchPoint| nearest(&p.turning, phase, k, 1.0).map_or(f64::NAN, |x| x - level);
+        let t0 = test(&cur.point);
+        if t0 * test(&next.point) < 0.0 {
+            return locate(prob, s, cur, ds, test, t0).map(Some);
+        }
+    }
     let (mut a, mut b) = (0.0, ds);
     let (mut sa, mut sb) = (cur.clone(), next.clone());
     for _ in 0..50 {
@@ -1039,6 +1091,24 @@ fn locate_grazing(
     }
     let width = (sb.point.value - sa.point.value).abs();
     Ok(Some((sb, width)))
+}
+
+/// The one turning point of `a` (phase, kind, level) whose match in `b` lies
+/// on the other side of `+β_b` or `−β_b`; `None` when there is not exactly one.
+fn grazing_turn(a: &BranchPoint, b: &BranchPoint, beta: f64) -> Option<(f64, f64, f64)> {
+    let mut found = Vec::new();
+    for (i, q) in a.turning.iter().enumerate() {
+        let k = kind(&a.turning, i);
+        let Some(xb) = nearest(&b.turning, q[0], k, 1.0) else {
+            continue;
+        };
+        for level in [beta, -beta] {
+            if (q[1] - level) * (xb - level) < 0.0 {
+                found.push((q[0], k, level));
+            }
+        }
+    }
+    (found.len() == 1).then(|| found[0])
 }
 
 /// The first point of the doubled branch at the PD `pd`, with its tangent.

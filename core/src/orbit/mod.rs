@@ -6,6 +6,7 @@ pub mod family;
 pub mod floquet;
 pub mod settle;
 pub mod shooting;
+pub mod turning;
 
 pub use continuation::{
     Branch, BranchPoint, Continuation, ContinuationError, ContinuationSettings, SpecialKind,
