@@ -130,6 +130,16 @@ fn error_amplitude_period_doubling_cascade() {
     let intervals: Vec<f64> = values.windows(2).map(|w| w[1] - w[0]).collect();
     let ratios: Vec<f64> = intervals.windows(2).map(|w| w[0] / w[1]).collect();
     eprintln!("intervals {intervals:?}\nratios {ratios:?} (Feigenbaum δ = 4.669)");
+    // Grazing points of the cascade's branches between its doublings: each
+    // changes the smooth piece of the map, so the ratios need not be monotone.
+    let grazing: Vec<(usize, f64)> = c
+        .special
+        .iter()
+        .filter(|q| q.kind == SpecialKind::Grazing && q.value > values[0])
+        .filter(|q| q.value < *values.last().unwrap())
+        .map(|q| (q.period, q.value))
+        .collect();
+    eprintln!("grazing inside the cascade (period, value): {grazing:?}");
     assert!(intervals.iter().all(|d| *d > 0.0), "{intervals:?}");
     assert!(
         ratios.iter().all(|r| *r > 1.5),
@@ -138,11 +148,12 @@ fn error_amplitude_period_doubling_cascade() {
     let last = *ratios.last().unwrap();
     assert!((last - 4.669).abs() < 0.3 * 4.669, "last ratio {last}");
 
-    // The first two doublings: located to 1e-6 (independent Newton solves on
-    // either side give test functions of opposite sign) and confirmed by
-    // brute-force simulations on either side.
+    // The first three doublings: located to 1e-6 (independent Newton solves
+    // on either side give test functions of opposite sign) and confirmed by
+    // brute-force simulations on either side, at a fifth of the next interval
+    // (at most 2e-3: closer to a PD brute force needs ever longer records).
     let opts = ShootingOptions::default();
-    for (i, &(period, value)) in chain.iter().take(2).enumerate() {
+    for (i, &(period, value)) in chain.iter().take(3).enumerate() {
         let sp = c
             .special
             .iter()
@@ -156,7 +167,7 @@ fn error_amplitude_period_doubling_cascade() {
         };
         let (below, above) = (side(value - 1e-6), side(value + 1e-6));
         assert!(below * above < 0.0, "PD {i} at {value}: {below} {above}");
-        let eps = 2e-3;
+        let eps = (0.2 * intervals[i]).min(2e-3);
         assert_eq!(
             brute_period(&preset, key, value - eps),
             Some(period),
