@@ -180,6 +180,20 @@ fn error_amplitude_period_doubling_cascade() {
         );
     }
     assert!(special(&c, SpecialKind::NeimarkSacker).is_empty());
+    // Every branch ends on an end of the range or says where and why.
+    for b in &c.branches {
+        let last = b.points.last().unwrap().value;
+        let on_end = (last - 0.03).abs() < 1e-14 || (last - 0.125).abs() < 1e-14;
+        assert!(
+            (b.end.starts_with("reached ") && on_end)
+                || b.end.starts_with(&format!("stopped at {key} = {last}: "))
+                || b.end.starts_with("rejoined the period-")
+                || b.end.starts_with("the branch closed on itself"),
+            "branch {} ends at {last}: {}",
+            b.index,
+            b.end
+        );
+    }
 }
 
 #[test]

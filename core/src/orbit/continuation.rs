@@ -251,6 +251,13 @@ pub enum ContinuationError {
     Cancelled(Box<Continuation>),
 }
 
+/// Most Newton iterations of the corrector. Long orbits with large
+/// multipliers (|μ| ~ 10³, period 16 in the chaotic region) stall at a
+/// residual a few times the tolerance (the integration error of P^p
+/// amplified by |μ|): more iterations do not help there, and the branch ends
+/// saying so.
+const CORRECTOR_ITERATIONS: usize = 12;
+
 /// A corrected point on a branch, with the data of the step.
 #[derive(Debug, Clone)]
 struct Solved {
@@ -433,7 +440,7 @@ impl Problem<'_> {
         let mut u = u_pred;
         let mut steps = 0;
         let mut residual = f64::NAN;
-        for it in 0..12 {
+        for it in 0..CORRECTOR_ITERATIONS {
             let (orbit, f, jac, st) = self.evaluate(u)?;
             steps += st;
             residual = orbit.residual;
@@ -464,7 +471,7 @@ impl Problem<'_> {
             u = [u[0] + d[0], u[1] + d[1], u[2] + d[2]];
         }
         Err(StepFailure::Newton(format!(
-            "the corrector did not converge in 12 iterations: residual {residual:.1e}, tolerance {:.0e}",
+            "the corrector did not converge in {CORRECTOR_ITERATIONS} iterations: residual {residual:.1e}, tolerance {:.0e}",
             self.opts.tol
         )))
     }
