@@ -130,6 +130,16 @@ fn error_amplitude_period_doubling_cascade() {
     let intervals: Vec<f64> = values.windows(2).map(|w| w[1] - w[0]).collect();
     let ratios: Vec<f64> = intervals.windows(2).map(|w| w[0] / w[1]).collect();
     eprintln!("intervals {intervals:?}\nratios {ratios:?} (Feigenbaum δ = 4.669)");
+    // Grazing points of the cascade's branches between its doublings: each
+    // changes the smooth piece of the map, so the ratios need not be monotone.
+    let grazing: Vec<(usize, f64)> = c
+        .special
+        .iter()
+        .filter(|q| q.kind == SpecialKind::Grazing && q.value > values[0])
+        .filter(|q| q.value < *values.last().unwrap())
+        .map(|q| (q.period, q.value))
+        .collect();
+    eprintln!("grazing inside the cascade (period, value): {grazing:?}");
     assert!(intervals.iter().all(|d| *d > 0.0), "{intervals:?}");
     assert!(
         ratios.iter().all(|r| *r > 1.5),
@@ -138,11 +148,12 @@ fn error_amplitude_period_doubling_cascade() {
     let last = *ratios.last().unwrap();
     assert!((last - 4.669).abs() < 0.3 * 4.669, "last ratio {last}");
 
-    // The first two doublings: located to 1e-6 (independent Newton solves on
-    // either side give test functions of opposite sign) and confirmed by
-    // brute-force simulations on either side.
+    // The first three doublings: located to 1e-6 (independent Newton solves
+    // on either side give test functions of opposite sign) and confirmed by
+    // brute-force simulations on either side, at a fifth of the next interval
+    // (at most 2e-3: closer to a PD brute force needs ever longer records).
     let opts = ShootingOptions::default();
-    for (i, &(period, value)) in chain.iter().take(2).enumerate() {
+    for (i, &(period, value)) in chain.iter().take(3).enumerate() {
         let sp = c
             .special
             .iter()
@@ -156,7 +167,7 @@ fn error_amplitude_period_doubling_cascade() {
         };
         let (below, above) = (side(value - 1e-6), side(value + 1e-6));
         assert!(below * above < 0.0, "PD {i} at {value}: {below} {above}");
-        let eps = 2e-3;
+        let eps = (0.2 * intervals[i]).min(2e-3);
         assert_eq!(
             brute_period(&preset, key, value - eps),
             Some(period),
@@ -169,6 +180,20 @@ fn error_amplitude_period_doubling_cascade() {
         );
     }
     assert!(special(&c, SpecialKind::NeimarkSacker).is_empty());
+    // Every branch ends on an end of the range or says where and why.
+    for b in &c.branches {
+        let last = b.points.last().unwrap().value;
+        let on_end = (last - 0.03).abs() < 1e-14 || (last - 0.125).abs() < 1e-14;
+        assert!(
+            (b.end.starts_with("reached ") && on_end)
+                || b.end.starts_with(&format!("stopped at {key} = {last}: "))
+                || b.end.starts_with("rejoined the period-")
+                || b.end.starts_with("the branch closed on itself"),
+            "branch {} ends at {last}: {}",
+            b.index,
+            b.end
+        );
+    }
 }
 
 #[test]
@@ -275,5 +300,238 @@ fn cli_continue_outputs_and_refuses_bad_arguments() {
         assert_eq!(o.status.code(), Some(2), "{all:?}");
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(needle), "{all:?}: {err}");
+    }
+}
+
+#[test]
+fn period_two_start_on_a_period_one_orbit_is_continued_at_period_one() {
+    let p = Preset::builtin("jump-hysteresis").unwrap();
+    let family = PresetFamily::new(&p, "dimensionless.omega").unwrap();
+    let s = ContinuationSettings {
+        from: 0.6,
+        to: 1.0,
+        period: 2,
+        ..ContinuationSettings::default()
+    };
+    let c = continuation(&family, &s, None).unwrap();
+    let note = c.note.clone().unwrap_or_default();
+    assert_eq!(c.start_period, 1, "{note}");
+    assert!(note.contains("minimal period 1"), "{note}");
+    assert_eq!(c.branches[0].period, 1);
+    // The folds of P are folds (μ = +1 of P), not period doublings of a
+    // period-2 orbit (μ² = +1 of P²), and the branch goes on through them.
+    let folds = special(&c, SpecialKind::Fold);
+    assert_eq!(folds.len(), 2, "{:?}", c.special);
+    assert!(special(&c, SpecialKind::PeriodDoubling).is_empty());
+    assert!(
+        c.branches[0].end.starts_with("reached"),
+        "{}",
+        c.branches[0].end
+    );
+    // A genuine period-1 start keeps its period and has no note.
+    let c1 = continuation(&family, &ContinuationSettings { period: 1, ..s }, None).unwrap();
+    assert_eq!((c1.start_period, c1.note.as_deref()), (1, None));
+    let folds1 = special(&c1, SpecialKind::Fold);
+    for (a, b) in folds.iter().zip(&folds1) {
+        assert!((a - b).abs() < 1e-7, "{folds:?} vs {folds1:?}");
+    }
+}
+
+#[test]
+fn branches_end_exactly_on_the_range_end_or_say_where_they_stopped() {
+    let p = Preset::builtin("jump-hysteresis").unwrap();
+    let family = PresetFamily::new(&p, "dimensionless.omega").unwrap();
+    for (from, to) in [(0.6, 1.0), (1.0, 0.6), (1.1, 1.4)] {
+        let s = ContinuationSettings {
+            from,
+            to,
+            ..ContinuationSettings::default()
+        };
+        let c = continuation(&family, &s, None).unwrap();
+        let b = &c.branches[0];
+        let last = b.points.last().unwrap().value;
+        assert!(
+            (last - to).abs() <= 1e-12 * to,
+            "{from} → {to}: last {last}, {}",
+            b.end
+        );
+        assert!(
+            b.end
+                .starts_with(&format!("reached dimensionless.omega = {to}")),
+            "{}",
+            b.end
+        );
+    }
+    // A bound on the points: the reason says where and why.
+    let s = ContinuationSettings {
+        from: 0.6,
+        to: 1.0,
+        max_points: 5,
+        ..ContinuationSettings::default()
+    };
+    let c = continuation(&family, &s, None).unwrap();
+    let b = &c.branches[0];
+    let last = b.points.last().unwrap().value;
+    assert!(
+        b.end
+            .starts_with(&format!("stopped at dimensionless.omega = {last}:"))
+            && b.end.contains("5 points"),
+        "{}",
+        b.end
+    );
+}
+
+fn gearscope(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn cli_continue_names_the_key_its_kind_and_the_continuable_keys() {
+    for (key, kind) in [
+        ("operating.nope", "is not a preset key"),
+        (
+            "mesh.hertz",
+            "it is a choice (one of yang-sun, source, point)",
+        ),
+        (
+            "mesh.slices",
+            "it is an integer key (an integer in [1, 2000])",
+        ),
+        ("driver.teeth", "it is an integer key"),
+        ("solver.rtol", "it is a solver setting"),
+    ] {
+        let o = gearscope(&["continue", "--param", key, "--from", "1", "--to", "2"]);
+        assert_eq!(o.status.code(), Some(2), "{key}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(key) && err.contains(kind), "{key}: {err}");
+        assert!(
+            err.contains("keys that can be continued: driver.module_mm")
+                && err.contains("operating.speed_rpm")
+                && err.contains("dimensionless.omega")
+                && !err.contains("mesh.slices,")
+                && !err.contains("NaN"),
+            "{key}: {err}"
+        );
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+    let o = gearscope(&[
+        "continue",
+        "--param",
+        "operating.speed_rpm",
+        "--from",
+        "-5",
+        "--to",
+        "100",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err.contains("--from")
+            && err.contains("operating.speed_rpm = -5")
+            && err.contains("(0, 1e5] rpm"),
+        "{err}"
+    );
+    let o = gearscope(&[
+        "continue",
+        "--param",
+        "dimensionless.fe",
+        "--from",
+        "0.1",
+        "--to",
+        "2000",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--to") && err.contains("[0, 1000]"), "{err}");
+    // A run without special points says so instead of an empty heading.
+    let o = gearscope(&[
+        "continue",
+        "--preset",
+        "jump-hysteresis",
+        "--param",
+        "dimensionless.omega",
+        "--from",
+        "1.45",
+        "--to",
+        "1.5",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("no special points") && !out.contains("special points:"),
+        "{out}"
+    );
+    assert!(out.contains("1 branch, 0 special points"), "{out}");
+}
+
+/// Grazing: located where an exact extremum of x (a zero of v, found by the
+/// solver's root finder, not sampled) equals β_b, so the location does not
+/// depend on the continuation step, and the crossing counts on either side
+/// differ in independent shooting runs.
+#[test]
+fn grazing_is_where_an_extremum_touches_the_contact_for_any_step() {
+    use gearscope::orbit::turning::{crossings, turning_points};
+    let p = Preset::builtin("jump-hysteresis").unwrap();
+    let family = PresetFamily::new(&p, "dimensionless.omega").unwrap();
+    let grazings = |ds_max: f64| {
+        let s = ContinuationSettings {
+            from: 0.6,
+            to: 1.45,
+            ds: 0.01f64.min(ds_max),
+            ds_max,
+            ..ContinuationSettings::default()
+        };
+        let c = continuation(&family, &s, None).unwrap();
+        let mut g: Vec<(f64, [f64; 2])> = c
+            .special
+            .iter()
+            .filter(|q| q.kind == SpecialKind::Grazing)
+            .map(|q| (q.value, q.y))
+            .collect();
+        g.sort_by(|a, b| a.0.total_cmp(&b.0));
+        g
+    };
+    let base = grazings(0.02);
+    assert_eq!(base.len(), 2, "{base:?}");
+    for ds_max in [0.05, 0.007] {
+        let other = grazings(ds_max);
+        assert_eq!(other.len(), base.len(), "ds_max {ds_max}: {other:?}");
+        for (a, b) in base.iter().zip(&other) {
+            assert!(
+                (a.0 - b.0).abs() < 1e-6,
+                "ds_max {ds_max}: {} vs {}",
+                a.0,
+                b.0
+            );
+        }
+    }
+    let opts = ShootingOptions::default();
+    for &(value, y) in &base {
+        let params = family.params(value).unwrap();
+        let beta = params.backlash;
+        let o = find_orbit(&params, y, 1, &opts, None).unwrap();
+        let tp = turning_points(&params, o.y, 1, &opts, None).unwrap();
+        let touch = tp
+            .iter()
+            .map(|q| (q[1].abs() - beta).abs())
+            .fold(f64::INFINITY, f64::min);
+        eprintln!("grazing at ω = {value}: min |x_extremum| − β_b = {touch:.2e}");
+        assert!(
+            touch < 1e-8,
+            "no extremum on ±β_b at the grazing {value}: {tp:?}"
+        );
+        // Either side: the orbit's contact pattern differs.
+        let side = |v: f64| {
+            let q = family.params(v).unwrap();
+            let o = find_orbit(&q, y, 1, &opts, None).unwrap();
+            let tp = turning_points(&q, o.y, 1, &opts, None).unwrap();
+            (crossings(&tp, beta), o.crossings)
+        };
+        let (below, above) = (side(value - 1e-4), side(value + 1e-4));
+        assert_ne!(below.0, above.0, "grazing {value}");
+        // The solver's own located crossings agree away from the grazing.
+        assert_eq!((below.0, above.0), (below.1, above.1), "grazing {value}");
     }
 }
