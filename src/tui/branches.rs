@@ -196,6 +196,7 @@ pub(crate) mod tests {
             poincare_x: x.to_vec(),
             label: None,
             monodromy: [[0.5, 0.0], [0.0, 0.1]],
+            turning: Vec::new(),
         }
     }
 
@@ -242,6 +243,8 @@ pub(crate) mod tests {
                 special(SpecialKind::Grazing, 1, 2, 0.2, 1.29),
             ],
             solver_steps: 1234,
+            start_period: 1,
+            note: None,
         }
     }
 

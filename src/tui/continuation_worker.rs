@@ -32,7 +32,7 @@ pub const HEARTBEAT_MS: u64 = 250;
 /// What one stage of one side produced.
 enum Outcome {
     /// Branches (complete for this stage).
-    Done(Continuation),
+    Done(Box<Continuation>),
     /// Cancelled: a newer job or the user.
     Cancelled,
     /// It could not start or failed.
@@ -58,7 +58,7 @@ fn run_stage(job: &ContJob, to: f64, switch: bool, cancel: &AtomicBool) -> Outco
         continuation(&family, &settings, Some(cancel))
     }));
     match out {
-        Ok(Ok(c)) => Outcome::Done(c),
+        Ok(Ok(c)) => Outcome::Done(Box::new(c)),
         Ok(Err(ContinuationError::Cancelled(_))) => Outcome::Cancelled,
         Ok(Err(e)) => Outcome::Failed(e.to_string()),
         Err(_) => Outcome::Failed("internal error (panic) in the continuation".into()),
