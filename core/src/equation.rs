@@ -35,10 +35,19 @@ pub struct GearOde {
     pub p: DimensionlessParams,
 }
 
+/// Acceleration `v′` and stiffness `k(τ)` at `(τ, x, v)`: the stiffness
+/// `c [1 + k1 cos(ωτ + φ)]` and the forcing `f_n + f_e ω² cos(ωτ)` of
+/// [`DimensionlessParams::stiffness`] and [`DimensionlessParams::forcing`]
+/// from one `sin_cos(ωτ)` and the angle-addition formula (`sin_cos(φ)` is
+/// the same in every stage of a step and is hoisted by the compiler); this
+/// halves the transcendental work of an evaluation (measured: docs/model.md §7).
 #[inline(always)]
 fn gear_accel(p: &DimensionlessParams, t: f64, x: f64, v: f64) -> (f64, f64) {
-    let k = p.stiffness(t);
-    let a = p.forcing(t) - 2.0 * p.zeta * p.c * v - k * dead_zone(x, p.backlash);
+    let (s, c) = (p.omega * t).sin_cos();
+    let (sp, cp) = p.phi.sin_cos();
+    let k = p.c * (1.0 + p.k1 * (c * cp - s * sp));
+    let forcing = p.fn_ + p.fe * p.omega * p.omega * c;
+    let a = forcing - 2.0 * p.zeta * p.c * v - k * dead_zone(x, p.backlash);
     (a, k)
 }
 

@@ -282,9 +282,11 @@ impl<'a> Plan<'a> {
 
 /// Transient: the plain 2-state system from the start state; returns the
 /// state at its end, the solver counters and the mesh periods run. With the
-/// early stop, the transient ends at a chunk end where the state repeats the
-/// previous chunk end and shooting confirms a stable period-1 orbit there
-/// (the rest of the transient would only approach it further).
+/// early stop, the stroboscopic points of the transient (dense output at
+/// `τ = k·T`) are kept, and the transient ends at a chunk end where they
+/// repeat with a period `p` and shooting confirms a stable period-`p` orbit
+/// through the chunk-end state (the rest of the transient would only approach
+/// it further). The samples do not change the steps taken.
 fn run_transient(
     plan: &Plan,
     control: &Control,
@@ -299,43 +301,73 @@ fn run_transient(
         cancel: control.cancel,
         progress: None,
     };
+    let early = plan.settings.early_stop;
+    let grid = early.then_some(SampleGrid {
+        first: plan.period,
+        step: plan.period,
+    });
+    let keep = STROBE_WINDOWS[STROBE_WINDOWS.len() - 1];
+    let mut strobe: std::collections::VecDeque<[f64; 2]> =
+        std::collections::VecDeque::with_capacity(keep + 1);
     let chunk = (plan.n_tr / 20).max(1);
     let mut k = 0;
-    let mut previous: Option<[f64; 2]> = None;
     while k < plan.n_tr {
         let next = (k + chunk).min(plan.n_tr);
-        solver.advance_to(next as f64 * plan.period, None, |_, _| {}, &mut ctl)?;
+        solver.advance_to(
+            next as f64 * plan.period,
+            grid,
+            |_, y| {
+                if strobe.len() == keep {
+                    strobe.pop_front();
+                }
+                strobe.push_back([y[0], y[1]]);
+            },
+            &mut ctl,
+        )?;
         k = next;
         plan.check(solver.t(), solver.y())?;
         plan.report(control, k);
-        let y = *solver.y();
-        if plan.settings.early_stop
+        if early
             && k < plan.n_tr
-            && previous.is_some_and(|q| on_period_one_orbit(plan, q, y, control))
+            && on_periodic_orbit(plan, strobe.make_contiguous(), *solver.y(), control)
         {
             break;
         }
-        previous = Some(y);
     }
     Ok((*solver.y(), solver.stats(), k))
 }
 
-/// `y` repeats `q` (one chunk earlier) to the period tolerance and lies on a
-/// stable period-1 orbit confirmed by a short Newton solve.
-fn on_period_one_orbit(plan: &Plan, q: [f64; 2], y: [f64; 2], control: &Control) -> bool {
+/// Windows of transient stroboscopic points (the most recent ones) tried for
+/// a period, shortest first: a window of `w` points can show `p ≤ w/4`.
+const STROBE_WINDOWS: [usize; 4] = [16, 32, 64, 128];
+
+/// The latest transient stroboscopic points `strobe` repeat with a period `p`
+/// (over the shortest window that shows one) and `y`, the state at the chunk
+/// end, lies on a stable orbit of minimal period `p` confirmed by a short
+/// Newton solve.
+fn on_periodic_orbit(plan: &Plan, strobe: &[[f64; 2]], y: [f64; 2], control: &Control) -> bool {
     let tol = (1e3 * plan.settings.rtol).max(1e-9);
-    let scale = y[0].abs().max(y[1].abs()).max(1.0);
-    let close =
-        |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) <= tol * scale;
-    if !close(q, y) {
+    let max_p = plan
+        .settings
+        .max_period
+        .min(crate::orbit::shooting::MAX_PERIOD);
+    let Some(period) = STROBE_WINDOWS
+        .iter()
+        .take_while(|&&w| w <= strobe.len())
+        .find_map(|&w| detect_period(&strobe[strobe.len() - w..], max_p.min(w / 4), tol))
+    else {
         return false;
-    }
+    };
     let opts = ShootingOptions {
         max_iterations: 6,
         ..ShootingOptions::default()
     };
-    find_orbit(&plan.p, y, 1, &opts, control.cancel)
-        .is_ok_and(|o| o.floquet.stable && close(o.y, y))
+    let scale = y[0].abs().max(y[1].abs()).max(1.0);
+    find_orbit(&plan.p, y, period, &opts, control.cancel).is_ok_and(|o| {
+        o.floquet.stable
+            && (o.y[0] - y[0]).abs().max((o.y[1] - y[1]).abs()) <= tol * scale
+            && o.minimal_period(1e-8) == period
+    })
 }
 
 /// Everything the recording collects.
@@ -351,6 +383,9 @@ struct Recording {
     /// Located crossings of x = +β_b (0) and x = −β_b (1).
     crossings: [u64; 2],
     lyap: LyapunovAccumulator,
+    /// λ1 · τ accumulated up to the end of each recorded period (with the
+    /// Lyapunov exponents), for the chaos test of the early stop.
+    growth: Vec<f64>,
     stats: SolverStats,
     final_state: [f64; 2],
     orbit: Option<PeriodicOrbit>,
@@ -385,6 +420,7 @@ fn record(
         in_gap: 0,
         crossings: [0; 2],
         lyap: LyapunovAccumulator::new(),
+        growth: Vec::with_capacity(n_rec),
         stats: SolverStats::default(),
         final_state: start,
         orbit: None,
@@ -404,6 +440,9 @@ fn record(
             checkpoint *= 2;
             if let Some(orbit) = confirm_orbit(plan, &r.poincare, control) {
                 r.orbit = Some(orbit);
+                break;
+            }
+            if chaos_settled(plan, &r) {
                 break;
             }
         }
@@ -484,7 +523,49 @@ fn record_period(
     let y = *rec.y();
     plan.check(t_end, &y)?;
     r.poincare.push([y[0], y[1]]);
+    if plan.settings.lyapunov {
+        let g = r
+            .lyap
+            .exponents()
+            .map_or(f64::NAN, |e| e[0] * r.lyap.total_time());
+        r.growth.push(g);
+    }
     Ok(())
+}
+
+/// Batches the record is cut into for the chaos test of the early stop.
+const CHAOS_BATCHES: usize = 4;
+/// λ1 of every batch must exceed this multiple of the threshold δ.
+const CHAOS_LAMBDA_MARGIN: f64 = 4.0;
+/// The 0–1 test K of the record must reach this (the label needs > 0.5).
+const CHAOS_K_MARGIN: f64 = 0.9;
+
+/// The record so far is settled chaos: no period (neither repeating nor
+/// converging), λ1 above [`CHAOS_LAMBDA_MARGIN`]·δ over each of
+/// [`CHAOS_BATCHES`] consecutive batches of the record (its running estimate
+/// and its spread both clearly above the threshold), and the 0–1 test
+/// K ≥ [`CHAOS_K_MARGIN`]. The label of the shorter record is then
+/// "chaotic" with margin on every criterion.
+fn chaos_settled(plan: &Plan, r: &Recording) -> bool {
+    let settings = plan.settings;
+    let n = r.growth.len();
+    if !settings.lyapunov || n < CHAOS_BATCHES || n != r.poincare.len() {
+        return false;
+    }
+    let tol = (1e3 * settings.rtol).max(1e-9);
+    let delta = lyapunov_threshold(plan.p.zeta, plan.p.c);
+    let batch = n / CHAOS_BATCHES;
+    let span = batch as f64 * plan.period;
+    let settled = (0..CHAOS_BATCHES).all(|b| {
+        let start = if b == 0 { 0.0 } else { r.growth[b * batch - 1] };
+        let lam = (r.growth[(b + 1) * batch - 1] - start) / span;
+        lam > CHAOS_LAMBDA_MARGIN * delta
+    });
+    settled
+        && detect_period(&r.poincare, settings.max_period, tol).is_none()
+        && converging_period(&r.poincare, settings.max_period).is_none()
+        && zero_one_k_tol(&r.poincare.iter().map(|q| q[0]).collect::<Vec<_>>(), tol)
+            .is_some_and(|k| k >= CHAOS_K_MARGIN)
 }
 
 /// A stable period-`p` orbit through the last Poincaré point, when the points

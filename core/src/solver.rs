@@ -343,6 +343,16 @@ enum StepEnd {
     },
 }
 
+/// A bracket `[a, b]` (in theta) of a crossing: `g(a) = fa` on the old side,
+/// `g(b) = fb` on the new side (`new_sign`).
+struct Bracket {
+    a: f64,
+    fa: f64,
+    b: f64,
+    fb: f64,
+    new_sign: f64,
+}
+
 /// One trial step: stages, end state, error estimate.
 struct Trial<const N: usize> {
     h: f64,
@@ -698,93 +708,123 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
         r: &mut Option<[[f64; N]; 4]>,
         at_start: &mut [f64; MAX_EVENTS],
     ) -> Option<(f64, usize, f64)> {
-        let y0 = &self.y;
-        let t0 = self.t;
         let mut best: Option<(f64, usize, f64)> = None;
-        let tol_theta = (4.0 * f64::EPSILON * t0.abs().max(tr.t1.abs()) + 1e-13 * tr.h) / tr.h;
+        let tol_theta = (4.0 * f64::EPSILON * self.t.abs().max(tr.t1.abs()) + 1e-13 * tr.h) / tr.h;
         let tiny = 100.0 * tol_theta;
         for k in 0..self.n_ev {
-            let (ga, gb) = (self.g[k], g1[k]);
-            // Bracket [a, b] in theta with sign(g(a)) = old side, g(b) on the new side.
-            let (mut a, mut fa, b, fb, new_sign);
-            if ga != 0.0 {
-                if gb != 0.0 && gb.signum() == ga.signum() {
-                    continue;
-                }
-                a = 0.0;
-                fa = ga;
-                new_sign = -ga.signum();
-                (b, fb) = (1.0, gb);
-            } else {
-                let s = self.side[k];
-                if s == 0.0 || gb == 0.0 || gb.signum() == s {
-                    continue;
-                }
-                // Re-crossing after a crossing at the start: find a point on side s.
-                let rr = r.get_or_insert_with(|| tr.dense(y0));
-                let mut found = None;
-                for j in 1..8 {
-                    let th = j as f64 / 8.0;
-                    let gj = self.g_at(t0 + th * tr.h, &dense_eval(y0, rr, th))[k];
-                    if gj.signum() == s && gj != 0.0 {
-                        found = Some((th, gj));
-                    } else if found.is_some() {
-                        break;
-                    }
-                }
-                let Some((th, gj)) = found else { continue };
-                a = th;
-                fa = gj;
-                new_sign = -s;
-                (b, fb) = (1.0, gb);
-            }
-            let rr = *r.get_or_insert_with(|| tr.dense(y0));
-            let root = if fb == 0.0 {
+            let Some(br) = self.bracket(tr, g1, k, r) else {
+                continue;
+            };
+            let rr = *r.get_or_insert_with(|| tr.dense(&self.y));
+            let root = if br.fb == 0.0 {
                 1.0
             } else {
-                // Illinois on [a, b].
-                let (mut b, mut fb) = (b, fb);
-                let mut sidec = 0i8;
-                for _ in 0..200 {
-                    if b - a <= tol_theta {
-                        break;
-                    }
-                    let mut c = (a * fb - b * fa) / (fb - fa);
-                    if !(c > a && c < b) {
-                        c = 0.5 * (a + b);
-                    }
-                    let gc = self.g_at(t0 + c * tr.h, &dense_eval(y0, &rr, c))[k];
-                    if gc == 0.0 {
-                        b = c;
-                        break;
-                    }
-                    if gc.signum() == fb.signum() {
-                        b = c;
-                        fb = gc;
-                        if sidec == 1 {
-                            fa *= 0.5;
-                        }
-                        sidec = 1;
-                    } else {
-                        a = c;
-                        fa = gc;
-                        if sidec == -1 {
-                            fb *= 0.5;
-                        }
-                        sidec = -1;
-                    }
-                }
-                b
+                self.illinois(tr, &rr, k, &br, tol_theta)
             };
-            if root <= tiny && ga != 0.0 {
-                at_start[k] = new_sign;
+            if root <= tiny && self.g[k] != 0.0 {
+                at_start[k] = br.new_sign;
                 continue;
             }
             if best.is_none_or(|(th, _, _)| root < th) {
-                best = Some((root, k, new_sign));
+                best = Some((root, k, br.new_sign));
             }
         }
         best
+    }
+
+    /// Bracket `[a, b]` in theta of a crossing of switching function `k`
+    /// inside the trial, with `sign(g(a))` the old side and `g(b)` on the new
+    /// side; `None` when `g_k` does not change side.
+    fn bracket(
+        &self,
+        tr: &Trial<N>,
+        g1: &[f64; MAX_EVENTS],
+        k: usize,
+        r: &mut Option<[[f64; N]; 4]>,
+    ) -> Option<Bracket> {
+        let (ga, gb) = (self.g[k], g1[k]);
+        if ga != 0.0 {
+            if gb != 0.0 && gb.signum() == ga.signum() {
+                return None;
+            }
+            return Some(Bracket {
+                a: 0.0,
+                fa: ga,
+                b: 1.0,
+                fb: gb,
+                new_sign: -ga.signum(),
+            });
+        }
+        let s = self.side[k];
+        if s == 0.0 || gb == 0.0 || gb.signum() == s {
+            return None;
+        }
+        // Re-crossing after a crossing at the start: find a point on side s.
+        let (t0, y0) = (self.t, &self.y);
+        let rr = r.get_or_insert_with(|| tr.dense(y0));
+        let mut found = None;
+        for j in 1..8 {
+            let th = j as f64 / 8.0;
+            let gj = self.g_at(t0 + th * tr.h, &dense_eval(y0, rr, th))[k];
+            if gj.signum() == s && gj != 0.0 {
+                found = Some((th, gj));
+            } else if found.is_some() {
+                break;
+            }
+        }
+        let (a, fa) = found?;
+        Some(Bracket {
+            a,
+            fa,
+            b: 1.0,
+            fb: gb,
+            new_sign: -s,
+        })
+    }
+
+    /// Illinois method on the bracket `br` of switching function `k`, on the
+    /// dense output `rr`, to `tol_theta`; returns the end on the new side.
+    fn illinois(
+        &self,
+        tr: &Trial<N>,
+        rr: &[[f64; N]; 4],
+        k: usize,
+        br: &Bracket,
+        tol_theta: f64,
+    ) -> f64 {
+        let (t0, y0) = (self.t, &self.y);
+        let (mut a, mut fa, mut b, mut fb) = (br.a, br.fa, br.b, br.fb);
+        let mut sidec = 0i8;
+        for _ in 0..200 {
+            if b - a <= tol_theta {
+                break;
+            }
+            let mut c = (a * fb - b * fa) / (fb - fa);
+            if !(c > a && c < b) {
+                c = 0.5 * (a + b);
+            }
+            let gc = self.g_at(t0 + c * tr.h, &dense_eval(y0, rr, c))[k];
+            if gc == 0.0 {
+                b = c;
+                break;
+            }
+            if gc.signum() == fb.signum() {
+                b = c;
+                fb = gc;
+                if sidec == 1 {
+                    fa *= 0.5;
+                }
+                sidec = 1;
+            } else {
+                a = c;
+                fa = gc;
+                if sidec == -1 {
+                    fb *= 0.5;
+                }
+                sidec = -1;
+            }
+        }
+        b
     }
 
     /// Integrate to exactly `t_end` (a step end), reporting the sample grid
@@ -817,20 +857,9 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
         mut on_event: impl FnMut(f64, usize, &[f64; N]),
         control: &mut StepControl,
     ) -> Result<(), SolverError> {
-        if !t_end.is_finite() || t_end < self.t {
-            return Err(SolverError::InvalidOption {
-                field: "t_end",
-                value: t_end,
-                range: "[t, inf), finite",
-            });
-        }
-        if self.stale {
-            self.refresh()?;
-        }
-        let mut next_j = self.first_sample_index(samples)?;
-        if t_end == self.t {
+        let Some(mut next_j) = self.begin(t_end, samples)? else {
             return Ok(());
-        }
+        };
         let mut lp = StepLoop {
             n_trials: 0,
             n_nonfinite: 0,
@@ -853,18 +882,11 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
             }
             lp.n_nonfinite = 0;
             let mut rcoef: Option<[[f64; N]; 4]> = None;
-            let mut g1 = [0.0; MAX_EVENTS];
-            let (end_theta, end_event) = if self.n_ev > 0 {
-                g1 = self.g_at(t1, &tr.y1);
-                match self.decide_step_end(&tr, &g1, &mut rcoef, lp.targeted, &mut on_event) {
-                    StepEnd::At { theta, event } => (theta, event),
-                    other => {
-                        lp.redo(other, h, shortened && t1 != t_end);
-                        continue;
-                    }
-                }
-            } else {
-                (1.0, None)
+            let short = shortened && t1 != t_end;
+            let Some((end_theta, end_event, g1)) =
+                self.trial_end(&tr, &mut lp, &mut rcoef, short, &mut on_event)
+            else {
+                continue;
             };
             if tr.err > 1.0 && end_theta == 1.0 {
                 self.reject_for_error(tr.err, h);
@@ -892,6 +914,54 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
             self.report_progress(control);
             if self.t == t_end {
                 return Ok(());
+            }
+        }
+    }
+
+    /// Checks at the start of [`Self::advance_to_with_events`]: a valid
+    /// `t_end`, fresh derivative and switching functions; returns the index
+    /// of the first sample, or `None` when `t_end` is the current time.
+    fn begin(
+        &mut self,
+        t_end: f64,
+        samples: Option<SampleGrid>,
+    ) -> Result<Option<f64>, SolverError> {
+        if !t_end.is_finite() || t_end < self.t {
+            return Err(SolverError::InvalidOption {
+                field: "t_end",
+                value: t_end,
+                range: "[t, inf), finite",
+            });
+        }
+        if self.stale {
+            self.refresh()?;
+        }
+        let next_j = self.first_sample_index(samples)?;
+        Ok((t_end != self.t).then_some(next_j))
+    }
+
+    /// Where the trial `tr` ends given its switching functions:
+    /// `Some((theta, event, g1))` with `g1` the switching functions at the
+    /// trial end, or `None` when the trial is redone (set up in `lp`; `short`:
+    /// it was forced below the controller's proposal).
+    #[allow(clippy::type_complexity)]
+    fn trial_end(
+        &mut self,
+        tr: &Trial<N>,
+        lp: &mut StepLoop,
+        rcoef: &mut Option<[[f64; N]; 4]>,
+        short: bool,
+        on_event: &mut impl FnMut(f64, usize, &[f64; N]),
+    ) -> Option<(f64, Option<(usize, f64)>, [f64; MAX_EVENTS])> {
+        if self.n_ev == 0 {
+            return Some((1.0, None, [0.0; MAX_EVENTS]));
+        }
+        let g1 = self.g_at(tr.t1, &tr.y1);
+        match self.decide_step_end(tr, &g1, rcoef, lp.targeted, on_event) {
+            StepEnd::At { theta, event } => Some((theta, event, g1)),
+            other => {
+                lp.redo(other, tr.h, short);
+                None
             }
         }
     }

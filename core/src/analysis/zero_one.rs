@@ -147,6 +147,10 @@ pub fn zero_one_k_c(series: &[f64], c: f64) -> Option<f64> {
     Workspace::new(series.len()).k_c(series, c)
 }
 
+/// Terms of the translation variables between two exact `sin_cos` of the
+/// phase `(j+1)c` (in between: one complex rotation per term).
+const ROTATION_RUN: usize = 32;
+
 /// FFT plans and buffers reused across the `c` values of one series.
 struct Workspace {
     fwd: std::sync::Arc<dyn rustfft::Fft<f64>>,
@@ -175,11 +179,20 @@ impl Workspace {
         let mean = series.iter().sum::<f64>() / n as f64;
         // Translation variables z(j) = p_c(j) + i q_c(j), j = 1..N (stored at
         // j−1), of the mean-free series (see the module docs).
+        // e^{i(j+1)c} by rotation with e^{ic}, re-anchored to sin_cos every
+        // ROTATION_RUN terms (rounding drift ≤ ~ROTATION_RUN ulp).
+        let (sc, cc) = c.sin_cos();
+        let mut rot = Complex::new(0.0, 0.0);
         let mut z = Complex::new(0.0, 0.0);
         for (j, &raw) in series.iter().enumerate() {
             let phi = raw - mean;
-            let arg = (j + 1) as f64 * c;
-            z += Complex::new(phi * arg.cos(), phi * arg.sin());
+            rot = if j % ROTATION_RUN == 0 {
+                let (s, co) = ((j + 1) as f64 * c).sin_cos();
+                Complex::new(co, s)
+            } else {
+                rot * Complex::new(cc, sc)
+            };
+            z += rot * phi;
             self.buf[j] = z;
             self.sq_prefix[j + 1] = self.sq_prefix[j] + z.norm_sqr();
         }
