@@ -26,7 +26,7 @@
 //! instead of 1.4e-8 relative at rtol 1e-8).
 
 use crate::dimensionless::{DimensionlessParams, dead_zone};
-use crate::solver::{MAX_EVENTS, OdeSystem};
+use crate::solver::{MAX_EVENTS, OdeSystem, Stage};
 
 /// The gear equation, `N = 2`, `y = [x, v]`, time is τ.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,20 +35,74 @@ pub struct GearOde {
     pub p: DimensionlessParams,
 }
 
-/// Acceleration `v′` and stiffness `k(τ)` at `(τ, x, v)`: the stiffness
-/// `c [1 + k1 cos(ωτ + φ)]` and the forcing `f_n + f_e ω² cos(ωτ)` of
-/// [`DimensionlessParams::stiffness`] and [`DimensionlessParams::forcing`]
-/// from one `sin_cos(ωτ)` and the angle-addition formula (`sin_cos(φ)` is
-/// the same in every stage of a step and is hoisted by the compiler); this
-/// halves the transcendental work of an evaluation (measured: docs/model.md §7).
+/// Acceleration `v′` and stiffness `k(τ)` at `(τ, x, v)` from `(sin ωτ, cos ωτ)`:
+/// the stiffness `c [1 + k1 cos(ωτ + φ)]` and the forcing `f_n + f_e ω² cos(ωτ)`
+/// of [`DimensionlessParams::stiffness`] and [`DimensionlessParams::forcing`]
+/// by the angle-addition formula (`sin_cos(φ)` is the same for every
+/// evaluation and is hoisted by the compiler).
 #[inline(always)]
-fn gear_accel(p: &DimensionlessParams, t: f64, x: f64, v: f64) -> (f64, f64) {
-    let (s, c) = (p.omega * t).sin_cos();
+fn gear_accel_at(p: &DimensionlessParams, (s, c): (f64, f64), x: f64, v: f64) -> (f64, f64) {
     let (sp, cp) = p.phi.sin_cos();
     let k = p.c * (1.0 + p.k1 * (c * cp - s * sp));
     let forcing = p.fn_ + p.fe * p.omega * p.omega * c;
     let a = forcing - 2.0 * p.zeta * p.c * v - k * dead_zone(x, p.backlash);
     (a, k)
+}
+
+#[inline(always)]
+fn gear_accel(p: &DimensionlessParams, t: f64, x: f64, v: f64) -> (f64, f64) {
+    gear_accel_at(p, (p.omega * t).sin_cos(), x, v)
+}
+
+/// Largest `|ω dt|` of a stage offset served by [`small_sin_cos`].
+const SMALL_ANGLE: f64 = 0.5;
+
+/// `(sin θ, cos θ)` for `|θ| ≤ SMALL_ANGLE` by their Taylor series to θ¹³
+/// and θ¹⁴ (truncation below 5e-17 relative), Horner form in θ² with the
+/// coefficients as constants (no division).
+#[inline(always)]
+fn small_sin_cos(th: f64) -> (f64, f64) {
+    const S: [f64; 6] = [
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 6_227_020_800.0,
+    ];
+    const C: [f64; 7] = [
+        -1.0 / 2.0,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 87_178_291_200.0,
+    ];
+    let q = th * th;
+    let ps = S.iter().rev().fold(0.0, |acc, &a| acc * q + a);
+    let pc = C.iter().rev().fold(0.0, |acc, &a| acc * q + a);
+    (th + th * q * ps, 1.0 + q * pc)
+}
+
+/// `(sin ωt, cos ωt)` at the stage time `t = t0 + dt` from the step's
+/// anchor `(sin ωt0, cos ωt0)`: angle addition with the small angle `ω dt`
+/// (one `sin_cos` per step instead of one per stage; measured in docs/model.md §7).
+#[inline(always)]
+fn stage_phase(p: &DimensionlessParams, anchor: &[f64; 2], dt: f64, t: f64) -> (f64, f64) {
+    let th = p.omega * dt;
+    if th.abs() > SMALL_ANGLE {
+        return (p.omega * t).sin_cos();
+    }
+    let (sd, cd) = small_sin_cos(th);
+    let [s0, c0] = *anchor;
+    (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
+}
+
+#[inline(always)]
+fn anchor(p: &DimensionlessParams, t0: f64) -> [f64; 2] {
+    let (s, c) = (p.omega * t0).sin_cos();
+    [s, c]
 }
 
 #[inline(always)]
@@ -72,6 +126,18 @@ impl OdeSystem<2> for GearOde {
     fn events(&self, _t: f64, y: &[f64; 2], g: &mut [f64; MAX_EVENTS]) {
         gear_events(self.p.backlash, y[0], g);
     }
+
+    #[inline]
+    fn step_anchor(&self, t0: f64) -> [f64; 2] {
+        anchor(&self.p, t0)
+    }
+
+    #[inline(always)]
+    fn rhs_stage(&self, an: &[f64; 2], dt: f64, t: f64, st: Stage<2>) {
+        let y = st.y;
+        st.dydt[0] = y[1];
+        st.dydt[1] = gear_accel_at(&self.p, stage_phase(&self.p, an, dt, t), y[0], y[1]).0;
+    }
 }
 
 /// The gear equation with its tangent dynamics, `N = 6`,
@@ -91,9 +157,9 @@ impl GearTangentOde {
 
 impl GearTangentOde {
     #[inline(always)]
-    fn tangent_rhs(&self, t: f64, y: &[f64; 6], contact: bool, dydt: &mut [f64; 6]) {
+    fn tangent_rhs(&self, phase: (f64, f64), y: &[f64; 6], contact: bool, dydt: &mut [f64; 6]) {
         let p = &self.p;
-        let (a, k) = gear_accel(p, t, y[0], y[1]);
+        let (a, k) = gear_accel_at(p, phase, y[0], y[1]);
         dydt[0] = y[1];
         dydt[1] = a;
         let j21 = if contact { -k } else { 0.0 };
@@ -109,7 +175,8 @@ impl GearTangentOde {
 impl OdeSystem<6> for GearTangentOde {
     #[inline]
     fn rhs(&self, t: f64, y: &[f64; 6], dydt: &mut [f64; 6]) {
-        self.tangent_rhs(t, y, y[0].abs() > self.p.backlash, dydt);
+        let phase = (self.p.omega * t).sin_cos();
+        self.tangent_rhs(phase, y, y[0].abs() > self.p.backlash, dydt);
     }
 
     fn event_count(&self) -> usize {
@@ -127,6 +194,31 @@ impl OdeSystem<6> for GearTangentOde {
 
     #[inline]
     fn rhs_in_mode(&self, t: f64, y: &[f64; 6], mode: &[f64; MAX_EVENTS], dydt: &mut [f64; 6]) {
+        self.rhs_phase_mode((self.p.omega * t).sin_cos(), y, mode, dydt);
+    }
+
+    #[inline]
+    fn step_anchor(&self, t0: f64) -> [f64; 2] {
+        anchor(&self.p, t0)
+    }
+
+    #[inline(always)]
+    fn rhs_stage(&self, an: &[f64; 2], dt: f64, t: f64, st: Stage<6>) {
+        let phase = stage_phase(&self.p, an, dt, t);
+        self.rhs_phase_mode(phase, st.y, st.mode, st.dydt);
+    }
+}
+
+impl GearTangentOde {
+    /// [`OdeSystem::rhs_in_mode`] at the phase `(sin ωτ, cos ωτ)`.
+    #[inline(always)]
+    fn rhs_phase_mode(
+        &self,
+        phase: (f64, f64),
+        y: &[f64; 6],
+        mode: &[f64; MAX_EVENTS],
+        dydt: &mut [f64; 6],
+    ) {
         let b = self.p.backlash;
         // mode[0]: side of g0 = x − β_b (> 0: front contact); mode[1]: g1 = x + β_b (< 0: back).
         let front = if mode[0] != 0.0 {
@@ -139,7 +231,7 @@ impl OdeSystem<6> for GearTangentOde {
         } else {
             y[0] < -b
         };
-        self.tangent_rhs(t, y, front || back, dydt);
+        self.tangent_rhs(phase, y, front || back, dydt);
     }
 }
 
@@ -518,6 +610,32 @@ mod tests {
             e_ev < e_no,
             "events {e_ev:e} not more accurate than plain {e_no:e}"
         );
+    }
+
+    /// The small-angle series agrees with libm to rounding over its range,
+    /// and the stage phase by angle addition with `sin_cos` of the stage time.
+    #[test]
+    fn small_angle_phase_matches_sin_cos() {
+        let mut worst: f64 = 0.0;
+        for i in -1000..=1000 {
+            let th = SMALL_ANGLE * i as f64 / 1000.0;
+            let (s, c) = small_sin_cos(th);
+            worst = worst.max((s - th.sin()).abs()).max((c - th.cos()).abs());
+        }
+        assert!(
+            worst <= 3.0 * f64::EPSILON,
+            "small_sin_cos off by {worst:e}"
+        );
+        let p = bench_params();
+        let (t0, h) = (1234.5678, 0.3);
+        let an = anchor(&p, t0);
+        for c in [0.2, 0.3, 0.8, 8.0 / 9.0, 1.0] {
+            let t = t0 + c * h;
+            let (s, co) = stage_phase(&p, &an, c * h, t);
+            let (se, ce) = (p.omega * t).sin_cos();
+            // t0 + c·h rounds; the phases agree to that and a few ulp.
+            assert!((s - se).abs() < 1e-12 && (co - ce).abs() < 1e-12, "{c}");
+        }
     }
 
     /// The documented benchmark case (benches/solver.rs).

@@ -30,6 +30,7 @@ use std::sync::atomic::AtomicBool;
 
 use serde::Serialize;
 
+use crate::analysis::period::CONVERGING_RATIO;
 use crate::analysis::{
     ImpactClass, LyapunovAccumulator, Regime, RegimeEvidence, Spectrum, amplitude_spectrum,
     classify, converging_period, detect_period, impact_class, lyapunov_threshold, zero_one_k_tol,
@@ -572,7 +573,11 @@ fn chaos_settled(plan: &Plan, r: &Recording) -> bool {
 /// so far repeat with period `p` and shooting converges there.
 fn confirm_orbit(plan: &Plan, poincare: &[[f64; 2]], control: &Control) -> Option<PeriodicOrbit> {
     let tol = (1e3 * plan.settings.rtol).max(1e-9);
-    let period = detect_period(poincare, plan.settings.max_period, tol)?;
+    let max_p = plan.settings.max_period;
+    let (period, converging) = match detect_period(poincare, max_p, tol) {
+        Some(p) => (p, false),
+        None => (converging_period(poincare, max_p)?.0, true),
+    };
     let last = *poincare.last()?;
     let orbit = find_orbit(
         &plan.p,
@@ -584,11 +589,18 @@ fn confirm_orbit(plan: &Plan, poincare: &[[f64; 2]], control: &Control) -> Optio
     .ok()?;
     // The orbit must be the one the record sits on, stable, and of that period.
     let scale = crate::analysis::period::point_scale(poincare).max(1e-12);
-    let d = (orbit.y[0] - last[0])
-        .abs()
-        .max((orbit.y[1] - last[1]).abs());
-    (orbit.floquet.stable && d <= tol * scale.max(1.0) && orbit.minimal_period(1e-8) == period)
-        .then_some(orbit)
+    let dist = |q: [f64; 2]| (orbit.y[0] - q[0]).abs().max((orbit.y[1] - q[1]).abs());
+    let d = dist(last);
+    // On it to the period tolerance; or, for a record still converging to a
+    // period, approaching it: the last point CONVERGING_RATIO times closer
+    // than the first recorded point of the same phase.
+    let on_it = if converging {
+        let first = poincare[(poincare.len() - 1) % period];
+        d <= CONVERGING_RATIO * dist(first)
+    } else {
+        d <= tol * scale.max(1.0)
+    };
+    (orbit.floquet.stable && on_it && orbit.minimal_period(1e-8) == period).then_some(orbit)
 }
 
 /// Evidence, regime label, warnings and the result.

@@ -106,6 +106,32 @@ pub trait OdeSystem<const N: usize> {
     fn rhs_in_mode(&self, t: f64, y: &[f64; N], _mode: &[f64; MAX_EVENTS], dydt: &mut [f64; N]) {
         self.rhs(t, y, dydt);
     }
+
+    /// Work shared by the stages of one step from `t0` (for the gear
+    /// equation: `sin ωt0, cos ωt0`), passed to [`Self::rhs_stage`]. Default: none.
+    #[inline]
+    fn step_anchor(&self, _t0: f64) -> [f64; 2] {
+        [0.0; 2]
+    }
+
+    /// The right-hand side at the stage time `t = t0 + dt` of a step from
+    /// `t0` with that step's [`Self::step_anchor`], in `mode` (`t` as the
+    /// solver computes it, `dt` the stage's offset). Default:
+    /// [`Self::rhs_in_mode`] at `t`.
+    #[inline]
+    fn rhs_stage(&self, _anchor: &[f64; 2], _dt: f64, t: f64, st: Stage<N>) {
+        self.rhs_in_mode(t, st.y, st.mode, st.dydt);
+    }
+}
+
+/// State, mode and output of one stage evaluation ([`OdeSystem::rhs_stage`]).
+pub struct Stage<'a, const N: usize> {
+    /// The stage state.
+    pub y: &'a [f64; N],
+    /// The mode of the step (see [`OdeSystem::rhs_in_mode`]).
+    pub mode: &'a [f64; MAX_EVENTS],
+    /// The derivative, written.
+    pub dydt: &'a mut [f64; N],
 }
 
 /// Solver settings. See the module docs for the meaning of the tolerances.
@@ -299,6 +325,10 @@ const FACC1: f64 = 1.0 / 0.2; // 1/facmin
 const FACC2: f64 = 1.0 / 10.0; // 1/facmax
 const BETA: f64 = 0.04;
 const EXPO1: f64 = 0.2 - BETA * 0.75;
+/// `ln 1e-4`: the floor of `facold`.
+const LN_FACOLD_MIN: f64 = -9.210_340_371_976_184;
+/// `β · ln facold` of a fresh controller (`facold = 1e-4`).
+const FACOLD0_BETA: f64 = BETA * LN_FACOLD_MIN;
 
 /// Loop state of one [`Dopri5::advance_to_with_events`] call.
 struct StepLoop {
@@ -413,7 +443,10 @@ pub struct Dopri5<S, const N: usize> {
     f: [f64; N],
     /// Proposed next step size.
     h: f64,
-    facold: f64,
+    /// `facold^β` of Hairer's controller (`facold` = the last accepted
+    /// error, at least 1e-4), kept as the power: one `ln` and two `exp` per
+    /// accepted step instead of two `powf` (docs/model.md §7).
+    facold_beta: f64,
     reject: bool,
     stale: bool,
     stats: SolverStats,
@@ -443,7 +476,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
             y: y0,
             f: [0.0; N],
             h: 0.0,
-            facold: 1e-4,
+            facold_beta: FACOLD0_BETA.exp(),
             reject: false,
             stale: true,
             stats: SolverStats::default(),
@@ -537,7 +570,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
 
     /// Forget the step-size history: `h_init`, or Hairer's guess at the current point.
     pub fn reset_step_size(&mut self) {
-        self.facold = 1e-4;
+        self.facold_beta = FACOLD0_BETA.exp();
         self.reject = false;
         self.h = match self.opts.h_init {
             Some(h) => h.min(self.opts.h_max),
@@ -613,25 +646,35 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
         let (t, y, sys) = (self.t, &self.y, &self.system);
         let mode = self.mode();
         let mode = &mode;
+        let an = sys.step_anchor(t);
+        macro_rules! st {
+            ($y:expr, $k:expr) => {
+                Stage {
+                    y: &$y,
+                    mode,
+                    dydt: &mut $k,
+                }
+            };
+        }
         let mut k = [[0.0; N]; 7];
         k[0] = self.f;
         let mut ys = [0.0; N];
         for i in 0..N {
             ys[i] = y[i] + h * A21 * k[0][i];
         }
-        sys.rhs_in_mode(t + C2 * h, &ys, mode, &mut k[1]);
+        sys.rhs_stage(&an, C2 * h, t + C2 * h, st!(ys, k[1]));
         for i in 0..N {
             ys[i] = y[i] + h * (A31 * k[0][i] + A32 * k[1][i]);
         }
-        sys.rhs_in_mode(t + C3 * h, &ys, mode, &mut k[2]);
+        sys.rhs_stage(&an, C3 * h, t + C3 * h, st!(ys, k[2]));
         for i in 0..N {
             ys[i] = y[i] + h * (A41 * k[0][i] + A42 * k[1][i] + A43 * k[2][i]);
         }
-        sys.rhs_in_mode(t + C4 * h, &ys, mode, &mut k[3]);
+        sys.rhs_stage(&an, C4 * h, t + C4 * h, st!(ys, k[3]));
         for i in 0..N {
             ys[i] = y[i] + h * (A51 * k[0][i] + A52 * k[1][i] + A53 * k[2][i] + A54 * k[3][i]);
         }
-        sys.rhs_in_mode(t + C5 * h, &ys, mode, &mut k[4]);
+        sys.rhs_stage(&an, C5 * h, t + C5 * h, st!(ys, k[4]));
         for i in 0..N {
             ys[i] = y[i]
                 + h * (A61 * k[0][i]
@@ -640,7 +683,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
                     + A64 * k[3][i]
                     + A65 * k[4][i]);
         }
-        sys.rhs_in_mode(t1, &ys, mode, &mut k[5]);
+        sys.rhs_stage(&an, t1 - t, t1, st!(ys, k[5]));
         let mut y1 = [0.0; N];
         for i in 0..N {
             y1[i] = y[i]
@@ -650,7 +693,7 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
                     + A75 * k[4][i]
                     + A76 * k[5][i]);
         }
-        sys.rhs_in_mode(t1, &y1, mode, &mut k[6]);
+        sys.rhs_stage(&an, t1 - t, t1, st!(y1, k[6]));
         let (rtol, atol) = (self.opts.rtol, self.opts.atol);
         let mut err = 0.0;
         for i in 0..N {
@@ -1138,11 +1181,12 @@ impl<S: OdeSystem<N>, const N: usize> Dopri5<S, N> {
             // update; the step before the kink was acceptable.
             return h_wanted;
         }
-        let fac11 = err.powf(EXPO1);
-        let fac = (fac11 / self.facold.powf(BETA)) / SAFE;
+        let l = err.ln();
+        let fac11 = (EXPO1 * l).exp();
+        let fac = (fac11 / self.facold_beta) / SAFE;
         let fac = FACC2.max(FACC1.min(fac));
         let mut hnew = h / fac;
-        self.facold = err.max(1e-4);
+        self.facold_beta = (BETA * l.max(LN_FACOLD_MIN)).exp();
         if self.reject {
             hnew = hnew.min(h);
         }
