@@ -39,7 +39,9 @@ use crate::dimensionless::{DimensionlessParams, ParamError};
 use crate::equation::{GearOde, GearTangentOde};
 use crate::orbit::shooting::{PeriodicOrbit, ShootingOptions, find_orbit};
 use crate::preset::Preset;
-use crate::solver::{Dopri5, SampleGrid, SolverError, SolverOptions, SolverStats, StepControl};
+use crate::solver::{
+    Dopri5, OdeSystem, SampleGrid, SolverError, SolverOptions, SolverStats, StepControl,
+};
 
 /// What to integrate and record.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -395,25 +397,44 @@ struct Recording {
 }
 
 /// Recording: with the tangent matrix when Lyapunov exponents are wanted,
-/// stopped at a checkpoint once a periodic orbit is confirmed.
+/// stopped at a checkpoint once a periodic orbit is confirmed or the chaos is
+/// settled. When the transient already ended on a confirmed stable orbit,
+/// the record is first taken without the tangent matrix (the exponents will
+/// be the orbit's Floquet exponents); should its first checkpoint not confirm
+/// the orbit, it is taken again from the same start with the tangent matrix.
 fn record(
     plan: &Plan,
     start: [f64; 2],
     transient_run: usize,
     control: &Control,
 ) -> Result<Recording, SimulationError> {
-    let (p, period, n_rec) = (plan.p, plan.period, plan.n_rec);
+    let (p, period) = (plan.p, plan.period);
     let tau0 = transient_run as f64 * period;
-    let mut solver = Dopri5::new(
+    let first = FIRST_CHECKPOINT.max(plan.n_trace);
+    if plan.settings.early_stop && transient_run < plan.n_tr && first < plan.n_rec {
+        let plain = Dopri5::new(GearOde { p }, tau0, start, plan.options)?;
+        let r0 = new_recording(plan, start, transient_run);
+        let r = record_with(plan, plain, r0, false, control)?;
+        if r.orbit.is_some() {
+            return Ok(r);
+        }
+    }
+    let solver = Dopri5::new(
         GearTangentOde { p },
         tau0,
         GearTangentOde::initial(start[0], start[1]),
         plan.options,
     )?;
-    let spp = plan.settings.samples_per_period;
-    let mut r = Recording {
+    let r = new_recording(plan, start, transient_run);
+    record_with(plan, solver, r, plan.settings.lyapunov, control)
+}
+
+/// An empty recording starting from `start` after `transient_run` periods.
+fn new_recording(plan: &Plan, start: [f64; 2], transient_run: usize) -> Recording {
+    let n_rec = plan.n_rec;
+    Recording {
         poincare: Vec::with_capacity(n_rec),
-        xs: Vec::with_capacity(n_rec * spp),
+        xs: Vec::with_capacity(n_rec * plan.settings.samples_per_period),
         trace: Trace::default(),
         trace_starts: Vec::with_capacity(n_rec),
         xmin: f64::INFINITY,
@@ -426,14 +447,28 @@ fn record(
         final_state: start,
         orbit: None,
         transient_periods: transient_run,
-    };
+    }
+}
+
+/// The recording loop on `solver` (`tangent`: it carries the tangent matrix
+/// and the Lyapunov exponents are accumulated; without it the loop ends at
+/// the first checkpoint that does not confirm an orbit).
+fn record_with<S: OdeSystem<N>, const N: usize>(
+    plan: &Plan,
+    mut solver: Dopri5<S, N>,
+    mut r: Recording,
+    tangent: bool,
+    control: &Control,
+) -> Result<Recording, SimulationError> {
+    let (period, n_rec) = (plan.period, plan.n_rec);
+    let tau0 = r.transient_periods as f64 * period;
     let mut ctl = StepControl {
         cancel: control.cancel,
         progress: None,
     };
     let mut checkpoint = FIRST_CHECKPOINT.max(plan.n_trace);
     for k in 0..n_rec {
-        record_period(plan, &mut solver, &mut r, (tau0, k), &mut ctl)?;
+        record_period(plan, &mut solver, &mut r, (tau0, k, tangent), &mut ctl)?;
         if k % 32 == 31 {
             plan.report(control, plan.n_tr + k + 1);
         }
@@ -443,7 +478,7 @@ fn record(
                 r.orbit = Some(orbit);
                 break;
             }
-            if chaos_settled(plan, &r) {
+            if !tangent || chaos_settled(plan, &r) {
                 break;
             }
         }
@@ -464,11 +499,11 @@ fn record(
 const FIRST_CHECKPOINT: usize = crate::analysis::zero_one::MIN_LEN;
 
 /// Recorded period `k` (from `tau0 + k·T` to `tau0 + (k+1)·T`).
-fn record_period(
+fn record_period<S: OdeSystem<N>, const N: usize>(
     plan: &Plan,
-    rec: &mut Dopri5<GearTangentOde, 6>,
+    rec: &mut Dopri5<S, N>,
     r: &mut Recording,
-    (tau0, k): (f64, usize),
+    (tau0, k, tangent): (f64, usize, bool),
     ctl: &mut StepControl,
 ) -> Result<(), SimulationError> {
     let (p, period) = (plan.p, plan.period);
@@ -477,7 +512,7 @@ fn record_period(
     // Renormalise the tangent basis often enough that the contracting
     // direction (e^{−2ζc·Δτ} at most) stays far above the tolerance floor:
     // at most e^{−8} between renormalisations.
-    let renorm = if plan.settings.lyapunov {
+    let renorm = if tangent {
         ((2.0 * p.zeta * p.c * period / 8.0).ceil() as usize).clamp(1, 1 << 20)
     } else {
         1
@@ -514,17 +549,18 @@ fn record_period(
             |_, k, _| crossings[k.min(1)] += 1,
             ctl,
         )?;
-        if plan.settings.lyapunov {
-            let y = *rec.y();
+        if tangent {
+            let mut y = *rec.y();
             let phi = [[y[2], y[4]], [y[3], y[5]]];
             let q = r.lyap.push(phi, period / renorm as f64);
-            rec.set_state(t_sub, [y[0], y[1], q[0][0], q[1][0], q[0][1], q[1][1]])?;
+            (y[2], y[3], y[4], y[5]) = (q[0][0], q[1][0], q[0][1], q[1][1]);
+            rec.set_state(t_sub, y)?;
         }
     }
     let y = *rec.y();
     plan.check(t_end, &y)?;
     r.poincare.push([y[0], y[1]]);
-    if plan.settings.lyapunov {
+    if tangent {
         let g = r
             .lyap
             .exponents()
