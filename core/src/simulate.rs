@@ -13,14 +13,19 @@
 //! - Lyapunov exponents are per unit τ, from the 2×2 variational matrix
 //!   integrated alongside and re-orthonormalised every period; their sum is
 //!   checked against the trace identity λ1 + λ2 = −2ζc.
-//! - Early stop ([`SimulationSettings::early_stop`], on by default): after
-//!   100 recorded periods (then 200, 400, …) the Poincaré points are checked
-//!   for a period `p`; when they repeat, shooting ([`crate::orbit`]) solves
-//!   `P^p(y) = y` from the last point (residual ≤ 1e-10), and if the orbit is
-//!   stable, of minimal period `p` and the record sits on it, recording stops
-//!   there. The reported exponents are then the orbit's exact Floquet
-//!   exponents `ln|μ|/(pT)` ([`Simulation::orbit`] has the multipliers);
-//!   chaotic, quasi-periodic and unsettled points keep the full record.
+//! - Early stop ([`SimulationSettings::early_stop`], on by default;
+//!   docs/model.md §10): after 100 recorded periods (then 200, 400, …) the
+//!   Poincaré points are checked for a period `p` (repeating, or still
+//!   converging); shooting ([`crate::orbit`]) then solves `P^p(y) = y` from
+//!   the last point (residual ≤ 1e-10), and if the orbit is stable, of minimal
+//!   period `p` and the record sits on it (or approaches it), recording stops
+//!   there, and the reported exponents are the orbit's exact Floquet
+//!   exponents `ln|μ|/(pT)` ([`Simulation::orbit`] has the multipliers).
+//!   Otherwise the record stops as settled chaos when it has no period, λ1 is
+//!   above 4δ over each quarter of it and the 0–1 test K ≥ 0.9. The transient
+//!   ends early at a chunk end on a confirmed stable period-`p` orbit, and the
+//!   record after it is integrated without the tangent matrix. Quasi-periodic,
+//!   unsettled and marginally chaotic points keep the full record.
 //!
 //! Stages: `Plan` (lengths, tolerances, bound) → `run_transient` →
 //! `record` (period by period, with the checkpoints) → `finish` (evidence,
@@ -65,9 +70,10 @@ pub struct SimulationSettings {
     pub lyapunov: bool,
     /// Largest period looked for in the Poincaré points.
     pub max_period: usize,
-    /// Stop recording once the Poincaré points repeat with a period `p` and
-    /// shooting confirms a stable period-`p` orbit there (residual ≤ 1e-10);
-    /// the Lyapunov exponents are then the orbit's Floquet exponents.
+    /// Stop the transient and the recording early: on a stable period-`p`
+    /// orbit confirmed by shooting (residual ≤ 1e-10; the Lyapunov exponents
+    /// are then the orbit's Floquet exponents), or on settled chaos (see the
+    /// module docs).
     pub early_stop: bool,
 }
 
@@ -138,7 +144,7 @@ pub struct Simulation {
     pub final_state: [f64; 2],
     /// Mesh periods of transient actually discarded (the setting, or five
     /// decay times 1/(ζc) when that is longer; fewer when the early stop found
-    /// the state on a stable period-1 orbit before).
+    /// the state on a stable periodic orbit before).
     pub transient_periods: usize,
     /// Things the user should know about this run.
     pub warnings: Vec<String>,
