@@ -13,14 +13,19 @@
 //! - Lyapunov exponents are per unit τ, from the 2×2 variational matrix
 //!   integrated alongside and re-orthonormalised every period; their sum is
 //!   checked against the trace identity λ1 + λ2 = −2ζc.
-//! - Early stop ([`SimulationSettings::early_stop`], on by default): after
-//!   100 recorded periods (then 200, 400, …) the Poincaré points are checked
-//!   for a period `p`; when they repeat, shooting ([`crate::orbit`]) solves
-//!   `P^p(y) = y` from the last point (residual ≤ 1e-10), and if the orbit is
-//!   stable, of minimal period `p` and the record sits on it, recording stops
-//!   there. The reported exponents are then the orbit's exact Floquet
-//!   exponents `ln|μ|/(pT)` ([`Simulation::orbit`] has the multipliers);
-//!   chaotic, quasi-periodic and unsettled points keep the full record.
+//! - Early stop ([`SimulationSettings::early_stop`], on by default;
+//!   docs/model.md §10): after 100 recorded periods (then 200, 400, …) the
+//!   Poincaré points are checked for a period `p` (repeating, or still
+//!   converging); shooting ([`crate::orbit`]) then solves `P^p(y) = y` from
+//!   the last point (residual ≤ 1e-10), and if the orbit is stable, of minimal
+//!   period `p` and the record sits on it (or approaches it), recording stops
+//!   there, and the reported exponents are the orbit's exact Floquet
+//!   exponents `ln|μ|/(pT)` ([`Simulation::orbit`] has the multipliers).
+//!   Otherwise the record stops as settled chaos when it has no period, λ1 is
+//!   above 4δ over each quarter of it and the 0–1 test K ≥ 0.9. The transient
+//!   ends early at a chunk end on a confirmed stable period-`p` orbit, and the
+//!   record after it is integrated without the tangent matrix. Quasi-periodic,
+//!   unsettled and marginally chaotic points keep the full record.
 //!
 //! Stages: `Plan` (lengths, tolerances, bound) → `run_transient` →
 //! `record` (period by period, with the checkpoints) → `finish` (evidence,
@@ -30,6 +35,7 @@ use std::sync::atomic::AtomicBool;
 
 use serde::Serialize;
 
+use crate::analysis::period::CONVERGING_RATIO;
 use crate::analysis::{
     ImpactClass, LyapunovAccumulator, Regime, RegimeEvidence, Spectrum, amplitude_spectrum,
     classify, converging_period, detect_period, impact_class, lyapunov_threshold, zero_one_k_tol,
@@ -38,7 +44,9 @@ use crate::dimensionless::{DimensionlessParams, ParamError};
 use crate::equation::{GearOde, GearTangentOde};
 use crate::orbit::shooting::{PeriodicOrbit, ShootingOptions, find_orbit};
 use crate::preset::Preset;
-use crate::solver::{Dopri5, SampleGrid, SolverError, SolverOptions, SolverStats, StepControl};
+use crate::solver::{
+    Dopri5, OdeSystem, SampleGrid, SolverError, SolverOptions, SolverStats, StepControl,
+};
 
 /// What to integrate and record.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -62,9 +70,10 @@ pub struct SimulationSettings {
     pub lyapunov: bool,
     /// Largest period looked for in the Poincaré points.
     pub max_period: usize,
-    /// Stop recording once the Poincaré points repeat with a period `p` and
-    /// shooting confirms a stable period-`p` orbit there (residual ≤ 1e-10);
-    /// the Lyapunov exponents are then the orbit's Floquet exponents.
+    /// Stop the transient and the recording early: on a stable period-`p`
+    /// orbit confirmed by shooting (residual ≤ 1e-10; the Lyapunov exponents
+    /// are then the orbit's Floquet exponents), or on settled chaos (see the
+    /// module docs).
     pub early_stop: bool,
 }
 
@@ -135,7 +144,7 @@ pub struct Simulation {
     pub final_state: [f64; 2],
     /// Mesh periods of transient actually discarded (the setting, or five
     /// decay times 1/(ζc) when that is longer; fewer when the early stop found
-    /// the state on a stable period-1 orbit before).
+    /// the state on a stable periodic orbit before).
     pub transient_periods: usize,
     /// Things the user should know about this run.
     pub warnings: Vec<String>,
@@ -282,9 +291,11 @@ impl<'a> Plan<'a> {
 
 /// Transient: the plain 2-state system from the start state; returns the
 /// state at its end, the solver counters and the mesh periods run. With the
-/// early stop, the transient ends at a chunk end where the state repeats the
-/// previous chunk end and shooting confirms a stable period-1 orbit there
-/// (the rest of the transient would only approach it further).
+/// early stop, the stroboscopic points of the transient (dense output at
+/// `τ = k·T`) are kept, and the transient ends at a chunk end where they
+/// repeat with a period `p` and shooting confirms a stable period-`p` orbit
+/// through the chunk-end state (the rest of the transient would only approach
+/// it further). The samples do not change the steps taken.
 fn run_transient(
     plan: &Plan,
     control: &Control,
@@ -299,43 +310,73 @@ fn run_transient(
         cancel: control.cancel,
         progress: None,
     };
+    let early = plan.settings.early_stop;
+    let grid = early.then_some(SampleGrid {
+        first: plan.period,
+        step: plan.period,
+    });
+    let keep = STROBE_WINDOWS[STROBE_WINDOWS.len() - 1];
+    let mut strobe: std::collections::VecDeque<[f64; 2]> =
+        std::collections::VecDeque::with_capacity(keep + 1);
     let chunk = (plan.n_tr / 20).max(1);
     let mut k = 0;
-    let mut previous: Option<[f64; 2]> = None;
     while k < plan.n_tr {
         let next = (k + chunk).min(plan.n_tr);
-        solver.advance_to(next as f64 * plan.period, None, |_, _| {}, &mut ctl)?;
+        solver.advance_to(
+            next as f64 * plan.period,
+            grid,
+            |_, y| {
+                if strobe.len() == keep {
+                    strobe.pop_front();
+                }
+                strobe.push_back([y[0], y[1]]);
+            },
+            &mut ctl,
+        )?;
         k = next;
         plan.check(solver.t(), solver.y())?;
         plan.report(control, k);
-        let y = *solver.y();
-        if plan.settings.early_stop
+        if early
             && k < plan.n_tr
-            && previous.is_some_and(|q| on_period_one_orbit(plan, q, y, control))
+            && on_periodic_orbit(plan, strobe.make_contiguous(), *solver.y(), control)
         {
             break;
         }
-        previous = Some(y);
     }
     Ok((*solver.y(), solver.stats(), k))
 }
 
-/// `y` repeats `q` (one chunk earlier) to the period tolerance and lies on a
-/// stable period-1 orbit confirmed by a short Newton solve.
-fn on_period_one_orbit(plan: &Plan, q: [f64; 2], y: [f64; 2], control: &Control) -> bool {
+/// Windows of transient stroboscopic points (the most recent ones) tried for
+/// a period, shortest first: a window of `w` points can show `p ≤ w/4`.
+const STROBE_WINDOWS: [usize; 4] = [16, 32, 64, 128];
+
+/// The latest transient stroboscopic points `strobe` repeat with a period `p`
+/// (over the shortest window that shows one) and `y`, the state at the chunk
+/// end, lies on a stable orbit of minimal period `p` confirmed by a short
+/// Newton solve.
+fn on_periodic_orbit(plan: &Plan, strobe: &[[f64; 2]], y: [f64; 2], control: &Control) -> bool {
     let tol = (1e3 * plan.settings.rtol).max(1e-9);
-    let scale = y[0].abs().max(y[1].abs()).max(1.0);
-    let close =
-        |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) <= tol * scale;
-    if !close(q, y) {
+    let max_p = plan
+        .settings
+        .max_period
+        .min(crate::orbit::shooting::MAX_PERIOD);
+    let Some(period) = STROBE_WINDOWS
+        .iter()
+        .take_while(|&&w| w <= strobe.len())
+        .find_map(|&w| detect_period(&strobe[strobe.len() - w..], max_p.min(w / 4), tol))
+    else {
         return false;
-    }
+    };
     let opts = ShootingOptions {
         max_iterations: 6,
         ..ShootingOptions::default()
     };
-    find_orbit(&plan.p, y, 1, &opts, control.cancel)
-        .is_ok_and(|o| o.floquet.stable && close(o.y, y))
+    let scale = y[0].abs().max(y[1].abs()).max(1.0);
+    find_orbit(&plan.p, y, period, &opts, control.cancel).is_ok_and(|o| {
+        o.floquet.stable
+            && (o.y[0] - y[0]).abs().max((o.y[1] - y[1]).abs()) <= tol * scale
+            && o.minimal_period(1e-8) == period
+    })
 }
 
 /// Everything the recording collects.
@@ -351,6 +392,9 @@ struct Recording {
     /// Located crossings of x = +β_b (0) and x = −β_b (1).
     crossings: [u64; 2],
     lyap: LyapunovAccumulator,
+    /// λ1 · τ accumulated up to the end of each recorded period (with the
+    /// Lyapunov exponents), for the chaos test of the early stop.
+    growth: Vec<f64>,
     stats: SolverStats,
     final_state: [f64; 2],
     orbit: Option<PeriodicOrbit>,
@@ -359,25 +403,44 @@ struct Recording {
 }
 
 /// Recording: with the tangent matrix when Lyapunov exponents are wanted,
-/// stopped at a checkpoint once a periodic orbit is confirmed.
+/// stopped at a checkpoint once a periodic orbit is confirmed or the chaos is
+/// settled. When the transient already ended on a confirmed stable orbit,
+/// the record is first taken without the tangent matrix (the exponents will
+/// be the orbit's Floquet exponents); should its first checkpoint not confirm
+/// the orbit, it is taken again from the same start with the tangent matrix.
 fn record(
     plan: &Plan,
     start: [f64; 2],
     transient_run: usize,
     control: &Control,
 ) -> Result<Recording, SimulationError> {
-    let (p, period, n_rec) = (plan.p, plan.period, plan.n_rec);
+    let (p, period) = (plan.p, plan.period);
     let tau0 = transient_run as f64 * period;
-    let mut solver = Dopri5::new(
+    let first = FIRST_CHECKPOINT.max(plan.n_trace);
+    if plan.settings.early_stop && transient_run < plan.n_tr && first < plan.n_rec {
+        let plain = Dopri5::new(GearOde { p }, tau0, start, plan.options)?;
+        let r0 = new_recording(plan, start, transient_run);
+        let r = record_with(plan, plain, r0, false, control)?;
+        if r.orbit.is_some() {
+            return Ok(r);
+        }
+    }
+    let solver = Dopri5::new(
         GearTangentOde { p },
         tau0,
         GearTangentOde::initial(start[0], start[1]),
         plan.options,
     )?;
-    let spp = plan.settings.samples_per_period;
-    let mut r = Recording {
+    let r = new_recording(plan, start, transient_run);
+    record_with(plan, solver, r, plan.settings.lyapunov, control)
+}
+
+/// An empty recording starting from `start` after `transient_run` periods.
+fn new_recording(plan: &Plan, start: [f64; 2], transient_run: usize) -> Recording {
+    let n_rec = plan.n_rec;
+    Recording {
         poincare: Vec::with_capacity(n_rec),
-        xs: Vec::with_capacity(n_rec * spp),
+        xs: Vec::with_capacity(n_rec * plan.settings.samples_per_period),
         trace: Trace::default(),
         trace_starts: Vec::with_capacity(n_rec),
         xmin: f64::INFINITY,
@@ -385,18 +448,33 @@ fn record(
         in_gap: 0,
         crossings: [0; 2],
         lyap: LyapunovAccumulator::new(),
+        growth: Vec::with_capacity(n_rec),
         stats: SolverStats::default(),
         final_state: start,
         orbit: None,
         transient_periods: transient_run,
-    };
+    }
+}
+
+/// The recording loop on `solver` (`tangent`: it carries the tangent matrix
+/// and the Lyapunov exponents are accumulated; without it the loop ends at
+/// the first checkpoint that does not confirm an orbit).
+fn record_with<S: OdeSystem<N>, const N: usize>(
+    plan: &Plan,
+    mut solver: Dopri5<S, N>,
+    mut r: Recording,
+    tangent: bool,
+    control: &Control,
+) -> Result<Recording, SimulationError> {
+    let (period, n_rec) = (plan.period, plan.n_rec);
+    let tau0 = r.transient_periods as f64 * period;
     let mut ctl = StepControl {
         cancel: control.cancel,
         progress: None,
     };
     let mut checkpoint = FIRST_CHECKPOINT.max(plan.n_trace);
     for k in 0..n_rec {
-        record_period(plan, &mut solver, &mut r, (tau0, k), &mut ctl)?;
+        record_period(plan, &mut solver, &mut r, (tau0, k, tangent), &mut ctl)?;
         if k % 32 == 31 {
             plan.report(control, plan.n_tr + k + 1);
         }
@@ -404,6 +482,9 @@ fn record(
             checkpoint *= 2;
             if let Some(orbit) = confirm_orbit(plan, &r.poincare, control) {
                 r.orbit = Some(orbit);
+                break;
+            }
+            if !tangent || chaos_settled(plan, &r) {
                 break;
             }
         }
@@ -424,11 +505,11 @@ fn record(
 const FIRST_CHECKPOINT: usize = crate::analysis::zero_one::MIN_LEN;
 
 /// Recorded period `k` (from `tau0 + k·T` to `tau0 + (k+1)·T`).
-fn record_period(
+fn record_period<S: OdeSystem<N>, const N: usize>(
     plan: &Plan,
-    rec: &mut Dopri5<GearTangentOde, 6>,
+    rec: &mut Dopri5<S, N>,
     r: &mut Recording,
-    (tau0, k): (f64, usize),
+    (tau0, k, tangent): (f64, usize, bool),
     ctl: &mut StepControl,
 ) -> Result<(), SimulationError> {
     let (p, period) = (plan.p, plan.period);
@@ -437,7 +518,7 @@ fn record_period(
     // Renormalise the tangent basis often enough that the contracting
     // direction (e^{−2ζc·Δτ} at most) stays far above the tolerance floor:
     // at most e^{−8} between renormalisations.
-    let renorm = if plan.settings.lyapunov {
+    let renorm = if tangent {
         ((2.0 * p.zeta * p.c * period / 8.0).ceil() as usize).clamp(1, 1 << 20)
     } else {
         1
@@ -474,24 +555,71 @@ fn record_period(
             |_, k, _| crossings[k.min(1)] += 1,
             ctl,
         )?;
-        if plan.settings.lyapunov {
-            let y = *rec.y();
+        if tangent {
+            let mut y = *rec.y();
             let phi = [[y[2], y[4]], [y[3], y[5]]];
             let q = r.lyap.push(phi, period / renorm as f64);
-            rec.set_state(t_sub, [y[0], y[1], q[0][0], q[1][0], q[0][1], q[1][1]])?;
+            (y[2], y[3], y[4], y[5]) = (q[0][0], q[1][0], q[0][1], q[1][1]);
+            rec.set_state(t_sub, y)?;
         }
     }
     let y = *rec.y();
     plan.check(t_end, &y)?;
     r.poincare.push([y[0], y[1]]);
+    if tangent {
+        let g = r
+            .lyap
+            .exponents()
+            .map_or(f64::NAN, |e| e[0] * r.lyap.total_time());
+        r.growth.push(g);
+    }
     Ok(())
+}
+
+/// Batches the record is cut into for the chaos test of the early stop.
+const CHAOS_BATCHES: usize = 4;
+/// λ1 of every batch must exceed this multiple of the threshold δ.
+const CHAOS_LAMBDA_MARGIN: f64 = 4.0;
+/// The 0–1 test K of the record must reach this (the label needs > 0.5).
+const CHAOS_K_MARGIN: f64 = 0.9;
+
+/// The record so far is settled chaos: no period (neither repeating nor
+/// converging), λ1 above [`CHAOS_LAMBDA_MARGIN`]·δ over each of
+/// [`CHAOS_BATCHES`] consecutive batches of the record (its running estimate
+/// and its spread both clearly above the threshold), and the 0–1 test
+/// K ≥ [`CHAOS_K_MARGIN`]. The label of the shorter record is then
+/// "chaotic" with margin on every criterion.
+fn chaos_settled(plan: &Plan, r: &Recording) -> bool {
+    let settings = plan.settings;
+    let n = r.growth.len();
+    if !settings.lyapunov || n < CHAOS_BATCHES || n != r.poincare.len() {
+        return false;
+    }
+    let tol = (1e3 * settings.rtol).max(1e-9);
+    let delta = lyapunov_threshold(plan.p.zeta, plan.p.c);
+    let batch = n / CHAOS_BATCHES;
+    let span = batch as f64 * plan.period;
+    let settled = (0..CHAOS_BATCHES).all(|b| {
+        let start = if b == 0 { 0.0 } else { r.growth[b * batch - 1] };
+        let lam = (r.growth[(b + 1) * batch - 1] - start) / span;
+        lam > CHAOS_LAMBDA_MARGIN * delta
+    });
+    settled
+        && detect_period(&r.poincare, settings.max_period, tol).is_none()
+        && converging_period(&r.poincare, settings.max_period).is_none()
+        && zero_one_k_tol(&r.poincare.iter().map(|q| q[0]).collect::<Vec<_>>(), tol)
+            .is_some_and(|k| k >= CHAOS_K_MARGIN)
 }
 
 /// A stable period-`p` orbit through the last Poincaré point, when the points
 /// so far repeat with period `p` and shooting converges there.
 fn confirm_orbit(plan: &Plan, poincare: &[[f64; 2]], control: &Control) -> Option<PeriodicOrbit> {
     let tol = (1e3 * plan.settings.rtol).max(1e-9);
-    let period = detect_period(poincare, plan.settings.max_period, tol)?;
+    let max_p = plan.settings.max_period;
+    let (period, converging) = match detect_period(poincare, max_p, tol) {
+        Some(p) => (p, false),
+        None => (converging_period(poincare, max_p)?.0, true),
+    };
     let last = *poincare.last()?;
     let orbit = find_orbit(
         &plan.p,
@@ -503,11 +631,18 @@ fn confirm_orbit(plan: &Plan, poincare: &[[f64; 2]], control: &Control) -> Optio
     .ok()?;
     // The orbit must be the one the record sits on, stable, and of that period.
     let scale = crate::analysis::period::point_scale(poincare).max(1e-12);
-    let d = (orbit.y[0] - last[0])
-        .abs()
-        .max((orbit.y[1] - last[1]).abs());
-    (orbit.floquet.stable && d <= tol * scale.max(1.0) && orbit.minimal_period(1e-8) == period)
-        .then_some(orbit)
+    let dist = |q: [f64; 2]| (orbit.y[0] - q[0]).abs().max((orbit.y[1] - q[1]).abs());
+    let d = dist(last);
+    // On it to the period tolerance; or, for a record still converging to a
+    // period, approaching it: the last point CONVERGING_RATIO times closer
+    // than the first recorded point of the same phase.
+    let on_it = if converging {
+        let first = poincare[(poincare.len() - 1) % period];
+        d <= CONVERGING_RATIO * dist(first)
+    } else {
+        d <= tol * scale.max(1.0)
+    };
+    (orbit.floquet.stable && on_it && orbit.minimal_period(1e-8) == period).then_some(orbit)
 }
 
 /// Evidence, regime label, warnings and the result.
