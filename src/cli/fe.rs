@@ -8,7 +8,7 @@
 use std::io::Write;
 
 use clap::Args;
-use gearscope::fe::{FeError, Plane, compliance};
+use gearscope::fe::{FeError, FeResult, Plane, compliance};
 use gearscope::stiffness::components::member_compliance;
 use gearscope::stiffness::quadrature::WorkBudget;
 use gearscope::stiffness::tooth::{Cutter, ToothProfile};
@@ -182,6 +182,32 @@ fn check(args: &FeArgs) -> Result<FeReport, CliError> {
             ))
         })
         .map_err(CliError::input)?;
+    let rows = pem_rows(&p, bore, (e, nu), plane, &radii, &coarse, &fine);
+    Ok(FeReport {
+        preset: preset.name.clone(),
+        member: args.member.clone(),
+        virtual_teeth: zn,
+        module_mm: m.module_mm,
+        bore_radius_mm: bore,
+        plane: args.plane.clone(),
+        h_mm: h,
+        dofs: [coarse.dofs, fine.dofs],
+        units: "compliance in µm·mm/N (µm per N for 1 mm of face width), no Hertz term",
+        rows,
+    })
+}
+
+/// The rows of the report: FE at h and h/2 beside the PEM member compliance
+/// (µm·mm/N, the FE's plane: E/(1 − ν²) in plane strain).
+fn pem_rows(
+    p: &ToothProfile,
+    bore: f64,
+    (e, nu): (f64, f64),
+    plane: Plane,
+    radii: &[f64],
+    coarse: &FeResult,
+    fine: &FeResult,
+) -> Vec<FeRow> {
     let e_pem = match plane {
         Plane::Stress => e,
         Plane::Strain => e / (1.0 - nu * nu),
@@ -191,13 +217,13 @@ fn check(args: &FeArgs) -> Result<FeReport, CliError> {
     } else {
         7.0
     };
-    let rows: Vec<FeRow> = radii
+    radii
         .iter()
         .enumerate()
         .map(|(i, &r)| {
             let pem = member_compliance(
                 &WorkBudget::unguarded(),
-                &p,
+                p,
                 r,
                 nu,
                 hf,
@@ -214,19 +240,7 @@ fn check(args: &FeArgs) -> Result<FeReport, CliError> {
                 pem_over_fe_minus_1: pem / fine.compliance[i] - 1.0,
             }
         })
-        .collect();
-    Ok(FeReport {
-        preset: preset.name.clone(),
-        member: args.member.clone(),
-        virtual_teeth: zn,
-        module_mm: m.module_mm,
-        bore_radius_mm: bore,
-        plane: args.plane.clone(),
-        h_mm: h,
-        dofs: [coarse.dofs, fine.dofs],
-        units: "compliance in µm·mm/N (µm per N for 1 mm of face width), no Hertz term",
-        rows,
-    })
+        .collect()
 }
 
 /// Warn (stderr) when the member lies outside the PEM foundation fit's box:
