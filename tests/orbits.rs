@@ -101,7 +101,7 @@ fn brute_period(preset: &Preset, key: &str, value: f64) -> Option<usize> {
     let mut s = SimulationSettings::from_preset(&p);
     s.lyapunov = false;
     let sim = simulate(&model.params, &s, &Control::default()).unwrap();
-    sim.regime.period
+    sim.regime.evidence.period
 }
 
 #[test]

@@ -101,7 +101,7 @@ fn reduced_studies_reproduce_the_matching_claims() {
     // Lyapunov sums obey the trace identity at every named point.
     for p in &r.points {
         let s = &p.simulation;
-        let sum = s.regime.lyapunov_sum.unwrap();
+        let sum = s.regime.evidence.lyapunov_sum.unwrap();
         let expect = -2.0 * s.params.zeta * s.params.c;
         assert!(
             (sum - expect).abs() < 1e-6 * expect.abs().max(1.0),

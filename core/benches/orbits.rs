@@ -28,10 +28,10 @@ fn bench_point(c: &mut Criterion) {
         "default point: early stop {} steps ({} {:?}), brute force {} steps ({} {:?})",
         a.stats.steps,
         a.regime.kind,
-        a.regime.period,
+        a.regime.evidence.period,
         b.stats.steps,
         b.regime.kind,
-        b.regime.period
+        b.regime.evidence.period
     );
     let mut g = c.benchmark_group("orbits_point");
     g.sample_size(20);
@@ -46,7 +46,7 @@ fn bench_point(c: &mut Criterion) {
 
 fn label(sw: &Sweep, i: usize) -> (RegimeKind, Option<usize>) {
     let r = &sw.points[i].regime;
-    (r.kind, r.period)
+    (r.kind, r.evidence.period)
 }
 
 fn bench_sweep(c: &mut Criterion) {

@@ -18,7 +18,7 @@
 //! let model = Model::from_preset(&preset)?;
 //! let sim = simulate(&model.params, &SimulationSettings::from_preset(&preset), &Control::default())?;
 //! assert_eq!(sim.regime.kind, RegimeKind::Periodic);
-//! assert_eq!(sim.regime.period, Some(1));
+//! assert_eq!(sim.regime.evidence.period, Some(1));
 //! let [l1, l2] = sim.lyapunov_exponents.unwrap();
 //! let zeta_c = model.params.zeta * model.params.c;
 //! assert!((l1 + zeta_c).abs() < 0.01 * zeta_c && (l2 + zeta_c).abs() < 0.01 * zeta_c);

@@ -64,9 +64,9 @@ fn linear_limit_matches_the_closed_form() {
     assert_relative_eq!(amp, exact, max_relative = 1e-6);
     assert_relative_eq!(mean, p.backlash + p.fn_ / c, max_relative = 1e-9);
     assert_eq!(sim.regime.kind, RegimeKind::Periodic);
-    assert_eq!(sim.regime.period, Some(1));
+    assert_eq!(sim.regime.evidence.period, Some(1));
     assert_eq!(
-        sim.regime.impact,
+        sim.regime.evidence.impact,
         ImpactClass::None,
         "A < f_n/c: no contact loss"
     );
@@ -96,10 +96,10 @@ fn chaotic_response_is_labelled_and_keeps_the_trace_identity() {
     let [l1, l2] = sim.lyapunov_exponents.unwrap();
     assert!(l1 > 0.02, "λ1 = {l1}");
     assert_relative_eq!(l1 + l2, -2.0 * p.zeta * p.c, max_relative = 1e-6);
-    let k = sim.regime.zero_one_k.unwrap();
+    let k = sim.regime.evidence.zero_one_k.unwrap();
     assert!(k > 0.8, "K = {k}");
     assert!(sim.stats.events > 0);
-    assert_ne!(sim.regime.impact, ImpactClass::None);
+    assert_ne!(sim.regime.evidence.impact, ImpactClass::None);
 }
 
 #[test]
@@ -114,7 +114,7 @@ fn parametric_resonance_is_labelled_period_two() {
         "{}",
         sim.regime.reason
     );
-    assert_eq!(sim.regime.period, Some(2));
+    assert_eq!(sim.regime.evidence.period, Some(2));
     assert!(sim.lyapunov_exponents.unwrap()[0] < 0.0);
     // Its spectrum peaks at half the mesh frequency.
     let s = &sim.spectrum;
@@ -170,7 +170,7 @@ fn jump_hysteresis_gives_different_up_and_down_branches() {
     assert!(
         sw.points
             .iter()
-            .any(|p| p.regime.impact != ImpactClass::None && p.direction == Direction::Up)
+            .any(|p| p.regime.evidence.impact != ImpactClass::None && p.direction == Direction::Up)
     );
 }
 

@@ -33,7 +33,7 @@ fn early_stops_keep_periodic_and_chaotic_labels() {
     let (mut chaotic, mut chaotic_short, mut periodic_short) = (0, 0, 0);
     for fe in FE {
         let (full, fast) = (run(&preset, fe, false), run(&preset, fe, true));
-        let label = |s: &Simulation| (s.regime.kind, s.regime.period);
+        let label = |s: &Simulation| (s.regime.kind, s.regime.evidence.period);
         eprintln!(
             "f_e {fe}: full {:?} ({} periods), early stop {:?} ({} periods)",
             label(&full),

@@ -134,10 +134,10 @@ fn write_table(out: &mut Sink, sw: &Sweep, seconds: f64) -> std::io::Result<()> 
             super::num(p.value, 6),
             p.direction.as_str(),
             r.kind.as_str(),
-            r.period.map_or("—".to_string(), |v| v.to_string()),
-            opt(r.lyapunov, 3),
-            opt(r.zero_one_k, 2),
-            r.impact.as_str(),
+            r.evidence.period.map_or("—".to_string(), |v| v.to_string()),
+            opt(r.evidence.lyapunov, 3),
+            opt(r.evidence.zero_one_k, 2),
+            r.evidence.impact.as_str(),
             distinct(&p.poincare_x)
         )?;
     }
@@ -194,9 +194,21 @@ fn write_csv(out: &mut Sink, sw: &Sweep) -> std::io::Result<()> {
         "value,direction,regime,period,lyapunov,zero_one_k,poincare_x"
     )?;
     for p in &sw.points {
-        let period = p.regime.period.map_or(String::new(), |v| v.to_string());
-        let l = p.regime.lyapunov.map_or(String::new(), |v| v.to_string());
-        let k = p.regime.zero_one_k.map_or(String::new(), |v| v.to_string());
+        let period = p
+            .regime
+            .evidence
+            .period
+            .map_or(String::new(), |v| v.to_string());
+        let l = p
+            .regime
+            .evidence
+            .lyapunov
+            .map_or(String::new(), |v| v.to_string());
+        let k = p
+            .regime
+            .evidence
+            .zero_one_k
+            .map_or(String::new(), |v| v.to_string());
         for x in &p.poincare_x {
             writeln!(
                 out,

@@ -52,7 +52,7 @@ pub fn simulation(sim: &Simulation, name: &str) -> String {
     let phase: Vec<(f64, f64)> = t.x.iter().zip(&t.v).map(|(a, b)| (*a, *b)).collect();
     let poincare: Vec<(f64, f64)> = sim.poincare.iter().map(|q| (q[0], q[1])).collect();
     // Few distinct points (periodic motion) get big dots, clouds small ones.
-    let radius = if sim.regime.period.is_some() {
+    let radius = if sim.regime.evidence.period.is_some() {
         4.0
     } else {
         1.5
@@ -88,10 +88,12 @@ pub fn simulation(sim: &Simulation, name: &str) -> String {
     let title = format!(
         "{name}: {}{} — λ1 {}, K {}, {} impact",
         r.kind.as_str(),
-        r.period.map_or(String::new(), |p| format!(" (period {p})")),
-        super::opt(r.lyapunov, 3),
-        super::opt(r.zero_one_k, 2),
-        r.impact.as_str()
+        r.evidence
+            .period
+            .map_or(String::new(), |p| format!(" (period {p})")),
+        super::opt(r.evidence.lyapunov, 3),
+        super::opt(r.evidence.zero_one_k, 2),
+        r.evidence.impact.as_str()
     );
     Figure {
         title,

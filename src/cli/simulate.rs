@@ -148,7 +148,10 @@ fn write_table(
         num(d.natural_frequency_rad_s, 5),
         num(d.mesh_frequency_hz, 5)
     )?;
-    let period = r.period.map_or_else(|| "—".to_string(), |p| p.to_string());
+    let period = r
+        .evidence
+        .period
+        .map_or_else(|| "—".to_string(), |p| p.to_string());
     writeln!(
         out,
         "regime            {}  (period {period})",
@@ -158,16 +161,16 @@ fn write_table(
     writeln!(
         out,
         "lyapunov          l1 {}  l1+l2 {} (expected -2*zeta*c = {})  0-1 K {}",
-        opt(r.lyapunov, 4),
-        opt(r.lyapunov_sum, 6),
+        opt(r.evidence.lyapunov, 4),
+        opt(r.evidence.lyapunov_sum, 6),
         num(-2.0 * p.zeta * p.c, 6),
-        opt(r.zero_one_k, 3)
+        opt(r.evidence.zero_one_k, 3)
     )?;
     writeln!(
         out,
         "impact            {}  dead-zone time fraction {}  x in [{}, {}]",
-        r.impact.as_str(),
-        num(r.dead_zone_fraction, 3),
+        r.evidence.impact.as_str(),
+        num(r.evidence.dead_zone_fraction, 3),
         num(sim.x_range[0], 5),
         num(sim.x_range[1], 5)
     )?;

@@ -188,7 +188,7 @@ fn point_claim(r: &Reproduction, preset: &str, ok: impl Fn(&Simulation) -> bool)
 }
 
 fn periodic_with(s: &Simulation, p: usize) -> bool {
-    s.regime.kind == RegimeKind::Periodic && s.regime.period == Some(p)
+    s.regime.kind == RegimeKind::Periodic && s.regime.evidence.period == Some(p)
 }
 
 /// Spearman rank correlation (ties get their mean rank).

@@ -25,9 +25,9 @@ pub fn evidence(r: &Regime) -> String {
     format!(
         "{} (λ1 = {}, K = {}, {} impact)",
         r.label(),
-        opt(r.lyapunov),
-        r.zero_one_k.map_or("—".into(), k_text),
-        r.impact
+        opt(r.evidence.lyapunov),
+        r.evidence.zero_one_k.map_or("—".into(), k_text),
+        r.evidence.impact
     )
 }
 
@@ -59,7 +59,7 @@ pub(super) fn census(pts: &[&SweepPoint]) -> String {
 }
 
 pub(super) fn short_label(r: &Regime) -> String {
-    match (r.kind, r.period) {
+    match (r.kind, r.evidence.period) {
         (RegimeKind::Periodic, Some(p)) => format!("P{p}"),
         (RegimeKind::QuasiPeriodic, _) => "QP".into(),
         (k, _) => k.as_str().into(),
@@ -115,7 +115,7 @@ pub fn coexisting(sw: &Sweep) -> Vec<(f64, String, String)> {
 /// Whether two periodic points of equal period are different orbits: the
 /// sorted x of one period of each differ by more than 1e-3 (relative).
 fn different_orbits(a: &SweepPoint, b: &SweepPoint) -> bool {
-    let p = a.regime.period.unwrap_or(1).max(1);
+    let p = a.regime.evidence.period.unwrap_or(1).max(1);
     let last = |q: &SweepPoint| {
         let n = q.poincare_x.len();
         let mut v: Vec<f64> = q.poincare_x[n.saturating_sub(p)..].to_vec();

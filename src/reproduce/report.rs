@@ -181,11 +181,11 @@ fn point_rows(r: &Reproduction) -> String {
                 num(pr.point.value),
                 pr.point.source_says,
                 g.label(),
-                g.period.map_or("—".into(), |p| p.to_string()),
-                opt(g.lyapunov),
-                opt(g.lyapunov_sum),
-                g.zero_one_k.map_or("—".into(), k_text),
-                g.impact,
+                g.evidence.period.map_or("—".into(), |p| p.to_string()),
+                opt(g.evidence.lyapunov),
+                opt(g.evidence.lyapunov_sum),
+                g.evidence.zero_one_k.map_or("—".into(), k_text),
+                g.evidence.impact,
                 pr.point.figure_file()
             )
         })
@@ -265,7 +265,7 @@ pub fn calibration_markdown(rows: &[CalibrationRow], resolution: &Resolution, cm
 mod tests {
     use super::super::{PREDICATES, STUDIES};
     use super::*;
-    use crate::analysis::{ImpactClass, Regime, RegimeKind};
+    use crate::analysis::{ImpactClass, Regime, RegimeEvidence, RegimeKind};
     use crate::bifurcation::Sweep;
     use crate::physical::Model;
     use crate::preset::Preset;
@@ -273,12 +273,15 @@ mod tests {
     fn regime(kind: RegimeKind, period: Option<usize>) -> Regime {
         Regime {
             kind,
-            period,
-            lyapunov: Some(-0.1),
-            lyapunov_sum: Some(-0.2449),
-            zero_one_k: Some(0.0),
-            impact: ImpactClass::SingleSided,
-            dead_zone_fraction: 0.5,
+            evidence: RegimeEvidence {
+                period,
+                lyapunov: Some(-0.1),
+                lyapunov_sum: Some(-0.2449),
+                zero_one_k: Some(0.0),
+                impact: ImpactClass::SingleSided,
+                dead_zone_fraction: 0.5,
+                converging: None,
+            },
             reason: String::new(),
         }
     }

@@ -30,14 +30,15 @@ fn pair(name: &str, value: String) -> Vec<Span<'static>> {
 }
 
 fn period_text(g: &Regime) -> String {
-    g.period
+    g.evidence
+        .period
         .map(|p| p.to_string())
         .unwrap_or_else(|| "—".into())
 }
 
 fn gap(g: &Regime) -> Span<'static> {
     Span::styled(
-        format!(" · gap {:.0}%", 100.0 * g.dead_zone_fraction),
+        format!(" · gap {:.0}%", 100.0 * g.evidence.dead_zone_fraction),
         theme::DIM,
     )
 }
@@ -107,14 +108,14 @@ fn orbit_rows(g: &Regime, orbit: Option<&OrbitSummary>) -> Vec<Line<'static>> {
             Line::from(
                 [
                     pair("p ", period_text(g)),
-                    pair("K ", fmt_opt(g.zero_one_k)),
+                    pair("K ", fmt_opt(g.evidence.zero_one_k)),
                 ]
                 .concat(),
             ),
             Line::from(
                 [
-                    pair("λ1", fmt_opt(g.lyapunov)),
-                    pair("Σλ", fmt_opt(g.lyapunov_sum)),
+                    pair("λ1", fmt_opt(g.evidence.lyapunov)),
+                    pair("Σλ", fmt_opt(g.evidence.lyapunov_sum)),
                     vec![Span::styled("no orbit", theme::DIM)],
                 ]
                 .concat(),
@@ -136,12 +137,12 @@ fn packed(
         Some(o) => [pair("p", period_text(g)), multipliers(o)].concat(),
         None => [
             pair("p", period_text(g)),
-            pair("λ1", fmt_opt(g.lyapunov)),
-            pair("K", fmt_opt(g.zero_one_k)),
+            pair("λ1", fmt_opt(g.evidence.lyapunov)),
+            pair("K", fmt_opt(g.evidence.zero_one_k)),
         ]
         .concat(),
     };
-    let impact_w = impact_label(g.impact).chars().count() + 3;
+    let impact_w = impact_label(g.evidence.impact).chars().count() + 3;
     let head = match orbit {
         // Without the λ2 label when both would not fit beside the impact class.
         Some(o) if span_width(&exponents(o)) + impact_w > width => vec![
@@ -156,11 +157,14 @@ fn packed(
     };
     let mut items = vec![
         (0, head),
-        (1, vec![Span::styled(impact_label(g.impact), theme::VALUE)]),
+        (
+            1,
+            vec![Span::styled(impact_label(g.evidence.impact), theme::VALUE)],
+        ),
         (
             4,
             vec![Span::styled(
-                format!("gap {:.0}%", 100.0 * g.dead_zone_fraction),
+                format!("gap {:.0}%", 100.0 * g.evidence.dead_zone_fraction),
                 theme::DIM,
             )],
         ),
@@ -197,7 +201,7 @@ fn evidence(
     lines.extend([
         Line::from(vec![
             Span::styled("impact ", theme::DIM),
-            Span::styled(impact_label(g.impact), theme::VALUE),
+            Span::styled(impact_label(g.evidence.impact), theme::VALUE),
             gap(g),
         ]),
         Line::styled(g.reason.clone(), theme::DIM),

@@ -459,7 +459,7 @@ pub(crate) mod tests {
         r.trace.clear();
         r.poincare = vec![(f64::NAN, 1.0)];
         r.spectrum.clear();
-        r.regime.lyapunov = Some(f64::NAN);
+        r.regime.evidence.lyapunov = Some(f64::NAN);
         r.params.omega = f64::INFINITY;
         let s = text(&render(&app, 100, 30));
         assert!(!s.contains("NaN") && !s.contains("inf"), "{s}");

@@ -180,27 +180,22 @@ pub struct RegimeEvidence {
     /// Fraction of time spent in the dead zone `|x| ≤ β_b`, in `[0, 1]`.
     pub dead_zone_fraction: f64,
     /// A period the Poincaré points are still converging to, with the
-    /// contraction over the record (see `period::converging_period`).
+    /// contraction over the record (see `period::converging_period`); an
+    /// input of [`classify`], not written out.
+    #[serde(skip)]
     pub converging: Option<(usize, f64)>,
 }
 
 /// A regime label with its evidence and a one-sentence justification.
+/// Serialised flat: `kind`, the evidence fields, `reason`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Regime {
     /// The verdict.
     pub kind: RegimeKind,
-    /// Evidence: detected period (copied, also when unresolved).
-    pub period: Option<usize>,
-    /// Evidence: λ1 per unit τ.
-    pub lyapunov: Option<f64>,
-    /// Evidence: λ1 + λ2 per unit τ.
-    pub lyapunov_sum: Option<f64>,
-    /// Evidence: 0–1 test K.
-    pub zero_one_k: Option<f64>,
-    /// Evidence: impact class.
-    pub impact: ImpactClass,
-    /// Evidence: dead-zone time fraction.
-    pub dead_zone_fraction: f64,
+    /// The evidence it was decided from; `period` is the label's period (also
+    /// when unresolved, and the converging period of a still-converging orbit).
+    #[serde(flatten)]
+    pub evidence: RegimeEvidence,
     /// Short human sentence giving the evidence for `kind`.
     pub reason: String,
 }
@@ -209,7 +204,7 @@ impl Regime {
     /// Short label: `"period-2"` for a periodic regime, otherwise
     /// [`RegimeKind::as_str`].
     pub fn label(&self) -> String {
-        match (self.kind, self.period) {
+        match (self.kind, self.evidence.period) {
             (RegimeKind::Periodic, Some(p)) => format!("period-{p}"),
             (kind, _) => kind.as_str().to_string(),
         }
@@ -247,12 +242,10 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
     };
     Regime {
         kind,
-        period: label_period,
-        lyapunov: evidence.lyapunov,
-        lyapunov_sum: evidence.lyapunov_sum,
-        zero_one_k: evidence.zero_one_k,
-        impact: evidence.impact,
-        dead_zone_fraction: evidence.dead_zone_fraction,
+        evidence: RegimeEvidence {
+            period: label_period,
+            ..evidence.clone()
+        },
         reason,
     }
 }
@@ -363,10 +356,10 @@ mod tests {
             r.reason,
             "period-2: Poincaré points repeat every 2 periods; λ1 = −0.061 < 0"
         );
-        assert_eq!(r.period, Some(2));
-        assert_eq!(r.impact, ImpactClass::SingleSided);
-        assert_eq!(r.dead_zone_fraction, 0.3);
-        assert_eq!(r.lyapunov_sum, Some(-0.245));
+        assert_eq!(r.evidence.period, Some(2));
+        assert_eq!(r.evidence.impact, ImpactClass::SingleSided);
+        assert_eq!(r.evidence.dead_zone_fraction, 0.3);
+        assert_eq!(r.evidence.lyapunov_sum, Some(-0.245));
         let r = classify(&ev(Some(1), None, None), D);
         assert_eq!(r.kind, RegimeKind::Periodic);
         assert!(r.reason.contains("λ1 not available"));
@@ -388,7 +381,7 @@ mod tests {
         assert_eq!(r.kind, RegimeKind::Unresolved);
         assert_eq!(r.label(), "unresolved");
         assert!(r.reason.contains("≥ 0"), "{}", r.reason);
-        assert_eq!(r.period, Some(2));
+        assert_eq!(r.evidence.period, Some(2));
     }
 
     #[test]
@@ -512,7 +505,7 @@ mod tests {
         e.converging = Some((4, 0.006));
         let r = classify(&e, 0.00245);
         assert_eq!(r.kind, RegimeKind::Periodic);
-        assert_eq!(r.period, Some(4));
+        assert_eq!(r.evidence.period, Some(4));
         assert!(r.reason.contains("still converging"), "{}", r.reason);
         // Without the contraction the same numbers read as quasi-periodic.
         e.converging = None;

@@ -423,11 +423,11 @@ fn row_cells(points: Vec<SweepPoint>, nx: usize, iy: usize, y: f64) -> Vec<Cell>
                 y,
                 direction,
                 regime: r.kind,
-                period: r.period,
-                lyapunov: r.lyapunov.filter(|v| v.is_finite()),
-                zero_one_k: r.zero_one_k.filter(|v| v.is_finite()),
-                impact: r.impact,
-                dead_zone_fraction: r.dead_zone_fraction,
+                period: r.evidence.period,
+                lyapunov: r.evidence.lyapunov.filter(|v| v.is_finite()),
+                zero_one_k: r.evidence.zero_one_k.filter(|v| v.is_finite()),
+                impact: r.evidence.impact,
+                dead_zone_fraction: r.evidence.dead_zone_fraction,
                 poincare_x_mean: (!xs.is_empty()).then(|| xs.iter().sum::<f64>() / xs.len() as f64),
             }
         })
