@@ -25,7 +25,7 @@ pub fn centered(area: Rect, w: u16, h: u16) -> Rect {
 
 impl Widget for Help {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let rect = centered(area, 76, KEYS.len() as u16 + 4);
+        let rect = centered(area, 76, KEYS.len() as u16 + 5);
         Clear.render(rect, buf);
         let block = Block::bordered()
             .border_style(theme::KEY)
@@ -44,6 +44,10 @@ impl Widget for Help {
             .collect();
         lines.push(Line::styled(
             "Every change recomputes in the background; the newest change wins.",
+            theme::DIM,
+        ));
+        lines.push(Line::styled(
+            "Mouse: click/drag a slider, wheel steps it; click a map cell or a column.",
             theme::DIM,
         ));
         Paragraph::new(lines).block(block).render(rect, buf);

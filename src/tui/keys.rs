@@ -235,7 +235,7 @@ pub const KEYS: &[KeyRow] = &[
             &[(key(K::Esc), A::Back)],
             &[(ctrl('c'), A::ForceQuit), (ctrl('q'), A::ForceQuit)],
         ],
-        help: "quit (Esc closes a dialog, stops a continuation or closes the sweep first)",
+        help: "quit (Esc first closes a dialog, a run, a view)",
     },
 ];
 
