@@ -314,7 +314,10 @@ mod tests {
             let f = fixed(v, d);
             let back: f64 = f.parse().unwrap();
             prop_assert!(back != 0.0 || !f.starts_with('-'), "{f}");
-            prop_assert!((back - v).abs() <= 0.5 * 10f64.powi(-(d as i32)) * (1.0 + 1e-9), "{v} -> {f}");
+            // Half a unit of the last digit, plus the spacing of f64 at |v|
+            // (the printed decimal is itself rounded when parsed back).
+            let ulp = 4.0 * f64::EPSILON * v.abs();
+            prop_assert!((back - v).abs() <= 0.5 * 10f64.powi(-(d as i32)) * (1.0 + 1e-9) + ulp, "{v} -> {f}");
             let t = tenths(v);
             prop_assert!(!t.ends_with(".0"), "{t}");
             let back: f64 = t.parse().unwrap();
