@@ -167,8 +167,16 @@ pub(crate) fn read(s: Slot<'_>) -> Option<toml::Value> {
 
 /// Store a checked literal into a slot; `false` when the type does not fit.
 pub(crate) fn write(s: Slot<'_>, lit: &Literal) -> bool {
-    fn parse<T: serde::de::DeserializeOwned>(w: &str) -> Option<T> {
-        toml::Value::String(w.to_string()).try_into().ok()
+    /// Store the preset word `w` into an enum slot; `false` when it is not
+    /// one of the enum's words.
+    fn set_word<T: serde::de::DeserializeOwned>(v: &mut T, w: &str) -> bool {
+        match toml::Value::String(w.to_string()).try_into() {
+            Ok(k) => {
+                *v = k;
+                true
+            }
+            Err(_) => false,
+        }
     }
     match (s, lit) {
         (Slot::F64(v), Literal::Num(x)) => *v = *x,
@@ -176,26 +184,11 @@ pub(crate) fn write(s: Slot<'_>, lit: &Literal) -> bool {
         (Slot::I64(v), Literal::Int(x)) => *v = *x,
         (Slot::Bool(v), Literal::Bool(x)) => *v = *x,
         (Slot::Text(v), Literal::Word(x)) => v.clone_from(x),
-        (Slot::Pair(v), Literal::Word(x)) => match parse(x) {
-            Some(k) => *v = k,
-            None => return false,
-        },
-        (Slot::Hertz(v), Literal::Word(x)) => match parse(x) {
-            Some(k) => *v = k,
-            None => return false,
-        },
-        (Slot::Worm(v), Literal::Word(x)) => match parse(x) {
-            Some(k) => *v = k,
-            None => return false,
-        },
-        (Slot::Width(v), Literal::Word(x)) => match parse(x) {
-            Some(k) => *v = k,
-            None => return false,
-        },
-        (Slot::Tooth(v), Literal::Word(x)) => match parse(x) {
-            Some(k) => *v = k,
-            None => return false,
-        },
+        (Slot::Pair(v), Literal::Word(x)) => return set_word(v, x),
+        (Slot::Hertz(v), Literal::Word(x)) => return set_word(v, x),
+        (Slot::Worm(v), Literal::Word(x)) => return set_word(v, x),
+        (Slot::Width(v), Literal::Word(x)) => return set_word(v, x),
+        (Slot::Tooth(v), Literal::Word(x)) => return set_word(v, x),
         _ => return false,
     }
     true
