@@ -24,7 +24,7 @@
 //! at a time: the single-tooth compliance the PEM sums per pair.
 
 use super::solid::{self, Solid};
-use super::{FeError, mesh, on_flank};
+use super::{Clamp, FeError, mesh, on_flank};
 use crate::gear::{GearPair, PairKind};
 use crate::stiffness::components::hertz_point;
 use crate::stiffness::geometry::{Derived, derive};
@@ -422,13 +422,41 @@ fn checked_spacing(p: &ToothProfile, bore: f64, h_over_module: f64) -> Result<f6
     Ok(h)
 }
 
+/// The transverse nodes held by `clamp`: the bore's, or every node on or
+/// inside the root circle.
+fn held_nodes(m2: &mesh::Mesh, p: &ToothProfile, clamp: Clamp) -> Vec<usize> {
+    match clamp {
+        Clamp::Bore => m2.clamped.clone(),
+        Clamp::RootCircle => {
+            let rf = p.root_radius_mm * (1.0 + 1e-9);
+            (0..m2.nodes.len())
+                .filter(|&i| m2.nodes[i][0].hypot(m2.nodes[i][1]) <= rf)
+                .collect()
+        }
+    }
+}
+
 /// Solve the 3-D check of the crossed pair's gear at the path positions `at`
-/// (from [`path_positions`]).
+/// (from [`path_positions`]), clamped at the bore.
 pub fn helical_gear(
     pair: &GearPair,
     settings: &MeshSettings,
     fe: &SolidSettings,
     at: &[(f64, usize)],
+) -> Result<SolidCheck, FeError> {
+    helical_gear_clamped(pair, settings, fe, at, Clamp::Bore)
+}
+
+/// [`helical_gear`] with a choice of what is held: [`Clamp::RootCircle`]
+/// fixes every node on or inside the root circle, through the whole face, so
+/// the result is the tooth alone; the bore result minus it is the body's part
+/// (the fillet foundation's), as in the 2-D check.
+pub fn helical_gear_clamped(
+    pair: &GearPair,
+    settings: &MeshSettings,
+    fe: &SolidSettings,
+    at: &[(f64, usize)],
+    clamp: Clamp,
 ) -> Result<SolidCheck, FeError> {
     let num = |what: String| FeError::Numerics {
         member: "driven".into(),
@@ -457,7 +485,7 @@ pub fn helical_gear(
     let m2 = mesh::gear_mesh(&p, bore, h).map_err(num)?;
     let s = solid::extrude(&m2, &planes, twist).map_err(num)?;
     let nl = planes.len() - 1;
-    let clamped = solid::fix_lines(&s, &m2.clamped, [true; 3]);
+    let clamped = solid::fix_lines(&s, &held_nodes(&m2, &p, clamp), [true; 3]);
     let f = solid::factor(
         &s,
         &clamped,
