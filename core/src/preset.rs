@@ -557,7 +557,7 @@ pub const HERTZ_NAMES: &[&str] = &["yang-sun", "source", "point"];
 /// Preset spellings of [`WormModel`].
 pub const WORM_NAMES: &[&str] = &["rack", "virtual-spur"];
 /// Preset spellings of [`LoadWidth`].
-pub const LOAD_WIDTH_NAMES: &[&str] = &["dispersed", "ellipse", "full-face"];
+pub const LOAD_WIDTH_NAMES: &[&str] = &["dispersed", "ellipse", "full-face", "effective"];
 /// Preset spellings of [`ToothModel`].
 pub const TOOTH_NAMES: &[&str] = &["block", "fillet"];
 const DRIVER_KEYS: [KeySpec; 8] = member_keys!("driver");

@@ -2,18 +2,25 @@
 //! pair's gear — the whole helical gear extruded along its helix into
 //! quadratic wedges, clamped at the bore, loaded at N points of the path of
 //! contact by the PEM's own Hertz ellipse — beside the PEM's gear compliance
-//! (bending + shear + axial + foundation, no Hertz) for both tooth models, with
-//! the degrees of freedom, the time and the peak resident memory.
+//! (bending + shear + axial + foundation, no Hertz), solved twice — clamped at
+//! the bore (the gear) and at the root circle (the tooth alone; the difference
+//! is the body's part) — and the PEM beside it: its tooth and foundation
+//! parts and its total under each loaded-width model, with the degrees of
+//! freedom, the time and the peak resident memory.
 
 use std::io::Write;
 use std::time::Instant;
 
 use clap::Args;
+use gearscope::fe::Clamp;
 use gearscope::fe::solid_gear::{
-    SolidCheck, SolidSettings, helical_gear, path_positions, pem_gear, pem_pair,
+    SolidPosition, SolidSettings, helical_gear_clamped, path_positions, pem_gear, pem_pair,
 };
 use gearscope::physical::mesh_settings;
-use gearscope::stiffness::{ToothModel, mesh_stiffness, normal_force_from_gear_torque};
+use gearscope::stiffness::{
+    LoadWidth, MeshSettings, MeshStiffness, PairContact, mesh_stiffness,
+    normal_force_from_gear_torque,
+};
 use serde::Serialize;
 
 use super::{CliError, Common, Format, Sink, num};
@@ -31,6 +38,15 @@ pub struct Fe3dArgs {
     /// Layer thickness in the loaded zone, a fraction of the transverse module.
     #[arg(long, default_value_t = SolidSettings::default().dz_over_module)]
     pub dz: f64,
+    /// Instead: fit the effective loaded width to the cached 3-D FE tables of
+    /// `--input` (e.g. tests/data/fe3d: `default.csv` and `fit-*.toml`/`.csv`
+    /// are fitted, `holdout-*` only checked) and print the Rust table of
+    /// `load_width::FITTED` with each variant's deviations.
+    #[arg(long)]
+    pub fit_width: bool,
+    /// The directory read by --fit-width.
+    #[arg(long, requires = "fit_width")]
+    pub input: Option<std::path::PathBuf>,
 }
 
 /// Allowed `--h` and `--dz` (fractions of the module): finer runs into
@@ -38,7 +54,15 @@ pub struct Fe3dArgs {
 const H_RANGE: (f64, f64) = (0.05, 0.25);
 const DZ_RANGE: (f64, f64) = (0.05, 1.0);
 
-/// One position as printed.
+/// The loaded-width models, in the order of the table's last columns.
+const WIDTHS: [(LoadWidth, &str); 4] = [
+    (LoadWidth::Effective, "effective"),
+    (LoadWidth::Dispersed, "dispersed"),
+    (LoadWidth::Ellipse, "ellipse"),
+    (LoadWidth::FullFace, "full-face"),
+];
+
+/// One position as printed. Compliances in µm/N.
 #[derive(Debug, Serialize)]
 struct Row {
     s_mm: f64,
@@ -46,19 +70,28 @@ struct Row {
     radius_mm: f64,
     z_mm: f64,
     semi_axes_mm: [f64; 2],
+    /// Clamped at the bore: the gear's compliance.
     fe_um_per_n: f64,
-    pem_block_um_per_n: f64,
-    pem_fillet_um_per_n: f64,
-    /// The PEM's loaded width (block), mm.
-    pem_width_mm: f64,
-    /// The loaded width at which the block PEM would equal the FE, mm.
-    fe_implied_width_mm: f64,
+    /// Clamped at the root circle: the tooth alone.
+    fe_tooth_um_per_n: f64,
+    /// The difference: the body's (the foundation's) part.
+    fe_body_um_per_n: f64,
+    /// The PEM with the preset's tooth model and loaded width.
+    pem_um_per_n: f64,
+    /// Its bending + shear + axial part.
+    pem_tooth_um_per_n: f64,
+    /// Its foundation part.
+    pem_foundation_um_per_n: f64,
+    /// Its widths (tooth terms, foundation), mm.
+    pem_widths_mm: [f64; 2],
+    /// The PEM (preset's tooth model) under each loaded-width model, in [`WIDTHS`] order.
+    pem_by_load_width_um_per_n: [f64; 4],
 }
 
 impl Row {
-    /// The columns in output order (pairs as a number).
-    fn fields(&self) -> [f64; 11] {
-        [
+    /// The columns of the CSV, in order.
+    fn fields(&self) -> Vec<f64> {
+        let mut v = vec![
             self.s_mm,
             self.pairs as f64,
             self.radius_mm,
@@ -66,17 +99,25 @@ impl Row {
             self.semi_axes_mm[0],
             self.semi_axes_mm[1],
             self.fe_um_per_n,
-            self.pem_block_um_per_n,
-            self.pem_fillet_um_per_n,
-            self.pem_width_mm,
-            self.fe_implied_width_mm,
-        ]
+            self.fe_tooth_um_per_n,
+            self.fe_body_um_per_n,
+            self.pem_um_per_n,
+            self.pem_tooth_um_per_n,
+            self.pem_foundation_um_per_n,
+            self.pem_widths_mm[0],
+            self.pem_widths_mm[1],
+        ];
+        v.extend(self.pem_by_load_width_um_per_n);
+        v
     }
 }
+
+const CSV_HEADER: &str = "s_mm,pairs,radius_mm,z_mm,semi_major_mm,semi_minor_mm,fe_um_per_n,fe_tooth_um_per_n,fe_body_um_per_n,pem_um_per_n,pem_tooth_um_per_n,pem_foundation_um_per_n,pem_tooth_width_mm,pem_foundation_width_mm,pem_effective_um_per_n,pem_dispersed_um_per_n,pem_ellipse_um_per_n,pem_full_face_um_per_n";
 
 #[derive(Debug, Serialize)]
 struct Report {
     preset: String,
+    tooth_model: String,
     load_width: String,
     load_n: f64,
     dofs: usize,
@@ -87,7 +128,16 @@ struct Report {
     seconds: f64,
     peak_rss_mb: Option<f64>,
     units: &'static str,
+    load_widths: [&'static str; 4],
     rows: Vec<Row>,
+}
+
+/// A settings word as the preset spells it (`fillet`, `full-face`).
+fn word<T: Serialize>(v: T) -> String {
+    serde_json::to_value(v)
+        .ok()
+        .and_then(|v| v.as_str().map(String::from))
+        .unwrap_or_default()
 }
 
 fn check_range(flag: &str, v: f64, (lo, hi): (f64, f64)) -> Result<(), CliError> {
@@ -109,67 +159,61 @@ fn peak_rss_mb() -> Option<f64> {
 }
 
 pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
+    if args.fit_width {
+        return super::fe3d_fit::run(args);
+    }
     check_range("--h", args.h, H_RANGE)?;
     check_range("--dz", args.dz, DZ_RANGE)?;
     let preset = args.common.preset_geometry()?;
     let pair = preset.gear_pair();
     let load = normal_force_from_gear_torque(&pair, preset.operating.torque_nm);
-    let settings = mesh_settings(&preset, load);
-    let pem_of = |tm: ToothModel| {
-        let mut s = settings.clone();
-        s.tooth_model = tm;
-        s.positions = s.positions.max(720);
+    let mut settings = mesh_settings(&preset, load);
+    settings.positions = settings.positions.max(720);
+    let pem_of = |lw: LoadWidth| {
+        let s = MeshSettings {
+            load_width: lw,
+            ..settings.clone()
+        };
         mesh_stiffness(&pair, &s).map_err(CliError::input)
     };
-    let (block, fillet) = (pem_of(ToothModel::Block)?, pem_of(ToothModel::Fillet)?);
-    let at = path_positions(&block, args.positions as usize);
+    let pem = mesh_stiffness(&pair, &settings).map_err(CliError::input)?;
+    let by_width = WIDTHS
+        .iter()
+        .map(|&(lw, _)| pem_of(lw))
+        .collect::<Result<Vec<_>, _>>()?;
+    let at = path_positions(&pem, args.positions as usize);
     let fe = SolidSettings {
         h_over_module: args.h,
         dz_over_module: args.dz,
         ..SolidSettings::default()
     };
     let t0 = Instant::now();
-    let check: SolidCheck =
-        super::progress::with_spinner("solving the 3-D finite elements", || {
-            helical_gear(&pair, &settings, &fe, &at)
-        })
-        .map_err(CliError::input)?;
+    let solve = |clamp| helical_gear_clamped(&pair, &settings, &fe, &at, clamp);
+    let (bore, root) = super::progress::with_spinner("solving the 3-D finite elements", || {
+        Ok::<_, gearscope::fe::FeError>((solve(Clamp::Bore)?, solve(Clamp::RootCircle)?))
+    })
+    .map_err(CliError::input)?;
     let seconds = t0.elapsed().as_secs_f64();
-    let rows = check
+    let rows = bore
         .positions
         .iter()
-        .map(|p| {
-            let pem_block = pem_gear(&block, p.s_mm).unwrap_or(f64::NAN);
-            let width = pem_pair(&block, p.s_mm).map_or(f64::NAN, |c| c.loaded_width_mm);
-            Row {
-                s_mm: p.s_mm,
-                pairs: p.pairs,
-                radius_mm: p.radius_mm,
-                z_mm: p.z_mm,
-                semi_axes_mm: p.semi_axes_mm,
-                fe_um_per_n: p.fe_um_per_n,
-                pem_block_um_per_n: pem_block,
-                pem_fillet_um_per_n: pem_gear(&fillet, p.s_mm).unwrap_or(f64::NAN),
-                pem_width_mm: width,
-                fe_implied_width_mm: width * pem_block / p.fe_um_per_n,
-            }
-        })
+        .zip(&root.positions)
+        .map(|(p, t)| row(p, t, &pem, &by_width))
         .collect();
     let report = Report {
         preset: preset.name.clone(),
-        load_width: serde_json::to_value(settings.load_width)
-            .ok()
-            .and_then(|v| v.as_str().map(String::from))
-            .unwrap_or_default(),
+        tooth_model: word(settings.tooth_model),
+        load_width: word(settings.load_width),
         load_n: settings.load_n,
-        dofs: check.dofs,
-        wedges: check.wedges,
-        layers: check.layers,
-        h_mm: check.h_mm,
-        dz_mm: check.dz_mm,
+        dofs: bore.dofs,
+        wedges: bore.wedges,
+        layers: bore.layers,
+        h_mm: bore.h_mm,
+        dz_mm: bore.dz_mm,
         seconds,
         peak_rss_mb: peak_rss_mb(),
         units: "compliance of the gear along the common normal in µm/N (whole gear), no Hertz term",
+        load_widths: WIDTHS.map(|(_, w)| w),
         rows,
     };
     let write: fn(&mut Sink, &Report) -> std::io::Result<()> = match args.common.format {
@@ -181,6 +225,33 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
     write(&mut out, &report)?;
     out.finish()?;
     Ok(())
+}
+
+/// One printed row from the bore- and root-clamped FE and the PEM curves.
+fn row(p: &SolidPosition, t: &SolidPosition, pem: &MeshStiffness, by: &[MeshStiffness]) -> Row {
+    let pc = pem_pair(pem, p.s_mm);
+    let part = |f: fn(&PairContact) -> f64| pc.map_or(f64::NAN, |c| 1e6 * f(c));
+    Row {
+        s_mm: p.s_mm,
+        pairs: p.pairs,
+        radius_mm: p.radius_mm,
+        z_mm: p.z_mm,
+        semi_axes_mm: p.semi_axes_mm,
+        fe_um_per_n: p.fe_um_per_n,
+        fe_tooth_um_per_n: t.fe_um_per_n,
+        fe_body_um_per_n: p.fe_um_per_n - t.fe_um_per_n,
+        pem_um_per_n: pem_gear(pem, p.s_mm).unwrap_or(f64::NAN),
+        pem_tooth_um_per_n: part(|c| 1.0 / c.bending_2 + 1.0 / c.shear_2 + 1.0 / c.axial_2),
+        pem_foundation_um_per_n: part(|c| 1.0 / c.foundation_2),
+        pem_widths_mm: pc.map_or([f64::NAN; 2], |c| {
+            [c.loaded_width_mm, c.foundation_width_mm]
+        }),
+        pem_by_load_width_um_per_n: std::array::from_fn(|i| {
+            by.get(i)
+                .and_then(|m| pem_gear(m, p.s_mm))
+                .unwrap_or(f64::NAN)
+        }),
+    }
 }
 
 fn write_json(out: &mut Sink, r: &Report) -> std::io::Result<()> {
@@ -199,7 +270,7 @@ fn pct(pem: f64, fe: f64) -> String {
 fn write_table(out: &mut Sink, r: &Report) -> std::io::Result<()> {
     writeln!(
         out,
-        "preset {} gear (3-D FE, 15-node wedges: {} dofs, {} wedges, {} layers, h {} mm, dz {} mm; {} s, peak memory {} MB)",
+        "preset {} gear (3-D FE, 15-node wedges: {} dofs, {} wedges, {} layers, h {} mm, dz {} mm; {} s for both clamps, peak memory {} MB)",
         r.preset,
         r.dofs,
         r.wedges,
@@ -211,49 +282,69 @@ fn write_table(out: &mut Sink, r: &Report) -> std::io::Result<()> {
     )?;
     writeln!(
         out,
-        "load {} N per mesh, loaded width of the PEM: {}",
+        "load {} N per mesh; PEM: tooth model {}, loaded width {}",
         num(r.load_n, 4),
+        r.tooth_model,
         r.load_width
     )?;
     writeln!(
         out,
-        "{:>8} {:>5} {:>8} {:>7} {:>15} {:>10} {:>10} {:>8} {:>10} {:>8} {:>15}",
+        "{:>7} {:>5} {:>7} {:>7} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>7} | {:>9} {:>9} {:>9} {:>9}",
         "s (mm)",
         "pairs",
         "r (mm)",
         "z (mm)",
-        "ellipse a, b",
         "FE",
-        "PEM block",
+        "tooth",
+        "body",
+        "PEM",
         "vs FE",
-        "PEM fillet",
-        "vs FE",
-        "width PEM, FE"
+        "tooth",
+        "body",
+        r.load_widths[0],
+        r.load_widths[1],
+        r.load_widths[2],
+        r.load_widths[3],
     )?;
     for row in &r.rows {
-        let [s, pairs, r, z, a, b, fe, pb, pf, wp, wf] = row.fields();
+        let by = row
+            .pem_by_load_width_um_per_n
+            .map(|c| pct(c, row.fe_um_per_n));
         writeln!(
             out,
-            "{s:>8.4} {pairs:>5} {r:>8.4} {z:>7.4} {a:>7.4},{b:>7.4} {fe:>10.5} {pb:>10.5} {:>8} {pf:>10.5} {:>8} {wp:>7.3},{wf:>7.3}",
-            pct(pb, fe),
-            pct(pf, fe),
+            "{:>7.4} {:>5} {:>7.4} {:>7.4} {:>8.5} {:>8.5} {:>8.5} {:>8.5} {:>7} {:>7} {:>7} | {:>9} {:>9} {:>9} {:>9}",
+            row.s_mm,
+            row.pairs,
+            row.radius_mm,
+            row.z_mm,
+            row.fe_um_per_n,
+            row.fe_tooth_um_per_n,
+            row.fe_body_um_per_n,
+            row.pem_um_per_n,
+            pct(row.pem_um_per_n, row.fe_um_per_n),
+            pct(row.pem_tooth_um_per_n, row.fe_tooth_um_per_n),
+            pct(row.pem_foundation_um_per_n, row.fe_body_um_per_n),
+            by[0],
+            by[1],
+            by[2],
+            by[3],
         )?;
     }
     writeln!(out, "{}", r.units)?;
     writeln!(
         out,
-        "width: the PEM's loaded width (block) and the width at which it would equal the FE, mm"
+        "FE clamped at the bore (the gear) and at the root circle (tooth); body = the difference, against the PEM's foundation term"
+    )?;
+    writeln!(
+        out,
+        "right: PEM vs FE under each loaded-width model (the preset's tooth model)"
     )
 }
 
 fn write_csv(out: &mut Sink, r: &Report) -> std::io::Result<()> {
-    writeln!(
-        out,
-        "s_mm,pairs,radius_mm,z_mm,semi_major_mm,semi_minor_mm,fe_um_per_n,pem_block_um_per_n,pem_fillet_um_per_n,pem_width_mm,fe_implied_width_mm"
-    )?;
+    writeln!(out, "{CSV_HEADER}")?;
     for row in &r.rows {
-        let fields = row.fields();
-        let line: Vec<String> = fields.iter().map(|v| v.to_string()).collect();
+        let line: Vec<String> = row.fields().iter().map(|v| v.to_string()).collect();
         writeln!(out, "{}", line.join(","))?;
     }
     Ok(())

@@ -10,6 +10,7 @@ mod continuation;
 mod continuation_figure;
 mod fe;
 mod fe3d;
+mod fe3d_fit;
 mod figures;
 mod map;
 mod map_output;

@@ -18,6 +18,7 @@ pub mod grid;
 pub mod mesh;
 pub mod solid;
 pub mod solid_gear;
+pub mod width_fit;
 
 use crate::stiffness::tooth::ToothProfile;
 use faer::Side;

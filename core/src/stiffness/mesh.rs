@@ -28,7 +28,7 @@ use super::components::{self as c, ToothCompliance};
 use super::geometry::{self, Derived, SectionGeometry, SectionKind};
 use super::iso6336::{self, Iso6336, Iso6336Input};
 use super::quadrature::WorkBudget;
-use super::{GeometryError, HertzModel, LoadWidth, MeshSettings, ToothModel};
+use super::{GeometryError, HertzModel, LoadWidth, MeshSettings, ToothModel, load_width};
 use crate::gear::{GearPair, PairKind};
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -57,6 +57,9 @@ pub struct PairContact {
     pub slices_in_contact: usize,
     /// Loaded width on member 2 (sum over contacting slices), mm.
     pub loaded_width_mm: f64,
+    /// Width over which the gear's fillet foundation carries the load, mm:
+    /// the loaded width, except under [`super::LoadWidth::Effective`].
+    pub foundation_width_mm: f64,
     /// Hertz stiffness (sum over slices), N/m.
     pub hertz: f64,
     /// Bending, member 1, N/m.
@@ -254,15 +257,15 @@ pub struct Components {
 }
 
 impl Components {
-    fn of(kh: f64, m: [(&MemberContact, f64, f64); 2]) -> Components {
-        let k = |mc: &MemberContact, e: f64, w: f64| {
+    /// `m`: per member, (contact, E, (tooth width, foundation width)).
+    fn of(kh: f64, m: [(&MemberContact, f64, (f64, f64)); 2]) -> Components {
+        let k = |mc: &MemberContact, e: f64, (wt, wf): (f64, f64)| {
             [
-                mc.tooth.bending,
-                mc.tooth.shear,
-                mc.tooth.axial,
-                mc.foundation,
+                c::to_stiffness(mc.tooth.bending, e, wt),
+                c::to_stiffness(mc.tooth.shear, e, wt),
+                c::to_stiffness(mc.tooth.axial, e, wt),
+                c::to_stiffness(mc.foundation, e, wf),
             ]
-            .map(|cpl| c::to_stiffness(cpl, e, w))
         };
         Components {
             hertz: kh,
@@ -373,7 +376,7 @@ impl<'a> Ctx<'a> {
         &self,
         s_mid: f64,
         slices: &[Components],
-        width2: f64,
+        width2: (f64, f64),
         m: (&MemberContact, &MemberContact),
     ) -> PairContact {
         let mut sum = Components::default();
@@ -388,7 +391,8 @@ impl<'a> Ctx<'a> {
             radius_1: m.0.radius,
             radius_2: m.1.radius,
             slices_in_contact: slices.len(),
-            loaded_width_mm: width2,
+            loaded_width_mm: width2.0,
+            foundation_width_mm: width2.1,
             hertz: sum.hertz,
             bending_1: b1,
             shear_1: s1,
@@ -435,7 +439,7 @@ impl<'a> Ctx<'a> {
                 let (m1, m2) = self.members(s);
                 slices.push(Components::of(
                     kh,
-                    [(&m1, self.e[0], dw), (&m2, self.e[1], dw)],
+                    [(&m1, self.e[0], (dw, dw)), (&m2, self.e[1], (dw, dw))],
                 ));
                 let dist = (zj - 0.5 * g.contact_width_mm).abs();
                 if mid.as_ref().is_none_or(|m| dist < m.3) {
@@ -444,7 +448,7 @@ impl<'a> Ctx<'a> {
             }
             if let Some((s, m1, m2, _)) = mid {
                 let w = slices.len() as f64 * dw;
-                out.push(self.pair_from_slices(s, &slices, w, (&m1, &m2)));
+                out.push(self.pair_from_slices(s, &slices, (w, w), (&m1, &m2)));
             }
         }
         out.sort_by(|a, b| a.path_mm.total_cmp(&b.path_mm));
@@ -467,9 +471,9 @@ impl<'a> Ctx<'a> {
         ss.iter().map(|&s| self.crossed_pair(s, load)).collect()
     }
 
-    fn crossed_pair(&self, s: f64, load: f64) -> PairContact {
-        let g = &self.d.geometry;
-        let (m1, m2) = self.members(s);
+    /// The Hertz point contact at path position `s` under `load` and the half
+    /// extents of its ellipse along each member's generator.
+    fn contact_ellipse(&self, s: f64, load: f64) -> (c::PointContact, [f64; 2]) {
         // Hertz curvature of the involute helicoids (principal radii = normal roll lengths).
         let rho1 = (self.d.rho1_pitch + (s - self.d.s_pitch)).max(1e-6);
         let rho2 = (self.d.rho2_start - s).max(1e-6);
@@ -498,16 +502,33 @@ impl<'a> Ctx<'a> {
             (pc.semi_major_mm.powi(2) * pm * pm + pc.semi_minor_mm.powi(2) * pn * pn).sqrt()
         };
         // Generators: g2 ⟂ e2, g1 ⟂ e1.
-        let half = [extent(-spsi, cpsi), extent(0.0, 1.0)];
+        (pc, [extent(-spsi, cpsi), extent(0.0, 1.0)])
+    }
+
+    /// The tooth lengths b/cos β of both members, mm.
+    fn tooth_lengths(&self) -> [f64; 2] {
+        let g = &self.d.geometry;
+        [&g.driver, &g.driven].map(|m| m.face_width_mm / m.helix_angle_deg.to_radians().cos())
+    }
+
+    fn crossed_pair(&self, s: f64, load: f64) -> PairContact {
+        let (m1, m2) = self.members(s);
+        let (pc, half) = self.contact_ellipse(s, load);
         let hts = [m1.height_above_root, m2.height_above_root];
-        let lengths = [
-            g.driver.face_width_mm / g.driver.helix_angle_deg.to_radians().cos(),
-            g.driven.face_width_mm / g.driven.helix_angle_deg.to_radians().cos(),
-        ];
+        let lengths = self.tooth_lengths();
         let w = |i: usize| match self.settings.load_width {
-            LoadWidth::Ellipse => (2.0 * half[i]).min(lengths[i]),
-            LoadWidth::Dispersed => (2.0 * half[i] + 2.0 * hts[i]).min(lengths[i]),
-            LoadWidth::FullFace => lengths[i],
+            LoadWidth::Ellipse => {
+                let w = (2.0 * half[i]).min(lengths[i]);
+                (w, w)
+            }
+            LoadWidth::Dispersed => {
+                let w = (2.0 * half[i] + 2.0 * hts[i]).min(lengths[i]);
+                (w, w)
+            }
+            LoadWidth::FullFace => (lengths[i], lengths[i]),
+            LoadWidth::Effective => {
+                load_width::FITTED.widths(&self.width_inputs(i, s, hts[i], 2.0 * half[i]))
+            }
         };
         let (w1, w2) = (w(0), w(1));
         let l_h = 2.0 * pc.semi_major_mm;
@@ -517,10 +538,74 @@ impl<'a> Ctx<'a> {
             HertzModel::Point => pc.stiffness,
         };
         let n = self.settings.slices as f64;
-        let one = Components::of(kh / n, [(&m1, self.e[0], w1 / n), (&m2, self.e[1], w2 / n)]);
+        let per = |(t, f): (f64, f64)| (t / n, f / n);
+        let one = Components::of(
+            kh / n,
+            [(&m1, self.e[0], per(w1)), (&m2, self.e[1], per(w2))],
+        );
         let slices = vec![one; self.settings.slices];
         self.pair_from_slices(s, &slices, w2, (&m1, &m2))
     }
+
+    /// The [`LoadWidth::Effective`] law's inputs for member `i` (0 worm, 1
+    /// gear) at path position `s`. The gear's contact sits on the line of
+    /// action through the pitch point at mid-face (the 3-D FE's convention,
+    /// `fe::solid_gear`); the worm's, at the middle of its face.
+    fn width_inputs(&self, i: usize, s: f64, h: f64, ellipse: f64) -> load_width::WidthInputs {
+        let g = &self.d.geometry;
+        let m = if i == 0 { &g.driver } else { &g.driven };
+        let tooth = &m.section.tooth;
+        let bb = self.d.beta_b[i];
+        let length = self.tooth_lengths()[i];
+        let z = if i == 0 {
+            0.5 * m.face_width_mm
+        } else {
+            0.5 * m.face_width_mm - (s - self.d.s_pitch) * bb.sin()
+        };
+        load_width::WidthInputs {
+            whole_depth: tooth.tip_radius_mm - tooth.root_radius_mm,
+            height_above_root: h,
+            ellipse_width: ellipse.min(length),
+            normal_module: m.normal_module_mm,
+            face_width: m.face_width_mm,
+            axial_position: z,
+            tan_base_helix: bb.tan(),
+            tooth_length: length,
+        }
+    }
+}
+
+/// The gear (member 2) of a crossed pair at path position `s` with `pairs`
+/// tooth pairs sharing the load, as the effective-width fit needs it
+/// ([`load_width::fit`]): the law's inputs and the gear's compliances per
+/// unit width, µm/N·mm, of its tooth terms (bending + shear + axial) and of
+/// its foundation. The gear's compliance under widths (w_T, w_F) is
+/// `tooth / w_T + foundation / w_F`.
+pub fn gear_width_sample(
+    pair: &GearPair,
+    settings: &MeshSettings,
+    s: f64,
+    pairs: usize,
+) -> Result<load_width::WidthSample, GeometryError> {
+    check_settings(settings)?;
+    if pair.kind != PairKind::WormHelical {
+        return Err(GeometryError::NotCrossed {
+            field: "pair.kind".into(),
+            kind: pair.kind.as_str().into(),
+        });
+    }
+    let work = WorkBudget::unguarded();
+    let mut warnings = Vec::new();
+    let d = geometry::derive(pair, settings.worm_model, &mut warnings)?;
+    let ctx = Ctx::new(&d, pair, settings, &work);
+    let (_, m2) = ctx.members(s);
+    let (_, half) = ctx.contact_ellipse(s, settings.load_n / pairs.max(1) as f64);
+    let per_mm = |cpl: f64| 1e6 / c::to_stiffness(cpl, ctx.e[1], 1.0);
+    Ok(load_width::WidthSample {
+        inputs: ctx.width_inputs(1, s, m2.height_above_root, 2.0 * half[1]),
+        tooth_um_mm: per_mm(m2.tooth.bending) + per_mm(m2.tooth.shear) + per_mm(m2.tooth.axial),
+        foundation_um_mm: per_mm(m2.foundation),
+    })
 }
 
 fn check_settings(s: &MeshSettings) -> Result<(), GeometryError> {
@@ -978,7 +1063,9 @@ mod tests {
             "spur km per width {per_width:.3} N/(mm·µm), single {:.3}",
             r.single_tooth / 20e6
         );
-        assert!((14.0..=20.0).contains(&per_width), "{per_width}");
+        // ISO 6336's c_γα of such a pair is ≈ 20 N/(mm·µm); the FE-checked real
+        // tooth (the default) gives 21.1, the block 18.6.
+        assert!((14.0..=23.0).contains(&per_width), "{per_width}");
         assert!(r.iso6336.applicable);
         assert_relative_eq!(
             r.iso6336.c_prime_th,
@@ -1166,7 +1253,8 @@ mod tests {
             | GeometryError::ContactRatio { field, .. }
             | GeometryError::ShaftAngle { field, .. }
             | GeometryError::Mismatch { field, .. }
-            | GeometryError::Interference { field, .. } => field,
+            | GeometryError::Interference { field, .. }
+            | GeometryError::NotCrossed { field, .. } => field,
         }
     }
 

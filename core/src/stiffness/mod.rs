@@ -24,6 +24,7 @@
 pub mod components;
 pub mod geometry;
 pub mod iso6336;
+pub mod load_width;
 pub mod mesh;
 pub mod quadrature;
 pub mod tooth;
@@ -70,13 +71,18 @@ pub enum WormModel {
 pub enum LoadWidth {
     /// Projection of the contact ellipse on the tooth's generator, widened by
     /// 45° load dispersion down to the root on both sides (+2·height of the
-    /// contact above the root), capped at the tooth length b/cos β. Default.
-    #[default]
+    /// contact above the root), capped at the tooth length b/cos β (the
+    /// default before the 3-D check: up to 2× the FE near the root).
     Dispersed,
     /// The bare projection of the contact ellipse on the generator (the source's Δ_b).
     Ellipse,
     /// The whole tooth length b/cos β (upper bound, line-contact-like).
     FullFace,
+    /// Two widths fitted to the built-in 3-D FE ([`load_width`]): the
+    /// tooth's terms over a plate-like spread of the ellipse, the foundation
+    /// over the rim's spread along the face (docs/model.md §11). Default.
+    #[default]
+    Effective,
 }
 
 /// Which tooth the potential energy method integrates over.
@@ -84,14 +90,14 @@ pub enum LoadWidth {
 #[serde(rename_all = "kebab-case")]
 pub enum ToothModel {
     /// The classical base-circle cantilever with a rectangular block down to
-    /// the root circle; Sainsot's θ_f from the involute or the block. Default
-    /// (the behaviour of every earlier release).
-    #[default]
+    /// the root circle; Sainsot's θ_f from the involute or the block (the
+    /// default before the FE checks: 12–30 % too compliant against them).
     Block,
     /// The real tooth: involute then the trochoidal fillet down to the
     /// fillet–root junction, Sainsot's θ_f, S_f, u_f at that junction
     /// (docs/model.md §11), with the foundation and root
-    /// correction fitted to the built-in FE (`fe::fit`).
+    /// correction fitted to the built-in FE (`fe::fit`). Default.
+    #[default]
     Fillet,
 }
 
@@ -125,8 +131,8 @@ impl Default for MeshSettings {
             hertz: HertzModel::YangSun,
             load_n: 13.95,
             worm_model: WormModel::Rack,
-            load_width: LoadWidth::Dispersed,
-            tooth_model: ToothModel::Block,
+            load_width: LoadWidth::Effective,
+            tooth_model: ToothModel::Fillet,
         }
     }
 }
@@ -210,6 +216,16 @@ pub enum GeometryError {
         value: f64,
         /// Expected.
         expected: f64,
+    },
+    /// A crossed-pair computation asked of another kind of pair.
+    #[error(
+        "{field} = {kind}: only a crossed pair has a loaded width to fit (allowed: worm-helical)"
+    )]
+    NotCrossed {
+        /// Field.
+        field: String,
+        /// The pair kind given.
+        kind: String,
     },
     /// The path of contact reaches below a base or root circle.
     #[error("{field}: interference, roll length {value:.4} mm ({allowed})")]

@@ -1,0 +1,210 @@
+//! The effective loaded widths of a point-contact (crossed-pair) tooth: one
+//! width for the tooth's own terms (bending, shear, axial) and one for the
+//! body's (the fillet foundation), fitted to the built-in 3-D finite elements
+//! ([`crate::fe::solid_gear`]); docs/model.md §11 ("The effective loaded width") says why two and how fitted.
+//!
+//! Conventions: lengths in mm. Inputs are those of one member at one contact:
+//! the normal-section whole depth `H` (tip minus root of the section tooth),
+//! the contact's height above the root `h`, the width `w_e` of the Hertz
+//! ellipse projected on the tooth's generator (the source's Δ_b), the normal
+//! module `m_n`, the face width `b`, the contact's axial position `z` from the
+//! face z = 0, and tan β_b. Each PEM compliance per unit width is divided by
+//! its width (compliance = C'/w), as for the one-width models.
+//!
+//! The tooth: a cantilever plate spreads a point load over a width that grows
+//! with the ellipse and the plate's depth and shrinks as the load nears the
+//! clamped root,
+//!   w_T = max((a_H·H + a_e·w_e)·tanh(a_h·h/H), w_e/2).
+//! The body: the rim under the tooth as a string on an elastic foundation
+//! along the face (a Pasternak foundation: the Green's function of
+//! ℓ² u'' − u = −δ with free faces, u' = 0 at z = 0, b), loaded at the root
+//! point below the contact, z_f = z − a_z·h·tan β_b (the helical tooth carries
+//! the load down along its normal), with a decay length that saturates with
+//! the face width measured in modules,
+//!   ℓ = ℓ_∞·m_n·(1 − exp(−(b/(λ·m_n))²)),
+//!   w_F = ℓ·sinh(b/ℓ) / (cosh(z_f/ℓ)·cosh((b − z_f)/ℓ)).
+//! w_F → b for b ≪ ℓ (the whole face carries the load) and → 2ℓ for a load far
+//! from both faces of a wide gear. Both widths are capped at the tooth length.
+
+/// The fitted coefficients: least squares on the gear compliance of the 13
+/// fit variants of `tests/data/fe3d/` (docs/model.md §11).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WidthLaw {
+    /// a_H: tooth width per whole depth.
+    pub per_depth: f64,
+    /// a_e: tooth width per ellipse width.
+    pub per_ellipse: f64,
+    /// a_h: the root's narrowing, per h/H.
+    pub root_rate: f64,
+    /// ℓ_∞: the body's decay length of a wide face, in normal modules.
+    pub decay_modules: f64,
+    /// λ: the face width (in modules) over which ℓ saturates.
+    pub saturation_modules: f64,
+    /// a_z: the axial shift of the body's load point, per h·tan β_b.
+    pub root_shift: f64,
+}
+
+/// The coefficients gearscope uses.
+pub const FITTED: WidthLaw = WidthLaw {
+    per_depth: 1.14,
+    per_ellipse: 0.57,
+    root_rate: 2.55,
+    decay_modules: 4.88,
+    saturation_modules: 5.33,
+    root_shift: 0.54,
+};
+
+/// One member at one contact (module docs for the symbols).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WidthInputs {
+    /// H, mm.
+    pub whole_depth: f64,
+    /// h, mm (clamped to [0, H]).
+    pub height_above_root: f64,
+    /// w_e, mm.
+    pub ellipse_width: f64,
+    /// m_n, mm.
+    pub normal_module: f64,
+    /// b, mm.
+    pub face_width: f64,
+    /// z, mm from the face z = 0.
+    pub axial_position: f64,
+    /// tan β_b.
+    pub tan_base_helix: f64,
+    /// The tooth length b/cos β, mm: the cap of both widths.
+    pub tooth_length: f64,
+}
+
+/// One gear contact for the fit ([`crate::fe::width_fit`]): the law's inputs
+/// and the gear's compliances per unit width, µm/N·mm (from
+/// [`super::mesh::gear_width_sample`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WidthSample {
+    /// The law's inputs.
+    pub inputs: WidthInputs,
+    /// Bending + shear + axial per unit width.
+    pub tooth_um_mm: f64,
+    /// Foundation per unit width.
+    pub foundation_um_mm: f64,
+}
+
+impl WidthSample {
+    /// The gear's compliance under `law`, µm/N.
+    pub fn compliance(&self, law: &WidthLaw) -> f64 {
+        let (wt, wf) = law.widths(&self.inputs);
+        self.tooth_um_mm / wt + self.foundation_um_mm / wf
+    }
+}
+
+impl WidthLaw {
+    /// The six coefficients in declaration order.
+    pub fn to_array(&self) -> [f64; 6] {
+        [
+            self.per_depth,
+            self.per_ellipse,
+            self.root_rate,
+            self.decay_modules,
+            self.saturation_modules,
+            self.root_shift,
+        ]
+    }
+
+    /// The law of six coefficients in declaration order.
+    pub fn from_array(c: [f64; 6]) -> WidthLaw {
+        WidthLaw {
+            per_depth: c[0],
+            per_ellipse: c[1],
+            root_rate: c[2],
+            decay_modules: c[3],
+            saturation_modules: c[4],
+            root_shift: c[5],
+        }
+    }
+
+    /// (w_T, w_F), mm: the widths of the tooth's terms and of the foundation.
+    pub fn widths(&self, x: &WidthInputs) -> (f64, f64) {
+        let depth = x.whole_depth.max(1e-9);
+        let h = x.height_above_root.min(depth).max(0.0);
+        let w_t = (self.per_depth * depth + self.per_ellipse * x.ellipse_width)
+            * (self.root_rate * h / depth).tanh();
+        // Floor: half the ellipse (below every fitted point, w_T ≥ 0.8 w_e there),
+        // so a contact at the root cannot divide by zero.
+        let w_t = w_t.max(0.5 * x.ellipse_width);
+        let m = x.normal_module;
+        let b = x.face_width;
+        let ell =
+            self.decay_modules * m * (1.0 - (-(b / (self.saturation_modules * m)).powi(2)).exp());
+        let z = (x.axial_position - self.root_shift * h * x.tan_base_helix)
+            .min(b)
+            .max(0.0);
+        // min then max (not clamp): a degenerate tooth length never panics.
+        let cap = |w: f64| w.min(x.tooth_length).max(1e-9);
+        (cap(w_t), cap(string_width(ell.max(1e-9), b, z)))
+    }
+}
+
+/// Effective width ℓ·sinh(b/ℓ)/(cosh(z/ℓ)·cosh((b−z)/ℓ)) of a string on an
+/// elastic foundation of length b with free ends, loaded at z: the load over
+/// the deflection under it, per unit foundation stiffness. Written with
+/// exponentials of non-positive arguments so a long face cannot overflow.
+fn string_width(ell: f64, b: f64, z: f64) -> f64 {
+    let (p, q) = (z / ell, (b - z) / ell);
+    // sinh(p+q)/(cosh p cosh q) = 2(1 − e^{−2(p+q)}) / ((1 + e^{−2p})(1 + e^{−2q})).
+    let num = 2.0 * (1.0 - (-2.0 * (p + q)).exp());
+    let den = (1.0 + (-2.0 * p).exp()) * (1.0 + (-2.0 * q).exp());
+    ell * num / den
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// Closed forms of the string: a centred load gives 2ℓ tanh(b/2ℓ); a
+    /// short string (b ≪ ℓ) carries the load over its whole length; a load
+    /// at a free end of a long string, over ℓ.
+    #[test]
+    fn string_width_closed_forms() {
+        let (ell, b) = (1.3, 2.5);
+        assert_relative_eq!(
+            string_width(ell, b, b / 2.0),
+            2.0 * ell * (b / (2.0 * ell)).tanh(),
+            max_relative = 1e-13
+        );
+        assert_relative_eq!(string_width(100.0, 0.5, 0.1), 0.5, max_relative = 1e-4);
+        assert_relative_eq!(string_width(1.0, 60.0, 0.0), 1.0, max_relative = 1e-12);
+        assert_relative_eq!(string_width(1.0, 60.0, 30.0), 2.0, max_relative = 1e-12);
+        // Symmetric in z ↔ b − z.
+        assert_relative_eq!(string_width(ell, b, 0.4), string_width(ell, b, b - 0.4));
+    }
+
+    /// The tooth width falls to its floor w_e/2 at the root and saturates at a_H·H + a_e·w_e
+    /// near the tip; both widths are capped at the tooth length.
+    #[test]
+    fn tooth_width_limits_and_cap() {
+        let x = WidthInputs {
+            whole_depth: 0.675,
+            height_above_root: 0.675,
+            ellipse_width: 0.4,
+            normal_module: 0.3,
+            face_width: 2.5,
+            axial_position: 1.25,
+            tan_base_helix: 0.25,
+            tooth_length: 2.59,
+        };
+        let (wt, wf) = FITTED.widths(&x);
+        let top = FITTED.per_depth * 0.675 + FITTED.per_ellipse * 0.4;
+        assert_relative_eq!(wt, top * FITTED.root_rate.tanh(), max_relative = 1e-12);
+        assert!(wf > 0.0 && wf < 2.5, "{wf}");
+        let low = FITTED.widths(&WidthInputs {
+            height_above_root: 0.0,
+            ..x
+        });
+        assert_relative_eq!(low.0, 0.2);
+        let short = FITTED.widths(&WidthInputs {
+            tooth_length: 0.3,
+            ..x
+        });
+        assert_eq!(short, (0.3, 0.3));
+    }
+}
