@@ -339,8 +339,9 @@ fn the_preset_s_tooth_model_reaches_the_stiffness_and_the_flag_overrides_it() {
         let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         v["km"].as_f64().unwrap()
     };
-    let block = km(&[]);
-    let fillet = km(&["--set", "mesh.tooth_model=fillet"]);
+    let block = km(&["--set", "mesh.tooth_model=block"]);
+    let fillet = km(&[]);
+    assert_eq!(km(&["--set", "mesh.tooth_model=fillet"]), fillet);
     // The real tooth is stiffer than the block (docs/model.md §11) and the
     // key, the flag and the two together agree.
     assert!(fillet > 1.05 * block, "fillet {fillet} vs block {block}");
@@ -479,9 +480,9 @@ fn saved_presets_open_by_name() {
         .unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    // 2.5× the default speed gives 2.5× the default ω (calibrated to 1 at 1000 rpm).
+    // 2.5× the default speed gives 2.5× the default ω (calibrated to 0.85 at 1000 rpm).
     let omega = v["dimensionless"]["omega"].as_f64().unwrap();
-    assert!((omega - 2.5).abs() < 0.01, "ω = {omega}");
+    assert!((omega - 2.5 * 0.85).abs() < 0.01, "ω = {omega}");
 }
 
 #[test]

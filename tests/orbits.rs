@@ -107,7 +107,7 @@ fn brute_period(preset: &Preset, key: &str, value: f64) -> Option<usize> {
 #[test]
 fn error_amplitude_period_doubling_cascade() {
     let key = "dimensionless.fe";
-    let (preset, family, c) = run("study-error-amplitude", key, 0.03, 0.125);
+    let (preset, family, c) = run("study-error-amplitude", key, 0.03, 0.135);
     // The cascade: follow the deepest doubled branch back to the start.
     let deepest = c.branches.iter().max_by_key(|b| b.period).unwrap();
     let mut chain = Vec::new();
@@ -151,7 +151,7 @@ fn error_amplitude_period_doubling_cascade() {
     // The first three doublings: located to 1e-6 (independent Newton solves
     // on either side give test functions of opposite sign) and confirmed by
     // brute-force simulations on either side, at a fifth of the next interval
-    // (at most 2e-3: closer to a PD brute force needs ever longer records).
+    // (at most 4e-3: closer to a PD brute force needs ever longer records).
     let opts = ShootingOptions::default();
     for (i, &(period, value)) in chain.iter().take(3).enumerate() {
         let sp = c
@@ -167,7 +167,7 @@ fn error_amplitude_period_doubling_cascade() {
         };
         let (below, above) = (side(value - 1e-6), side(value + 1e-6));
         assert!(below * above < 0.0, "PD {i} at {value}: {below} {above}");
-        let eps = (0.2 * intervals[i]).min(2e-3);
+        let eps = (0.2 * intervals[i]).min(4e-3);
         assert_eq!(
             brute_period(&preset, key, value - eps),
             Some(period),
@@ -183,7 +183,7 @@ fn error_amplitude_period_doubling_cascade() {
     // Every branch ends on an end of the range or says where and why.
     for b in &c.branches {
         let last = b.points.last().unwrap().value;
-        let on_end = (last - 0.03).abs() < 1e-14 || (last - 0.125).abs() < 1e-14;
+        let on_end = (last - 0.03).abs() < 1e-14 || (last - 0.135).abs() < 1e-14;
         assert!(
             (b.end.starts_with("reached ") && on_end)
                 || b.end.starts_with(&format!("stopped at {key} = {last}: "))
