@@ -112,16 +112,8 @@ fn variants(dir: &Path) -> Result<Vec<Variant>, String> {
 
 /// The Rust source of `FITTED` for `law`, three significant digits.
 fn rust_source(law: &WidthLaw) -> String {
-    let names = [
-        "per_depth",
-        "per_ellipse",
-        "root_rate",
-        "decay_modules",
-        "saturation_modules",
-        "root_shift",
-    ];
     let mut s = String::from("pub const FITTED: WidthLaw = WidthLaw {\n");
-    for (n, v) in names.iter().zip(law.to_array()) {
+    for (n, v) in WidthLaw::NAMES.iter().zip(law.to_array()) {
         let mut lit = gearscope::numfmt::sig(v, 3);
         if !lit.contains(['.', 'e']) {
             lit.push_str(".0");

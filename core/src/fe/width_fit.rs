@@ -4,7 +4,7 @@
 //!
 //! Residuals: PEM / FE − 1 of the gear's compliance at each point (the
 //! relative error the PEM is judged by). Solver: Levenberg–Marquardt
-//! (`levenberg-marquardt`, nalgebra) on the six coefficients, with a
+//! (`levenberg-marquardt`, nalgebra) on the seven coefficients, with a
 //! central-difference Jacobian (step 1e-6 relative). Inputs in mm and µm/N.
 
 use crate::stiffness::load_width::{WidthLaw, WidthSample};
@@ -89,7 +89,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
     }
 }
 
-/// Fit the six coefficients to `points` starting from `start`. None when
+/// Fit the seven coefficients to `points` starting from `start`. None when
 /// the solver fails (a non-finite residual or no convergence).
 pub fn fit(points: &[WidthPoint], start: &WidthLaw) -> Option<WidthFit> {
     let problem = Problem {
@@ -134,6 +134,7 @@ mod tests {
                     axial_position: 0.5 * b + 0.15 - 0.06 * j as f64,
                     tan_base_helix: 0.25,
                     tooth_length: b / 0.966,
+                    bore_radius: 1.5 + 0.5 * j as f64,
                 };
                 let sample = WidthSample {
                     inputs,

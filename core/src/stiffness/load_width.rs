@@ -8,7 +8,7 @@
 //! the contact's height above the root `h`, the width `w_e` of the Hertz
 //! ellipse projected on the tooth's generator (the source's Δ_b), the normal
 //! module `m_n`, the face width `b`, the contact's axial position `z` from the
-//! face z = 0, and tan β_b. Each PEM compliance per unit width is divided by
+//! face z = 0, tan β_b and the bore radius `r_bore`. Each PEM compliance per unit width is divided by
 //! its width (compliance = C'/w), as for the one-width models.
 //!
 //! The tooth: a cantilever plate spreads a point load over a width that grows
@@ -20,14 +20,16 @@
 //! ℓ² u'' − u = −δ with free faces, u' = 0 at z = 0, b), loaded at the root
 //! point below the contact, z_f = z − a_z·h·tan β_b (the helical tooth carries
 //! the load down along its normal), with a decay length that saturates with
-//! the face width measured in modules,
-//!   ℓ = ℓ_∞·m_n·(1 − exp(−(b/(λ·m_n))²)),
+//! the face width measured in modules and shortens toward the root the more,
+//! the larger the bore,
+//!   ℓ = ℓ_∞·m_n·(1 − exp(−(b/(λ·m_n))²))·exp(−a_b·(r_bore/m_n)·(1 − h/H)),
 //!   w_F = ℓ·sinh(b/ℓ) / (cosh(z_f/ℓ)·cosh((b − z_f)/ℓ)).
 //! w_F → b for b ≪ ℓ (the whole face carries the load) and → 2ℓ for a load far
 //! from both faces of a wide gear. Both widths are capped at the tooth length.
 
-/// The fitted coefficients: least squares on the gear compliance of the 13
-/// fit variants of `tests/data/fe3d/` (docs/model.md §11).
+/// The fitted coefficients: the output of `gearscope fe3d --fit-width --input
+/// tests/data/fe3d` (least squares on the gear compliance of the source pair
+/// and the 21 `fit-*` variants; docs/model.md §11).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WidthLaw {
     /// a_H: tooth width per whole depth.
@@ -42,16 +44,19 @@ pub struct WidthLaw {
     pub saturation_modules: f64,
     /// a_z: the axial shift of the body's load point, per h·tan β_b.
     pub root_shift: f64,
+    /// a_b: the shortening of ℓ toward the root, per bore radius in modules.
+    pub bore_rate: f64,
 }
 
 /// The coefficients gearscope uses.
 pub const FITTED: WidthLaw = WidthLaw {
-    per_depth: 1.14,
-    per_ellipse: 0.57,
-    root_rate: 2.55,
-    decay_modules: 4.88,
-    saturation_modules: 5.33,
-    root_shift: 0.54,
+    per_depth: 1.1,
+    per_ellipse: 0.571,
+    root_rate: 2.63,
+    decay_modules: 5.28,
+    saturation_modules: 5.32,
+    root_shift: 0.537,
+    bore_rate: 0.0236,
 };
 
 /// One member at one contact (module docs for the symbols).
@@ -73,6 +78,8 @@ pub struct WidthInputs {
     pub tan_base_helix: f64,
     /// The tooth length b/cos β, mm: the cap of both widths.
     pub tooth_length: f64,
+    /// r_bore, mm.
+    pub bore_radius: f64,
 }
 
 /// One gear contact for the fit ([`crate::fe::width_fit`]): the law's inputs
@@ -97,8 +104,19 @@ impl WidthSample {
 }
 
 impl WidthLaw {
-    /// The six coefficients in declaration order.
-    pub fn to_array(&self) -> [f64; 6] {
+    /// The coefficients' names, in declaration order.
+    pub const NAMES: [&'static str; 7] = [
+        "per_depth",
+        "per_ellipse",
+        "root_rate",
+        "decay_modules",
+        "saturation_modules",
+        "root_shift",
+        "bore_rate",
+    ];
+
+    /// The seven coefficients in declaration order.
+    pub fn to_array(&self) -> [f64; 7] {
         [
             self.per_depth,
             self.per_ellipse,
@@ -106,11 +124,12 @@ impl WidthLaw {
             self.decay_modules,
             self.saturation_modules,
             self.root_shift,
+            self.bore_rate,
         ]
     }
 
-    /// The law of six coefficients in declaration order.
-    pub fn from_array(c: [f64; 6]) -> WidthLaw {
+    /// The law of seven coefficients in declaration order.
+    pub fn from_array(c: [f64; 7]) -> WidthLaw {
         WidthLaw {
             per_depth: c[0],
             per_ellipse: c[1],
@@ -118,6 +137,7 @@ impl WidthLaw {
             decay_modules: c[3],
             saturation_modules: c[4],
             root_shift: c[5],
+            bore_rate: c[6],
         }
     }
 
@@ -132,8 +152,9 @@ impl WidthLaw {
         let w_t = w_t.max(0.5 * x.ellipse_width);
         let m = x.normal_module;
         let b = x.face_width;
-        let ell =
-            self.decay_modules * m * (1.0 - (-(b / (self.saturation_modules * m)).powi(2)).exp());
+        let saturated = 1.0 - (-(b / (self.saturation_modules * m)).powi(2)).exp();
+        let toward_root = (-self.bore_rate * (x.bore_radius / m) * (1.0 - h / depth)).exp();
+        let ell = self.decay_modules * m * saturated * toward_root;
         let z = (x.axial_position - self.root_shift * h * x.tan_base_helix)
             .min(b)
             .max(0.0);
@@ -191,6 +212,7 @@ mod tests {
             axial_position: 1.25,
             tan_base_helix: 0.25,
             tooth_length: 2.59,
+            bore_radius: 1.5,
         };
         let (wt, wf) = FITTED.widths(&x);
         let top = FITTED.per_depth * 0.675 + FITTED.per_ellipse * 0.4;

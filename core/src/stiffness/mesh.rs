@@ -571,6 +571,7 @@ impl<'a> Ctx<'a> {
             axial_position: z,
             tan_base_helix: bb.tan(),
             tooth_length: length,
+            bore_radius: m.bore_radius_mm,
         }
     }
 }
@@ -1063,8 +1064,8 @@ mod tests {
             "spur km per width {per_width:.3} N/(mm·µm), single {:.3}",
             r.single_tooth / 20e6
         );
-        // ISO 6336's c_γα of such a pair is ≈ 20 N/(mm·µm); the FE-checked real
-        // tooth (the default) gives 21.1, the block 18.6.
+        // ISO 6336's c_γα of this pair is 16.3 N/(mm·µm); the block tooth gives
+        // 16.2, the FE-checked real tooth (the default) 21.1 (docs/model.md §13).
         assert!((14.0..=23.0).contains(&per_width), "{per_width}");
         assert!(r.iso6336.applicable);
         assert_relative_eq!(
