@@ -514,3 +514,35 @@ fn reproduce_writes_the_report_and_figures() {
         assert!(svg.contains("<svg"), "{study}.svg");
     }
 }
+
+/// The effective width warns outside the faces and bores it was fitted over
+/// (5–20 normal modules), not inside, and a narrow face keeps k_m below the
+/// full-face bound.
+#[test]
+fn effective_width_warns_outside_its_fit() {
+    let run = |sets: &[&str]| {
+        let mut a = vec!["stiffness", "--no-convergence", "--format", "json"];
+        for s in sets {
+            a.extend(["--set", s]);
+        }
+        let o = gearscope(&a);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let warned = v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("its law was fitted"));
+        (v["km"].as_f64().unwrap(), warned)
+    };
+    assert!(!run(&[]).1);
+    let (narrow, warned) = run(&["driven.face_width_mm=0.3"]);
+    assert!(warned);
+    let (full, _) = run(&["driven.face_width_mm=0.3", "mesh.load_width=full-face"]);
+    assert!(
+        narrow > 0.0 && narrow < full,
+        "{narrow} vs full-face {full}"
+    );
+    assert!(run(&["driven.bore_radius_mm=3.9", "driven.teeth=60"]).0 > 0.0);
+    assert!(run(&["driven.teeth=80", "driven.bore_radius_mm=7"]).1);
+}

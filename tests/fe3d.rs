@@ -140,6 +140,53 @@ fn fit_width_reproduces_the_source_table() {
         !o.status.success() && err.contains("--input /nonexistent"),
         "{err}"
     );
+    // A bad value in a table is refused with its file, line and range; a
+    // table without rows too; and the flags that do not apply.
+    let bad = tempfile::tempdir().unwrap();
+    for f in ["default.csv", "fit-b2.toml"] {
+        std::fs::copy(format!("{dir}/{f}"), bad.path().join(f)).unwrap();
+    }
+    let table = std::fs::read_to_string(format!("{dir}/fit-b2.csv")).unwrap();
+    let mut lines: Vec<String> = table.lines().map(String::from).collect();
+    let col = lines[0]
+        .split(',')
+        .position(|h| h == "fe_um_per_n")
+        .unwrap();
+    let mut row: Vec<String> = lines[1].split(',').map(String::from).collect();
+    row[col] = "-1".into();
+    lines[1] = row.join(",");
+    std::fs::write(bad.path().join("fit-b2.csv"), lines.join("\n")).unwrap();
+    let path = bad.path().to_str().unwrap();
+    let o = run(&["fe3d", "--fit-width", "--input", path]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("fit-b2.csv line 2: fe_um_per_n = -1 (allowed: > 0"),
+        "{err}"
+    );
+    std::fs::write(bad.path().join("fit-b2.csv"), format!("{}\n", lines[0])).unwrap();
+    let o = run(&["fe3d", "--fit-width", "--input", path]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("fit-b2.csv: no rows"),
+        "{err}"
+    );
+    let o = run(&["fe3d", "--fit-width", "--input", dir, "--h", "5"]);
+    assert!(!o.status.success(), "--h with --fit-width accepted");
+}
+
+/// A face narrower than the path's axial travel is refused before meshing,
+/// naming the key.
+#[test]
+fn a_face_narrower_than_the_path_is_refused() {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(["fe3d", "--set", "driven.face_width_mm=0.2"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("off the face") && err.contains("driven.face_width_mm"),
+        "{err}"
+    );
 }
 
 /// The cached table belongs to this code: a coarse live solve (≈ 70 000 dofs)

@@ -18,8 +18,7 @@ use gearscope::fe::solid_gear::{
 };
 use gearscope::physical::mesh_settings;
 use gearscope::stiffness::{
-    LoadWidth, MeshSettings, MeshStiffness, PairContact, mesh_stiffness,
-    normal_force_from_gear_torque,
+    LoadWidth, MeshSettings, MeshStiffness, mesh_stiffness, normal_force_from_gear_torque,
 };
 use serde::Serialize;
 
@@ -42,7 +41,7 @@ pub struct Fe3dArgs {
     /// `--input` (e.g. tests/data/fe3d: `default.csv` and `fit-*.toml`/`.csv`
     /// are fitted, `holdout-*` only checked) and print the Rust table of
     /// `load_width::FITTED` with each variant's deviations.
-    #[arg(long)]
+    #[arg(long, conflicts_with_all = ["positions", "h", "dz", "preset", "set", "svg", "format"])]
     pub fit_width: bool,
     /// The directory read by --fit-width.
     #[arg(long, requires = "fit_width")]
@@ -230,7 +229,7 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
 /// One printed row from the bore- and root-clamped FE and the PEM curves.
 fn row(p: &SolidPosition, t: &SolidPosition, pem: &MeshStiffness, by: &[MeshStiffness]) -> Row {
     let pc = pem_pair(pem, p.s_mm);
-    let part = |f: fn(&PairContact) -> f64| pc.map_or(f64::NAN, |c| 1e6 * f(c));
+    let (tooth, foundation) = pc.map_or((f64::NAN, f64::NAN), |c| c.gear_compliance_parts());
     Row {
         s_mm: p.s_mm,
         pairs: p.pairs,
@@ -241,8 +240,8 @@ fn row(p: &SolidPosition, t: &SolidPosition, pem: &MeshStiffness, by: &[MeshStif
         fe_tooth_um_per_n: t.fe_um_per_n,
         fe_body_um_per_n: p.fe_um_per_n - t.fe_um_per_n,
         pem_um_per_n: pem_gear(pem, p.s_mm).unwrap_or(f64::NAN),
-        pem_tooth_um_per_n: part(|c| 1.0 / c.bending_2 + 1.0 / c.shear_2 + 1.0 / c.axial_2),
-        pem_foundation_um_per_n: part(|c| 1.0 / c.foundation_2),
+        pem_tooth_um_per_n: tooth,
+        pem_foundation_um_per_n: foundation,
         pem_widths_mm: pc.map_or([f64::NAN; 2], |c| {
             [c.loaded_width_mm, c.foundation_width_mm]
         }),

@@ -25,7 +25,8 @@ struct Variant {
     points: Vec<WidthPoint>,
 }
 
-/// (s, pairs, FE) of a `gearscope fe3d --format csv` table.
+/// (s, pairs, FE) of a `gearscope fe3d --format csv` table: s ≥ 0 mm, pairs a
+/// whole number 1–4, FE > 0 µm/N, at least one row (blank lines skipped).
 fn read_table(path: &Path) -> Result<Vec<(f64, usize, f64)>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines();
@@ -36,19 +37,41 @@ fn read_table(path: &Path) -> Result<Vec<(f64, usize, f64)>, String> {
             .ok_or_else(|| format!("{}: no column {k}", path.display()))
     };
     let (s, p, fe) = (col("s_mm")?, col("pairs")?, col("fe_um_per_n")?);
-    lines
+    let rows = lines
         .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
         .map(|(i, l)| {
             let v: Vec<&str> = l.split(',').collect();
-            let num = |c: usize| {
-                v.get(c)
-                    .and_then(|x| x.parse::<f64>().ok())
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| format!("{} line {}: not a number", path.display(), i + 2))
+            let at = |c: usize, name: &str, ok: &dyn Fn(f64) -> bool, allowed: &str| {
+                let x = v
+                    .get(c)
+                    .and_then(|x| x.trim().parse::<f64>().ok())
+                    .ok_or_else(|| {
+                        format!("{} line {}: {name} is not a number", path.display(), i + 2)
+                    })?;
+                if x.is_finite() && ok(x) {
+                    Ok(x)
+                } else {
+                    Err(format!(
+                        "{} line {}: {name} = {} (allowed: {allowed})",
+                        path.display(),
+                        i + 2,
+                        gearscope::numfmt::msg_num(x)
+                    ))
+                }
             };
-            Ok((num(s)?, num(p)? as usize, num(fe)?))
+            let whole = |x: f64| x.fract() == 0.0 && (1.0..=4.0).contains(&x);
+            Ok((
+                at(s, "s_mm", &|x| x >= 0.0, "≥ 0 mm")?,
+                at(p, "pairs", &whole, "a whole number 1–4")? as usize,
+                at(fe, "fe_um_per_n", &|x| x > 0.0, "> 0 µm/N")?,
+            ))
         })
-        .collect()
+        .collect::<Result<Vec<_>, String>>()?;
+    if rows.is_empty() {
+        return Err(format!("{}: no rows", path.display()));
+    }
+    Ok(rows)
 }
 
 /// The points of one variant: the PEM's gear at each FE row.

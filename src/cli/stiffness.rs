@@ -20,9 +20,9 @@ pub struct StiffnessArgs {
     #[arg(long)]
     pub no_convergence: bool,
     /// Tooth of the potential energy method, overriding the preset's
-    /// `mesh.tooth_model`: `block` (base-circle cantilever + rectangular block,
-    /// the default) or `fillet` (the real tooth: involute + trochoidal fillet,
-    /// the FE-fitted foundation at the fillet–root junction).
+    /// `mesh.tooth_model`: `fillet` (the real tooth: involute + trochoidal
+    /// fillet, the FE-fitted foundation at the fillet–root junction; the
+    /// default) or `block` (base-circle cantilever + rectangular block).
     #[arg(long, value_parser = ["block", "fillet"])]
     pub tooth_model: Option<String>,
 }

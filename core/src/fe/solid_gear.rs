@@ -116,11 +116,12 @@ pub fn pem_pair(pem: &MeshStiffness, s: f64) -> Option<&PairContact> {
 
 /// The PEM's gear (member 2) compliance at path position `s`, µm/N: the
 /// series sum of its bending, shear, axial and foundation stiffnesses (no
-/// Hertz). Every term scales as 1/(E·loaded width), so the width that would
-/// make the PEM match a compliance c is `loaded_width_mm · pem / c`.
+/// Hertz). The tooth terms scale as 1/(E·`loaded_width_mm`), the foundation
+/// as 1/(E·`foundation_width_mm`).
 pub fn pem_gear(pem: &MeshStiffness, s: f64) -> Option<f64> {
     pem_pair(pem, s).map(|p| {
-        1e6 * (1.0 / p.bending_2 + 1.0 / p.shear_2 + 1.0 / p.axial_2 + 1.0 / p.foundation_2)
+        let (tooth, foundation) = p.gear_compliance_parts();
+        tooth + foundation
     })
 }
 
@@ -422,6 +423,24 @@ fn checked_spacing(p: &ToothProfile, bore: f64, h_over_module: f64) -> Result<f6
     Ok(h)
 }
 
+/// Every load case's contact on the face [0, b]: a face narrower than the
+/// path's axial travel has no gear under some contacts.
+fn on_face(cs: &[Case], at: &[(f64, usize)], b: f64) -> Result<(), String> {
+    match cs
+        .iter()
+        .zip(at)
+        .find(|(c, _)| !(0.0..=b).contains(&c.c[2]))
+    {
+        Some((c, &(s, _))) => Err(format!(
+            "the contact at s = {} mm lies at z = {} mm, off the face [0, {}] (driven.face_width_mm): the face is narrower than the path's axial travel",
+            crate::numfmt::msg_num(s),
+            crate::numfmt::msg_num(c.c[2]),
+            crate::numfmt::msg_num(b)
+        )),
+        None => Ok(()),
+    }
+}
+
 /// The transverse nodes held by `clamp`: the bore's, or every node on or
 /// inside the root circle.
 fn held_nodes(m2: &mesh::Mesh, p: &ToothProfile, clamp: Clamp) -> Vec<usize> {
@@ -476,6 +495,7 @@ pub fn helical_gear_clamped(
     let h = checked_spacing(&p, bore, fe.h_over_module)?;
     let twist = m.helix_angle_deg.to_radians().tan() / p.pitch_radius_mm;
     let cs = cases(&d, pair, settings, &p, twist, at);
+    on_face(&cs, at, m.face_width_mm).map_err(num)?;
     let reach = cs.iter().map(|c| c.ab[0]).fold(0.0, f64::max) + p.module_mm;
     let zs = cs.iter().map(|c| c.c[2]);
     let lo = zs.clone().fold(f64::INFINITY, f64::min) - reach;

@@ -24,8 +24,10 @@
 //! the larger the bore,
 //!   ℓ = ℓ_∞·m_n·(1 − exp(−(b/(λ·m_n))²))·exp(−a_b·(r_bore/m_n)·(1 − h/H)),
 //!   w_F = ℓ·sinh(b/ℓ) / (cosh(z_f/ℓ)·cosh((b − z_f)/ℓ)).
-//! w_F → b for b ≪ ℓ (the whole face carries the load) and → 2ℓ for a load far
-//! from both faces of a wide gear. Both widths are capped at the tooth length.
+//! w_F → 2ℓ for a load far from both faces of a wide gear. The fit covers
+//! faces of 5–20 m_n ([`FITTED_FACE_MODULES`]) and bores up to 20 m_n; below
+//! 5 m_n the foundation keeps the fraction of the face it has at 5 m_n. Both
+//! widths are capped at the tooth length.
 
 /// The fitted coefficients: the output of `gearscope fe3d --fit-width --input
 /// tests/data/fe3d` (least squares on the gear compliance of the source pair
@@ -150,19 +152,46 @@ impl WidthLaw {
         // Floor: half the ellipse (below every fitted point, w_T ≥ 0.8 w_e there),
         // so a contact at the root cannot divide by zero.
         let w_t = w_t.max(0.5 * x.ellipse_width);
-        let m = x.normal_module;
-        let b = x.face_width;
+        (
+            cap(w_t, x.tooth_length),
+            cap(self.foundation_width(x, h, depth), x.tooth_length),
+        )
+    }
+
+    /// w_F, mm. Below the fitted faces (b < [`FITTED_FACE_MODULES`].0 · m_n)
+    /// the law is evaluated at that edge and scaled with b: the foundation
+    /// keeps the fraction of the face it carries there, so w_F → 0 like b
+    /// (as `full-face` does), not like b² as the bare law would.
+    fn foundation_width(&self, x: &WidthInputs, h: f64, depth: f64) -> f64 {
+        let m = x.normal_module.max(1e-9);
+        let b_min = FITTED_FACE_MODULES.0 * m;
+        let (b, scale) = if x.face_width < b_min {
+            (b_min, x.face_width.max(0.0) / b_min)
+        } else {
+            (x.face_width, 1.0)
+        };
+        let z_c = x.axial_position * b / x.face_width.max(1e-12);
         let saturated = 1.0 - (-(b / (self.saturation_modules * m)).powi(2)).exp();
         let toward_root = (-self.bore_rate * (x.bore_radius / m) * (1.0 - h / depth)).exp();
-        let ell = self.decay_modules * m * saturated * toward_root;
-        let z = (x.axial_position - self.root_shift * h * x.tan_base_helix)
+        let ell = (self.decay_modules * m * saturated * toward_root).max(1e-9);
+        let z = (z_c - self.root_shift * h * x.tan_base_helix)
             .min(b)
             .max(0.0);
-        // min then max (not clamp): a degenerate tooth length never panics.
-        let cap = |w: f64| w.min(x.tooth_length).max(1e-9);
-        (cap(w_t), cap(string_width(ell.max(1e-9), b, z)))
+        scale * string_width(ell, b, z)
     }
 }
+
+/// The width under its cap (the tooth length), floored at 1e-9 mm; min then
+/// max, not clamp, so a degenerate tooth length never panics.
+fn cap(w: f64, length: f64) -> f64 {
+    w.min(length).max(1e-9)
+}
+
+/// The face widths the law was fitted over, in normal modules (docs/model.md
+/// §11): 5–20 m_n; outside, `stiffness` warns.
+pub const FITTED_FACE_MODULES: (f64, f64) = (5.0, 20.0);
+/// The largest bore the law was fitted with, in normal modules.
+pub const FITTED_BORE_MODULES: f64 = 20.0;
 
 /// Effective width ℓ·sinh(b/ℓ)/(cosh(z/ℓ)·cosh((b−z)/ℓ)) of a string on an
 /// elastic foundation of length b with free ends, loaded at z: the load over
@@ -228,5 +257,33 @@ mod tests {
             ..x
         });
         assert_eq!(short, (0.3, 0.3));
+    }
+
+    /// Below the fitted faces (5 m_n) the foundation width is the law's at
+    /// 5 m_n scaled with b: linear in b, continuous at the edge.
+    #[test]
+    fn narrow_faces_scale_the_foundation_with_the_face() {
+        let at = |b: f64| {
+            FITTED
+                .widths(&WidthInputs {
+                    whole_depth: 0.675,
+                    height_above_root: 0.4,
+                    ellipse_width: 0.4,
+                    normal_module: 0.3,
+                    face_width: b,
+                    axial_position: 0.5 * b,
+                    tan_base_helix: 0.25,
+                    tooth_length: 100.0,
+                    bore_radius: 1.5,
+                })
+                .1
+        };
+        let edge = FITTED_FACE_MODULES.0 * 0.3;
+        assert_relative_eq!(at(edge * (1.0 - 1e-12)), at(edge), max_relative = 1e-9);
+        assert_relative_eq!(at(0.1 * edge), 0.1 * at(edge), max_relative = 1e-12);
+        assert_relative_eq!(at(0.01 * edge), 0.01 * at(edge), max_relative = 1e-12);
+        // Within the box the width grows with the face and stays below it.
+        let (w4, w6) = (at(4.0), at(6.0));
+        assert!(w4 < w6 && w6 < 6.0, "{w4} {w6}");
     }
 }

@@ -296,6 +296,15 @@ impl Components {
 }
 
 impl PairContact {
+    /// The gear's (member 2) compliances without Hertz, µm/N: (bending +
+    /// shear + axial, foundation).
+    pub fn gear_compliance_parts(&self) -> (f64, f64) {
+        (
+            1e6 * (1.0 / self.bending_2 + 1.0 / self.shear_2 + 1.0 / self.axial_2),
+            1e6 / self.foundation_2,
+        )
+    }
+
     /// The component stiffnesses of this pair.
     pub fn components(&self) -> Components {
         Components {
@@ -578,7 +587,7 @@ impl<'a> Ctx<'a> {
 
 /// The gear (member 2) of a crossed pair at path position `s` with `pairs`
 /// tooth pairs sharing the load, as the effective-width fit needs it
-/// ([`load_width::fit`]): the law's inputs and the gear's compliances per
+/// ([`crate::fe::width_fit`]): the law's inputs and the gear's compliances per
 /// unit width, µm/N·mm, of its tooth terms (bending + shear + axial) and of
 /// its foundation. The gear's compliance under widths (w_T, w_F) is
 /// `tooth / w_T + foundation / w_F`.
@@ -598,6 +607,14 @@ pub fn gear_width_sample(
     let work = WorkBudget::unguarded();
     let mut warnings = Vec::new();
     let d = geometry::derive(pair, settings.worm_model, &mut warnings)?;
+    let g = d.geometry.path_of_contact_mm;
+    if !(0.0..=g).contains(&s) {
+        return Err(GeometryError::OutOfRange {
+            field: "s_mm".into(),
+            value: s,
+            allowed: format!("the path of contact, [0, {}] mm", crate::numfmt::msg_num(g)),
+        });
+    }
     let ctx = Ctx::new(&d, pair, settings, &work);
     let (_, m2) = ctx.members(s);
     let (_, half) = ctx.contact_ellipse(s, settings.load_n / pairs.max(1) as f64);
@@ -675,6 +692,9 @@ fn model_warnings(
                 .into(),
         );
     }
+    if crossed && settings.load_width == LoadWidth::Effective {
+        effective_width_warnings(d, warnings);
+    }
     if crossed && settings.worm_model == super::WormModel::VirtualSpur {
         let s1 = &d.geometry.driver.section;
         let rho_tip = (s1.tip_radius_mm.powi(2) - s1.base_radius_mm.powi(2)).sqrt();
@@ -685,6 +705,42 @@ fn model_warnings(
                     .into(),
             );
         }
+    }
+}
+
+/// The gear's face and bore against the box [`LoadWidth::Effective`] was
+/// fitted in (docs/model.md §11).
+fn effective_width_warnings(d: &Derived, warnings: &mut Vec<String>) {
+    let g = &d.geometry.driven;
+    let m = g.normal_module_mm;
+    let (lo, hi) = load_width::FITTED_FACE_MODULES;
+    let face = g.face_width_mm / m;
+    if !(lo..=hi).contains(&face) {
+        push_unique(
+            warnings,
+            format!(
+                "mesh.load_width = \"effective\": driven.face_width_mm = {} is {} normal modules, outside the {lo}–{hi} its law was fitted over (docs/model.md §11){}",
+                crate::numfmt::msg_num(g.face_width_mm),
+                crate::numfmt::sig(face, 3),
+                if face < lo {
+                    "; the foundation width is scaled with the face below it"
+                } else {
+                    ""
+                }
+            ),
+        );
+    }
+    let bore = g.bore_radius_mm / m;
+    if bore > load_width::FITTED_BORE_MODULES {
+        push_unique(
+            warnings,
+            format!(
+                "mesh.load_width = \"effective\": driven.bore_radius_mm = {} is {} normal modules, beyond the {} its law was fitted with (docs/model.md §11)",
+                crate::numfmt::msg_num(g.bore_radius_mm),
+                crate::numfmt::sig(bore, 3),
+                load_width::FITTED_BORE_MODULES
+            ),
+        );
     }
 }
 
