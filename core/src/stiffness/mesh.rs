@@ -713,33 +713,38 @@ fn model_warnings(
 fn effective_width_warnings(d: &Derived, warnings: &mut Vec<String>) {
     let g = &d.geometry.driven;
     let m = g.normal_module_mm;
-    let (lo, hi) = load_width::FITTED_FACE_MODULES;
-    let face = g.face_width_mm / m;
-    if !(lo..=hi).contains(&face) {
+    let mut warn = |key: &str, mm: f64, range: String, note: &str| {
         push_unique(
             warnings,
             format!(
-                "mesh.load_width = \"effective\": driven.face_width_mm = {} is {} normal modules, outside the {lo}–{hi} its law was fitted over (docs/model.md §11){}",
-                crate::numfmt::msg_num(g.face_width_mm),
-                crate::numfmt::sig(face, 3),
-                if face < lo {
-                    "; the foundation width is scaled with the face below it"
-                } else {
-                    ""
-                }
+                "mesh.load_width = \"effective\": {key} = {} is {} normal modules, outside the {range} its law was fitted over (docs/model.md §11){note}",
+                crate::numfmt::msg_num(mm),
+                crate::numfmt::sig(mm / m, 3),
             ),
         );
+    };
+    let (lo, hi) = load_width::FITTED_FACE_MODULES;
+    let face = g.face_width_mm / m;
+    if face < lo || face > hi {
+        let note = if face < lo {
+            "; the foundation width is scaled with the face below it"
+        } else {
+            ""
+        };
+        warn(
+            "driven.face_width_mm",
+            g.face_width_mm,
+            format!("{lo}–{hi}"),
+            note,
+        );
     }
-    let bore = g.bore_radius_mm / m;
-    if bore > load_width::FITTED_BORE_MODULES {
-        push_unique(
-            warnings,
-            format!(
-                "mesh.load_width = \"effective\": driven.bore_radius_mm = {} is {} normal modules, beyond the {} its law was fitted with (docs/model.md §11)",
-                crate::numfmt::msg_num(g.bore_radius_mm),
-                crate::numfmt::sig(bore, 3),
-                load_width::FITTED_BORE_MODULES
-            ),
+    let max_bore = load_width::FITTED_BORE_MODULES;
+    if g.bore_radius_mm / m > max_bore {
+        warn(
+            "driven.bore_radius_mm",
+            g.bore_radius_mm,
+            format!("0–{max_bore}"),
+            "",
         );
     }
 }
