@@ -446,3 +446,46 @@ fn no_message_echoes_a_raw_escape_sequence() {
         assert!(stderr(&o).contains("\\e["), "{args:?}: {}", stderr(&o));
     }
 }
+
+/// A key whose only parameter the preset's `[dimensionless]` table overrides
+/// would give a flat sweep, map or branch: each command refuses it, naming
+/// the key, the override and what to vary instead; a key that still reaches
+/// the equation (the torque also sets the Hertz load) is accepted.
+#[test]
+fn keys_the_preset_overrides_are_refused() {
+    let omega = ["--set", "dimensionless.omega=0.8"];
+    let needles = [
+        "operating.speed_rpm does not reach the equation",
+        "omega = 0.8",
+        "dimensionless.omega instead",
+    ];
+    let mut map = vec![
+        "map",
+        "--x",
+        "operating.speed_rpm",
+        "--x-range",
+        "500:1500:4",
+    ];
+    map.extend(["--y", "operating.backlash_mm", "--y-range", "0.1:0.5:2"]);
+    map.extend(omega);
+    refused(&map, &needles);
+    let mut cont = vec!["continue", "--param", "operating.speed_rpm"];
+    cont.extend(["--from", "500", "--to", "1500"]);
+    cont.extend(omega);
+    refused(&cont, &needles);
+    let sweep = [
+        "bifurcate",
+        "--preset",
+        "jump-hysteresis",
+        "--param",
+        "stiffness.k1",
+    ];
+    let mut sweep = sweep.to_vec();
+    sweep.extend(["--from", "0", "--to", "0.2", "--steps", "3"]);
+    refused(&sweep, &["stiffness.k1 does not reach", "k1 = 0"]);
+    let mut torque = vec!["bifurcate", "--param", "operating.torque_nm"];
+    torque.extend(["--from", "0.05", "--to", "0.06", "--steps", "2"]);
+    torque.extend(omega);
+    torque.extend(FAST);
+    assert!(gearscope(&torque).status.success());
+}

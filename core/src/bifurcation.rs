@@ -114,6 +114,19 @@ pub enum SweepError {
     /// The key is not a number.
     #[error("--param {0} is not a numeric preset key")]
     NotNumeric(String),
+    /// The preset's `[dimensionless]` table overrides the only parameter the
+    /// key derives.
+    #[error(
+        "--param {key} does not reach the equation of this preset: its [dimensionless] {parameter} = {value} overrides what {key} derives; sweep dimensionless.{parameter} instead, or remove the override"
+    )]
+    Overridden {
+        /// Key.
+        key: String,
+        /// The overriding parameter.
+        parameter: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// The physical model could not be built.
     #[error("{key} = {value}: {source}")]
     Model {
@@ -226,6 +239,13 @@ fn checked_values(
         crate::preset::sweep_values(&spec.key, values(spec.from, spec.to, spec.steps));
     for v in [vals[0], vals[vals.len() - 1]] {
         preset.clone().set_f64(&spec.key, v)?;
+    }
+    if let Some((parameter, value)) = crate::orbit::family::overriding(preset, &spec.key) {
+        return Err(SweepError::Overridden {
+            key: spec.key.clone(),
+            parameter,
+            value,
+        });
     }
     Ok((vals, note))
 }

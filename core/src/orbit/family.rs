@@ -38,6 +38,19 @@ pub enum FamilyError {
         /// The keys that can be continued, comma separated.
         continuable: String,
     },
+    /// The preset's `[dimensionless]` table overrides the only parameter the
+    /// key derives.
+    #[error(
+        "{key} does not reach the equation of this preset: its [dimensionless] {parameter} = {value} overrides what {key} derives; continue in dimensionless.{parameter} instead, or remove the override"
+    )]
+    Overridden {
+        /// The key.
+        key: String,
+        /// The overriding parameter.
+        parameter: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// The value is outside the key's range in the schema.
     #[error("{key} = {value} is not allowed: expected {allowed}")]
     OutOfRange {
@@ -95,6 +108,31 @@ const SOLE_SOURCES: [(&str, &str); 7] = [
     ("phi", "stiffness.phi_rad"),
 ];
 
+/// The physical keys that reach exactly one dimensionless parameter (the
+/// torque is not one: it also sets the Hertz load, so k_m and k1).
+const ONLY_REACHES: [(&str, &str); 6] = [
+    ("omega", "operating.speed_rpm"),
+    ("zeta", "operating.damping_ratio"),
+    ("fe", "operating.error_amplitude"),
+    ("backlash", "operating.backlash_mm"),
+    ("k1", "stiffness.k1"),
+    ("phi", "stiffness.phi_rad"),
+];
+
+/// The `[dimensionless]` override of `preset` that keeps `key` from reaching
+/// the equation, if one does: (parameter, its value) when the only parameter
+/// the key derives is overridden (`operating.speed_rpm` under `omega = 0.8`),
+/// so varying the key would change nothing.
+pub fn overriding(preset: &Preset, key: &str) -> Option<(&'static str, f64)> {
+    let (name, _) = ONLY_REACHES.iter().find(|(_, k)| *k == key)?;
+    preset
+        .dimensionless
+        .as_array()
+        .into_iter()
+        .find(|(n, v)| n == name && v.is_some())
+        .and_then(|(n, v)| Some((n, v?)))
+}
+
 /// The dimensionless parameter that two different keys `a` and `b` both
 /// set, if they do: a `dimensionless.NAME` override and the physical key it
 /// overrides (e.g. `operating.speed_rpm` and
@@ -144,6 +182,13 @@ impl PresetFamily {
                 key: key.to_string(),
                 kind,
                 continuable: continuable(),
+            });
+        }
+        if let Some((parameter, value)) = overriding(preset, key) {
+            return Err(FamilyError::Overridden {
+                key: key.to_string(),
+                parameter,
+                value,
             });
         }
         let direct = key.strip_prefix("dimensionless.").and_then(|f| {

@@ -204,6 +204,21 @@ pub enum MapError {
         /// Key.
         key: String,
     },
+    /// The preset's `[dimensionless]` table overrides the only parameter the
+    /// axis key derives.
+    #[error(
+        "{axis} axis: {key} does not reach the equation of this preset: its [dimensionless] {parameter} = {value} overrides what {key} derives; map dimensionless.{parameter} instead, or remove the override"
+    )]
+    Overridden {
+        /// Axis.
+        axis: AxisName,
+        /// Key.
+        key: String,
+        /// The overriding parameter.
+        parameter: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// Both axes on one key.
     #[error("the x and y axes are both {key}: choose two different keys")]
     SameKey {
@@ -371,6 +386,14 @@ fn check_axis(preset: &Preset, axis: &Axis, name: AxisName, n: i64) -> Result<()
     }
     for v in [values[0], values[values.len() - 1]] {
         preset.clone().set_f64(&axis.key, v)?;
+    }
+    if let Some((parameter, value)) = crate::orbit::family::overriding(preset, &axis.key) {
+        return Err(MapError::Overridden {
+            axis: name,
+            key: axis.key.clone(),
+            parameter,
+            value,
+        });
     }
     Ok(())
 }
