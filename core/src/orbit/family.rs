@@ -11,7 +11,7 @@
 //! with the list of the keys that can ([`continuable_keys`]).
 
 use crate::dimensionless::DimensionlessParams;
-use crate::physical::Model;
+use crate::physical::{Model, StiffnessCache};
 use crate::preset::{KeyKind, KeySpec, Preset, key_spec, keys};
 
 /// Why the family has no equation at a value.
@@ -165,6 +165,10 @@ pub struct PresetFamily {
     /// Field of [`DimensionlessParams`] when the key is `dimensionless.*`
     /// (set directly on the base parameters).
     direct: Option<(&'static str, DimensionlessParams)>,
+    /// The mesh stiffness of the values seen so far, shared by the clones: a
+    /// key that does not move the stiffness (speed, damping, error, backlash)
+    /// computes it once.
+    cache: std::sync::Arc<StiffnessCache>,
 }
 
 impl PresetFamily {
@@ -201,6 +205,7 @@ impl PresetFamily {
             key: key.to_string(),
             spec,
             direct,
+            cache: Default::default(),
         })
     }
 
@@ -240,7 +245,8 @@ impl PresetFamily {
         let mut p = self.preset.clone();
         p.set_f64(&self.key, value)
             .map_err(|e| err(e.to_string()))?;
-        let model = Model::from_preset(&p).map_err(|e| err(e.to_string()))?;
+        let model = Model::from_preset_cached(&p, Default::default(), Some(&self.cache))
+            .map_err(|e| err(e.to_string()))?;
         Ok(model.params)
     }
 }
