@@ -1,6 +1,6 @@
 //! The status line: computing / done in N ms / the last error, the last
-//! message, and a reminder of the keys (with the sweep direction `d` in the
-//! bifurcation view).
+//! message, and a reminder of the keys (with the continuation `c` and the
+//! sweep direction `d` in the bifurcation view).
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -55,6 +55,9 @@ impl Widget for StatusLine<'_> {
         }
         let mut hint = Vec::new();
         if app.view == View::Bifurcation {
+            // `c` here too: the diagram's title drops it first at 80 columns.
+            hint.push(Span::styled("c", theme::KEY));
+            hint.push(Span::styled(" continue ", theme::DIM));
             hint.push(Span::styled("d", theme::KEY));
             hint.push(Span::styled(
                 format!(" {} ", direction_label(app.sweep_dir)),
