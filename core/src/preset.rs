@@ -125,10 +125,12 @@ pub struct MeshSection {
     pub hertz: HertzModel,
     /// How the worm tooth is modelled: `rack` or `virtual-spur`.
     pub worm_model: WormModel,
-    /// Loaded width of the crossed pair: `dispersed`, `ellipse` or `full-face`.
+    /// Loaded width of the crossed pair: `effective` (the default, fitted to
+    /// the built-in 3-D FE; docs/model.md §11), `dispersed`, `ellipse` or
+    /// `full-face`.
     pub load_width: LoadWidth,
-    /// Tooth of the potential energy method: `block` or `fillet` (the real
-    /// tooth, fitted to the built-in FE; docs/model.md §11).
+    /// Tooth of the potential energy method: `fillet` (the real tooth, fitted
+    /// to the built-in FE; the default; docs/model.md §11) or `block`.
     pub tooth_model: ToothModel,
 }
 

@@ -1295,10 +1295,21 @@ mod tests {
             },
         )
         .unwrap();
+        let dispersed = mesh_stiffness(
+            &s,
+            &MeshSettings {
+                load_width: LoadWidth::Dispersed,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        // The default (effective) and dispersed widths lie between the bare
+        // ellipse and the whole face.
         assert!(el.km < rack.km && rack.km < ff.km);
+        assert!(el.km < dispersed.km && dispersed.km < ff.km);
         println!(
-            "worm virtual-spur km {:.4e}; width ellipse {:.4e} dispersed {:.4e} full {:.4e}",
-            vs.km, el.km, rack.km, ff.km
+            "worm virtual-spur km {:.4e}; width ellipse {:.4e} effective {:.4e} dispersed {:.4e} full {:.4e}",
+            vs.km, el.km, rack.km, dispersed.km, ff.km
         );
     }
 
@@ -1460,7 +1471,11 @@ mod tests {
             ..Default::default()
         };
         for p in [spur_pair(), helical_pair(), source_pair()] {
-            let block = mesh_stiffness(&p, &MeshSettings::default()).unwrap();
+            let block_settings = MeshSettings {
+                tooth_model: ToothModel::Block,
+                ..Default::default()
+            };
+            let block = mesh_stiffness(&p, &block_settings).unwrap();
             let real = mesh_stiffness(&p, &fillet).unwrap();
             println!(
                 "{:?}: km block {:.4e} fillet {:.4e}",
