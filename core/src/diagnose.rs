@@ -8,8 +8,10 @@
 //!   above zero) and building the model of each sample with a coarse mesh
 //!   (at most [`COARSE_POSITIONS`] positions and [`COARSE_SLICES`] slices)
 //!   and a small quadrature budget. The reported interval is the run of
-//!   passing samples nearest to the value that was refused, so it is "about"
-//!   that range: exact at the samples, not between them.
+//!   passing samples nearest to the value that was refused, each edge then
+//!   refined by bisection toward its failing neighbour (to 1e-6 relative, or
+//!   to adjacent integers), so it is "about" that range only within that
+//!   tolerance and where passing is not one interval between the samples.
 
 use crate::numfmt::msg_num;
 use crate::physical::{Model, ModelError};
@@ -18,6 +20,8 @@ use crate::stiffness::quadrature::Guard;
 
 /// Samples of a key's range.
 pub const SAMPLES: usize = 40;
+/// Most halvings of the bisection that refines each edge of the range.
+pub const REFINE_STEPS: usize = 24;
 /// Mesh positions of the coarse check.
 pub const COARSE_POSITIONS: i64 = 16;
 /// Mesh slices of the coarse check.
@@ -114,8 +118,88 @@ pub fn passing_range(preset: &Preset, key: &str) -> Option<(f64, f64)> {
             0.0
         }
     };
-    runs.into_iter()
-        .min_by(|x, y| distance(x).total_cmp(&distance(y)))
+    let (a, b) = runs
+        .into_iter()
+        .min_by(|x, y| distance(x).total_cmp(&distance(y)))?;
+    // Each edge refined toward its failing neighbour sample, if there is one.
+    let below = ok.iter().rev().find(|(v, _)| *v < a).map(|(v, _)| *v);
+    let above = ok.iter().find(|(v, _)| *v > b).map(|(v, _)| *v);
+    let edge = |sampled: f64, fail: Option<f64>, inner: f64| {
+        fail.map_or(sampled, |f| {
+            confirmed(preset, key, sampled, refine(preset, key, sampled, f), inner)
+        })
+    };
+    Some((edge(a, below, b), edge(b, above, a)))
+}
+
+/// `v` to [`crate::numfmt::MESSAGE_DIGITS`] significant digits, rounded
+/// toward `inner` (so the printed edge stays inside the range).
+fn inward(v: f64, inner: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let digits = crate::numfmt::MESSAGE_DIGITS as i32;
+    let scale = 10f64.powi(digits - 1 - v.abs().log10().floor() as i32);
+    let r = if inner > v {
+        (v * scale).ceil() / scale
+    } else {
+        (v * scale).floor() / scale
+    };
+    if r.is_finite() { r } else { v }
+}
+
+/// The refined edge as printed (rounded inward), checked with the full model
+/// (the refinement used the coarse one): halfway back toward the sampled
+/// edge until it passes, else the sampled edge.
+fn confirmed(preset: &Preset, key: &str, sampled: f64, refined: f64, inner: f64) -> f64 {
+    let full = |v: f64| {
+        let mut p = preset.clone();
+        p.set_f64(key, v).is_ok() && Model::from_preset(&p).is_ok()
+    };
+    let mut c = refined;
+    for _ in 0..8 {
+        let printed = inward(c, inner);
+        if full(printed) {
+            return printed;
+        }
+        c = sampled + 0.5 * (c - sampled);
+    }
+    sampled
+}
+
+/// Bisection between a passing value of `key` and a failing one: the
+/// passing end after [`REFINE_STEPS`] halvings, or once the two are within
+/// 1e-6 relative (integer keys: adjacent integers).
+fn refine(preset: &Preset, key: &str, mut pass: f64, mut fail: f64) -> f64 {
+    let int = matches!(key_spec(key).map(|k| k.kind), Some(KeyKind::Int(_)));
+    let ok = |v: f64| {
+        let mut p = preset.clone();
+        p.set_f64(key, v).is_ok() && passes(&p)
+    };
+    for _ in 0..REFINE_STEPS {
+        let close = if int {
+            (pass - fail).abs() <= 1.0
+        } else {
+            (pass - fail).abs() <= 1e-6 * pass.abs().max(fail.abs()).max(1e-12)
+        };
+        if close {
+            break;
+        }
+        let mid = if int {
+            ((pass + fail) / 2.0).round()
+        } else {
+            0.5 * (pass + fail)
+        };
+        if mid == pass || mid == fail {
+            break;
+        }
+        if ok(mid) {
+            pass = mid;
+        } else {
+            fail = mid;
+        }
+    }
+    pass
 }
 
 /// The keys a model error is about, most specific first: the derived
