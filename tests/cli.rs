@@ -546,3 +546,33 @@ fn effective_width_warns_outside_its_fit() {
     assert!(run(&["driven.bore_radius_mm=3.9", "driven.teeth=60"]).0 > 0.0);
     assert!(run(&["driven.teeth=80", "driven.bore_radius_mm=7"]).1);
 }
+
+/// A loaded-width choice on a parallel pair is said to have no effect (the
+/// line contact is sliced), and k_m is indeed unchanged.
+#[test]
+fn load_width_on_a_parallel_pair_is_flagged() {
+    let km = |extra: &[&str]| {
+        let mut a = vec![
+            "stiffness",
+            "--preset",
+            "spur-steel-20-20",
+            "--no-convergence",
+        ];
+        a.extend(["--format", "json"]);
+        a.extend(extra);
+        let o = gearscope(&a);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let warned = v["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("no effect on a parallel pair"));
+        (v["km"].as_f64().unwrap(), warned)
+    };
+    let (base, warned) = km(&[]);
+    assert!(!warned);
+    let (full, warned) = km(&["--set", "mesh.load_width=full-face"]);
+    assert!(warned);
+    assert_eq!(base, full);
+}

@@ -695,6 +695,18 @@ fn model_warnings(
     if crossed && settings.load_width == LoadWidth::Effective {
         effective_width_warnings(d, warnings);
     }
+    if !crossed && settings.load_width != LoadWidth::default() {
+        let word = serde_json::to_value(settings.load_width)
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default();
+        push_unique(
+            warnings,
+            format!(
+                "mesh.load_width = \"{word}\" has no effect on a parallel pair: its line contact is sliced along the face (docs/model.md §3.6)"
+            ),
+        );
+    }
     if crossed && settings.worm_model == super::WormModel::VirtualSpur {
         let s1 = &d.geometry.driver.section;
         let rho_tip = (s1.tip_radius_mm.powi(2) - s1.base_radius_mm.powi(2)).sqrt();
