@@ -19,6 +19,7 @@ use gearscope::fe::solid_gear::{
 use gearscope::physical::mesh_settings;
 use gearscope::stiffness::{
     LoadWidth, MeshSettings, MeshStiffness, mesh_stiffness, normal_force_from_gear_torque,
+    setting_word,
 };
 use serde::Serialize;
 
@@ -131,14 +132,6 @@ struct Report {
     rows: Vec<Row>,
 }
 
-/// A settings word as the preset spells it (`fillet`, `full-face`).
-fn word<T: Serialize>(v: T) -> String {
-    serde_json::to_value(v)
-        .ok()
-        .and_then(|v| v.as_str().map(String::from))
-        .unwrap_or_default()
-}
-
 fn check_range(flag: &str, v: f64, (lo, hi): (f64, f64)) -> Result<(), CliError> {
     if v >= lo && v <= hi {
         return Ok(());
@@ -175,12 +168,20 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
         };
         mesh_stiffness(&pair, &s).map_err(CliError::input)
     };
-    let pem = mesh_stiffness(&pair, &settings).map_err(CliError::input)?;
     let by_width = WIDTHS
         .iter()
         .map(|&(lw, _)| pem_of(lw))
         .collect::<Result<Vec<_>, _>>()?;
-    let at = path_positions(&pem, args.positions as usize);
+    // The preset's own width is one of them (WIDTHS lists every model).
+    let own;
+    let pem = match WIDTHS.iter().position(|(w, _)| *w == settings.load_width) {
+        Some(i) => &by_width[i],
+        None => {
+            own = pem_of(settings.load_width)?;
+            &own
+        }
+    };
+    let at = path_positions(pem, args.positions as usize);
     let fe = SolidSettings {
         h_over_module: args.h,
         dz_over_module: args.dz,
@@ -197,12 +198,12 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
         .positions
         .iter()
         .zip(&root.positions)
-        .map(|(p, t)| row(p, t, &pem, &by_width))
+        .map(|(p, t)| row(p, t, pem, &by_width))
         .collect();
     let report = Report {
         preset: preset.name.clone(),
-        tooth_model: word(settings.tooth_model),
-        load_width: word(settings.load_width),
+        tooth_model: setting_word(settings.tooth_model),
+        load_width: setting_word(settings.load_width),
         load_n: settings.load_n,
         dofs: bore.dofs,
         wedges: bore.wedges,

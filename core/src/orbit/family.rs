@@ -129,8 +129,7 @@ pub fn overriding(preset: &Preset, key: &str) -> Option<(&'static str, f64)> {
         .dimensionless
         .as_array()
         .into_iter()
-        .find(|(n, v)| n == name && v.is_some())
-        .and_then(|(n, v)| Some((n, v?)))
+        .find_map(|(n, v)| if n == *name { v.map(|v| (n, v)) } else { None })
 }
 
 /// The dimensionless parameter that two different keys `a` and `b` both

@@ -696,10 +696,7 @@ fn model_warnings(
         effective_width_warnings(d, warnings);
     }
     if !crossed && settings.load_width != LoadWidth::default() {
-        let word = serde_json::to_value(settings.load_width)
-            .ok()
-            .and_then(|v| v.as_str().map(String::from))
-            .unwrap_or_default();
+        let word = super::setting_word(settings.load_width);
         push_unique(
             warnings,
             format!(

@@ -101,6 +101,15 @@ pub enum ToothModel {
     Fillet,
 }
 
+/// A setting's word as presets and reports spell it (`effective`,
+/// `full-face`, `fillet`): its serde name, the one source of the words.
+pub fn setting_word<T: Serialize>(v: T) -> String {
+    serde_json::to_value(v)
+        .ok()
+        .and_then(|v| v.as_str().map(String::from))
+        .unwrap_or_default()
+}
+
 /// Settings of the mesh computation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
