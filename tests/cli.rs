@@ -515,25 +515,30 @@ fn reproduce_writes_the_report_and_figures() {
     }
 }
 
+/// `stiffness --no-convergence --format json` with `args`: k_m, and whether
+/// one of the warnings contains `needle`.
+fn km_and_warning(args: &[&str], needle: &str) -> (f64, bool) {
+    let mut a = vec!["stiffness", "--no-convergence", "--format", "json"];
+    a.extend(args);
+    let o = gearscope(&a);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let warned = v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|w| w.as_str().unwrap().contains(needle));
+    (v["km"].as_f64().unwrap(), warned)
+}
+
 /// The effective width warns outside the faces and bores it was fitted over
 /// (5–20 normal modules), not inside, and a narrow face keeps k_m below the
 /// full-face bound.
 #[test]
 fn effective_width_warns_outside_its_fit() {
     let run = |sets: &[&str]| {
-        let mut a = vec!["stiffness", "--no-convergence", "--format", "json"];
-        for s in sets {
-            a.extend(["--set", s]);
-        }
-        let o = gearscope(&a);
-        assert!(o.status.success(), "{}", stderr(&o));
-        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        let warned = v["warnings"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .any(|w| w.as_str().unwrap().contains("its law was fitted"));
-        (v["km"].as_f64().unwrap(), warned)
+        let args: Vec<&str> = sets.iter().flat_map(|s| ["--set", s]).collect();
+        km_and_warning(&args, "its law was fitted")
     };
     assert!(!run(&[]).1);
     let (narrow, warned) = run(&["driven.face_width_mm=0.3"]);
@@ -552,23 +557,9 @@ fn effective_width_warns_outside_its_fit() {
 #[test]
 fn load_width_on_a_parallel_pair_is_flagged() {
     let km = |extra: &[&str]| {
-        let mut a = vec![
-            "stiffness",
-            "--preset",
-            "spur-steel-20-20",
-            "--no-convergence",
-        ];
-        a.extend(["--format", "json"]);
-        a.extend(extra);
-        let o = gearscope(&a);
-        assert!(o.status.success(), "{}", stderr(&o));
-        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        let warned = v["warnings"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .any(|w| w.as_str().unwrap().contains("no effect on a parallel pair"));
-        (v["km"].as_f64().unwrap(), warned)
+        let mut args = vec!["--preset", "spur-steel-20-20"];
+        args.extend(extra);
+        km_and_warning(&args, "no effect on a parallel pair")
     };
     let (base, warned) = km(&[]);
     assert!(!warned);

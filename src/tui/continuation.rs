@@ -274,13 +274,7 @@ pub(crate) mod tests {
     /// The default preset with the fixed (periodic) response, the error
     /// amplitude focused.
     pub(crate) fn ready_app() -> App {
-        let mut app = App::new(Preset::default());
-        app.start();
-        app.update(Msg::SimDone {
-            gen_: 1,
-            result: Ok(Box::new(fixed_response())),
-            elapsed_ms: 3,
-        });
+        let mut app = crate::tui::data::tests::app_done_in(3);
         app.focus = 1; // error amplitude, explore [0, 0.3]
         app
     }

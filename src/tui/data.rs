@@ -282,6 +282,25 @@ pub fn fmt_opt(v: Option<f64>) -> String {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::tui::app::{App, Msg};
+
+    /// The default preset's app with [`fixed_response`] delivered as its
+    /// first result, computed in `elapsed_ms`.
+    pub(crate) fn app_done_in(elapsed_ms: u128) -> App {
+        let mut app = App::new(gearscope::preset::Preset::default());
+        app.start();
+        app.update(Msg::SimDone {
+            gen_: 1,
+            result: Ok(Box::new(fixed_response())),
+            elapsed_ms,
+        });
+        app
+    }
+
+    /// The app with a fixed, finished result ("done in 42 ms").
+    pub(crate) fn fixed_app() -> App {
+        app_done_in(42)
+    }
 
     /// A deterministic, hand-made response for the view tests and snapshots.
     pub(crate) fn fixed_response() -> Response {

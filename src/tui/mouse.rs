@@ -192,13 +192,12 @@ fn click(app: &mut App, target: Target) -> Vec<Effect> {
 mod tests {
     use super::*;
     use crossterm::event::KeyModifiers;
-    use gearscope::preset::Preset;
     use ratatui::Terminal;
     use ratatui::backend::TestBackend;
     use ratatui::style::Color;
 
     use crate::tui::app::{Msg, Step};
-    use crate::tui::data::tests::{fixed_response, fixed_sweep};
+    use crate::tui::data::tests::{fixed_app, fixed_sweep};
     use crate::tui::map::tests::app_with_map;
 
     const SIZES: [(u16, u16); 2] = [(80, 24), (100, 30)];
@@ -218,17 +217,6 @@ mod tests {
 
     fn down(x: u16, y: u16, size: (u16, u16)) -> Msg {
         mouse(MouseEventKind::Down(MouseButton::Left), x, y, size)
-    }
-
-    fn fixed_app() -> App {
-        let mut app = App::new(Preset::default());
-        app.start();
-        app.update(Msg::SimDone {
-            gen_: 1,
-            result: Ok(Box::new(fixed_response())),
-            elapsed_ms: 42,
-        });
-        app
     }
 
     fn render(app: &App, (w, h): (u16, u16)) -> Terminal<TestBackend> {

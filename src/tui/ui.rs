@@ -160,7 +160,7 @@ pub(crate) mod tests {
     use crate::tui::app::{App, View};
     use crate::tui::bifurcation::BifurcationPanel;
     use crate::tui::charts::{PoincarePanel, SpectrumPanel, TracePanel};
-    use crate::tui::data::tests::{fixed_response, fixed_sweep, fixed_sweep_both};
+    use crate::tui::data::tests::{fixed_app, fixed_response, fixed_sweep, fixed_sweep_both};
     use crate::tui::dialog::Dialog;
     use crate::tui::dialog::DialogView;
     use crate::tui::edit_dialog::EditDialog;
@@ -174,18 +174,6 @@ pub(crate) mod tests {
     use gearscope::bifurcation::Direction;
     use gearscope::preset::Preset;
     use ratatui::style::Color;
-
-    /// The app with a fixed, finished result.
-    fn fixed_app() -> App {
-        let mut app = App::new(Preset::default());
-        app.start();
-        app.update(crate::tui::app::Msg::SimDone {
-            gen_: 1,
-            result: Ok(Box::new(fixed_response())),
-            elapsed_ms: 42,
-        });
-        app
-    }
 
     pub(crate) fn render(app: &App, w: u16, h: u16) -> Terminal<TestBackend> {
         let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
