@@ -1,6 +1,6 @@
 //! `gearscope continue`: pseudo-arclength continuation of a periodic orbit in
 //! one preset key, with its folds, period doublings, Neimark–Sacker and
-//! grazing points (docs/model-orbits.md).
+//! grazing points (docs/model.md §10).
 
 use std::io::Write;
 use std::time::Instant;

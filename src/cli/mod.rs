@@ -1,7 +1,8 @@
 //! Command-line interface: argument parsing (clap) and the batch commands.
 //!
 //! The commands are a stable contract others script against: `simulate`,
-//! `bifurcate`, `map`, `merge`, `stiffness`, `presets`, `reproduce` and `tui`. Output goes to
+//! `bifurcate`, `continue`, `map`, `merge`, `stiffness`, `fe`, `fe3d`, `presets`,
+//! `reproduce` and `tui` (docs/cli.md). Output goes to
 //! stdout (or `--output FILE`, written atomically) as `table`, `csv` or `json`;
 //! `--svg FILE` writes a figure.
 

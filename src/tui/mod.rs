@@ -6,9 +6,9 @@
 //! module is the event loop:
 //!
 //! - One inbox (`mpsc`) for the UI thread: key, mouse and resize events from a
-//!   small input thread, signals ([`signals`]), progress and results from two
-//!   latest-wins workers ([`runtime::Runtime`]: the live response and the
-//!   bifurcation sweep).
+//!   small input thread, signals ([`signals`]), progress and results from four
+//!   latest-wins workers ([`runtime::Runtime`]: the live response, the
+//!   bifurcation sweep, the continuation and the regime map).
 //! - The UI thread blocks on the inbox; after each message it drains whatever
 //!   else is queued (coalescing key repeats), performs the effects — only the
 //!   newest simulation and sweep are submitted — and redraws once, only if

@@ -1,5 +1,6 @@
-//! The explorer's effects, performed: two latest-wins workers (the live
-//! response and the bifurcation sweep), the preset list, loading and saving.
+//! The explorer's effects, performed: four latest-wins workers (the live
+//! response, the bifurcation sweep, the continuation and the regime map), the
+//! preset list, loading and saving.
 //! Answers go back to the UI thread's inbox as [`Msg`]s.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};

@@ -1,5 +1,5 @@
 //! Periodic orbits exactly: shooting on the stroboscopic map, Floquet
-//! multipliers and pseudo-arclength continuation (docs/model-orbits.md).
+//! multipliers and pseudo-arclength continuation (docs/model.md §10).
 
 pub mod continuation;
 pub mod family;

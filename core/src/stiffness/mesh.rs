@@ -1060,7 +1060,7 @@ mod tests {
         assert!(r.single_tooth > 0.0 && r.single_tooth < r.double_tooth);
         assert!(r.k1 > 0.0 && r.k1 < 1.0);
         assert_eq!(r.harmonics.len(), 8);
-        // The steel worm's compliance is ~1/55 of the PEEK gear's (docs/model.md §3.3).
+        // The steel worm's compliance is 1/49.4 of the PEEK gear's (docs/model.md §3.3).
         let ratio = r.breakdown.member_1 / r.breakdown.member_2;
         assert!(ratio > 1.0 / 100.0 && ratio < 1.0 / 25.0, "{ratio}");
         let total = r.breakdown.hertz + r.breakdown.member_1 + r.breakdown.member_2;

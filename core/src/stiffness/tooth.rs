@@ -512,7 +512,7 @@ mod tests {
 
     #[test]
     fn reference_gear_form_radius_and_root_angle() {
-        // /work/shared/reference/fe-spur-m2-z40.json (independent FE input).
+        // The independent reference FE's input (tests/data/fe-spur-m2-z40.json).
         let p = ToothProfile::gear(40.0, &cutter(0.0), "driven").unwrap();
         assert_relative_eq!(p.form_radius_mm, 38.39527955260247, max_relative = 1e-12);
         assert_relative_eq!(
