@@ -2,18 +2,10 @@
 //! for bad presets and bad `--set` values, the JSON keys others script against.
 
 use std::io::Write;
-use std::process::{Command, Output, Stdio};
+use std::process::Stdio;
 
-fn gearscope(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(args)
-        .output()
-        .expect("run gearscope")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{command, gearscope, json, refused, stderr};
 
 /// Fast solver settings for CLI tests (the contract, not the numerics).
 const FAST: [&str; 6] = [
@@ -25,22 +17,11 @@ const FAST: [&str; 6] = [
     "solver.rtol=1e-7",
 ];
 
-fn assert_input_error(o: &Output, needles: &[&str]) {
-    assert_eq!(o.status.code(), Some(2), "exit code; stderr: {}", stderr(o));
-    let err = stderr(o);
-    assert_eq!(err.trim_end().lines().count(), 1, "one-line message: {err}");
-    for n in needles {
-        assert!(err.contains(n), "stderr {err:?} should contain {n:?}");
-    }
-}
-
 #[test]
 fn simulate_json_has_the_contract_keys() {
     let mut args = vec!["simulate", "--format", "json"];
     args.extend(FAST);
-    let o = gearscope(&args);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("valid JSON");
+    let v = json(&args);
     for k in ["zeta", "c", "k1", "phi", "fn", "fe", "omega", "backlash"] {
         assert!(v["dimensionless"][k].is_number(), "dimensionless.{k}");
     }
@@ -86,29 +67,27 @@ fn set_reaches_keys_the_file_leaves_out() {
         "operating.speed_rpm=3400",
     ];
     args.extend(FAST);
-    let o = gearscope(&args);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = json(&args);
     assert_eq!(v["dimensionless"]["omega"].as_f64(), Some(1.25));
 }
 
 #[test]
 fn bad_set_values_are_refused_with_the_allowed_range() {
     let o = gearscope(&["simulate", "--set", "operating.damping_ratio=-1"]);
-    assert_input_error(&o, &["operating.damping_ratio", "-1", "[0, 2]"]);
+    refused(&o, &["operating.damping_ratio", "-1", "[0, 2]"]);
     let o = gearscope(&["simulate", "--set", "operating.damping_ratio=nan"]);
-    assert_input_error(&o, &["operating.damping_ratio", "nan"]);
+    refused(&o, &["operating.damping_ratio", "nan"]);
     let o = gearscope(&["simulate", "--set", "operating.speed=3"]);
-    assert_input_error(
+    refused(
         &o,
         &["unknown key 'operating.speed'", "operating.speed_rpm"],
     );
     let o = gearscope(&["simulate", "--set", "driver.teeth=-3"]);
-    assert_input_error(&o, &["driver.teeth", "-3", "integer"]);
+    refused(&o, &["driver.teeth", "-3", "integer"]);
     let o = gearscope(&["simulate", "--set", "mesh.hertz=magic"]);
-    assert_input_error(&o, &["mesh.hertz", "yang-sun", "point"]);
+    refused(&o, &["mesh.hertz", "yang-sun", "point"]);
     let o = gearscope(&["simulate", "--set", "speed"]);
-    assert_input_error(&o, &["KEY=VALUE"]);
+    refused(&o, &["KEY=VALUE"]);
 }
 
 #[test]
@@ -161,7 +140,7 @@ fn bad_preset_files_name_file_line_and_key() {
         let path = dir.path().join(name);
         std::fs::write(&path, &text).unwrap();
         let o = gearscope(&["simulate", "--preset", path.to_str().unwrap()]);
-        assert_input_error(&o, &needles);
+        refused(&o, &needles);
         // The line number is the line of the offending key.
         let err = stderr(&o);
         let line: usize = err
@@ -180,7 +159,7 @@ fn bad_preset_files_name_file_line_and_key() {
         assert_eq!(line, lines[0], "{name}: {err}");
     }
     let o = gearscope(&["simulate", "--preset", "no-such-preset"]);
-    assert_input_error(&o, &["no-such-preset", "default"]);
+    refused(&o, &["no-such-preset", "default"]);
 }
 
 #[test]
@@ -192,7 +171,7 @@ fn presets_list_and_show() {
     let o = gearscope(&["presets", "show", "default"]);
     assert!(o.status.success());
     assert!(String::from_utf8(o.stdout).unwrap().contains("[operating]"));
-    assert_input_error(&gearscope(&["presets", "show", "nope"]), &["nope"]);
+    refused(&gearscope(&["presets", "show", "nope"]), &["nope"]);
 }
 
 #[test]
@@ -215,9 +194,7 @@ fn bifurcate_json_contract() {
         "json",
     ];
     args.extend(FAST);
-    let o = gearscope(&args);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = json(&args);
     assert_eq!(v["param"], "dimensionless.omega");
     let pts = v["points"].as_array().unwrap();
     assert_eq!(pts.len(), 6);
@@ -235,7 +212,7 @@ fn bifurcate_json_contract() {
         "--to",
         "1",
     ]);
-    assert_input_error(&o, &["pair.kind"]);
+    refused(&o, &["pair.kind"]);
     let o = gearscope(&[
         "bifurcate",
         "--param",
@@ -245,14 +222,14 @@ fn bifurcate_json_contract() {
         "--to",
         "5",
     ]);
-    assert_input_error(&o, &["operating.damping_ratio", "[0, 2]"]);
+    refused(&o, &["operating.damping_ratio", "[0, 2]"]);
 }
 
 #[test]
 fn closed_pipe_is_not_an_error() {
     let mut args = vec!["simulate", "--format", "csv"];
     args.extend(FAST);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+    let mut child = command()
         .args(&args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -279,10 +256,7 @@ fn output_file_and_svg_are_written() {
         svg.display().to_string(),
     ];
     args.extend(FAST.iter().map(|s| s.to_string()));
-    let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(&args)
-        .output()
-        .unwrap();
+    let o = command().args(&args).output().unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(o.stdout.is_empty());
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
@@ -322,7 +296,7 @@ fn bad_geometry_gets_a_clear_error() {
     for (set, needles) in cases {
         for cmd in ["stiffness", "simulate"] {
             let o = gearscope(&[cmd, "--set", set]);
-            assert_input_error(&o, needles);
+            refused(&o, needles);
             assert!(!stderr(&o).contains("NaN"));
         }
     }
@@ -334,9 +308,7 @@ fn the_preset_s_tooth_model_reaches_the_stiffness_and_the_flag_overrides_it() {
         let mut a = vec!["stiffness", "--no-convergence", "--format", "json"];
         a.extend(["--set", "mesh.positions=64", "--set", "mesh.slices=8"]);
         a.extend(args);
-        let o = gearscope(&a);
-        assert!(o.status.success(), "{}", stderr(&o));
-        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let v = json(&a);
         v["km"].as_f64().unwrap()
     };
     let block = km(&["--set", "mesh.tooth_model=block"]);
@@ -349,14 +321,12 @@ fn the_preset_s_tooth_model_reaches_the_stiffness_and_the_flag_overrides_it() {
     let back = ["--set", "mesh.tooth_model=fillet", "--tooth-model", "block"];
     assert_eq!(km(&back), block);
     let o = gearscope(&["simulate", "--set", "mesh.tooth_model=real"]);
-    assert_input_error(&o, &["mesh.tooth_model", "real", "block", "fillet"]);
+    refused(&o, &["mesh.tooth_model", "real", "block", "fillet"]);
 }
 
 #[test]
 fn stiffness_json_has_the_contract_keys() {
-    let o = gearscope(&["stiffness", "--format", "json"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = json(&["stiffness", "--format", "json"]);
     let km = v["km"].as_f64().unwrap();
     assert!(km > 1e5 && km < 1e7, "k_m = {km} N/m");
     assert!(v["k1"].as_f64().unwrap() > 0.0 && v["k1"].as_f64().unwrap() < 1.0);
@@ -417,9 +387,9 @@ fn stiffness_json_has_the_contract_keys() {
 #[test]
 fn argument_and_output_errors_are_one_line_exit_2() {
     let o = gearscope(&["simulate", "--format", "xml"]);
-    assert_input_error(&o, &["xml", "table, csv, json"]);
+    refused(&o, &["xml", "table, csv, json"]);
     let o = gearscope(&["simulate", "--bogus"]);
-    assert_input_error(&o, &["--bogus"]);
+    refused(&o, &["--bogus"]);
     let o = gearscope(&[
         "bifurcate",
         "--param",
@@ -431,7 +401,7 @@ fn argument_and_output_errors_are_one_line_exit_2() {
         "--steps",
         "-5",
     ]);
-    assert_input_error(&o, &["--steps = -5", "[2, 100000]"]);
+    refused(&o, &["--steps = -5", "[2, 100000]"]);
     let o = gearscope(&[
         "bifurcate",
         "--param",
@@ -443,21 +413,21 @@ fn argument_and_output_errors_are_one_line_exit_2() {
         "--steps",
         "100000000",
     ]);
-    assert_input_error(&o, &["--steps = 100000000", "[2, 100000]"]);
+    refused(&o, &["--steps = 100000000", "[2, 100000]"]);
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().to_str().unwrap();
     let o = gearscope(&["simulate", "--output", d]);
-    assert_input_error(&o, &["--output", "is a directory"]);
+    refused(&o, &["--output", "is a directory"]);
     assert!(
         o.stdout.is_empty(),
         "nothing computed or printed before the error"
     );
     let missing = dir.path().join("no/such/dir/x.svg");
     let o = gearscope(&["simulate", "--svg", missing.to_str().unwrap()]);
-    assert_input_error(&o, &["--svg", "does not exist"]);
+    refused(&o, &["--svg", "does not exist"]);
     assert!(o.stdout.is_empty());
     let o = gearscope(&["simulate", "--data", "poincare"]);
-    assert_input_error(&o, &["--format csv"]);
+    refused(&o, &["--format csv"]);
     let o = gearscope(&["--version"]);
     assert!(o.status.success());
 }
@@ -473,7 +443,7 @@ fn saved_presets_open_by_name() {
     std::fs::write(presets.join("mine.toml"), text).unwrap();
     let mut args = vec!["simulate", "--preset", "mine", "--format", "json"];
     args.extend(FAST);
-    let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+    let o = command()
         .args(&args)
         .env("GEARSCOPE_CONFIG_DIR", dir.path())
         .output()
@@ -520,9 +490,7 @@ fn reproduce_writes_the_report_and_figures() {
 fn km_and_warning(args: &[&str], needle: &str) -> (f64, bool) {
     let mut a = vec!["stiffness", "--no-convergence", "--format", "json"];
     a.extend(args);
-    let o = gearscope(&a);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = json(&a);
     let warned = v["warnings"]
         .as_array()
         .unwrap()

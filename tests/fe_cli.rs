@@ -1,18 +1,20 @@
 //! `gearscope fe`: FE and PEM side by side; bad input is a one-line error
 //! naming the member and the value.
 
-use std::process::Command;
+mod common;
+use common::{gearscope, read, refused, repo, stderr, stdout};
 
+/// `gearscope ARGS`: (success, stdout, stderr).
 fn run(args: &[&str]) -> (bool, String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.success(),
-        String::from_utf8_lossy(&o.stdout).into(),
-        String::from_utf8_lossy(&o.stderr).into(),
-    )
+    let o = gearscope(args);
+    (o.status.success(), stdout(&o), stderr(&o))
+}
+
+/// `gearscope fe --preset spur-steel-20-20 ARGS` is refused naming every needle.
+fn fe_refused(args: &[&str], needles: &[&str]) -> String {
+    let mut all = vec!["fe", "--preset", "spur-steel-20-20"];
+    all.extend(args);
+    refused(&gearscope(&all), needles)
 }
 
 #[test]
@@ -41,82 +43,63 @@ fn fe_prints_fe_and_pem_per_radius_and_refined() {
 
 #[test]
 fn fe_bad_input_names_member_and_value() {
-    let (ok, _, err) = run(&[
-        "fe",
-        "--preset",
-        "spur-steel-20-20",
-        "--set",
-        "driven.bore_radius_mm=17.6",
-    ]);
-    assert!(
-        !ok && err.contains("driven.bore_radius_mm") && err.contains("17.6"),
-        "{err}"
+    fe_refused(
+        &["--set", "driven.bore_radius_mm=17.6"],
+        &["driven.bore_radius_mm", "17.6"],
     );
     // --h is in modules, and so is its error (no mixed units).
-    let (ok, _, err) = run(&["fe", "--preset", "spur-steel-20-20", "--h", "0.5"]);
-    assert!(
-        !ok && err.contains("--h 0.5 modules does not resolve the driven fillet")
-            && err.contains("[0.01, 0.2533] modules")
-            && !err.contains("mm"),
-        "{err}"
+    let err = fe_refused(
+        &["--h", "0.5"],
+        &[
+            "--h 0.5 modules does not resolve the driven fillet",
+            "[0.01, 0.2533] modules",
+        ],
     );
-    let (ok, _, err) = run(&["fe", "--preset", "spur-steel-20-20", "--h", "0.7"]);
-    assert!(
-        !ok && err.contains("[0.01, 0.5] modules") && !err.contains("mm"),
-        "{err}"
+    assert!(!err.contains("mm"), "{err}");
+    let err = fe_refused(&["--h", "0.7"], &["[0.01, 0.5] modules"]);
+    assert!(!err.contains("mm"), "{err}");
+    fe_refused(
+        &["--member", "driver", "--set", "driver.profile_shift=1.2"],
+        &["driver.profile_shift"],
     );
-    let (ok, _, err) = run(&[
-        "fe",
-        "--preset",
-        "spur-steel-20-20",
-        "--member",
-        "driver",
-        "--set",
-        "driver.profile_shift=1.2",
-    ]);
-    assert!(!ok && err.contains("driver.profile_shift"), "{err}");
 }
 
 #[test]
 fn fe_refuses_teeth_it_cannot_mesh_or_cut() {
-    // Too many teeth to mesh the whole gear: key, value and allowed range.
-    let (ok, _, err) = run(&[
+    // Too many teeth to mesh the whole gear: key, value and allowed range
+    // (on the last line: the PEM beside it warns first that such a gear is
+    // outside its foundation fit).
+    let o = gearscope(&[
         "fe",
         "--preset",
         "spur-steel-20-20",
         "--set",
         "driven.teeth=2000",
     ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    let last = err.trim_end().lines().last().unwrap_or("");
     assert!(
-        !ok && err.contains("driven.teeth = 2000") && err.contains("[1, 300]"),
+        last.contains("driven.teeth = 2000") && last.contains("[1, 300]"),
         "{err}"
     );
     // So undercut that no fillet meets the involute.
-    let (ok, _, err) = run(&[
-        "fe",
-        "--preset",
-        "spur-steel-20-20",
-        "--set",
-        "driven.teeth=6",
-    ]);
-    assert!(
-        !ok && err.contains("driven.teeth = 6") && err.contains("undercut"),
-        "{err}"
+    fe_refused(
+        &["--set", "driven.teeth=6"],
+        &["driven.teeth = 6", "undercut"],
     );
     // Tip rounding so large that neighbouring fillets overlap.
-    let (ok, _, err) = run(&[
-        "fe",
-        "--preset",
-        "spur-steel-20-20",
-        "--set",
-        "tooth_form.tip_radius_coefficient=0.45",
-        "--set",
-        "tooth_form.dedendum_coefficient=2",
-    ]);
-    assert!(
-        !ok && err.contains("tooth_form.tip_radius_coefficient = 0.45")
-            && err.contains("neighbouring fillets do not overlap"),
-        "{err}"
+    fe_refused(
+        &[
+            "--set",
+            "tooth_form.tip_radius_coefficient=0.45",
+            "--set",
+            "tooth_form.dedendum_coefficient=2",
+        ],
+        &[
+            "tooth_form.tip_radius_coefficient = 0.45",
+            "neighbouring fillets do not overlap",
+        ],
     );
 }
 
@@ -143,14 +126,10 @@ fn fe_warns_on_a_thin_rim() {
 #[test]
 fn fit_foundation_reproduces_the_source_table() {
     // The coefficient table in components.rs is this command's output.
-    let grid = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe-grid.csv");
-    let (ok, out, err) = run(&["fe", "--fit-foundation", "--input", grid]);
+    let grid = repo("tests/data/fe-grid.csv");
+    let (ok, out, err) = run(&["fe", "--fit-foundation", "--input", grid.to_str().unwrap()]);
     assert!(ok, "{err}");
-    let src = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/core/src/stiffness/components.rs"
-    ))
-    .unwrap();
+    let src = read(repo("core/src/stiffness/components.rs"));
     let table: String = out
         .lines()
         .filter(|l| !l.starts_with("//"))
@@ -158,6 +137,8 @@ fn fit_foundation_reproduces_the_source_table() {
         .collect();
     assert!(src.contains(&table), "{table}");
     assert!(out.contains("// worst |PEM/FE - 1|: 4.86 %"), "{out}");
-    let (ok, _, err) = run(&["fe", "--fit-foundation", "--input", "/nonexistent.csv"]);
-    assert!(!ok && err.contains("--input /nonexistent.csv"), "{err}");
+    refused(
+        &gearscope(&["fe", "--fit-foundation", "--input", "/nonexistent.csv"]),
+        &["--input /nonexistent.csv"],
+    );
 }

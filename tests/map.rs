@@ -3,28 +3,13 @@
 //! map byte for byte, a killed run resumed gives the same map, parts of
 //! different maps are refused, bad input gets a one-line error.
 
-use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::{Output, Stdio};
 use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-fn gearscope(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(args)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("SLURM_ARRAY_TASK_COUNT")
-        .output()
-        .expect("run gearscope")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn ok(o: &Output) {
-    assert_eq!(o.status.code(), Some(0), "stderr: {}", stderr(o));
-}
+mod common;
+use common::{command, gearscope, ok, read, refused, stderr};
 
 /// The jump-hysteresis preset (its [dimensionless] table fixes c, k1, φ, fn)
 /// with short recordings: these tests check the bookkeeping, not the numerics.
@@ -66,19 +51,6 @@ fn run(args: &[String], extra: &[&str]) -> Output {
     let mut all: Vec<&str> = args.iter().map(String::as_str).collect();
     all.extend(extra);
     gearscope(&all)
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
-
-fn assert_input_error(o: &Output, needles: &[&str]) {
-    assert_eq!(o.status.code(), Some(2), "exit code; stderr: {}", stderr(o));
-    let err = stderr(o);
-    assert_eq!(err.trim_end().lines().count(), 1, "one-line message: {err}");
-    for n in needles {
-        assert!(err.contains(n), "stderr {err:?} should contain {n:?}");
-    }
 }
 
 #[test]
@@ -166,7 +138,7 @@ fn merged_shards_equal_the_unsharded_map_bit_for_bit() {
     }
     // A Slurm array task picks its shard from the environment.
     let slurm = dir.path().join("slurm1.json");
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gearscope"));
+    let mut cmd = command();
     cmd.args(&args)
         .args(["--format", "json", "--output", slurm.to_str().unwrap()])
         .env("SLURM_ARRAY_TASK_ID", "2")
@@ -204,7 +176,7 @@ fn merged_shards_equal_the_unsharded_map_bit_for_bit() {
         parts[0].to_str().unwrap(),
         parts[2].to_str().unwrap(),
     ]);
-    assert_input_error(&o, &["3 of 5 rows", "missing rows: 1, 4"]);
+    refused(&o, &["3 of 5 rows", "missing rows: 1, 4"]);
 }
 
 #[test]
@@ -215,7 +187,7 @@ fn resume_after_a_kill_gives_the_same_map() {
     let ck = dir.path().join("resumed.json.partial");
     let mut args = map_args(6, 12, "up");
     args.extend(["--set", "solver.recorded_periods=160"].map(String::from));
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+    let mut child = command()
         .args(&args)
         .args(["--format", "json", "--output", out.to_str().unwrap()])
         .stderr(Stdio::null())
@@ -296,7 +268,7 @@ fn resume_after_a_kill_gives_the_same_map() {
     );
     // The error names the file that was read (the finished map: its
     // checkpoint is gone) and what differs.
-    assert_input_error(
+    refused(
         &o,
         &[
             "resumed.json: a part of a different map than the map asked for",
@@ -324,7 +296,7 @@ fn axes_setting_one_parameter_are_refused_naming_both_keys() {
             "--y-range",
             "0.1:0.2:2",
         ]);
-        assert_input_error(
+        refused(
             &o,
             &[
                 &format!("the x axis {x} and the y axis {y} both set"),
@@ -343,7 +315,7 @@ fn axes_setting_one_parameter_are_refused_naming_both_keys() {
         "--y-range",
         "600:700:2",
     ]);
-    assert_input_error(&o, &["both operating.speed_rpm"]);
+    refused(&o, &["both operating.speed_rpm"]);
 }
 
 #[test]
@@ -407,15 +379,15 @@ fn parts_of_different_maps_are_refused() {
     let mut both = base.clone();
     both[10] = "both".into();
     let b1 = part("b1.json", &both, "1/2");
-    assert_input_error(
+    refused(
         &gearscope(&["merge", &a0, &d1]),
         &["different map", "preset hashes"],
     );
-    assert_input_error(
+    refused(
         &gearscope(&["merge", &a0, &w1]),
         &["different map", "y axes"],
     );
-    assert_input_error(
+    refused(
         &gearscope(&["merge", &a0, &b1]),
         &["different map", "directions"],
     );
@@ -423,21 +395,21 @@ fn parts_of_different_maps_are_refused() {
     // Not a part at all, an unreadable one, a tampered preset.
     let junk = dir.path().join("junk.json");
     std::fs::write(&junk, "{\"cells\": []}").unwrap();
-    assert_input_error(
+    refused(
         &gearscope(&["merge", junk.to_str().unwrap()]),
         &["not a gearscope map part"],
     );
-    assert_input_error(
+    refused(
         &gearscope(&["merge", "/nonexistent/p.json"]),
         &["cannot read"],
     );
     let tampered = dir.path().join("t.json");
     std::fs::write(
         &tampered,
-        read(Path::new(&a1)).replace("damping_ratio = 0.05", "damping_ratio = 0.07"),
+        read(&a1).replace("damping_ratio = 0.05", "damping_ratio = 0.07"),
     )
     .unwrap();
-    assert_input_error(
+    refused(
         &gearscope(&["merge", &a0, tampered.to_str().unwrap()]),
         &["does not match its hash"],
     );
@@ -485,35 +457,35 @@ fn bad_input_gets_a_one_line_error() {
         a[i] = v.into();
         run(&a, &[])
     };
-    assert_input_error(
+    refused(
         &with(2, "mesh.hertz"),
         &["x axis", "mesh.hertz", "not a numeric"],
     );
-    assert_input_error(&with(6, "operating.nope"), &["operating.nope"]);
-    assert_input_error(
+    refused(&with(6, "operating.nope"), &["operating.nope"]);
+    refused(
         &with(4, "600:1400:1"),
         &["x axis", "number of values 1", "[2, 10000]"],
     );
-    assert_input_error(&with(4, "600:1400:-3"), &["x axis", "number of values -3"]);
-    assert_input_error(
+    refused(&with(4, "600:1400:-3"), &["x axis", "number of values -3"]);
+    refused(
         &with(8, "0.02:0.08:0"),
         &["y axis", "number of values 0", "[1, 10000]"],
     );
-    assert_input_error(
+    refused(
         &with(8, "0.02:0.08:10001"),
         &["y axis", "number of values 10001"],
     );
-    assert_input_error(&with(4, "1000:1000:5"), &["x axis", "empty"]);
-    assert_input_error(&with(8, "0.02:0.08:1"), &["y axis", "empty"]);
-    assert_input_error(&with(4, "600:1400"), &["--x-range 600:1400", "FROM:TO:N"]);
-    assert_input_error(&with(4, "a:1400:5"), &["--x-range", "FROM:TO:N"]);
-    assert_input_error(&with(4, "600:1400:2.5"), &["--x-range", "FROM:TO:N"]);
-    assert_input_error(&with(4, "-600:1400:5"), &["operating.speed_rpm", "-600"]);
-    assert_input_error(
+    refused(&with(4, "1000:1000:5"), &["x axis", "empty"]);
+    refused(&with(8, "0.02:0.08:1"), &["y axis", "empty"]);
+    refused(&with(4, "600:1400"), &["--x-range 600:1400", "FROM:TO:N"]);
+    refused(&with(4, "a:1400:5"), &["--x-range", "FROM:TO:N"]);
+    refused(&with(4, "600:1400:2.5"), &["--x-range", "FROM:TO:N"]);
+    refused(&with(4, "-600:1400:5"), &["operating.speed_rpm", "-600"]);
+    refused(
         &with(6, "operating.speed_rpm"),
         &["both operating.speed_rpm"],
     );
-    assert_input_error(
+    refused(
         &run(
             &base,
             &[
@@ -527,18 +499,18 @@ fn bad_input_gets_a_one_line_error() {
         ),
         &["--shard 3/3", "0 ≤ K < N"],
     );
-    assert_input_error(
+    refused(
         &run(&base, &["--shard", "1/3"]),
         &["--format json --output FILE"],
     );
-    assert_input_error(&run(&base, &["--resume"]), &["--format json --output FILE"]);
+    refused(&run(&base, &["--resume"]), &["--format json --output FILE"]);
 }
 
 #[test]
 fn the_map_does_not_depend_on_the_number_of_threads() {
     let args = map_args(5, 4, "both");
     let with_threads = |n: &str| {
-        let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        let o = command()
             .args(&args)
             .args(["--format", "json"])
             .env("RAYON_NUM_THREADS", n)

@@ -1,9 +1,7 @@
-//! Periodic orbits by shooting and continuation (docs/model-orbits.md),
+//! Periodic orbits by shooting and continuation (docs/model.md §10),
 //! checked against independent brute-force runs: the folds of the
 //! jump-hysteresis preset against up/down sweeps, the period doublings of the
 //! error-amplitude study against simulations on either side, and bad starts.
-
-use std::process::Command;
 
 use gearscope::bifurcation::{Direction, SweepSpec, sweep};
 use gearscope::orbit::floquet::flip_test;
@@ -13,6 +11,9 @@ use gearscope::orbit::{
 };
 use gearscope::preset::Preset;
 use gearscope::simulate::{Control, SimulationSettings, simulate};
+
+mod common;
+use common::{command, gearscope, ok, refused};
 
 fn run(preset: &str, key: &str, from: f64, to: f64) -> (Preset, PresetFamily, Continuation) {
     let p = Preset::builtin(preset).unwrap();
@@ -248,7 +249,7 @@ fn bad_starts_end_with_a_message() {
 fn cli_continue_outputs_and_refuses_bad_arguments() {
     let dir = tempfile::tempdir().unwrap();
     let svg = dir.path().join("c.svg");
-    let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+    let o = command()
         .args([
             "continue",
             "--preset",
@@ -266,8 +267,7 @@ fn cli_continue_outputs_and_refuses_bad_arguments() {
         .arg(&svg)
         .output()
         .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let csv = String::from_utf8(o.stdout).unwrap();
+    let csv = ok(&o);
     assert!(csv.starts_with("branch,period,value,x,v,mu1_re"));
     assert_eq!(csv.matches(",LP").count(), 2, "{csv}");
     let svg = std::fs::read_to_string(&svg).unwrap();
@@ -293,13 +293,7 @@ fn cli_continue_outputs_and_refuses_bad_arguments() {
             all.extend(["--to", "1.0"]);
         }
         all.extend(args.iter());
-        let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
-            .args(&all)
-            .output()
-            .unwrap();
-        assert_eq!(o.status.code(), Some(2), "{all:?}");
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(err.contains(needle), "{all:?}: {err}");
+        refused(&gearscope(&all), &[needle]);
     }
 }
 
@@ -381,13 +375,6 @@ fn branches_end_exactly_on_the_range_end_or_say_where_they_stopped() {
     );
 }
 
-fn gearscope(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
 #[test]
 fn cli_continue_names_the_key_its_kind_and_the_continuable_keys() {
     for (key, kind) in [
@@ -404,9 +391,7 @@ fn cli_continue_names_the_key_its_kind_and_the_continuable_keys() {
         ("solver.rtol", "it is a solver setting"),
     ] {
         let o = gearscope(&["continue", "--param", key, "--from", "1", "--to", "2"]);
-        assert_eq!(o.status.code(), Some(2), "{key}");
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(err.contains(key) && err.contains(kind), "{key}: {err}");
+        let err = refused(&o, &[key, kind]);
         assert!(
             err.contains("keys that can be continued: driver.module_mm")
                 && err.contains("operating.speed_rpm")
@@ -415,7 +400,6 @@ fn cli_continue_names_the_key_its_kind_and_the_continuable_keys() {
                 && !err.contains("NaN"),
             "{key}: {err}"
         );
-        assert_eq!(err.lines().count(), 1, "{err}");
     }
     let o = gearscope(&[
         "continue",
@@ -426,14 +410,7 @@ fn cli_continue_names_the_key_its_kind_and_the_continuable_keys() {
         "--to",
         "100",
     ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        err.contains("--from")
-            && err.contains("operating.speed_rpm = -5")
-            && err.contains("(0, 1e5] rpm"),
-        "{err}"
-    );
+    refused(&o, &["--from", "operating.speed_rpm = -5", "(0, 1e5] rpm"]);
     let o = gearscope(&[
         "continue",
         "--param",
@@ -443,8 +420,7 @@ fn cli_continue_names_the_key_its_kind_and_the_continuable_keys() {
         "--to",
         "2000",
     ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("--to") && err.contains("[0, 1000]"), "{err}");
+    refused(&o, &["--to", "[0, 1000]"]);
     // A run without special points says so instead of an empty heading.
     let o = gearscope(&[
         "continue",
@@ -457,8 +433,7 @@ fn cli_continue_names_the_key_its_kind_and_the_continuable_keys() {
         "--to",
         "1.5",
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let out = String::from_utf8_lossy(&o.stdout);
+    let out = ok(&o);
     assert!(
         out.contains("no special points") && !out.contains("special points:"),
         "{out}"

@@ -3,19 +3,11 @@
 //! what the user set, strict `--set` values, the work budget, `--help` to a
 //! full disk.
 
-use std::process::{Command, Output};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
-fn gearscope(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(args)
-        .output()
-        .expect("run gearscope")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{command, gearscope, json, stderr};
 
 const FAST: [&str; 4] = [
     "--set",
@@ -24,20 +16,10 @@ const FAST: [&str; 4] = [
     "solver.recorded_periods=16",
 ];
 
-/// Exit 2, one line, every needle present, no control character but the newline.
+/// `gearscope ARGS` is refused: exit 2, one line, every needle present, no
+/// control character but the newline.
 fn refused(args: &[&str], needles: &[&str]) -> String {
-    let o = gearscope(args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    assert!(
-        !err.trim_end().chars().any(char::is_control),
-        "no control characters: {err:?}"
-    );
-    for n in needles {
-        assert!(err.contains(n), "{args:?}: {err:?} should contain {n:?}");
-    }
-    err
+    common::refused(&gearscope(args), needles)
 }
 
 #[test]
@@ -245,13 +227,8 @@ fn output_paths_are_never_clobbered() {
 
 #[test]
 fn help_to_a_full_disk_fails() {
-    let full = std::fs::File::create("/dev/full");
-    let Ok(full) = full else { return };
-    let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .arg("--help")
-        .stdout(full)
-        .output()
-        .unwrap();
+    let full = std::fs::File::create("/dev/full").expect("/dev/full (Linux)");
+    let o = command().arg("--help").stdout(full).output().unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let o = gearscope(&["--help"]);
     assert!(o.status.success() && !o.stdout.is_empty());
@@ -404,7 +381,7 @@ fn outputs_never_clobber_each_other_or_an_input() {
 /// `fe` honours `--format` and bounds its mesh spacing.
 #[test]
 fn fe_writes_json_and_bounds_the_mesh_spacing() {
-    let o = gearscope(&[
+    let v = json(&[
         "fe",
         "--preset",
         "spur-steel-20-20",
@@ -413,8 +390,6 @@ fn fe_writes_json_and_bounds_the_mesh_spacing() {
         "--format",
         "json",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
     let rows = v["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 2);
     for r in rows {

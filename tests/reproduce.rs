@@ -14,9 +14,11 @@ use gearscope::reproduce::{
 };
 use gearscope::simulate::Control;
 
+mod common;
+use common::{command, ok, read, repo};
+
 fn committed_report() -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("reproduction/REPRODUCTION.md");
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    read(repo("reproduction/REPRODUCTION.md"))
 }
 
 /// (id, match) of each row of the report's claims table.
@@ -122,23 +124,18 @@ fn reduced_studies_reproduce_the_matching_claims() {
     ignore = "minutes in a debug build; run cargo test --release"
 )]
 fn reproduce_regenerates_the_committed_report_byte_for_byte() {
-    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("reproduction");
+    let committed = repo("reproduction");
     let dir = tempfile::tempdir().unwrap();
     std::fs::copy(
         committed.join("CALIBRATION.md"),
         dir.path().join("CALIBRATION.md"),
     )
     .unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+    ok(&command()
         .args(["reproduce", "--output"])
         .arg(dir.path())
         .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+        .unwrap());
     let mut files = vec![std::path::PathBuf::from("REPRODUCTION.md")];
     for e in std::fs::read_dir(committed.join("figures")).unwrap() {
         files.push(Path::new("figures").join(e.unwrap().file_name()));

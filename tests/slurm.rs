@@ -1,15 +1,19 @@
 //! The sharded map on a real Slurm cluster: contrib/slurm/map.sbatch as a job
 //! array of 4 shards of a 12 × 8 map, the dependent merge job waited for with
 //! `sbatch --wait`, and the merged map compared byte for byte with the map of
-//! a single process. Where no cluster answers (`sinfo` missing, or no idle
-//! node) the test prints a SKIP line and returns — unless
-//! `GEARSCOPE_REQUIRE_SLURM=1` (set by .ci/run once .ci/slurm-up started the
-//! cluster), where that is a failure.
+//! a single process (docs/slurm.md).
+//!
+//! It needs a cluster, so it is `#[ignore]`d: `cargo test --release` lists it
+//! as ignored. `.ci/run` starts a one-node cluster (`.ci/slurm-up`) and runs it
+//! with `-- --include-ignored`; there, and wherever it is asked to run, a
+//! cluster that does not answer (`sinfo` missing, or no usable node) fails it.
 
-use std::io::Write;
 use std::path::Path;
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
+
+mod common;
+use common::{command, repo};
 
 const MAP_ARGS: &str = "--x operating.speed_rpm --x-range 600:1400:12 \
     --y operating.error_amplitude --y-range 0.02:0.09:8 --direction up \
@@ -51,7 +55,7 @@ fn run(cmd: &mut Command) -> Output {
 }
 
 fn sbatch(dir: &Path, args: &[&str]) -> Command {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("contrib/slurm/map.sbatch");
+    let script = repo("contrib/slurm/map.sbatch");
     let mut c = Command::new("sbatch");
     c.current_dir(dir)
         .args(["--parsable", "--cpus-per-task=1", "--time=10"])
@@ -78,15 +82,10 @@ fn logs(dir: &Path) -> String {
 }
 
 #[test]
+#[ignore = "needs a Slurm cluster: sudo .ci/slurm-up, then -- --include-ignored (.ci/run does both)"]
 fn slurm_array_of_shards_merges_into_the_single_process_map() {
     if let Some(why) = no_cluster() {
-        if std::env::var("GEARSCOPE_REQUIRE_SLURM").as_deref() == Ok("1") {
-            panic!("GEARSCOPE_REQUIRE_SLURM=1 but {why}");
-        }
-        // Straight to the stderr stream (not the test harness's captured
-        // `eprintln!`), so the skip shows in `cargo test` output.
-        let _ = writeln!(std::io::stderr(), "SKIP slurm test: {why}");
-        return;
+        panic!("this test needs a Slurm cluster, and {why}");
     }
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
@@ -124,13 +123,11 @@ fn slurm_array_of_shards_merges_into_the_single_process_map() {
     }
     let merged = std::fs::read_to_string(d.join("map/map.json")).unwrap();
     let single = d.join("single.json");
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gearscope"));
+    let mut cmd = command();
     cmd.arg("map")
         .args(MAP_ARGS.split_whitespace())
         .args(["--format", "json", "--output"])
-        .arg(&single)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("SLURM_ARRAY_TASK_COUNT");
+        .arg(&single);
     run(&mut cmd);
     assert_eq!(merged, std::fs::read_to_string(&single).unwrap());
     assert!(merged.lines().filter(|l| l.starts_with("{\"ix\"")).count() == 96);

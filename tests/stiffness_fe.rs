@@ -6,13 +6,11 @@ use gearscope::stiffness::components::member_compliance;
 use gearscope::stiffness::quadrature::WorkBudget;
 use gearscope::stiffness::tooth::{Cutter, ToothProfile};
 
+mod common;
+use common::{read, repo};
+
 fn reference() -> serde_json::Value {
-    let s = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/fe-spur-m2-z40.json"
-    ))
-    .unwrap();
-    serde_json::from_str(&s).unwrap()
+    serde_json::from_str(&read(repo("tests/data/fe-spur-m2-z40.json"))).unwrap()
 }
 
 fn gear(v: &serde_json::Value) -> (ToothProfile, f64) {

@@ -16,11 +16,14 @@
 //! 2× of the start, no CPU once settled), and `c` continuing the current orbit
 //! in the background (the explorer answering keys meanwhile, Esc stopping it).
 //!
-//! Without tmux the tests print a note and pass — except under CI (`CI` set),
-//! where they fail: `.ci/run` installs tmux.
+//! They need tmux, so they are `#[ignore]`d: `cargo test --release` lists them
+//! as ignored, `cargo test --release -- --include-ignored` runs them (as
+//! `.ci/run` does, after installing tmux), and without tmux they then fail.
 
 use std::process::Command;
 use std::time::{Duration, Instant};
+
+mod common;
 
 const W: usize = 100;
 const H: usize = 30;
@@ -85,21 +88,9 @@ fn region(screen: &str, x0: usize, x1: usize, y0: usize, y1: usize) -> String {
         .collect()
 }
 
-/// Whether tmux runs here; prints a note when the test must be skipped.
-fn tmux_available() -> bool {
-    let ok = Command::new("tmux")
-        .arg("-V")
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !ok {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "tmux is not installed, and under CI the terminal end-to-end tests must run"
-        );
-        eprintln!("note: tmux is not installed; skipping the terminal end-to-end test");
-    }
-    ok
+/// Fails the test unless tmux runs here.
+fn require_tmux() {
+    common::require_program("tmux", &["-V"], "install it (apt-get install tmux)");
 }
 
 /// The shell the session starts: a plain prompt and the test's config dir.
@@ -111,47 +102,12 @@ fn shell_command(config: &std::path::Path) -> String {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn explore_save_reopen_and_quit_in_a_real_terminal() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let bin = env!("CARGO_BIN_EXE_gearscope");
-    let s = Session {
-        name: format!("gearscope-e2e-{}", std::process::id()),
-    };
-    let shell = shell_command(config.path());
-    let out = Command::new("tmux")
-        .args([
-            "new-session",
-            "-d",
-            "-s",
-            &s.name,
-            "-x",
-            &W.to_string(),
-            "-y",
-            &H.to_string(),
-            &shell,
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "tmux new-session: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    s.tmux(&[
-        "resize-window",
-        "-t",
-        &s.name,
-        "-x",
-        &W.to_string(),
-        "-y",
-        &H.to_string(),
-    ]);
-    s.type_text("echo BEFORE-$((6*7))");
-    s.keys(&["Enter"]);
-    s.wait("the shell", 30, |t| t.contains("BEFORE-42"));
+    let s = session("main", config.path());
 
     // The main command opens the explorer on the default preset.
     s.type_text(&format!("'{bin}'; echo EXIT-CODE=$?"));
@@ -305,7 +261,7 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
     });
     assert!(after.lines().any(|l| l == "EXIT-CODE=0"), "{after}");
     assert!(
-        after.contains("BEFORE-42"),
+        after.contains("READY-42"),
         "the pre-launch screen is back:\n{after}"
     );
     assert!(
@@ -321,10 +277,9 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn ctrl_c_during_a_two_way_sweep_restores_the_terminal() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session("ctrlc", config.path());
     s.launch("", "");
@@ -486,10 +441,9 @@ impl Session {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn each_signal_restores_the_terminal_and_exits_128_plus_n() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     for (name, signo) in [("TERM", 15), ("INT", 2), ("HUP", 1), ("QUIT", 3)] {
         let config = tempfile::tempdir().unwrap();
         let s = session(&format!("sig{name}"), config.path());
@@ -512,10 +466,9 @@ fn each_signal_restores_the_terminal_and_exits_128_plus_n() {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn a_panic_on_the_ui_thread_restores_the_terminal() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session("panic", config.path());
     let bin = env!("CARGO_BIN_EXE_gearscope");
@@ -533,10 +486,9 @@ fn a_panic_on_the_ui_thread_restores_the_terminal() {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn keys_typed_right_after_o_go_to_the_open_dialog() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session("open-burst", config.path());
     s.launch("", "");
@@ -577,10 +529,9 @@ fn cpu_ticks(pid: u32) -> u64 {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn a_10000_key_burst_ends_on_the_final_result_with_bounded_memory_and_no_cpu() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session("burst", config.path());
     s.launch("", "");
@@ -677,10 +628,9 @@ fn slider_value(screen: &str, label: &str) -> String {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn the_mouse_sets_sliders_loads_map_cells_and_diagram_columns_at_80x24() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session_sized("mouse", config.path(), 80, 24);
     s.launch("", "");
@@ -756,10 +706,9 @@ fn the_mouse_sets_sliders_loads_map_cells_and_diagram_columns_at_80x24() {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn no_mouse_leaves_the_mouse_to_the_terminal() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session_sized("no-mouse", config.path(), 80, 24);
     s.launch("", "tui --no-mouse");
@@ -776,10 +725,9 @@ fn no_mouse_leaves_the_mouse_to_the_terminal() {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn c_continues_the_current_orbit_in_the_background_and_esc_stops_it() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session("continue", config.path());
     s.launch("", "");
