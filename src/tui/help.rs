@@ -7,21 +7,10 @@ use ratatui::widgets::{Block, Clear, Paragraph, Widget};
 
 use super::keys::KEYS;
 use super::theme;
+use super::widgets::centered;
 
 /// The help overlay.
 pub struct Help;
-
-/// A centred rectangle of at most `w`×`h` inside `area`.
-pub fn centered(area: Rect, w: u16, h: u16) -> Rect {
-    let w = w.min(area.width);
-    let h = h.min(area.height);
-    Rect {
-        x: area.x + (area.width - w) / 2,
-        y: area.y + (area.height - h) / 2,
-        width: w,
-        height: h,
-    }
-}
 
 impl Widget for Help {
     fn render(self, area: Rect, buf: &mut Buffer) {

@@ -103,12 +103,24 @@ mod tests {
     /// No explorer file but this one names a colour.
     #[test]
     fn every_colour_is_in_the_theme() {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/tui");
-        for entry in std::fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.file_name().is_some_and(|n| n == "theme.rs")
-                || path.extension().is_none_or(|e| e != "rs")
-            {
+        fn files(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+            for entry in std::fs::read_dir(dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    files(&path, out);
+                } else if path.extension().is_some_and(|e| e == "rs") {
+                    out.push(path);
+                }
+            }
+        }
+        let mut all = Vec::new();
+        files(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/tui"),
+            &mut all,
+        );
+        assert!(all.len() > 30, "{all:?}");
+        for path in all {
+            if path.file_name().is_some_and(|n| n == "theme.rs") {
                 continue;
             }
             let text = std::fs::read_to_string(&path).unwrap();

@@ -1,0 +1,244 @@
+//! The shell: the explorer's model as plain data — the features' states plus
+//! the preset, the focus, the view mode, dialogs and the status line — its
+//! messages and its effects. [`App::update`] ([`update`]) routes each
+//! message to the feature it belongs to; nothing here touches the terminal,
+//! a thread or a file: side effects are returned as [`Effect`]s for the
+//! runtime to perform.
+//!
+//! The shell's parts: [`update`] (messages, keys, actions, dialogs),
+//! [`mouse`] (hit testing and clicks), [`screen`] (the layout and `impl
+//! Widget for &App`), [`status`] (the status line).
+
+pub mod mouse;
+pub mod screen;
+pub mod status;
+pub mod update;
+
+#[cfg(test)]
+mod run_tests;
+#[cfg(test)]
+mod tests;
+
+use std::path::PathBuf;
+
+use crossterm::event::KeyEvent;
+use gearscope::preset::{Preset, builtin_names};
+use ratatui::symbols::Marker;
+
+use super::continuation::{ContJob, ContMsg, ContState};
+use super::dialogs::Dialog;
+use super::job::Command;
+use super::map::worker::MapJob;
+use super::map::{MapMsg, MapViews};
+use super::note::Note;
+use super::presets::PresetSource;
+use super::simulation::{SimJob, SimMsg, SimState};
+use super::sliders::{self, SliderDef};
+use super::sweep::worker::SweepJob;
+use super::sweep::{SweepMsg, SweepState};
+
+/// Marker sets for the charts; the default (first) needs no Braille font.
+pub const MARKERS: [(Marker, &str); 4] = [
+    (Marker::HalfBlock, "half-block"),
+    (Marker::Dot, "dot"),
+    (Marker::Block, "block"),
+    (Marker::Braille, "braille"),
+];
+
+/// Which main view is on the right.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum View {
+    /// Trace, Poincaré (or phase plane) and spectrum.
+    Charts,
+    /// The bifurcation diagram of the focused parameter.
+    Bifurcation,
+}
+
+/// Everything the explorer shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct App {
+    /// The preset being explored.
+    pub preset: Preset,
+    /// What `r` returns to (the preset as opened).
+    pub reset_to: Preset,
+    /// Where the preset came from: its name.
+    pub origin: String,
+    /// Where the preset came from, when known (a built-in or a file).
+    pub source: Option<PresetSource>,
+    /// Index of the focused slider.
+    pub focus: usize,
+    /// Right-hand view.
+    pub view: View,
+    /// Show the phase plane instead of the bare Poincaré scatter.
+    pub phase_plane: bool,
+    /// Index into [`MARKERS`].
+    pub marker: usize,
+    /// Help overlay shown.
+    pub help: bool,
+    /// Modal dialog.
+    pub dialog: Option<Dialog>,
+    /// The live simulation (src/tui/simulation).
+    pub sim: SimState,
+    /// The bifurcation sweep (src/tui/sweep).
+    pub sweep: SweepState,
+    /// The map view (`M`, src/tui/map).
+    pub map: MapViews,
+    /// A drag in progress (src/tui/app/mouse.rs).
+    pub mouse: mouse::MouseState,
+    /// The continuation overlay of the bifurcation view (`c`, src/tui/continuation).
+    pub cont: ContState,
+    /// The last status message.
+    pub message: Option<Note>,
+    /// Set when the user asked to quit.
+    pub quit: bool,
+    /// The signal that ended the explorer (SIGTERM, SIGINT, SIGHUP, SIGQUIT).
+    pub signal: Option<i32>,
+    /// Something changed since the last draw.
+    pub dirty: bool,
+}
+
+/// Everything that can happen to the explorer.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Msg {
+    /// A key press (or repeat).
+    Key(KeyEvent),
+    /// The terminal was resized.
+    Resize,
+    /// A mouse event on a screen of `width` × `height` (src/tui/app/mouse.rs).
+    Mouse {
+        /// The event.
+        event: crossterm::event::MouseEvent,
+        /// Screen width when it happened.
+        width: u16,
+        /// Screen height when it happened.
+        height: u16,
+    },
+    /// The process got this signal: restore the terminal and exit.
+    Signal(i32),
+    /// Progress or end of a simulation job.
+    Sim(SimMsg),
+    /// Progress or end of a sweep job.
+    Sweep(SweepMsg),
+    /// A row or the end of a map job.
+    Map(MapMsg),
+    /// Progress, a part or the end of a continuation job.
+    Cont(ContMsg),
+    /// The presets that can be opened (answer to [`Effect::ListPresets`]).
+    PresetList(Vec<PresetSource>),
+    /// A preset was read (answer to [`Effect::Load`]).
+    Loaded(Box<Result<(Preset, PresetSource), String>>),
+    /// A preset was written (answer to [`Effect::Save`]).
+    Saved(Result<PathBuf, String>),
+}
+
+/// What the runtime must do for the model.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Effect {
+    /// Start or cancel a simulation (latest wins).
+    Sim(Command<SimJob>),
+    /// Start or cancel a bifurcation sweep (latest wins).
+    Sweep(Command<SweepJob>),
+    /// Start or cancel a map job (latest wins).
+    Map(Command<MapJob>),
+    /// Start or cancel a continuation (latest wins).
+    Cont(Command<ContJob>),
+    /// List built-in and saved presets, answer with [`Msg::PresetList`].
+    ListPresets,
+    /// Read a preset, answer with [`Msg::Loaded`].
+    Load(PresetSource),
+    /// Write `preset` as `<presets dir>/<name>.toml`, answer with [`Msg::Saved`].
+    Save {
+        /// Validated file stem.
+        name: String,
+        /// The preset to write.
+        preset: Box<Preset>,
+        /// Where the preset came from: its layout and comments are kept.
+        template: Option<PresetSource>,
+    },
+}
+
+impl Effect {
+    /// The kind of job a start or cancel is for (the event loop keeps only
+    /// the newest of each kind).
+    pub fn job_kind(&self) -> Option<u8> {
+        match self {
+            Effect::Sim(_) => Some(0),
+            Effect::Sweep(_) => Some(1),
+            Effect::Map(_) => Some(2),
+            Effect::Cont(_) => Some(3),
+            Effect::ListPresets | Effect::Load(_) | Effect::Save { .. } => None,
+        }
+    }
+}
+
+impl App {
+    /// A new explorer on `preset`, with nothing computed yet.
+    pub fn new(preset: Preset) -> Self {
+        let origin = if preset.name.is_empty() {
+            "preset".to_string()
+        } else {
+            preset.name.clone()
+        };
+        let source = builtin_names()
+            .contains(&preset.name.as_str())
+            .then(|| PresetSource::Builtin(preset.name.clone()));
+        App {
+            source,
+            reset_to: preset.clone(),
+            preset,
+            origin,
+            focus: 0,
+            view: View::Charts,
+            phase_plane: false,
+            marker: 0,
+            help: false,
+            dialog: None,
+            sim: SimState::default(),
+            sweep: SweepState::default(),
+            map: MapViews::default(),
+            mouse: mouse::MouseState::default(),
+            cont: ContState::default(),
+            message: None,
+            quit: false,
+            signal: None,
+            dirty: true,
+        }
+    }
+
+    /// The effects to perform at start-up (the first simulation).
+    pub fn start(&mut self) -> Vec<Effect> {
+        vec![self.resimulate()]
+    }
+
+    /// The marker of the charts.
+    pub fn marker(&self) -> Marker {
+        MARKERS[self.marker % MARKERS.len()].0
+    }
+
+    /// The focused slider.
+    pub fn focused(&self) -> &'static SliderDef {
+        sliders::slider(self.focus)
+    }
+
+    /// The current value of slider `i`.
+    pub fn value(&self, i: usize) -> f64 {
+        sliders::value(&self.preset, i)
+    }
+
+    /// The continuation of the focused parameter and the current preset, if any.
+    pub fn current_cont(&self) -> Option<&ContState> {
+        self.cont
+            .is_current(self.focused().key, &self.preset)
+            .then_some(&self.cont)
+    }
+
+    /// Show `note` on the status line.
+    pub(super) fn note(&mut self, note: Note) {
+        self.message = Some(note);
+    }
+
+    /// Simulate the current preset (latest wins).
+    fn resimulate(&mut self) -> Effect {
+        Effect::Sim(super::simulation::resimulate(&mut self.sim, &self.preset))
+    }
+}

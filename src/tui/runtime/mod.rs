@@ -1,0 +1,202 @@
+//! The explorer's runtime: everything that performs. [`Runtime`] performs
+//! the model's [`Effect`]s — one latest-wins job runner per background
+//! feature ([`jobs::JobRunner`]), the preset list, loading and saving — and
+//! answers into the UI thread's inbox as [`Msg`]s. The event loop
+//! ([`event_loop`]), the local terminal ([`terminal`]), its input
+//! ([`input`]) and signals ([`signals`]) live beside it.
+//!
+//! Nothing here is global: a runtime is made per explorer (its inbox, its
+//! workers, its presets folder), so several explorers can run in one process.
+
+pub mod event_loop;
+pub mod input;
+pub mod jobs;
+pub mod save;
+pub mod signals;
+pub mod terminal;
+pub mod worker;
+
+use std::path::PathBuf;
+use std::sync::mpsc::Sender;
+
+use gearscope::preset::{Preset, builtin_names};
+
+use super::app::{Effect, Msg};
+use super::continuation::ContJob;
+use super::map::worker::MapJob;
+use super::presets::PresetSource;
+use super::simulation::SimJob;
+use super::sweep::worker::SweepJob;
+use jobs::JobRunner;
+
+/// `<config dir>/gearscope/presets`, or `$GEARSCOPE_CONFIG_DIR/presets`.
+pub fn presets_dir() -> Option<PathBuf> {
+    presets_dir_in(std::env::var_os("GEARSCOPE_CONFIG_DIR"))
+}
+
+/// The presets folder for a given `GEARSCOPE_CONFIG_DIR` value.
+pub fn presets_dir_in(config_override: Option<std::ffi::OsString>) -> Option<PathBuf> {
+    let base = match config_override {
+        Some(d) if !d.is_empty() => PathBuf::from(d),
+        _ => dirs::config_dir()?.join("gearscope"),
+    };
+    Some(base.join("presets"))
+}
+
+/// Built-in presets, then the saved `*.toml` files of `dir` by name.
+pub fn list_presets(dir: Option<&std::path::Path>) -> Vec<PresetSource> {
+    let mut out: Vec<PresetSource> = builtin_names()
+        .into_iter()
+        .map(|n| PresetSource::Builtin(n.to_string()))
+        .collect();
+    if let Some(dir) = dir
+        && let Ok(rd) = std::fs::read_dir(dir)
+    {
+        let mut files: Vec<PathBuf> = rd
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
+            .collect();
+        files.sort();
+        out.extend(files.into_iter().map(PresetSource::File));
+    }
+    out
+}
+
+/// The real effects: job runners, the presets folder, files.
+pub struct Runtime {
+    tx: Sender<Msg>,
+    sim: JobRunner<SimJob>,
+    sweep: JobRunner<SweepJob>,
+    map: JobRunner<MapJob>,
+    cont: JobRunner<ContJob>,
+    presets_dir: Option<PathBuf>,
+}
+
+impl Runtime {
+    /// Job runners that answer into `tx`; saved presets live in `presets_dir`.
+    pub fn new(tx: Sender<Msg>, presets_dir: Option<PathBuf>) -> Self {
+        Runtime {
+            sim: JobRunner::spawn(tx.clone(), Msg::Sim),
+            sweep: JobRunner::spawn(tx.clone(), Msg::Sweep),
+            map: JobRunner::spawn(tx.clone(), Msg::Map),
+            cont: JobRunner::spawn(tx.clone(), Msg::Cont),
+            tx,
+            presets_dir,
+        }
+    }
+
+    /// Perform one effect.
+    pub fn perform(&mut self, effect: Effect) {
+        match effect {
+            Effect::Sim(c) => self.sim.perform(c),
+            Effect::Sweep(c) => self.sweep.perform(c),
+            Effect::Map(c) => self.map.perform(c),
+            Effect::Cont(c) => self.cont.perform(c),
+            Effect::ListPresets => {
+                let list = list_presets(self.presets_dir.as_deref());
+                let _ = self.tx.send(Msg::PresetList(list));
+            }
+            Effect::Load(source) => {
+                let result = match &source {
+                    PresetSource::Builtin(n) => Preset::builtin(n),
+                    PresetSource::File(p) => Preset::from_file(p),
+                };
+                let result = result.map(|p| (p, source)).map_err(|e| e.to_string());
+                let _ = self.tx.send(Msg::Loaded(Box::new(result)));
+            }
+            Effect::Save {
+                name,
+                preset,
+                template,
+            } => {
+                let result = self.save(&name, &preset, template.as_ref());
+                let _ = self.tx.send(Msg::Saved(result));
+            }
+        }
+    }
+
+    /// Write `<presets dir>/<name>.toml`, laid out like the file already
+    /// there, else like the preset's source.
+    fn save(
+        &self,
+        name: &str,
+        preset: &Preset,
+        template: Option<&PresetSource>,
+    ) -> Result<PathBuf, String> {
+        let Some(dir) = &self.presets_dir else {
+            return Err(
+                "no configuration directory on this system; set GEARSCOPE_CONFIG_DIR".into(),
+            );
+        };
+        let path = dir.join(format!("{name}.toml"));
+        let text = std::fs::read_to_string(&path)
+            .ok()
+            .or_else(|| match template {
+                Some(PresetSource::File(p)) => std::fs::read_to_string(p).ok(),
+                Some(PresetSource::Builtin(n)) => Preset::builtin_text(n).map(str::to_owned),
+                None => None,
+            });
+        save::save_preset(preset, &path, text.as_deref())
+            .map(|()| path.clone())
+            .map_err(|e| format!("{}: {e}", path.display()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_dir_honours_the_override() {
+        assert_eq!(
+            presets_dir_in(Some("/tmp/gs-test-config".into())).unwrap(),
+            PathBuf::from("/tmp/gs-test-config/presets")
+        );
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("mine.toml"), "version = 1\n").unwrap();
+        std::fs::write(dir.path().join("notes.txt"), "x").unwrap();
+        let list = list_presets(Some(dir.path()));
+        assert!(list.contains(&PresetSource::Builtin("default".into())));
+        assert_eq!(
+            list.last(),
+            Some(&PresetSource::File(dir.path().join("mine.toml")))
+        );
+        assert_eq!(list.len(), builtin_names().len() + 1);
+    }
+
+    #[test]
+    fn saving_over_a_file_keeps_its_comments_and_order() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("lab.toml");
+        let mut text = Preset::builtin_text("default").unwrap().to_string();
+        text.insert_str(0, "# lab notes: keep me\n");
+        text = text.replace("[operating]", "[operating]\n# rig value");
+        std::fs::write(&path, &text).unwrap();
+        let (tx, rx) = std::sync::mpsc::channel();
+        let mut rt = Runtime::new(tx, Some(dir.path().to_path_buf()));
+        let mut preset = Preset::from_file(&path).unwrap();
+        preset.set("operating.backlash_mm", "0.61").unwrap();
+        rt.perform(Effect::Save {
+            name: "lab".into(),
+            preset: Box::new(preset.clone()),
+            template: None,
+        });
+        assert_eq!(rx.recv().unwrap(), Msg::Saved(Ok(path.clone())));
+        let saved = std::fs::read_to_string(&path).unwrap();
+        assert!(saved.starts_with("# lab notes: keep me\n"), "{saved}");
+        assert!(saved.contains("[operating]\n# rig value\n"), "{saved}");
+        assert!(saved.contains("backlash_mm = 0.61"), "{saved}");
+        assert_eq!(Preset::from_file(&path).unwrap(), preset);
+        // The same lines in the same order, but for the changed value.
+        let changed: Vec<(&str, &str)> = text
+            .lines()
+            .zip(saved.lines())
+            .filter(|(a, b)| a != b)
+            .collect();
+        assert_eq!(changed.len(), 1, "{changed:?}");
+        assert!(
+            changed[0].1.starts_with("backlash_mm = 0.61"),
+            "{changed:?}"
+        );
+    }
+}

@@ -1,0 +1,35 @@
+//! The simulation feature: the live response of the current operating point,
+//! recomputed in the background after every change (latest wins), and its
+//! panels — the charts (trace, Poincaré section or phase plane, spectrum),
+//! the regime panel and the physics line.
+
+pub mod charts;
+pub mod physics;
+pub mod regime;
+pub mod response;
+pub mod worker;
+
+use gearscope::preset::Preset;
+
+use super::job::{Command, Job, JobMsg};
+use response::Response;
+
+/// The simulation's job state: the shown response and the newest run.
+pub type SimState = Job<Response>;
+
+/// What the simulation worker posts: progress fractions, then the response.
+pub type SimMsg = JobMsg<f64, Box<Response>>;
+
+/// One simulation to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimJob {
+    /// The preset to simulate.
+    pub preset: Preset,
+}
+
+/// Simulate `preset` (latest wins): the command for the runtime.
+pub fn resimulate(sim: &mut SimState, preset: &Preset) -> Command<SimJob> {
+    sim.start(SimJob {
+        preset: preset.clone(),
+    })
+}

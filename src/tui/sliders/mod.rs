@@ -1,0 +1,239 @@
+//! The parameters feature: the sliders (numeric preset keys with their
+//! explore ranges and steps), moving one within its schema range, and the
+//! slider panel ([`panel`]). The schema (`gearscope::preset::key_spec`) is
+//! the single source of truth for limits, units and help.
+
+pub mod panel;
+
+use gearscope::preset::{KeyKind, Preset, Range, key_spec};
+
+use super::fmt::fmt_num;
+use super::note::{self, Note};
+
+/// How a slider steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Step {
+    /// Add ± this much.
+    Add(f64),
+    /// Multiply / divide by this factor.
+    Mul(f64),
+}
+
+/// One slider: a numeric preset key with its explore range and steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SliderDef {
+    /// Dotted preset key.
+    pub key: &'static str,
+    /// Short label.
+    pub label: &'static str,
+    /// The range drawn by the bar and swept by the bifurcation view (inside
+    /// the schema range, which still bounds the value).
+    pub explore: (f64, f64),
+    /// Fine step (h/l, ←/→).
+    pub fine: Step,
+    /// Coarse step (H/L, Shift+←/→, PgUp/PgDn).
+    pub coarse: Step,
+    /// Drawn with a bar (the four main sliders).
+    pub primary: bool,
+}
+
+/// The sliders, in screen order: the four main ones, then the secondary ones.
+pub const SLIDERS: [SliderDef; 8] = [
+    SliderDef {
+        key: "operating.backlash_mm",
+        label: "backlash b",
+        explore: (0.0, 0.8),
+        fine: Step::Add(0.01),
+        coarse: Step::Add(0.1),
+        primary: true,
+    },
+    SliderDef {
+        key: "operating.error_amplitude",
+        label: "error ampl. fe",
+        explore: (0.0, 0.3),
+        fine: Step::Add(0.005),
+        coarse: Step::Add(0.05),
+        primary: true,
+    },
+    SliderDef {
+        key: "operating.speed_rpm",
+        label: "speed n",
+        explore: (100.0, 9000.0),
+        fine: Step::Add(50.0),
+        coarse: Step::Add(500.0),
+        primary: true,
+    },
+    SliderDef {
+        key: "operating.damping_ratio",
+        label: "damping ζ",
+        explore: (0.05, 0.2),
+        fine: Step::Add(0.005),
+        coarse: Step::Add(0.05),
+        primary: true,
+    },
+    SliderDef {
+        key: "operating.torque_nm",
+        label: "torque T",
+        explore: (0.0, 0.2),
+        fine: Step::Add(0.005),
+        coarse: Step::Add(0.05),
+        primary: false,
+    },
+    SliderDef {
+        key: "operating.characteristic_length_mm",
+        label: "scale b_c",
+        explore: (0.1, 1.0),
+        fine: Step::Add(0.01),
+        coarse: Step::Add(0.1),
+        primary: false,
+    },
+    SliderDef {
+        key: "inertia.driver_kg_m2",
+        label: "inertia worm",
+        explore: (1e-7, 1e-3),
+        fine: Step::Mul(1.1),
+        coarse: Step::Mul(2.0),
+        primary: false,
+    },
+    SliderDef {
+        key: "inertia.driven_kg_m2",
+        label: "inertia gear",
+        explore: (1e-6, 1e-2),
+        fine: Step::Mul(1.1),
+        coarse: Step::Mul(2.0),
+        primary: false,
+    },
+];
+
+impl SliderDef {
+    /// The schema range of the key (the single source of truth for limits).
+    pub fn range(&self) -> Range {
+        match key_spec(self.key).map(|s| s.kind) {
+            Some(KeyKind::Float(r)) | Some(KeyKind::Int(r)) => r,
+            _ => Range {
+                min: self.explore.0,
+                max: self.explore.1,
+                min_open: false,
+                max_open: false,
+            },
+        }
+    }
+
+    /// The unit from the schema.
+    pub fn unit(&self) -> &'static str {
+        key_spec(self.key).map(|s| s.unit).unwrap_or("")
+    }
+
+    /// The one-line help from the schema.
+    pub fn help(&self) -> &'static str {
+        key_spec(self.key).map(|s| s.help).unwrap_or("")
+    }
+
+    /// The explore range inside the schema range: what the sweep, the
+    /// continuation and the map cover.
+    pub fn swept(&self) -> (f64, f64) {
+        let r = self.range();
+        (self.explore.0.max(r.min), self.explore.1.min(r.max))
+    }
+}
+
+/// Slider `i` (the last one for an index past the end).
+pub fn slider(i: usize) -> &'static SliderDef {
+    &SLIDERS[i.min(SLIDERS.len() - 1)]
+}
+
+/// The value of slider `i` in `preset` (NaN when unset).
+pub fn value(preset: &Preset, i: usize) -> f64 {
+    preset.get_f64(SLIDERS[i].key).unwrap_or(f64::NAN)
+}
+
+/// A float as the preset wants it: at most 10 significant digits, no noise.
+fn clean(v: f64) -> f64 {
+    format!("{v:.9e}").parse().unwrap_or(v)
+}
+
+/// Set slider `i` of `preset` to `v`, clamped to the schema range (an open
+/// end is not reached). Returns whether the preset changed and the status
+/// message to show (`None` clears it).
+pub fn set(preset: &mut Preset, i: usize, v: f64) -> (bool, Option<Note>) {
+    let def = SLIDERS[i];
+    let r = def.range();
+    let old = value(preset, i);
+    let mut v = clean(v);
+    let mut shown = None;
+    if v <= r.min {
+        v = r.min;
+        if r.min_open {
+            let text = format!(
+                "{} is at its minimum (> {} {})",
+                def.label,
+                r.min,
+                def.unit()
+            );
+            return (false, Some(note::info(text)));
+        }
+        let text = format!("{} is at its minimum {} {}", def.label, r.min, def.unit());
+        shown = Some(note::info(text));
+    } else if v >= r.max {
+        v = r.max;
+        if r.max_open {
+            let text = format!(
+                "{} is at its maximum (< {} {})",
+                def.label,
+                r.max,
+                def.unit()
+            );
+            return (false, Some(note::info(text)));
+        }
+        let text = format!("{} is at its maximum {} {}", def.label, r.max, def.unit());
+        shown = Some(note::info(text));
+    }
+    if v == old {
+        return (false, shown);
+    }
+    match preset.set(def.key, &format!("{v}")) {
+        Ok(()) => (true, shown),
+        Err(e) => (false, Some(note::error(e.to_string()))),
+    }
+}
+
+/// The value one fine or coarse step up or down from `v`. An adding step
+/// snaps to its grid so that repeated steps stay round.
+pub fn stepped(def: &SliderDef, v: f64, coarse: bool, up: bool) -> f64 {
+    match if coarse { def.coarse } else { def.fine } {
+        Step::Add(d) => {
+            let k = (v / d).round();
+            let on_grid = ((v / d) - k).abs() < 1e-6;
+            let base = if on_grid {
+                k
+            } else if up {
+                (v / d).floor()
+            } else {
+                (v / d).ceil()
+            };
+            (base + if up { 1.0 } else { -1.0 }) * d
+        }
+        Step::Mul(f) => {
+            if v <= 0.0 {
+                if up { def.explore.0 } else { 0.0 }
+            } else if up {
+                v * f
+            } else {
+                v / f
+            }
+        }
+    }
+}
+
+/// The typed value for slider `i`: set exactly, or refused with the schema's
+/// message (the preset is unchanged then).
+pub fn set_exact(preset: &mut Preset, i: usize, v: f64) -> Result<Note, String> {
+    let def = SLIDERS[i];
+    preset.set_f64(def.key, v).map_err(|e| e.to_string())?;
+    Ok(note::info(format!(
+        "{} = {} {}",
+        def.label,
+        fmt_num(v),
+        def.unit()
+    )))
+}
