@@ -7,8 +7,8 @@ use gearscope::dimensionless::DimensionlessParams;
 
 use super::app::{App, Msg};
 use super::job::JobMsg;
-use super::simulation::response::{OrbitSummary, Physics, Response};
-use super::sweep::sweep_view::SweepView;
+use super::simulation::view_model::{OrbitSummary, Physics, Response};
+use super::sweep::view_model::SweepView;
 
 /// The default preset's app with [`fixed_response`] delivered as its
 /// first result, computed in `elapsed_ms`.

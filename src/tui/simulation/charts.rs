@@ -8,7 +8,7 @@ use ratatui::symbols::Marker;
 use ratatui::text::Line;
 use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Widget};
 
-use super::response::Response;
+use super::view_model::Response;
 use crate::tui::theme;
 use crate::tui::widgets::{bounds, fits, labels, note, panel};
 

@@ -6,13 +6,13 @@
 pub mod charts;
 pub mod physics;
 pub mod regime;
-pub mod response;
+pub mod view_model;
 pub mod worker;
 
 use gearscope::preset::Preset;
 
 use super::job::{Command, Job, JobMsg};
-use response::Response;
+use view_model::Response;
 
 /// The simulation's job state: the shown response and the newest run.
 pub type SimState = Job<Response>;

@@ -9,7 +9,7 @@ use ratatui::text::Span;
 use ratatui::widgets::Widget;
 
 use super::SimState;
-use super::response::Physics;
+use super::view_model::Physics;
 use crate::tui::fmt::{fmt_num, fmt_opt};
 use crate::tui::theme;
 use crate::tui::widgets::fit_items;

@@ -14,7 +14,7 @@ use gearscope::analysis::Regime;
 use gearscope::dimensionless::DimensionlessParams;
 
 use super::SimState;
-use super::response::{OrbitSummary, badge, impact_label, polar};
+use super::view_model::{OrbitSummary, badge, impact_label, polar};
 use crate::tui::fmt::{fmt_num, fmt_opt};
 use crate::tui::theme;
 use crate::tui::widgets::fit_items;

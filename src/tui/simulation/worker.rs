@@ -11,7 +11,7 @@ use gearscope::simulate::{Control, SimulationSettings, simulate};
 use gearscope::stiffness::quadrature::Guard;
 
 use super::SimJob;
-use super::response::{Physics, Response};
+use super::view_model::{Physics, Response};
 use crate::tui::job::{JobCtx, Task, throttled};
 
 /// Simulate `preset`; `Ok(None)` when cancelled. The stiffness comes from

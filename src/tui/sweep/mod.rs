@@ -7,7 +7,7 @@
 //! slider moves the diagram's marker, any other change sweeps again.
 
 pub mod panel;
-pub mod sweep_view;
+pub mod view_model;
 pub mod worker;
 
 use gearscope::bifurcation::Direction;
@@ -16,7 +16,7 @@ use gearscope::preset::Preset;
 use super::job::{Command, Job, JobMsg};
 use super::presets::same_except;
 use super::sliders::SliderDef;
-use sweep_view::SweepView;
+use view_model::SweepView;
 use worker::SweepJob;
 
 /// Sweep resolution of the bifurcation view.

@@ -23,7 +23,7 @@ use ratatui::widgets::{Axis, Chart, Dataset, GraphType, LineGauge, Widget};
 
 use gearscope::analysis::RegimeKind;
 
-use super::sweep_view::{REGIME_KINDS, SweepView};
+use super::view_model::{REGIME_KINDS, SweepView};
 use super::{SweepState, direction_label};
 use crate::tui::continuation::ContState;
 use crate::tui::continuation::branches::BranchesView;

@@ -9,7 +9,7 @@ use gearscope::physical::StiffnessCache;
 use gearscope::preset::Preset;
 use gearscope::simulate::Control;
 
-use super::sweep_view::SweepView;
+use super::view_model::SweepView;
 use crate::tui::job::{JobCtx, Task, throttled};
 
 /// Longest transient and recording of one sweep point (keeps a sweep to seconds).
