@@ -9,20 +9,29 @@ use gearscope::bifurcation::{Direction, Sweep, SweepSpec, sweep};
 use gearscope::preset::Preset;
 use serde::Serialize;
 
+use super::output::{self, Csv, Render, field, opt_field};
 use super::progress::{COUNT_TEMPLATE, terminal_bar, with_bar};
-use super::{CliError, Common, Format, Sink, figures, opt};
+use super::{CliError, Common, figures, opt};
 
+/// The key a sweep or a continuation varies, and its range (`bifurcate`
+/// and `continue` share them).
 #[derive(Debug, Args)]
-pub struct BifurcateArgs {
-    /// The preset key to sweep, e.g. `operating.speed_rpm` or `dimensionless.omega`.
+pub struct ParamRange {
+    /// The preset key to vary, e.g. `operating.speed_rpm` or `dimensionless.omega`.
     #[arg(long, value_name = "KEY")]
     pub param: String,
     /// First value.
     #[arg(long, allow_negative_numbers = true)]
     pub from: f64,
-    /// Last value.
+    /// Last value (a continued branch ends where it leaves [from, to]).
     #[arg(long, allow_negative_numbers = true)]
     pub to: f64,
+}
+
+#[derive(Debug, Args)]
+pub struct BifurcateArgs {
+    #[command(flatten)]
+    pub range: ParamRange,
     /// Number of values, in [2, 100000].
     #[arg(long, default_value_t = 100, allow_negative_numbers = true)]
     pub steps: i64,
@@ -73,48 +82,67 @@ pub fn run(args: &BifurcateArgs) -> Result<(), CliError> {
     let steps = args.steps as usize;
     let preset = args.common.preset()?;
     let spec = SweepSpec {
-        key: args.param.clone(),
-        from: args.from,
-        to: args.to,
+        key: args.range.param.clone(),
+        from: args.range.from,
+        to: args.range.to,
         steps,
         direction: args.direction.into(),
         parallel: !args.sequential,
     };
-    if !(args.from.is_finite() && args.to.is_finite()) {
+    if !(args.range.from.is_finite() && args.range.to.is_finite()) {
         return Err(CliError::input("--from and --to must be finite numbers"));
     }
-    super::progress::check_sweep_budget(&preset, &args.param, [args.from, args.to])?;
+    super::progress::check_sweep_budget(
+        &preset,
+        &args.range.param,
+        [args.range.from, args.range.to],
+    )?;
     let start = Instant::now();
-    let sw = run_sweep(&preset, &spec, &args.param)?;
+    let sw = run_sweep(&preset, &spec, &args.range.param)?;
     for note in &sw.notes {
         let _ = writeln!(std::io::stderr(), "gearscope: note: {note}");
     }
     let seconds = start.elapsed().as_secs_f64();
-    let mut out = Sink::new(args.common.output.as_deref());
-    match args.common.format {
-        Format::Json => {
-            let r = Report {
+    let result = SweepResult {
+        sweep: &sw,
+        seconds,
+    };
+    args.common
+        .out
+        .emit(&result, || figures::bifurcation(&sw, &preset.name, None))
+}
+
+/// A finished sweep as the command prints it.
+struct SweepResult<'a> {
+    sweep: &'a Sweep,
+    seconds: f64,
+}
+
+impl Render for SweepResult<'_> {
+    fn table(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        write_table(out, self.sweep, self.seconds)
+    }
+
+    fn csv(&self, out: &mut Csv<'_>) -> Result<(), CliError> {
+        write_csv(out, self.sweep)
+    }
+
+    fn json(&self, out: &mut dyn Write) -> Result<(), CliError> {
+        let sw = self.sweep;
+        output::json(
+            out,
+            &Report {
                 param: &sw.param,
                 points: &sw.points,
                 steps: sw.steps,
                 rhs_evaluations: sw.rhs_evaluations,
-                seconds,
-            };
-            serde_json::to_writer_pretty(&mut out, &r).map_err(CliError::failure)?;
-            writeln!(out)?;
-        }
-        Format::Csv => write_csv(&mut out, &sw)?,
-        Format::Table => write_table(&mut out, &sw, seconds)?,
+                seconds: self.seconds,
+            },
+        )
     }
-    if let Some(path) = &args.common.svg {
-        let svg = figures::bifurcation(&sw, &preset.name, None);
-        super::output::write_atomic(path, svg.as_bytes())?;
-    }
-    out.finish()?;
-    Ok(())
 }
 
-fn write_table(out: &mut Sink, sw: &Sweep, seconds: f64) -> std::io::Result<()> {
+fn write_table(out: &mut dyn Write, sw: &Sweep, seconds: f64) -> std::io::Result<()> {
     writeln!(
         out,
         "{:>14}  {:<4}  {:<15}  {:>6}  {:>10}  {:>6}  {:>8}  distinct x",
@@ -188,35 +216,33 @@ fn run_sweep(preset: &Preset, spec: &SweepSpec, param: &str) -> Result<Sweep, Cl
 }
 
 /// One CSV row per Poincaré point.
-fn write_csv(out: &mut Sink, sw: &Sweep) -> std::io::Result<()> {
-    writeln!(
-        out,
-        "value,direction,regime,period,lyapunov,zero_one_k,poincare_x"
-    )?;
+fn write_csv(out: &mut Csv<'_>, sw: &Sweep) -> Result<(), CliError> {
+    out.row([
+        "value",
+        "direction",
+        "regime",
+        "period",
+        "lyapunov",
+        "zero_one_k",
+        "poincare_x",
+    ])?;
     for p in &sw.points {
-        let period = p
-            .regime
-            .evidence
-            .period
-            .map_or(String::new(), |v| v.to_string());
-        let l = p
-            .regime
-            .evidence
-            .lyapunov
-            .map_or(String::new(), |v| v.to_string());
-        let k = p
-            .regime
-            .evidence
-            .zero_one_k
-            .map_or(String::new(), |v| v.to_string());
+        let e = &p.regime.evidence;
+        let (period, l, k) = (
+            opt_field(e.period),
+            opt_field(e.lyapunov),
+            opt_field(e.zero_one_k),
+        );
         for x in &p.poincare_x {
-            writeln!(
-                out,
-                "{},{},{},{period},{l},{k},{x}",
-                p.value,
-                p.direction.as_str(),
-                p.regime.kind.as_str()
-            )?;
+            out.row([
+                field(p.value),
+                p.direction.as_str().to_string(),
+                p.regime.kind.as_str().to_string(),
+                period.clone(),
+                l.clone(),
+                k.clone(),
+                field(*x),
+            ])?;
         }
     }
     Ok(())

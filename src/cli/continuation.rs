@@ -11,19 +11,15 @@ use gearscope::orbit::{
 };
 use serde::Serialize;
 
-use super::{CliError, Common, Format, Sink, continuation_figure};
+use super::bifurcate::ParamRange;
+use super::output::{self, Csv, Render, field};
+use super::{CliError, Common, continuation_figure};
 
 #[derive(Debug, Args)]
 pub struct ContinueArgs {
-    /// The preset key to continue in, e.g. `operating.speed_rpm` or `dimensionless.omega`.
-    #[arg(long, value_name = "KEY")]
-    pub param: String,
-    /// Start value.
-    #[arg(long, allow_negative_numbers = true)]
-    pub from: f64,
-    /// Value to continue toward (the branch ends where it leaves [from, to]).
-    #[arg(long, allow_negative_numbers = true)]
-    pub to: f64,
+    // The key, the start value and the value to continue toward.
+    #[command(flatten)]
+    pub range: ParamRange,
     /// Period of the starting orbit, mesh periods, in [1, 32].
     #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub period: i64,
@@ -69,7 +65,9 @@ fn parse_start(s: &str) -> Result<[f64; 2], CliError> {
 }
 
 fn settings(args: &ContinueArgs) -> Result<ContinuationSettings, CliError> {
-    if !(args.from.is_finite() && args.to.is_finite()) || args.from == args.to {
+    if !(args.range.from.is_finite() && args.range.to.is_finite())
+        || args.range.from == args.range.to
+    {
         return Err(CliError::input(
             "--from and --to must be finite numbers and differ",
         ));
@@ -94,8 +92,8 @@ fn settings(args: &ContinueArgs) -> Result<ContinuationSettings, CliError> {
         )));
     }
     Ok(ContinuationSettings {
-        from: args.from,
-        to: args.to,
+        from: args.range.from,
+        to: args.range.to,
         period: args.period as usize,
         start: args.start.as_deref().map(parse_start).transpose()?,
         ds: d.ds.min(args.ds_max),
@@ -109,7 +107,7 @@ fn settings(args: &ContinueArgs) -> Result<ContinuationSettings, CliError> {
 pub fn run(args: &ContinueArgs) -> Result<(), CliError> {
     let preset = args.common.preset()?;
     let s = settings(args)?;
-    let family = PresetFamily::new(&preset, &args.param).map_err(CliError::input)?;
+    let family = PresetFamily::new(&preset, &args.range.param).map_err(CliError::input)?;
     // Both ends must be values the schema accepts.
     for (flag, v) in [("--from", s.from), ("--to", s.to)] {
         family
@@ -128,63 +126,73 @@ pub fn run(args: &ContinueArgs) -> Result<(), CliError> {
     if let Some(note) = &result.note {
         eprintln!("gearscope continue: note: {note}");
     }
-    if let Some(path) = &args.common.svg {
-        let svg = continuation_figure::figure(&result, &preset.name);
-        super::output::write_atomic(path, svg.as_bytes())?;
+    let shown = ContinueResult {
+        result: &result,
+        seconds,
+    };
+    args.common.out.emit(&shown, || {
+        continuation_figure::figure(&result, &preset.name)
+    })
+}
+
+/// A finished continuation as the command prints it.
+struct ContinueResult<'a> {
+    result: &'a Continuation,
+    seconds: f64,
+}
+
+impl Render for ContinueResult<'_> {
+    fn table(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        write_table(out, self.result, self.seconds)
     }
-    let mut out = Sink::new(args.common.output.as_deref());
-    match args.common.format {
-        Format::Json => {
-            serde_json::to_writer_pretty(
-                &mut out,
-                &Report {
-                    result: &result,
-                    seconds,
-                },
-            )
-            .map_err(CliError::failure)?;
-            writeln!(out)?;
-        }
-        Format::Csv => write_csv(&mut out, &result)?,
-        Format::Table => write_table(&mut out, &result, seconds)?,
+
+    fn csv(&self, out: &mut Csv<'_>) -> Result<(), CliError> {
+        write_csv(out, self.result)
     }
-    out.finish()
+
+    fn json(&self, out: &mut dyn Write) -> Result<(), CliError> {
+        output::json(
+            out,
+            &Report {
+                result: self.result,
+                seconds: self.seconds,
+            },
+        )
+    }
 }
 
 fn mods(m: &[[f64; 2]; 2]) -> [f64; 2] {
     [m[0][0].hypot(m[0][1]), m[1][0].hypot(m[1][1])]
 }
 
-fn write_csv(out: &mut Sink, c: &Continuation) -> std::io::Result<()> {
-    writeln!(
-        out,
-        "branch,period,value,x,v,mu1_re,mu1_im,mu2_re,mu2_im,stable,impact,label"
-    )?;
+fn write_csv(out: &mut Csv<'_>, c: &Continuation) -> Result<(), CliError> {
+    out.row([
+        "branch", "period", "value", "x", "v", "mu1_re", "mu1_im", "mu2_re", "mu2_im", "stable",
+        "impact", "label",
+    ])?;
     for b in &c.branches {
         for p in &b.points {
             let m = p.multipliers;
-            writeln!(
-                out,
-                "{},{},{},{},{},{},{},{},{},{},{},{}",
-                b.index,
-                b.period,
-                p.value,
-                p.y[0],
-                p.y[1],
-                m[0][0],
-                m[0][1],
-                m[1][0],
-                m[1][1],
-                p.stable,
-                p.impact.as_str(),
-                p.label.map_or("", |l| l.label())
-            )?;
+            out.row([
+                b.index.to_string(),
+                b.period.to_string(),
+                field(p.value),
+                field(p.y[0]),
+                field(p.y[1]),
+                field(m[0][0]),
+                field(m[0][1]),
+                field(m[1][0]),
+                field(m[1][1]),
+                p.stable.to_string(),
+                p.impact.as_str().to_string(),
+                p.label.map_or("", |l| l.label()).to_string(),
+            ])?;
         }
     }
     Ok(())
 }
 
-fn write_table(out: &mut Sink, c: &Continuation, seconds: f64) -> std::io::Result<()> {
+fn write_table(out: &mut dyn Write, c: &Continuation, seconds: f64) -> std::io::Result<()> {
     let key = c.key.rsplit('.').next().unwrap_or(&c.key);
     for b in &c.branches {
         let parent = b

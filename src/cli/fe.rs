@@ -60,7 +60,7 @@ fn run_grid(args: &FeArgs) -> Result<(), CliError> {
     } else {
         grid::cases()
     };
-    let mut out = Sink::new(args.common.output.as_deref());
+    let mut out = Sink::new(args.common.out.output.as_deref());
     writeln!(out, "{}", grid::TABLE_HEADER)?;
     for c in cases {
         let (radii, fe, tooth) = grid::solve(&c).map_err(CliError::Input)?;
@@ -88,7 +88,7 @@ fn run_fit(args: &FeArgs) -> Result<(), CliError> {
     let rows = grid::parse_table(&text)
         .map_err(|e| CliError::Input(format!("--input {}: {e}", path.display())))?;
     let f = fit::fit(&rows).map_err(CliError::Input)?;
-    let mut out = Sink::new(args.common.output.as_deref());
+    let mut out = Sink::new(args.common.out.output.as_deref());
     write!(out, "{}", fit::rust_source(&f))?;
     let mut worst: f64 = 0.0;
     for (c, lo, hi) in fit::deviations(&rows, &f).map_err(CliError::Input)? {
@@ -127,8 +127,8 @@ pub fn run(args: &FeArgs) -> Result<(), CliError> {
         return run_fit(args);
     }
     let report = check(args)?;
-    let mut out = Sink::new(args.common.output.as_deref());
-    match args.common.format {
+    let mut out = Sink::new(args.common.out.output.as_deref());
+    match args.common.out.format {
         Format::Json => writeln!(
             out,
             "{}",

@@ -216,12 +216,12 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
         load_widths: WIDTHS.map(|(_, w)| w),
         rows,
     };
-    let write: fn(&mut Sink, &Report) -> std::io::Result<()> = match args.common.format {
+    let write: fn(&mut Sink, &Report) -> std::io::Result<()> = match args.common.out.format {
         Format::Json => write_json,
         Format::Csv => write_csv,
         Format::Table => write_table,
     };
-    let mut out = Sink::new(args.common.output.as_deref());
+    let mut out = Sink::new(args.common.out.output.as_deref());
     write(&mut out, &report)?;
     out.finish()?;
     Ok(())

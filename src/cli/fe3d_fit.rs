@@ -16,6 +16,7 @@ use gearscope::stiffness::mesh::gear_width_sample;
 use gearscope::stiffness::normal_force_from_gear_torque;
 
 use super::fe3d::Fe3dArgs;
+use super::output::read_csv;
 use super::{CliError, Sink};
 
 /// One variant: its name, whether it is fitted, and its points.
@@ -25,37 +26,34 @@ struct Variant {
     points: Vec<WidthPoint>,
 }
 
-/// (s, pairs, FE) of a `gearscope fe3d --format csv` table: s ≥ 0 mm, pairs a
-/// whole number 1–4, FE > 0 µm/N, at least one row (blank lines skipped).
+/// (s, pairs, FE) of a `gearscope fe3d --format csv` table (read through
+/// the `csv` crate): s ≥ 0 mm, pairs a whole number 1–4, FE > 0 µm/N, at
+/// least one row (blank lines skipped).
 fn read_table(path: &Path) -> Result<Vec<(f64, usize, f64)>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut lines = text.lines();
-    let head: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let (head, records) = read_csv(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     let col = |k: &str| {
         head.iter()
-            .position(|h| *h == k)
+            .position(|h| h == k)
             .ok_or_else(|| format!("{}: no column {k}", path.display()))
     };
     let (s, p, fe) = (col("s_mm")?, col("pairs")?, col("fe_um_per_n")?);
-    let rows = lines
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(i, l)| {
-            let v: Vec<&str> = l.split(',').collect();
+    let rows = records
+        .iter()
+        .map(|(line, v)| {
             let at = |c: usize, name: &str, ok: &dyn Fn(f64) -> bool, allowed: &str| {
                 let x = v
                     .get(c)
-                    .and_then(|x| x.trim().parse::<f64>().ok())
+                    .and_then(|x| x.parse::<f64>().ok())
                     .ok_or_else(|| {
-                        format!("{} line {}: {name} is not a number", path.display(), i + 2)
+                        format!("{} line {line}: {name} is not a number", path.display())
                     })?;
                 if x.is_finite() && ok(x) {
                     Ok(x)
                 } else {
                     Err(format!(
-                        "{} line {}: {name} = {} (allowed: {allowed})",
+                        "{} line {line}: {name} = {} (allowed: {allowed})",
                         path.display(),
-                        i + 2,
                         gearscope::numfmt::msg_num(x)
                     ))
                 }
@@ -169,7 +167,7 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
         .collect();
     let fit = width_fit::fit(&points, &FITTED)
         .ok_or_else(|| CliError::Input("the width fit did not converge".into()))?;
-    let mut out = Sink::new(args.common.output.as_deref());
+    let mut out = Sink::new(args.common.out.output.as_deref());
     write!(out, "{}", rust_source(&fit.law))?;
     writeln!(
         out,

@@ -17,7 +17,8 @@ use gearscope::regime_map::{Axis, Branch, MapControl, MapSpec, Row, compute_rows
 
 use super::bifurcate::DirectionArg;
 use super::map_progress::Progress;
-use super::{CliError, Common, Format};
+use super::output::Format;
+use super::{CliError, Common};
 
 #[derive(Debug, Args)]
 pub struct MapArgs {
@@ -206,7 +207,7 @@ impl Checkpoint {
 
 /// Refuse flag combinations a shard or a resumed run cannot honour.
 fn check_modes(args: &MapArgs, shard: Option<Shard>) -> Result<(), CliError> {
-    let json_file = args.common.format == Format::Json && args.common.output.is_some();
+    let json_file = args.common.out.format == Format::Json && args.common.out.output.is_some();
     if (shard.is_some() || args.resume) && !json_file {
         let what = if shard.is_some() {
             "a sharded map writes a part"
@@ -217,7 +218,7 @@ fn check_modes(args: &MapArgs, shard: Option<Shard>) -> Result<(), CliError> {
             "{what}: use --format json --output FILE"
         )));
     }
-    if shard.is_some() && args.common.svg.is_some() {
+    if shard.is_some() && args.common.out.svg.is_some() {
         return Err(CliError::input(
             "--svg draws a whole map: use it with `gearscope merge`, not with a shard",
         ));
@@ -236,7 +237,7 @@ fn plan(
         Some(s) => shard_rows(spec.rows(), s.index, s.count),
         None => (0..spec.rows()).collect(),
     };
-    let mut kept = match (&args.common.output, args.resume) {
+    let mut kept = match (&args.common.out.output, args.resume) {
         (Some(out), true) => resumed_rows(out, header)?,
         _ => Vec::new(),
     };
@@ -267,9 +268,10 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     // A JSON output file gets a checkpoint: FILE.partial, one row per line.
     let ck_path = args
         .common
+        .out
         .output
         .as_deref()
-        .filter(|_| args.common.format == Format::Json)
+        .filter(|_| args.common.out.format == Format::Json)
         .map(checkpoint_path);
     let checkpoint = match &ck_path {
         Some(p) => Some(Checkpoint::create(p, &header, shard, &kept)?),
@@ -303,12 +305,11 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     let cells = rows.iter().map(|r| r.cells.len()).sum::<usize>();
     kept.extend(rows);
     let doc = MapDocument::from_rows(header, shard, kept);
-    let c = &args.common;
-    super::map_output::write(&doc, c.format, c.output.as_deref(), c.svg.as_deref())?;
+    super::map_output::write(&doc, &args.common.out)?;
     if let Some(p) = &ck_path {
         let _ = std::fs::remove_file(p);
     }
-    if args.common.output.is_some() || args.common.format != Format::Table {
+    if args.common.out.output.is_some() || args.common.out.format != Format::Table {
         eprintln!(
             "gearscope map: {} in {seconds:.1} s ({:.1} cells/s)",
             super::map_progress::counted(cells as u64, "cell", "cells"),

@@ -9,59 +9,66 @@ use gearscope::analysis::RegimeKind;
 use gearscope::regime_map::part::MapDocument;
 use gearscope::regime_map::{Branch, Cell};
 
-use std::path::Path;
-
-use super::{CliError, Format, Sink, opt};
+use super::output::{Csv, OutputArgs, Render, field, opt_field};
+use super::{CliError, opt};
 
 /// Widest map drawn as a character grid in the table output.
 const GRID_MAX: usize = 160;
 
-/// Write `doc` in `format` to `output` (stdout when `None`), and the heat
-/// map to `svg` when given.
-pub fn write(
-    doc: &MapDocument,
-    format: Format,
-    output: Option<&Path>,
-    svg: Option<&Path>,
-) -> Result<(), CliError> {
-    let mut out = Sink::new(output);
-    match format {
-        Format::Json => out.write_all(doc.to_json().as_bytes())?,
-        Format::Csv => write_csv(&mut out, doc)?,
-        Format::Table => write_table(&mut out, doc)?,
-    }
-    if let Some(path) = svg {
-        let svg = super::map_svg::heat_map(doc);
-        super::output::write_atomic(path, svg.as_bytes())?;
-    }
-    out.finish()
+/// Write `doc` as `out` asks: the output in its format, the heat map as `--svg`.
+pub fn write(doc: &MapDocument, out: &OutputArgs) -> Result<(), CliError> {
+    out.emit(&MapResult(doc), || super::map_svg::heat_map(doc))
 }
 
-fn write_csv(out: &mut Sink, doc: &MapDocument) -> std::io::Result<()> {
+/// A map as the commands print it.
+struct MapResult<'a>(&'a MapDocument);
+
+impl Render for MapResult<'_> {
+    fn table(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        write_table(out, self.0)
+    }
+
+    fn csv(&self, out: &mut Csv<'_>) -> Result<(), CliError> {
+        write_csv(out, self.0)
+    }
+
+    fn json(&self, out: &mut dyn Write) -> Result<(), CliError> {
+        out.write_all(self.0.to_json().as_bytes())?;
+        Ok(())
+    }
+}
+
+fn write_csv(out: &mut Csv<'_>, doc: &MapDocument) -> Result<(), CliError> {
     let m = &doc.header.map;
-    writeln!(
-        out,
-        "ix,iy,{},{},direction,regime,period,lambda1,zero_one_k,impact,dead_zone_fraction,poincare_x_mean",
-        m.x.key, m.y.key
-    )?;
-    let o = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    out.row([
+        "ix",
+        "iy",
+        &m.x.key,
+        &m.y.key,
+        "direction",
+        "regime",
+        "period",
+        "lambda1",
+        "zero_one_k",
+        "impact",
+        "dead_zone_fraction",
+        "poincare_x_mean",
+    ])?;
     for c in &doc.cells {
-        writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{},{},{},{}",
-            c.ix,
-            c.iy,
-            c.x,
-            c.y,
-            c.direction.as_str(),
-            c.regime.as_str(),
-            c.period.map_or(String::new(), |p| p.to_string()),
-            o(c.lyapunov),
-            o(c.zero_one_k),
-            c.impact.as_str(),
-            c.dead_zone_fraction,
-            o(c.poincare_x_mean)
-        )?;
+        out.row([
+            c.ix.to_string(),
+            c.iy.to_string(),
+            field(c.x),
+            field(c.y),
+            c.direction.as_str().to_string(),
+            c.regime.as_str().to_string(),
+            opt_field(c.period),
+            opt_field(c.lyapunov),
+            opt_field(c.zero_one_k),
+            c.impact.as_str().to_string(),
+            field(c.dead_zone_fraction),
+            opt_field(c.poincare_x_mean),
+        ])?;
     }
     Ok(())
 }
@@ -111,7 +118,7 @@ pub fn differing(doc: &MapDocument) -> usize {
         .count()
 }
 
-fn write_table(out: &mut Sink, doc: &MapDocument) -> std::io::Result<()> {
+fn write_table(out: &mut dyn Write, doc: &MapDocument) -> std::io::Result<()> {
     let h = &doc.header;
     let m = &h.map;
     writeln!(

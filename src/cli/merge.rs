@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use clap::Args;
 use gearscope::regime_map::part::{MapDocument, merge};
 
-use super::{CliError, Format};
+use super::CliError;
+use super::output::OutputArgs;
 
 /// The parts and the outputs; the preset and the map's parameters come from
 /// the parts, so merge takes no `--preset` or `--set`.
@@ -16,22 +17,13 @@ pub struct MergeArgs {
     /// The parts (JSON files written by `gearscope map --shard K/N --format json`).
     #[arg(value_name = "PART", required = true)]
     pub parts: Vec<PathBuf>,
-    /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
-    pub format: Format,
-    /// Write the merged map to FILE instead of stdout.
-    #[arg(long, value_name = "FILE")]
-    pub output: Option<PathBuf>,
-    /// Also write the heat map as SVG.
-    #[arg(long, value_name = "FILE")]
-    pub svg: Option<PathBuf>,
+    // The merged map's format, file and heat map.
+    #[command(flatten)]
+    pub out: OutputArgs,
 }
 
 pub fn run(args: &MergeArgs) -> Result<(), CliError> {
-    let (output, svg) = (args.output.as_deref(), args.svg.as_deref());
-    super::check_output(output, "--output")?;
-    super::check_output(svg, "--svg")?;
-    super::check_distinct(output, svg, &args.parts)?;
+    args.out.check(&args.parts)?;
     for (i, p) in args.parts.iter().enumerate() {
         if args.parts[..i].contains(p) {
             return Err(CliError::Input(format!(
@@ -51,5 +43,5 @@ pub fn run(args: &MergeArgs) -> Result<(), CliError> {
         ));
     }
     let doc = merge(docs).map_err(CliError::input)?;
-    super::map_output::write(&doc, args.format, output, svg)
+    super::map_output::write(&doc, &args.out)
 }

@@ -1,9 +1,10 @@
 //! Command-line interface: argument parsing (clap) and the batch commands.
 //!
 //! The commands are a stable contract others script against: `simulate`,
-//! `bifurcate`, `map`, `merge`, `stiffness`, `presets`, `reproduce` and `tui`. Output goes to
-//! stdout (or `--output FILE`, written atomically) as `table`, `csv` or `json`;
-//! `--svg FILE` writes a figure.
+//! `bifurcate`, `continue`, `map`, `merge`, `stiffness`, `fe`, `fe3d`,
+//! `presets`, `reproduce` and `tui`. Output goes to stdout (or `--output
+//! FILE`, written atomically) as `table`, `csv` or `json`; `--svg FILE`
+//! writes a figure (all of it in [`output`]).
 
 mod bifurcate;
 mod continuation;
@@ -28,13 +29,13 @@ mod tooth_figure;
 use std::fmt;
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand};
 use gearscope::diagnose::explain;
 use gearscope::numfmt::clean;
 use gearscope::physical::{Model, ModelError};
 use gearscope::preset::{Preset, line_of_key};
 
-pub use output::Sink;
+pub use output::{Format, OutputArgs, Sink};
 
 /// Mesh stiffness and nonlinear dynamics of a worm + helical gear pair.
 #[derive(Debug, Parser)]
@@ -90,15 +91,9 @@ pub struct Common {
     /// Override a preset key, e.g. `--set operating.speed_rpm=3400` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
-    pub format: Format,
-    /// Write the output to FILE instead of stdout.
-    #[arg(long, value_name = "FILE")]
-    pub output: Option<PathBuf>,
-    /// Also write a figure as SVG.
-    #[arg(long, value_name = "FILE")]
-    pub svg: Option<PathBuf>,
+    // Where the result goes: --format, --output, --svg.
+    #[command(flatten)]
+    pub out: OutputArgs,
     /// The command's stiffness cache: the check of the preset and the
     /// command's own model share one computation.
     #[arg(skip)]
@@ -126,9 +121,7 @@ impl Common {
     }
 
     fn checked(&self, dynamics: bool) -> Result<Preset, CliError> {
-        check_output(self.output.as_deref(), "--output")?;
-        check_output(self.svg.as_deref(), "--svg")?;
-        check_distinct(self.output.as_deref(), self.svg.as_deref(), &[])?;
+        self.out.check(&[])?;
         let mut p = load_preset(&self.preset)?;
         let mut set = Vec::new();
         for a in &self.set {
@@ -163,17 +156,6 @@ impl Common {
             None => format!("{file}: {message}"),
         }
     }
-}
-
-/// Output format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Format {
-    /// Human-readable summary.
-    Table,
-    /// Comma-separated values (the main series).
-    Csv,
-    /// Everything, as JSON.
-    Json,
 }
 
 /// An error of the CLI, with its exit code.

@@ -8,7 +8,8 @@ use gearscope::physical::Model;
 use gearscope::simulate::{Simulation, SimulationSettings};
 use serde::Serialize;
 
-use super::{CliError, Common, Format, Sink, figures, num, opt};
+use super::output::{self, Csv, Format, Render, field};
+use super::{CliError, Common, figures, num, opt};
 
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
@@ -46,8 +47,71 @@ struct Report<'a> {
     warnings: &'a [String],
 }
 
+/// One simulated point as the command prints it.
+struct SimulateResult<'a> {
+    name: &'a str,
+    model: &'a Model,
+    sim: &'a Simulation,
+    settings: &'a SimulationSettings,
+    warnings: &'a [String],
+    data: CsvData,
+}
+
+impl Render for SimulateResult<'_> {
+    fn table(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        write_table(out, self.name, self.model, self.sim, self.warnings)
+    }
+
+    fn csv(&self, out: &mut Csv<'_>) -> Result<(), CliError> {
+        let sim = self.sim;
+        match self.data {
+            CsvData::Trace => {
+                out.row(["tau", "x", "v"])?;
+                let t = &sim.trace;
+                for i in 0..t.tau.len() {
+                    out.row([field(t.tau[i]), field(t.x[i]), field(t.v[i])])?;
+                }
+            }
+            CsvData::Poincare => {
+                out.row(["x", "v"])?;
+                for q in &sim.poincare {
+                    out.row([field(q[0]), field(q[1])])?;
+                }
+            }
+            CsvData::Spectrum => {
+                out.row(["frequency", "amplitude"])?;
+                for (f, a) in sim.spectrum.frequency.iter().zip(&sim.spectrum.amplitude) {
+                    out.row([field(*f), field(*a)])?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn json(&self, out: &mut dyn Write) -> Result<(), CliError> {
+        let sim = self.sim;
+        output::json(
+            out,
+            &Report {
+                preset: self.name,
+                dimensionless: &sim.params,
+                derived: &self.model.derived,
+                regime: &sim.regime,
+                lyapunov_exponents: sim.lyapunov_exponents,
+                x_range: sim.x_range,
+                poincare: &sim.poincare,
+                trace: &sim.trace,
+                spectrum: &sim.spectrum,
+                stats: &sim.stats,
+                settings: self.settings,
+                warnings: self.warnings,
+            },
+        )
+    }
+}
+
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
-    if args.data.is_some() && args.common.format != Format::Csv {
+    if args.data.is_some() && args.common.out.format != Format::Csv {
         return Err(CliError::input(
             "--data selects the series of --format csv; add --format csv",
         ));
@@ -62,62 +126,21 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         .chain(&sim.warnings)
         .cloned()
         .collect();
-    let mut out = Sink::new(args.common.output.as_deref());
-    match args.common.format {
-        Format::Json => {
-            let report = Report {
-                preset: &preset.name,
-                dimensionless: &sim.params,
-                derived: &model.derived,
-                regime: &sim.regime,
-                lyapunov_exponents: sim.lyapunov_exponents,
-                x_range: sim.x_range,
-                poincare: &sim.poincare,
-                trace: &sim.trace,
-                spectrum: &sim.spectrum,
-                stats: &sim.stats,
-                settings: &settings,
-                warnings: &warnings,
-            };
-            serde_json::to_writer_pretty(&mut out, &report).map_err(CliError::failure)?;
-            writeln!(out)?;
-        }
-        Format::Csv => match args.data.unwrap_or(CsvData::Trace) {
-            CsvData::Trace => {
-                writeln!(out, "tau,x,v")?;
-                for i in 0..sim.trace.tau.len() {
-                    writeln!(
-                        out,
-                        "{},{},{}",
-                        sim.trace.tau[i], sim.trace.x[i], sim.trace.v[i]
-                    )?;
-                }
-            }
-            CsvData::Poincare => {
-                writeln!(out, "x,v")?;
-                for q in &sim.poincare {
-                    writeln!(out, "{},{}", q[0], q[1])?;
-                }
-            }
-            CsvData::Spectrum => {
-                writeln!(out, "frequency,amplitude")?;
-                for (f, a) in sim.spectrum.frequency.iter().zip(&sim.spectrum.amplitude) {
-                    writeln!(out, "{f},{a}")?;
-                }
-            }
-        },
-        Format::Table => write_table(&mut out, &preset.name, &model, &sim, &warnings)?,
-    }
-    if let Some(path) = &args.common.svg {
-        let svg = figures::simulation(&sim, &preset.name);
-        super::output::write_atomic(path, svg.as_bytes())?;
-    }
-    out.finish()?;
-    Ok(())
+    let result = SimulateResult {
+        name: &preset.name,
+        model: &model,
+        sim: &sim,
+        settings: &settings,
+        warnings: &warnings,
+        data: args.data.unwrap_or(CsvData::Trace),
+    };
+    args.common
+        .out
+        .emit(&result, || figures::simulation(&sim, &preset.name))
 }
 
 fn write_table(
-    out: &mut Sink,
+    out: &mut dyn Write,
     name: &str,
     model: &Model,
     sim: &Simulation,

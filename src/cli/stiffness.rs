@@ -82,8 +82,8 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
     } else {
         Some(convergence(&pair, &settings, &ms)?)
     };
-    let mut out = Sink::new(args.common.output.as_deref());
-    match args.common.format {
+    let mut out = Sink::new(args.common.out.output.as_deref());
+    match args.common.out.format {
         Format::Json => {
             let r = Report {
                 preset: &preset.name,
@@ -96,7 +96,7 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
         Format::Csv => write_csv(&mut out, &ms)?,
         Format::Table => write_table(&mut out, &preset.name, &ms, conv.as_ref())?,
     }
-    if let Some(path) = &args.common.svg {
+    if let Some(path) = &args.common.out.svg {
         super::output::write_atomic(path, figures::stiffness(&ms, &preset.name).as_bytes())?;
     }
     out.finish()?;
