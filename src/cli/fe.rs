@@ -15,7 +15,8 @@ use gearscope::stiffness::tooth::{Cutter, ToothProfile};
 
 use serde::Serialize;
 
-use super::{CliError, Common, Format, Sink, num};
+use super::output::{self, Csv, Render, field};
+use super::{CliError, Common, Sink, num};
 
 #[derive(Debug, Args)]
 pub struct FeArgs {
@@ -60,20 +61,24 @@ fn run_grid(args: &FeArgs) -> Result<(), CliError> {
     } else {
         grid::cases()
     };
-    let mut out = Sink::new(args.common.out.output.as_deref());
-    writeln!(out, "{}", grid::TABLE_HEADER)?;
+    let mut sink = Sink::new(args.common.out.output.as_deref());
+    let mut out = Csv::new(&mut sink);
+    out.row(grid::TABLE_HEADER.split(','))?;
     for c in cases {
         let (radii, fe, tooth) = grid::solve(&c).map_err(CliError::Input)?;
         for ((r, f), t) in radii.iter().zip(&fe).zip(&tooth) {
-            writeln!(
-                out,
-                "{},{},{},{r:.10},{f:.10},{t:.10}",
-                c.teeth, c.shift, c.bore_ratio
-            )?;
+            out.row([
+                c.teeth.to_string(),
+                c.shift.to_string(),
+                c.bore_ratio.to_string(),
+                format!("{r:.10}"),
+                format!("{f:.10}"),
+                format!("{t:.10}"),
+            ])?;
         }
     }
     out.finish()?;
-    Ok(())
+    sink.finish()
 }
 
 /// Fit `components::FILLET_FIT` to a grid table and print it.
@@ -127,18 +132,34 @@ pub fn run(args: &FeArgs) -> Result<(), CliError> {
         return run_fit(args);
     }
     let report = check(args)?;
-    let mut out = Sink::new(args.common.out.output.as_deref());
-    match args.common.out.format {
-        Format::Json => writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&report).unwrap_or_default()
-        )?,
-        Format::Csv => write_csv(&mut out, &report)?,
-        Format::Table => write_table(&mut out, &report)?,
+    args.common.out.emit_without_figure(&report)
+}
+
+impl Render for FeReport {
+    fn table(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        write_table(out, self)
     }
-    out.finish()?;
-    Ok(())
+
+    fn csv(&self, out: &mut Csv<'_>) -> Result<(), CliError> {
+        out.row(["r_mm", "fe_h", "fe_h2", "pem", "pem_over_fe_minus_1"])?;
+        for row in &self.rows {
+            out.row(
+                [
+                    row.r_mm,
+                    row.fe_h,
+                    row.fe_h2,
+                    row.pem,
+                    row.pem_over_fe_minus_1,
+                ]
+                .map(field),
+            )?;
+        }
+        Ok(())
+    }
+
+    fn json(&self, out: &mut dyn Write) -> Result<(), CliError> {
+        output::json(out, self)
+    }
 }
 
 /// The FE check of the preset's member at h and h/2 beside the PEM.
@@ -305,7 +326,7 @@ struct FeReport {
     rows: Vec<FeRow>,
 }
 
-fn write_table(out: &mut Sink, r: &FeReport) -> std::io::Result<()> {
+fn write_table(out: &mut dyn Write, r: &FeReport) -> std::io::Result<()> {
     writeln!(
         out,
         "preset {} member {} (virtual spur z {}, m {} mm, bore radius {} mm, {} plane, h {} mm: {} dofs; h/2: {} dofs)",
@@ -336,18 +357,6 @@ fn write_table(out: &mut Sink, r: &FeReport) -> std::io::Result<()> {
         )?;
     }
     writeln!(out, "{}", r.units)
-}
-
-fn write_csv(out: &mut Sink, r: &FeReport) -> std::io::Result<()> {
-    writeln!(out, "r_mm,fe_h,fe_h2,pem,pem_over_fe_minus_1")?;
-    for row in &r.rows {
-        writeln!(
-            out,
-            "{},{},{},{},{}",
-            row.r_mm, row.fe_h, row.fe_h2, row.pem, row.pem_over_fe_minus_1
-        )?;
-    }
-    Ok(())
 }
 
 /// The member as its normal-section virtual spur gear (teeth rounded to a

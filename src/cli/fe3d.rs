@@ -23,7 +23,8 @@ use gearscope::stiffness::{
 };
 use serde::Serialize;
 
-use super::{CliError, Common, Format, Sink, num};
+use super::output::{self, Csv, Render, field};
+use super::{CliError, Common, num};
 
 #[derive(Debug, Args)]
 pub struct Fe3dArgs {
@@ -216,15 +217,7 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
         load_widths: WIDTHS.map(|(_, w)| w),
         rows,
     };
-    let write: fn(&mut Sink, &Report) -> std::io::Result<()> = match args.common.out.format {
-        Format::Json => write_json,
-        Format::Csv => write_csv,
-        Format::Table => write_table,
-    };
-    let mut out = Sink::new(args.common.out.output.as_deref());
-    write(&mut out, &report)?;
-    out.finish()?;
-    Ok(())
+    args.common.out.emit_without_figure(&report)
 }
 
 /// One printed row from the bore- and root-clamped FE and the PEM curves.
@@ -254,9 +247,22 @@ fn row(p: &SolidPosition, t: &SolidPosition, pem: &MeshStiffness, by: &[MeshStif
     }
 }
 
-fn write_json(out: &mut Sink, r: &Report) -> std::io::Result<()> {
-    let text = serde_json::to_string_pretty(r).unwrap_or_default();
-    writeln!(out, "{text}")
+impl Render for Report {
+    fn table(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        write_table(out, self)
+    }
+
+    fn csv(&self, out: &mut Csv<'_>) -> Result<(), CliError> {
+        out.row(CSV_HEADER.split(','))?;
+        for row in &self.rows {
+            out.row(row.fields().into_iter().map(field))?;
+        }
+        Ok(())
+    }
+
+    fn json(&self, out: &mut dyn Write) -> Result<(), CliError> {
+        output::json(out, self)
+    }
 }
 
 fn pct(pem: f64, fe: f64) -> String {
@@ -267,7 +273,7 @@ fn pct(pem: f64, fe: f64) -> String {
     }
 }
 
-fn write_table(out: &mut Sink, r: &Report) -> std::io::Result<()> {
+fn write_table(out: &mut dyn Write, r: &Report) -> std::io::Result<()> {
     writeln!(
         out,
         "preset {} gear (3-D FE, 15-node wedges: {} dofs, {} wedges, {} layers, h {} mm, dz {} mm; {} s for both clamps, peak memory {} MB)",
@@ -339,13 +345,4 @@ fn write_table(out: &mut Sink, r: &Report) -> std::io::Result<()> {
         out,
         "right: PEM vs FE under each loaded-width model (the preset's tooth model)"
     )
-}
-
-fn write_csv(out: &mut Sink, r: &Report) -> std::io::Result<()> {
-    writeln!(out, "{CSV_HEADER}")?;
-    for row in &r.rows {
-        let line: Vec<String> = row.fields().iter().map(|v| v.to_string()).collect();
-        writeln!(out, "{}", line.join(","))?;
-    }
-    Ok(())
 }

@@ -67,7 +67,17 @@ impl OutputArgs {
 
     /// Write `result` in the chosen format to stdout or `--output`, and the
     /// figure `svg()` to `--svg` when asked for.
-    pub fn emit(&self, result: &dyn Render, svg: impl FnOnce() -> String) -> Result<(), CliError> {
+    pub fn emit(&self, result: &dyn Render, svg: impl Fn() -> String) -> Result<(), CliError> {
+        self.write(result, Some(&svg))
+    }
+
+    /// [`OutputArgs::emit`] for a command that draws no figure (`--svg` is
+    /// accepted and ignored, as it always was).
+    pub fn emit_without_figure(&self, result: &dyn Render) -> Result<(), CliError> {
+        self.write(result, None)
+    }
+
+    fn write(&self, result: &dyn Render, svg: Option<&dyn Fn() -> String>) -> Result<(), CliError> {
         let mut out = Sink::new(self.output.as_deref());
         match self.format {
             Format::Table => result.table(&mut out)?,
@@ -78,7 +88,7 @@ impl OutputArgs {
             }
             Format::Json => result.json(&mut out)?,
         }
-        if let Some(path) = &self.svg {
+        if let (Some(path), Some(svg)) = (&self.svg, svg) {
             write_atomic(path, svg().as_bytes())?;
         }
         out.finish()
