@@ -31,7 +31,8 @@ struct Variant {
 /// least one row (blank lines skipped).
 fn read_table(path: &Path) -> Result<Vec<(f64, usize, f64)>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let (head, records) = read_csv(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let table = read_csv(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let (head, records) = (table.head, table.rows);
     let col = |k: &str| {
         head.iter()
             .position(|h| h == k)

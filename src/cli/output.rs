@@ -150,9 +150,18 @@ fn csv_error(e: csv::Error) -> CliError {
     }
 }
 
-/// Rows of a CSV table read through the `csv` crate: the header row, then
-/// each record with its 1-based line number (blank lines skipped).
-pub fn read_csv(text: &str) -> Result<(Vec<String>, Vec<(u64, Vec<String>)>), String> {
+/// A CSV table as read: the header row, then each record with its 1-based
+/// line number.
+pub struct CsvTable {
+    /// The header's fields.
+    pub head: Vec<String>,
+    /// The records: (line, fields).
+    pub rows: Vec<(u64, Vec<String>)>,
+}
+
+/// A CSV table read through the `csv` crate (fields trimmed, blank lines
+/// skipped).
+pub fn read_csv(text: &str) -> Result<CsvTable, String> {
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(true)
@@ -170,7 +179,7 @@ pub fn read_csv(text: &str) -> Result<(Vec<String>, Vec<(u64, Vec<String>)>), St
         let line = record.position().map_or(0, |p| p.line());
         rows.push((line, record.iter().map(str::to_string).collect()));
     }
-    Ok((head, rows))
+    Ok(CsvTable { head, rows })
 }
 
 /// A buffered output destination.
@@ -246,7 +255,7 @@ mod tests {
         csv.finish().unwrap();
         let text = String::from_utf8(buf).unwrap();
         assert_eq!(text, "a,\"b,c\",,\"say \"\"hi\"\"\"\n0.1,0.0000001,,-2\n");
-        let (head, rows) = read_csv(&text).unwrap();
+        let CsvTable { head, rows } = read_csv(&text).unwrap();
         assert_eq!(head, ["a", "b,c", "", "say \"hi\""]);
         assert_eq!(
             rows,

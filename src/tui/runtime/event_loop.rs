@@ -173,7 +173,7 @@ mod tests {
                 job: Box::new(job.clone()),
             })
         };
-        let out = coalesce(vec![
+        let effects = vec![
             sim(1),
             Effect::ListPresets,
             sim(2),
@@ -181,7 +181,8 @@ mod tests {
             Effect::Map(Command::Cancel),
             sim(3),
             Effect::Sim(Command::Cancel),
-        ]);
+        ];
+        let out = coalesce(effects.clone());
         assert_eq!(
             out,
             vec![
@@ -192,15 +193,7 @@ mod tests {
             ]
         );
         let mut pending = Vec::new();
-        for e in [
-            sim(1),
-            Effect::ListPresets,
-            sim(2),
-            Effect::Sweep(Command::Cancel),
-            Effect::Map(Command::Cancel),
-            sim(3),
-            Effect::Sim(Command::Cancel),
-        ] {
+        for e in effects {
             queue_effects(&mut pending, vec![e]);
         }
         assert_eq!(pending, out, "coalescing as they come is the same");

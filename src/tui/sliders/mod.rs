@@ -160,33 +160,22 @@ pub fn set(preset: &mut Preset, i: usize, v: f64) -> (bool, Option<Note>) {
     let r = def.range();
     let old = value(preset, i);
     let mut v = clean(v);
-    let mut shown = None;
-    if v <= r.min {
-        v = r.min;
-        if r.min_open {
-            let text = format!(
-                "{} is at its minimum (> {} {})",
-                def.label,
-                r.min,
-                def.unit()
-            );
-            return (false, Some(note::info(text)));
-        }
-        let text = format!("{} is at its minimum {} {}", def.label, r.min, def.unit());
-        shown = Some(note::info(text));
+    let end = if v <= r.min {
+        Some((r.min, r.min_open, "minimum", '>'))
     } else if v >= r.max {
-        v = r.max;
-        if r.max_open {
-            let text = format!(
-                "{} is at its maximum (< {} {})",
-                def.label,
-                r.max,
-                def.unit()
-            );
+        Some((r.max, r.max_open, "maximum", '<'))
+    } else {
+        None
+    };
+    let mut shown = None;
+    if let Some((end, open, word, beyond)) = end {
+        v = end;
+        let (label, unit) = (def.label, def.unit());
+        if open {
+            let text = format!("{label} is at its {word} ({beyond} {end} {unit})");
             return (false, Some(note::info(text)));
         }
-        let text = format!("{} is at its maximum {} {}", def.label, r.max, def.unit());
-        shown = Some(note::info(text));
+        shown = Some(note::info(format!("{label} is at its {word} {end} {unit}")));
     }
     if v == old {
         return (false, shown);
