@@ -6,7 +6,7 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Paragraph, Widget};
+use ratatui::widgets::{Axis, Block, Chart, Dataset, Paragraph, Widget};
 
 use super::fmt::fmt_num;
 use super::theme;
@@ -114,4 +114,30 @@ pub fn centered(area: Rect, w: u16, h: u16) -> Rect {
         width: w,
         height: h,
     }
+}
+
+/// A chart with dim numeric axes over `xb` × `yb`, labels sized to the area.
+pub fn render_chart(
+    sets: Vec<Dataset<'_>>,
+    block: Block<'_>,
+    xb: [f64; 2],
+    yb: [f64; 2],
+    area: Rect,
+    buf: &mut Buffer,
+) {
+    Chart::new(sets)
+        .block(block)
+        .x_axis(
+            Axis::default()
+                .bounds(xb)
+                .labels(labels(xb, area.width))
+                .style(theme::DIM),
+        )
+        .y_axis(
+            Axis::default()
+                .bounds(yb)
+                .labels(labels(yb, area.height * 3))
+                .style(theme::DIM),
+        )
+        .render(area, buf);
 }

@@ -10,10 +10,12 @@ use super::{App, View};
 use crate::tui::dialogs::DialogView;
 use crate::tui::help::Help;
 use crate::tui::map::panel::MapPanel;
-use crate::tui::simulation::charts::{PoincarePanel, SpectrumPanel, TracePanel};
 use crate::tui::simulation::physics::PhysicsLine;
+use crate::tui::simulation::poincare::PoincarePanel;
 use crate::tui::simulation::regime::RegimePanel;
-use crate::tui::sliders::panel::Sliders;
+use crate::tui::simulation::spectrum::SpectrumPanel;
+use crate::tui::simulation::trace::TracePanel;
+use crate::tui::sliders::panel::{Sliders, height as slider_height};
 use crate::tui::sweep::panel::BifurcationPanel;
 use crate::tui::theme;
 
@@ -54,7 +56,8 @@ pub fn screen(area: Rect) -> Option<Screen> {
     let left_w = if area.width >= 100 { 38 } else { 36 };
     let [left, right] =
         Layout::horizontal([Constraint::Length(left_w), Constraint::Fill(1)]).areas(body);
-    let slider_h = if body.height >= 28 { 16 } else { 15 };
+    // The help line of the focused slider only when the screen is tall.
+    let slider_h = slider_height(body.height >= 28);
     let [sliders, regime] =
         Layout::vertical([Constraint::Length(slider_h), Constraint::Fill(1)]).areas(left);
     Some(Screen {
@@ -190,9 +193,11 @@ pub(crate) mod tests {
     };
     use crate::tui::help::Help;
     use crate::tui::job::JobMsg;
-    use crate::tui::simulation::charts::{PoincarePanel, SpectrumPanel, TracePanel};
     use crate::tui::simulation::physics::{self, PhysicsLine};
+    use crate::tui::simulation::poincare::PoincarePanel;
     use crate::tui::simulation::regime::RegimePanel;
+    use crate::tui::simulation::spectrum::SpectrumPanel;
+    use crate::tui::simulation::trace::TracePanel;
     use crate::tui::sliders::panel::Sliders;
     use gearscope::bifurcation::Direction;
     use gearscope::preset::Preset;

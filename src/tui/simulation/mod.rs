@@ -1,11 +1,13 @@
 //! The simulation feature: the live response of the current operating point,
 //! recomputed in the background after every change (latest wins), and its
-//! panels — the charts (trace, Poincaré section or phase plane, spectrum),
-//! the regime panel and the physics line.
+//! panels, one file each: the trace, the Poincaré section (or phase plane),
+//! the spectrum, the regime panel and the physics line.
 
-pub mod charts;
 pub mod physics;
+pub mod poincare;
 pub mod regime;
+pub mod spectrum;
+pub mod trace;
 pub mod view_model;
 pub mod worker;
 

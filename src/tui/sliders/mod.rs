@@ -226,3 +226,74 @@ pub fn set_exact(preset: &mut Preset, i: usize, v: f64) -> Result<Note, String> 
         def.unit()
     )))
 }
+
+#[cfg(test)]
+mod tests {
+    use ratatui::buffer::Buffer;
+    use ratatui::layout::Rect;
+    use ratatui::widgets::Widget;
+
+    use super::*;
+    use gearscope::preset::KeyKind;
+
+    /// Every slider is a numeric key of the schema with an explore range
+    /// and steps that move it; the panel's height, derived from the table,
+    /// shows every slider with its bar, the focused one's range line and,
+    /// when asked, its help line — and not a row more.
+    #[test]
+    fn the_slider_table_walks_the_schema_and_sizes_the_panel() {
+        for def in &SLIDERS {
+            let spec = key_spec(def.key).unwrap_or_else(|| panic!("{} is no key", def.key));
+            assert!(
+                matches!(spec.kind, KeyKind::Float(_) | KeyKind::Int(_)),
+                "{} is not numeric",
+                def.key
+            );
+            assert!(
+                !def.label.is_empty() && def.explore.0 < def.explore.1,
+                "{def:?}"
+            );
+            for step in [def.fine, def.coarse] {
+                assert!(
+                    matches!(step, Step::Add(d) if d > 0.0)
+                        || matches!(step, Step::Mul(f) if f > 1.0),
+                    "{def:?}"
+                );
+            }
+            let (lo, hi) = def.swept();
+            assert!(lo < hi, "{}: the swept range is empty", def.key);
+        }
+        let preset = Preset::default();
+        for focus in 0..SLIDERS.len() {
+            for with_help in [true, false] {
+                let h = panel::height(with_help);
+                let area = Rect::new(0, 0, 38, h);
+                let rows = panel::rows(area);
+                assert_eq!(rows.len(), SLIDERS.len(), "every slider has its line");
+                for r in &rows {
+                    assert_eq!(r.track.is_some(), SLIDERS[r.index].primary);
+                }
+                let mut buf = Buffer::empty(area);
+                let origin = "test";
+                panel::Sliders {
+                    preset: &preset,
+                    focus,
+                    origin,
+                }
+                .render(area, &mut buf);
+                let line = |y: u16| -> String { (0..38).map(|x| buf[(x, y)].symbol()).collect() };
+                let last = line(h - 2); // the last row inside the border
+                let help: String = slider(focus).help().chars().take(15).collect();
+                if with_help {
+                    assert!(!help.is_empty() && last.contains(&help), "{last:?}");
+                } else {
+                    assert!(last.contains("←→"), "the range line: {last:?}");
+                }
+                assert!(
+                    !line(h - 3).trim_matches(['│', ' ']).is_empty(),
+                    "no empty row"
+                );
+            }
+        }
+    }
+}

@@ -72,6 +72,14 @@ fn track_len(def: &SliderDef, width: usize) -> Option<usize> {
     (inner >= 3).then_some(inner)
 }
 
+/// Rows of the panel (border included) that show every slider of the
+/// table — a label line each and a bar line for a primary one — and the
+/// focused slider's range line, plus its help line when `with_help`.
+pub fn height(with_help: bool) -> u16 {
+    let sliders: usize = SLIDERS.iter().map(|d| 1 + usize::from(d.primary)).sum();
+    (sliders + 1 + usize::from(with_help) + 2) as u16
+}
+
 /// The rows of the sliders inside the panel `area` (border included), as
 /// drawn: rows that do not fit are left out.
 pub fn rows(area: Rect) -> Vec<SliderRow> {
