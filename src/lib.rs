@@ -11,7 +11,7 @@
 
 pub use gearscope_core::{
     analysis, bifurcation, budget, diagnose, dimensionless, equation, fe, gear, numfmt, orbit,
-    physical, preset, preset_access, regime_map, simulate, solver, stiffness,
+    physical, preset, range, regime_map, simulate, solver, stiffness,
 };
 
 pub mod atomic_write;

@@ -12,83 +12,81 @@
 use serde::{Deserialize, Serialize};
 
 use crate::numfmt::msg_num;
-use crate::preset::Range;
+use crate::range::Range;
 
-/// Parameters of the dimensionless equation (docs/model.md §6).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DimensionlessParams {
-    /// Damping ratio ζ.
-    pub zeta: f64,
-    /// Helix-angle factor c = cos β_w + cos β_g.
-    pub c: f64,
-    /// Relative stiffness fluctuation k1 (first harmonic amplitude / k_m).
-    pub k1: f64,
-    /// Stiffness phase φ, rad.
-    pub phi: f64,
-    /// Mean load f_n = F_m / (k_m b_c).
-    #[serde(rename = "fn")]
-    pub fn_: f64,
-    /// Error amplitude f_e = e_a / b_c.
-    pub fe: f64,
-    /// Mesh frequency ratio ω = Ω_h / ω_n.
-    pub omega: f64,
-    /// Half clearance β_b = b / b_c (≥ 0; 0 is the linear case).
-    pub backlash: f64,
+/// The parameters of the equation, declared once: field, preset name, allowed
+/// range, unit and one-line help, each with its doc. `params!(then)` calls the
+/// macro `then!` with the list (an "X macro"): this module builds
+/// [`DimensionlessParams`] and its accessors from it, and the preset layer its
+/// `[dimensionless]` override table and keys.
+macro_rules! params {
+    ($then:ident) => {
+        $then! {
+            /// Damping ratio ζ.
+            zeta "zeta" Range::closed(0.0, 10.0), "", "ζ";
+            /// Helix-angle factor c = cos β_w + cos β_g.
+            c "c" Range::left_open(0.0, 2.0), "", "c = cos β_w + cos β_g";
+            /// Relative stiffness fluctuation k1 (first harmonic amplitude / k_m).
+            k1 "k1" Range::closed(0.0, 0.99), "", "relative stiffness fluctuation";
+            /// Stiffness phase φ, rad.
+            phi "phi" Range::closed(-std::f64::consts::TAU, std::f64::consts::TAU), "rad", "stiffness phase";
+            /// Mean load f_n = F_m / (k_m b_c).
+            fn_ "fn" Range::closed(-1e3, 1e3), "", "mean load f_n";
+            /// Error amplitude f_e = e_a / b_c.
+            fe "fe" Range::closed(0.0, 1e3), "", "error amplitude f_e";
+            /// Mesh frequency ratio ω = Ω_h / ω_n.
+            omega "omega" Range::closed(1e-4, 1e3), "", "mesh frequency ratio ω";
+            /// Half clearance β_b = b / b_c (≥ 0; 0 is the linear case).
+            backlash "backlash" Range::closed(0.0, 1e3), "", "half clearance β_b";
+        }
+    };
 }
+pub(crate) use params;
+
+/// [`DimensionlessParams`], its field names, ranges and accessors, from the
+/// list of [`params!`].
+macro_rules! declare_params {
+    ($($(#[$doc:meta])* $field:ident $name:literal $range:expr, $unit:literal, $help:literal;)*) => {
+        /// Parameters of the dimensionless equation (docs/model.md §6).
+        #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct DimensionlessParams {
+            $($(#[$doc])* #[serde(rename = $name)] pub $field: f64,)*
+        }
+
+        impl DimensionlessParams {
+            /// Names of the fields, in the order of the `[dimensionless]` preset table.
+            pub const FIELDS: [&'static str; 8] = [$($name),*];
+
+            /// Allowed range of each field, in [`Self::FIELDS`] order (the
+            /// preset's `[dimensionless]` keys use them too).
+            pub const RANGES: [Range; 8] = [$($range),*];
+
+            /// The field named `name` (one of [`Self::FIELDS`]).
+            pub fn get(&self, name: &str) -> Option<f64> {
+                Some(match name {
+                    $($name => self.$field,)*
+                    _ => return None,
+                })
+            }
+
+            /// Mutable access to the field named `name`.
+            pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
+                Some(match name {
+                    $($name => &mut self.$field,)*
+                    _ => return None,
+                })
+            }
+        }
+    };
+}
+params!(declare_params);
 
 impl DimensionlessParams {
-    /// Names of the fields, in the order of the `[dimensionless]` preset table.
-    pub const FIELDS: [&'static str; 8] =
-        ["zeta", "c", "k1", "phi", "fn", "fe", "omega", "backlash"];
-
     /// Mesh period in τ: `2π/ω`.
     pub fn period(&self) -> f64 {
         std::f64::consts::TAU / self.omega
     }
-
-    /// The field named `name` (one of [`Self::FIELDS`]).
-    pub fn get(&self, name: &str) -> Option<f64> {
-        Some(match name {
-            "zeta" => self.zeta,
-            "c" => self.c,
-            "k1" => self.k1,
-            "phi" => self.phi,
-            "fn" => self.fn_,
-            "fe" => self.fe,
-            "omega" => self.omega,
-            "backlash" => self.backlash,
-            _ => return None,
-        })
-    }
-
-    /// Mutable access to the field named `name`.
-    pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
-        Some(match name {
-            "zeta" => &mut self.zeta,
-            "c" => &mut self.c,
-            "k1" => &mut self.k1,
-            "phi" => &mut self.phi,
-            "fn" => &mut self.fn_,
-            "fe" => &mut self.fe,
-            "omega" => &mut self.omega,
-            "backlash" => &mut self.backlash,
-            _ => return None,
-        })
-    }
-
-    /// Allowed range of each field, in [`Self::FIELDS`] order: the one
-    /// declaration (the preset's `[dimensionless]` keys use it too).
-    pub const RANGES: [Range; 8] = [
-        Range::closed(0.0, 10.0),
-        Range::left_open(0.0, 2.0),
-        Range::closed(0.0, 0.99),
-        Range::closed(-std::f64::consts::TAU, std::f64::consts::TAU),
-        Range::closed(-1e3, 1e3),
-        Range::closed(0.0, 1e3),
-        Range::closed(1e-4, 1e3),
-        Range::closed(0.0, 1e3),
-    ];
 
     /// Allowed range of the field `name`.
     pub fn range(name: &str) -> Option<Range> {

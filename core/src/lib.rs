@@ -37,7 +37,7 @@ pub mod numfmt;
 pub mod orbit;
 pub mod physical;
 pub mod preset;
-pub mod preset_access;
+pub mod range;
 pub mod regime_map;
 pub mod simulate;
 pub mod solver;

@@ -43,10 +43,14 @@ use crate::analysis::{
 use crate::dimensionless::{DimensionlessParams, ParamError};
 use crate::equation::{GearOde, GearTangentOde};
 use crate::orbit::shooting::{PeriodicOrbit, ShootingOptions, find_orbit};
-use crate::preset::Preset;
+use crate::range::Range;
 use crate::solver::{
     Dopri5, OdeSystem, SampleGrid, SolverError, SolverOptions, SolverStats, StepControl,
 };
+
+/// The allowed relative tolerance of the solver (the one range: the preset's
+/// `solver.rtol` key has it too).
+pub const RTOL_RANGE: Range = Range::closed(1e-13, 1e-2);
 
 /// What to integrate and record.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -90,22 +94,6 @@ impl Default for SimulationSettings {
             lyapunov: true,
             max_period: 32,
             early_stop: true,
-        }
-    }
-}
-
-impl SimulationSettings {
-    /// The settings of a preset's `[solver]` table.
-    pub fn from_preset(preset: &Preset) -> Self {
-        let s = &preset.solver;
-        SimulationSettings {
-            rtol: s.rtol,
-            atol: s.atol,
-            transient_periods: s.transient_periods.max(0) as usize,
-            recorded_periods: s.recorded_periods.max(1) as usize,
-            trace_periods: s.trace_periods.max(1) as usize,
-            samples_per_period: s.samples_per_period.max(8) as usize,
-            ..SimulationSettings::default()
         }
     }
 }
@@ -737,8 +725,7 @@ fn check_settings(s: &SimulationSettings) -> Result<(), SimulationError> {
             allowed,
         })
     };
-    // The one rtol range (the preset schema's).
-    if !crate::preset::RTOL_RANGE.contains(s.rtol) {
+    if !RTOL_RANGE.contains(s.rtol) {
         return bad("rtol", s.rtol.to_string(), "[1e-13, 1e-2]");
     }
     if !(s.atol.is_finite() && s.atol > 0.0 && s.atol <= 1e-2) {

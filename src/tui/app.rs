@@ -80,7 +80,7 @@ pub const SLIDERS: [SliderDef; 8] = [
     SliderDef {
         key: "operating.torque_nm",
         label: "torque T",
-        explore: (0.0, 0.2),
+        explore: (0.005, 0.2),
         fine: Step::Add(0.005),
         coarse: Step::Add(0.05),
         primary: false,
@@ -1059,6 +1059,29 @@ mod tests {
     use crate::tui::edit_dialog::parse_number;
     use crate::tui::save_dialog::validate_name;
     use crossterm::event::KeyModifiers;
+
+    /// Until the explorer reads the core's slider table
+    /// (`gearscope::preset::sliders()`), its own table must equal it.
+    #[test]
+    fn the_slider_table_is_the_registrys() {
+        use gearscope::preset::{Step as CoreStep, sliders};
+        let step = |s: CoreStep| match s {
+            CoreStep::Add(d) => Step::Add(d),
+            CoreStep::Mul(f) => Step::Mul(f),
+        };
+        let core: Vec<SliderDef> = sliders()
+            .iter()
+            .map(|s| SliderDef {
+                key: s.key,
+                label: s.label,
+                explore: s.explore,
+                fine: step(s.fine),
+                coarse: step(s.coarse),
+                primary: s.primary,
+            })
+            .collect();
+        assert_eq!(core, SLIDERS.to_vec());
+    }
 
     fn press(code: KeyCode) -> Msg {
         Msg::Key(KeyEvent::new(code, KeyModifiers::NONE))
