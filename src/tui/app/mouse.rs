@@ -26,8 +26,8 @@ use ratatui::layout::{Position, Rect};
 use super::screen::screen;
 use super::{App, Effect, View};
 use crate::tui::map::panel::{Grid, MapAreas};
-use crate::tui::sliders::SLIDERS;
 use crate::tui::sliders::panel::{Track, rows, value_at};
+use crate::tui::sliders::table;
 use crate::tui::sweep::panel::value_at_column;
 
 /// What the mouse is over.
@@ -37,7 +37,7 @@ pub enum Target {
     Slider(usize),
     /// Slider `index`'s bar, at the value of the column.
     Track {
-        /// Index into [`SLIDERS`].
+        /// Index into [`table()`].
         index: usize,
         /// The value at the column (on the step grid, not yet clamped).
         value: f64,
@@ -85,7 +85,7 @@ pub fn hit(app: &App, area: Rect, x: u16, y: u16) -> Option<Target> {
                 return Some(Target::Slider(r.index));
             }
             if let Some(t) = r.track.filter(|t| t.y == y) {
-                let def = &SLIDERS[r.index];
+                let def = &table()[r.index];
                 return Some(Target::Track {
                     index: r.index,
                     value: value_at(def, t, x),
@@ -127,7 +127,7 @@ pub fn update(app: &mut App, ev: MouseEvent, area: Rect) -> Vec<Effect> {
         MouseEventKind::Drag(MouseButton::Left) => match app.mouse.drag {
             Some(i) => match track_of(area, i) {
                 Some(t) => {
-                    let v = value_at(&SLIDERS[i], t, ev.column);
+                    let v = value_at(&table()[i], t, ev.column);
                     app.dirty = true;
                     app.set_slider(i, v)
                 }
@@ -243,11 +243,11 @@ mod tests {
             let rows = slider_rows(size);
             assert_eq!(
                 rows.len(),
-                SLIDERS.len(),
+                table().len(),
                 "{size:?}: every slider has a line"
             );
             for r in &rows {
-                let def = &SLIDERS[r.index];
+                let def = &table()[r.index];
                 let line: String = (0..size.0).map(|x| buf[(x, r.y)].symbol()).collect();
                 assert!(line.contains(def.label), "{size:?}: {line:?}");
                 assert_eq!(hit(&app, area(size), 5, r.y), Some(Target::Slider(r.index)));
@@ -285,7 +285,7 @@ mod tests {
         for size in SIZES {
             for r in slider_rows(size) {
                 let Some(t) = r.track else { continue };
-                let def = &SLIDERS[r.index];
+                let def = &table()[r.index];
                 for x in t.x..t.x + t.len {
                     let mut app = fixed_app();
                     let fx = app.update(down(x, t.y, size));
@@ -333,7 +333,7 @@ mod tests {
         assert_eq!(app.value(3), fixed_app().value(3), "damping untouched");
         // Past the end: the explore range's maximum, no further.
         app.update(mouse(MouseEventKind::Drag(MouseButton::Left), 79, 0, size));
-        assert_eq!(app.value(2), SLIDERS[2].explore.1);
+        assert_eq!(app.value(2), table()[2].explore.1);
         let fx = app.update(mouse(MouseEventKind::Drag(MouseButton::Left), 79, 1, size));
         assert!(fx.is_empty(), "no change, no job");
         // Released: a later drag does nothing.
@@ -346,7 +346,7 @@ mod tests {
             size,
         ));
         assert!(fx.is_empty());
-        assert_eq!(app.value(2), SLIDERS[2].explore.1);
+        assert_eq!(app.value(2), table()[2].explore.1);
         // A drag that began on a label line moves nothing.
         app.update(down(5, rows[0].y, size));
         assert_eq!((app.focus, app.mouse.drag), (0, None));
@@ -486,7 +486,7 @@ mod tests {
             app.view = View::Bifurcation;
             app.sweep.job.result = Some(fixed_sweep());
             app.sweep.basis = Some((
-                SLIDERS[1].key.to_string(),
+                table()[1].key.to_string(),
                 app.preset.clone(),
                 app.sweep.direction,
             ));

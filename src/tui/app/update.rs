@@ -21,7 +21,7 @@ use crate::tui::keys::{self, Action};
 use crate::tui::map::MapKey;
 use crate::tui::note;
 use crate::tui::presets::PresetSource;
-use crate::tui::sliders::{self, SLIDERS};
+use crate::tui::sliders::{self, table};
 use crate::tui::sweep::{direction_label, next_direction};
 
 impl App {
@@ -227,7 +227,7 @@ impl App {
 
     /// Perform one action of the key table.
     fn act(&mut self, action: Action) -> Vec<Effect> {
-        let n = SLIDERS.len();
+        let n = table().len();
         match action {
             Action::Back if self.cont.job.running => self.cancel_continuation(),
             Action::Back if self.view == View::Bifurcation => self.close_bifurcation(),

@@ -220,7 +220,7 @@ pub fn job_for(
             r.regime.label()
         ));
     };
-    let (lo, hi) = def.swept();
+    let (lo, hi) = crate::tui::sliders::swept(def);
     Ok(ContJob {
         preset: preset.clone(),
         key: def.key.to_string(),

@@ -9,7 +9,7 @@ use ratatui::text::Line;
 use ratatui::widgets::{Clear, Paragraph, Widget, Wrap};
 
 use super::{Outcome, edit_buffer, frame, input};
-use crate::tui::sliders::SLIDERS;
+use crate::tui::sliders::table;
 use crate::tui::theme;
 use crate::tui::widgets::centered;
 
@@ -19,7 +19,7 @@ const MAX_CHARS: usize = 64;
 /// The value dialog of slider `index`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EditDialog {
-    /// Slider index (into [`SLIDERS`]).
+    /// Slider index (into [`table()`]).
     pub index: usize,
     /// What is typed so far.
     pub buffer: String,
@@ -42,7 +42,7 @@ impl EditDialog {
     }
 
     fn allowed(&self) -> String {
-        gearscope::preset::key_spec(SLIDERS[self.index].key)
+        gearscope::preset::key_spec(table()[self.index].key)
             .map(|s| s.allowed())
             .unwrap_or_default()
     }
@@ -52,7 +52,7 @@ impl EditDialog {
         match key.code {
             KeyCode::Esc => Outcome::Cancel,
             KeyCode::Enter => {
-                let name = SLIDERS[self.index].key;
+                let name = table()[self.index].key;
                 let raw = self.buffer.trim();
                 let allowed = self.allowed();
                 let refusal = match parse_number(raw) {
@@ -103,7 +103,7 @@ pub fn parse_number(raw: &str) -> Option<f64> {
 
 impl Widget for &EditDialog {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let def = SLIDERS[self.index];
+        let def = table()[self.index];
         let mut lines = vec![
             Line::styled(format!("{} ({})", def.key, def.help()), theme::DIM),
             Line::styled(format!("allowed: {}", self.allowed()), theme::DIM),

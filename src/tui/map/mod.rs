@@ -19,7 +19,7 @@ use gearscope::preset::Preset;
 use gearscope::regime_map::{Axis, Branch, Cell, MapSpec, Row};
 
 use super::job::{Command, Job, JobEvent, JobMsg};
-use super::sliders::SLIDERS;
+use super::sliders::table;
 use worker::MapJob;
 
 /// Cells along x.
@@ -96,8 +96,8 @@ pub fn row_order(n: usize) -> Vec<usize> {
 
 /// An axis over slider `i`'s explore range.
 fn axis(i: usize, n: usize) -> Axis {
-    let def = SLIDERS[i];
-    let (from, to) = def.swept();
+    let def = &table()[i];
+    let (from, to) = crate::tui::sliders::swept(def);
     Axis {
         key: def.key.to_string(),
         from,
@@ -210,9 +210,9 @@ pub fn nearest(a: &Axis, v: Option<f64>) -> usize {
 
 /// The slider after `i` that is not `other`.
 fn bump(i: usize, other: usize) -> usize {
-    let n = (i + 1) % SLIDERS.len();
+    let n = (i + 1) % table().len();
     if n == other {
-        (n + 1) % SLIDERS.len()
+        (n + 1) % table().len()
     } else {
         n
     }
@@ -222,8 +222,8 @@ impl MapViews {
     /// Open the map over slider `focus` and the next one (or reuse the map
     /// shown last when `preset` still fits it).
     pub fn open(&mut self, focus: usize, preset: &Preset) -> Vec<Command<MapJob>> {
-        let xi = focus.min(SLIDERS.len() - 1);
-        let yi = (xi + 1) % SLIDERS.len();
+        let xi = focus.min(table().len() - 1);
+        let yi = (xi + 1) % table().len();
         if let Some(m) = &self.last
             && m.xi == xi
             && m.yi == yi
@@ -380,8 +380,8 @@ pub(crate) mod tests {
             panic!("M starts a map job: {fx:?}");
         };
         let MapJob { spec, rows, .. } = *job;
-        assert_eq!(spec.x.key, SLIDERS[1].key);
-        assert_eq!(spec.y.key, SLIDERS[2].key);
+        assert_eq!(spec.x.key, table()[1].key);
+        assert_eq!(spec.y.key, table()[2].key);
         assert_eq!(rows.len(), MAP_NY);
         // A stale row is ignored, a current one fills its cells.
         app.update(Msg::Map(JobMsg::update(
@@ -437,8 +437,8 @@ pub(crate) mod tests {
         };
         let spec = &job.spec;
         // x moves to the next slider that is not y: backlash → (fe is y) → speed.
-        assert_eq!(spec.x.key, SLIDERS[2].key);
-        assert_eq!(spec.y.key, SLIDERS[1].key);
+        assert_eq!(spec.x.key, table()[2].key);
+        assert_eq!(spec.y.key, table()[1].key);
     }
 
     #[test]

@@ -20,7 +20,7 @@ use gearscope::preset::Preset;
 
 use super::{MapState, nearest};
 use crate::tui::fmt::fmt_num;
-use crate::tui::sliders::SLIDERS;
+use crate::tui::sliders::table;
 use crate::tui::theme;
 use crate::tui::widgets::{fit_items, note, panel};
 
@@ -40,7 +40,7 @@ pub fn class_color(c: &Cell) -> (Color, &'static str) {
 /// The evidence of the cursor cell as short items: its class and numbers
 /// (empty while not computed), then where it is.
 fn evidence(preset: &Preset, m: &MapState) -> (Vec<String>, Vec<String>) {
-    let (xd, yd) = (SLIDERS[m.xi], SLIDERS[m.yi]);
+    let (xd, yd) = (table()[m.xi], table()[m.yi]);
     let x = m.spec.x.values()[m.cursor.0];
     let y = m.spec.y.values()[m.cursor.1];
     let with_unit = |v: f64, u: &str| {
@@ -348,7 +348,7 @@ impl MapAreas {
 impl Widget for MapPanel<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let m = self.map;
-        let (xd, yd) = (SLIDERS[m.xi], SLIDERS[m.yi]);
+        let (xd, yd) = (table()[m.xi], table()[m.yi]);
         let unit = |u: &str| {
             if u.is_empty() {
                 String::new()
@@ -395,7 +395,7 @@ mod tests {
     use crate::tui::fixtures::snapshot;
     use crate::tui::map::tests::{app_with_map, fake_row};
     use crate::tui::map::{MAP_NX, MAP_NY, MapState};
-    use crate::tui::sliders::SLIDERS;
+    use crate::tui::sliders::table;
 
     fn screen_text(app: &App, w: u16, h: u16) -> String {
         let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
@@ -419,8 +419,8 @@ mod tests {
     #[test]
     fn the_evidence_fits_whole_at_80x24_on_every_pair_of_axes() {
         let mut app = app_with_map();
-        for xi in 0..SLIDERS.len() {
-            for yi in (0..SLIDERS.len()).filter(|&y| y != xi) {
+        for xi in 0..table().len() {
+            for yi in (0..table().len()).filter(|&y| y != xi) {
                 let mut m = MapState::new(1, xi, yi, &app.preset);
                 for iy in 0..MAP_NY {
                     for c in fake_row(&m.spec, iy).cells {

@@ -1,150 +1,42 @@
 //! The parameters feature: the sliders (numeric preset keys with their
 //! explore ranges and steps), moving one within its schema range, and the
-//! slider panel ([`panel`]). The schema (`gearscope::preset::key_spec`) is
-//! the single source of truth for limits, units and help.
+//! slider panel ([`panel`]). The key registry (`gearscope::preset`) is the
+//! single source of truth for the table, the limits, units and help.
 
 pub mod panel;
 
-use gearscope::preset::{KeyKind, Preset, Range, key_spec};
+use gearscope::preset::Preset;
 
 use super::fmt::fmt_num;
 use super::note::{self, Note};
 
-/// How a slider steps.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Step {
-    /// Add ± this much.
-    Add(f64),
-    /// Multiply / divide by this factor.
-    Mul(f64),
+/// A slider: a numeric preset key with its explore range and steps, as
+/// the key registry declares it (`gearscope::preset::sliders`).
+pub use gearscope::preset::{Slider as SliderDef, Step};
+
+/// The sliders, in screen order: the registry's table (the main ones with
+/// a bar first, then the secondary ones). A new slider on an existing key
+/// is one entry there; the panel's height follows ([`panel::height`]).
+pub fn table() -> &'static [SliderDef] {
+    gearscope::preset::sliders()
 }
 
-/// One slider: a numeric preset key with its explore range and steps.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SliderDef {
-    /// Dotted preset key.
-    pub key: &'static str,
-    /// Short label.
-    pub label: &'static str,
-    /// The range drawn by the bar and swept by the bifurcation view (inside
-    /// the schema range, which still bounds the value).
-    pub explore: (f64, f64),
-    /// Fine step (h/l, ←/→).
-    pub fine: Step,
-    /// Coarse step (H/L, Shift+←/→, PgUp/PgDn).
-    pub coarse: Step,
-    /// Drawn with a bar (the four main sliders).
-    pub primary: bool,
-}
-
-/// The sliders, in screen order: the four main ones, then the secondary ones.
-pub const SLIDERS: [SliderDef; 8] = [
-    SliderDef {
-        key: "operating.backlash_mm",
-        label: "backlash b",
-        explore: (0.0, 0.8),
-        fine: Step::Add(0.01),
-        coarse: Step::Add(0.1),
-        primary: true,
-    },
-    SliderDef {
-        key: "operating.error_amplitude",
-        label: "error ampl. fe",
-        explore: (0.0, 0.3),
-        fine: Step::Add(0.005),
-        coarse: Step::Add(0.05),
-        primary: true,
-    },
-    SliderDef {
-        key: "operating.speed_rpm",
-        label: "speed n",
-        explore: (100.0, 9000.0),
-        fine: Step::Add(50.0),
-        coarse: Step::Add(500.0),
-        primary: true,
-    },
-    SliderDef {
-        key: "operating.damping_ratio",
-        label: "damping ζ",
-        explore: (0.05, 0.2),
-        fine: Step::Add(0.005),
-        coarse: Step::Add(0.05),
-        primary: true,
-    },
-    SliderDef {
-        key: "operating.torque_nm",
-        label: "torque T",
-        explore: (0.0, 0.2),
-        fine: Step::Add(0.005),
-        coarse: Step::Add(0.05),
-        primary: false,
-    },
-    SliderDef {
-        key: "operating.characteristic_length_mm",
-        label: "scale b_c",
-        explore: (0.1, 1.0),
-        fine: Step::Add(0.01),
-        coarse: Step::Add(0.1),
-        primary: false,
-    },
-    SliderDef {
-        key: "inertia.driver_kg_m2",
-        label: "inertia worm",
-        explore: (1e-7, 1e-3),
-        fine: Step::Mul(1.1),
-        coarse: Step::Mul(2.0),
-        primary: false,
-    },
-    SliderDef {
-        key: "inertia.driven_kg_m2",
-        label: "inertia gear",
-        explore: (1e-6, 1e-2),
-        fine: Step::Mul(1.1),
-        coarse: Step::Mul(2.0),
-        primary: false,
-    },
-];
-
-impl SliderDef {
-    /// The schema range of the key (the single source of truth for limits).
-    pub fn range(&self) -> Range {
-        match key_spec(self.key).map(|s| s.kind) {
-            Some(KeyKind::Float(r)) | Some(KeyKind::Int(r)) => r,
-            _ => Range {
-                min: self.explore.0,
-                max: self.explore.1,
-                min_open: false,
-                max_open: false,
-            },
-        }
-    }
-
-    /// The unit from the schema.
-    pub fn unit(&self) -> &'static str {
-        key_spec(self.key).map(|s| s.unit).unwrap_or("")
-    }
-
-    /// The one-line help from the schema.
-    pub fn help(&self) -> &'static str {
-        key_spec(self.key).map(|s| s.help).unwrap_or("")
-    }
-
-    /// The explore range inside the schema range: what the sweep, the
-    /// continuation and the map cover.
-    pub fn swept(&self) -> (f64, f64) {
-        let r = self.range();
-        (self.explore.0.max(r.min), self.explore.1.min(r.max))
-    }
+/// The explore range of `def` inside the schema range: what the sweep, the
+/// continuation and the map cover.
+pub fn swept(def: &SliderDef) -> (f64, f64) {
+    let r = def.range();
+    (def.explore.0.max(r.min), def.explore.1.min(r.max))
 }
 
 /// Slider `i` (the last one for an index past the end).
 pub fn slider(i: usize) -> &'static SliderDef {
-    &SLIDERS[i.min(SLIDERS.len() - 1)]
+    let t = table();
+    &t[i.min(t.len() - 1)]
 }
 
 /// The value of slider `i` in `preset` (NaN when unset).
 pub fn value(preset: &Preset, i: usize) -> f64 {
-    preset.get_f64(SLIDERS[i].key).unwrap_or(f64::NAN)
+    preset.get_f64(table()[i].key).unwrap_or(f64::NAN)
 }
 
 /// A float as the preset wants it: at most 10 significant digits, no noise.
@@ -156,7 +48,7 @@ fn clean(v: f64) -> f64 {
 /// end is not reached). Returns whether the preset changed and the status
 /// message to show (`None` clears it).
 pub fn set(preset: &mut Preset, i: usize, v: f64) -> (bool, Option<Note>) {
-    let def = SLIDERS[i];
+    let def = table()[i];
     let r = def.range();
     let old = value(preset, i);
     let mut v = clean(v);
@@ -217,7 +109,7 @@ pub fn stepped(def: &SliderDef, v: f64, coarse: bool, up: bool) -> f64 {
 /// The typed value for slider `i`: set exactly, or refused with the schema's
 /// message (the preset is unchanged then).
 pub fn set_exact(preset: &mut Preset, i: usize, v: f64) -> Result<Note, String> {
-    let def = SLIDERS[i];
+    let def = table()[i];
     preset.set_f64(def.key, v).map_err(|e| e.to_string())?;
     Ok(note::info(format!(
         "{} = {} {}",
@@ -234,16 +126,23 @@ mod tests {
     use ratatui::widgets::Widget;
 
     use super::*;
-    use gearscope::preset::KeyKind;
+    use gearscope::preset::{KeyKind, key_spec, keys};
 
-    /// Every slider is a numeric key of the schema with an explore range
+    /// Every slider of the registry's table is a numeric key of the schema
+    /// (its own entry) with an explore range
     /// and steps that move it; the panel's height, derived from the table,
     /// shows every slider with its bar, the focused one's range line and,
     /// when asked, its help line — and not a row more.
     #[test]
     fn the_slider_table_walks_the_schema_and_sizes_the_panel() {
-        for def in &SLIDERS {
+        assert!(!table().is_empty());
+        for def in table() {
             let spec = key_spec(def.key).unwrap_or_else(|| panic!("{} is no key", def.key));
+            assert!(
+                std::ptr::eq(spec, def.spec) && keys().any(|k| k.path == def.key),
+                "{}: the slider is not the registry's entry",
+                def.key
+            );
             assert!(
                 matches!(spec.kind, KeyKind::Float(_) | KeyKind::Int(_)),
                 "{} is not numeric",
@@ -260,18 +159,18 @@ mod tests {
                     "{def:?}"
                 );
             }
-            let (lo, hi) = def.swept();
+            let (lo, hi) = swept(def);
             assert!(lo < hi, "{}: the swept range is empty", def.key);
         }
         let preset = Preset::default();
-        for focus in 0..SLIDERS.len() {
+        for focus in 0..table().len() {
             for with_help in [true, false] {
                 let h = panel::height(with_help);
                 let area = Rect::new(0, 0, 38, h);
                 let rows = panel::rows(area);
-                assert_eq!(rows.len(), SLIDERS.len(), "every slider has its line");
+                assert_eq!(rows.len(), table().len(), "every slider has its line");
                 for r in &rows {
-                    assert_eq!(r.track.is_some(), SLIDERS[r.index].primary);
+                    assert_eq!(r.track.is_some(), table()[r.index].primary);
                 }
                 let mut buf = Buffer::empty(area);
                 let origin = "test";

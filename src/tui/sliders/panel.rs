@@ -1,7 +1,7 @@
 //! The parameter panel: the four main sliders with bars, the secondary ones,
 //! and the focused slider's schema range, unit and steps.
 //!
-//! Geometry ([`rows`], [`Track`]): one line per slider in [`SLIDERS`] order,
+//! Geometry ([`rows`], [`Track`]): one line per slider in [`table()`] order,
 //! a primary slider followed by its bar line `  lo ━━━●─── hi`; the track is
 //! the cells between the two labels, its first cell the range's low end and
 //! its last the high end (logarithmic for a multiplying slider). The drawing
@@ -15,7 +15,7 @@ use ratatui::widgets::{Block, Widget};
 
 use gearscope::preset::Preset;
 
-use super::{SLIDERS, SliderDef, Step, slider, value};
+use super::{SliderDef, Step, slider, table, value};
 use crate::tui::fmt::fmt_num;
 use crate::tui::theme;
 
@@ -52,7 +52,7 @@ pub struct Track {
 /// Where slider `index` is drawn: its label line and its bar's track.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SliderRow {
-    /// Index into [`SLIDERS`].
+    /// Index into [`table()`].
     pub index: usize,
     /// Row of the label and value.
     pub y: u16,
@@ -76,7 +76,7 @@ fn track_len(def: &SliderDef, width: usize) -> Option<usize> {
 /// table — a label line each and a bar line for a primary one — and the
 /// focused slider's range line, plus its help line when `with_help`.
 pub fn height(with_help: bool) -> u16 {
-    let sliders: usize = SLIDERS.iter().map(|d| 1 + usize::from(d.primary)).sum();
+    let sliders: usize = table().iter().map(|d| 1 + usize::from(d.primary)).sum();
     (sliders + 1 + usize::from(with_help) + 2) as u16
 }
 
@@ -89,7 +89,7 @@ pub fn rows(area: Rect) -> Vec<SliderRow> {
     }
     let mut out = Vec::new();
     let mut y = inner.y;
-    for (index, def) in SLIDERS.iter().enumerate() {
+    for (index, def) in table().iter().enumerate() {
         if y >= inner.bottom() {
             break;
         }
@@ -197,7 +197,7 @@ impl Widget for Sliders<'_> {
         };
         let mut next_y = inner.y;
         for row in rows(area) {
-            let def = &SLIDERS[row.index];
+            let def = &table()[row.index];
             let focused = row.index == self.focus;
             let v = value(self.preset, row.index);
             let value = format!("{} {}", fmt_num(v), def.unit());

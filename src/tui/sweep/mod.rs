@@ -62,7 +62,7 @@ impl SweepState {
     pub fn start(&mut self, def: &SliderDef, preset: &Preset) -> Command<SweepJob> {
         self.job.error = None;
         self.basis = Some((def.key.to_string(), preset.clone(), self.direction));
-        let (from, to) = def.swept();
+        let (from, to) = crate::tui::sliders::swept(def);
         self.job.start(SweepJob {
             preset: preset.clone(),
             key: def.key.to_string(),

@@ -275,7 +275,7 @@ fn sweep_sets(view: &SweepView, both: bool, up_marker: Marker) -> Vec<Dataset<'_
 /// The swept range of the focused parameter (as the sweep and the
 /// continuation use it).
 fn focused_range(def: &SliderDef) -> [f64; 2] {
-    let (lo, hi) = def.swept();
+    let (lo, hi) = crate::tui::sliders::swept(def);
     [lo, hi.max(lo + 1e-12)]
 }
 
