@@ -5,6 +5,7 @@
 use gearscope::stiffness::components::member_compliance;
 use gearscope::stiffness::quadrature::WorkBudget;
 use gearscope::stiffness::tooth::{Cutter, ToothProfile};
+use gearscope::stiffness::{Span, Term};
 
 fn reference() -> serde_json::Value {
     let s = std::fs::read_to_string(concat!(
@@ -81,12 +82,12 @@ fn real_tooth_pem_against_reference_fe() {
         );
         let fe = row["fe_cl"].as_f64().unwrap();
         let pem = mc.total() * to_um;
-        let tooth = (mc.tooth.bending + mc.tooth.shear + mc.tooth.axial) * to_um;
+        let tooth = mc.total_over(Span::Tooth) * to_um;
         println!(
             "r {r:.3}: pem {pem:.5} fe {fe:.5} ({:+.2} %), tooth {tooth:.5} vs {:.5}, foundation {:.5} vs {:.5}",
             100.0 * (pem / fe - 1.0),
             row["fe_tooth_cl"].as_f64().unwrap(),
-            mc.foundation * to_um,
+            mc[Term::Foundation] * to_um,
             row["fe_body_cl"].as_f64().unwrap()
         );
         worst = worst.max((pem / fe - 1.0).abs());

@@ -12,8 +12,7 @@ use gearscope::fe::width_fit::{self, WidthPoint};
 use gearscope::physical::mesh_settings;
 use gearscope::preset::Preset;
 use gearscope::stiffness::load_width::{FITTED, WidthLaw};
-use gearscope::stiffness::mesh::gear_width_sample;
-use gearscope::stiffness::normal_force_from_gear_torque;
+use gearscope::stiffness::{gear_width_sample, normal_force_from_gear_torque};
 
 use super::fe3d::Fe3dArgs;
 use super::{CliError, Sink};

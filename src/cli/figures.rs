@@ -178,28 +178,20 @@ pub fn stiffness(ms: &MeshStiffness, name: &str) -> String {
         "stiffness (N/m)",
     );
     parts.log_y = true;
-    type Get = fn(&gearscope::stiffness::PairContact) -> f64;
-    let comps: [(&str, Get); 9] = [
-        ("hertz", |p| p.hertz),
-        ("bending_1", |p| p.bending_1),
-        ("shear_1", |p| p.shear_1),
-        ("axial_1", |p| p.axial_1),
-        ("foundation_1", |p| p.foundation_1),
-        ("bending_2", |p| p.bending_2),
-        ("shear_2", |p| p.shear_2),
-        ("axial_2", |p| p.axial_2),
-        ("foundation_2", |p| p.foundation_2),
-    ];
-    for (i, (label, get)) in comps.into_iter().enumerate() {
+    let names: Vec<String> = gearscope::stiffness::Components::names().collect();
+    for (i, label) in names.iter().enumerate() {
         let color = PALETTE.get(i).copied().unwrap_or(Color(128, 128, 128));
         let pts: Vec<(f64, f64)> = ms
             .curve
             .iter()
-            .filter_map(|c| c.pairs.first().map(|p| (c.position, get(p))))
+            .filter_map(|c| {
+                let p = c.pairs.first()?;
+                Some((c.position, p.components.values().nth(i)?))
+            })
             .collect();
         parts
             .series
-            .push(Series::line(label, pts).with_color(color));
+            .push(Series::line(label.as_str(), pts).with_color(color));
     }
     Figure {
         title: format!(

@@ -7,7 +7,9 @@ use std::io::Write;
 
 use clap::Args;
 use gearscope::physical::{compute_stiffness, hertz_name, mesh_settings};
-use gearscope::stiffness::{MeshStiffness, SectionKind, ToothModel, normal_force_from_gear_torque};
+use gearscope::stiffness::{
+    Components, MeshStiffness, SectionKind, ToothModel, normal_force_from_gear_torque,
+};
 use serde::Serialize;
 
 use super::{CliError, Common, Format, Sink, figures, num};
@@ -235,25 +237,19 @@ fn write_summary(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
 /// The compliance shares and the ISO 6336-1 Method B cross-check.
 fn write_shares_and_iso(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
     let b = &ms.breakdown;
-    writeln!(out, "compliance shares   hertz {}", pct(b.hertz))?;
-    writeln!(
-        out,
-        "  driver            bending {}  shear {}  axial {}  foundation {}  total {}",
-        pct(b.bending_1),
-        pct(b.shear_1),
-        pct(b.axial_1),
-        pct(b.foundation_1),
-        pct(b.member_1)
-    )?;
-    writeln!(
-        out,
-        "  driven            bending {}  shear {}  axial {}  foundation {}  total {}",
-        pct(b.bending_2),
-        pct(b.shear_2),
-        pct(b.axial_2),
-        pct(b.foundation_2),
-        pct(b.member_2)
-    )?;
+    writeln!(out, "compliance shares   hertz {}", pct(b.shares.hertz))?;
+    for (i, label) in ["driver", "driven"].into_iter().enumerate() {
+        let terms: Vec<String> = b.shares.members[i]
+            .iter()
+            .map(|(t, v)| format!("{} {}", t.name(), pct(v)))
+            .collect();
+        writeln!(
+            out,
+            "  {label:<18}{}  total {}",
+            terms.join("  "),
+            pct(b.member(i))
+        )?;
+    }
     let i = &ms.iso6336;
     writeln!(
         out,
@@ -277,34 +273,27 @@ fn write_shares_and_iso(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<(
 /// two tooth pairs.
 fn write_csv(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
     write!(out, "position,k,pairs")?;
+    let names: Vec<String> = Components::names().collect();
     for i in 1..=2 {
-        write!(
-            out,
-            ",radius_1_{i},radius_2_{i},hertz_{i},bending_1_{i},shear_1_{i},axial_1_{i},foundation_1_{i},bending_2_{i},shear_2_{i},axial_2_{i},foundation_2_{i},k_{i}"
-        )?;
+        write!(out, ",radius_1_{i},radius_2_{i}")?;
+        for n in &names {
+            write!(out, ",{n}_{i}")?;
+        }
+        write!(out, ",k_{i}")?;
     }
     writeln!(out)?;
     for c in &ms.curve {
         write!(out, "{},{},{}", c.position, c.k, c.pairs.len())?;
         for i in 0..2 {
             match c.pairs.get(i) {
-                Some(p) => write!(
-                    out,
-                    ",{},{},{},{},{},{},{},{},{},{},{},{}",
-                    p.radius_1,
-                    p.radius_2,
-                    p.hertz,
-                    p.bending_1,
-                    p.shear_1,
-                    p.axial_1,
-                    p.foundation_1,
-                    p.bending_2,
-                    p.shear_2,
-                    p.axial_2,
-                    p.foundation_2,
-                    p.k
-                )?,
-                None => write!(out, ",,,,,,,,,,,,")?,
+                Some(p) => {
+                    write!(out, ",{},{}", p.radius_1, p.radius_2)?;
+                    for v in p.components.values() {
+                        write!(out, ",{v}")?;
+                    }
+                    write!(out, ",{}", p.k)?;
+                }
+                None => write!(out, "{}", ",".repeat(names.len() + 3))?,
             }
         }
         writeln!(out)?;

@@ -12,7 +12,7 @@
 //! reference helix angle and radius: the lead 2π r / tan β; equivalently
 //! tan β_b / r_b). The pitch point of the path sits at mid-face; a contact at
 //! path position s (mm along the common normal from the start of contact, as in
-//! [`crate::stiffness::mesh`]) lies on the fixed line of action n̂ through the
+//! [`crate::stiffness::cycle`]) lies on the fixed line of action n̂ through the
 //! pitch point: transverse roll length ρ_t = ρ_t,pitch − (s − s_pitch) cos β_b,
 //! axial z = b/2 + (s − s_pitch) n̂_z. Load: a unit resultant along n̂ (the flank
 //! normal, into the tooth), distributed as the semi-ellipsoidal Hertz pressure

@@ -16,6 +16,7 @@
 //! - Hertz stiffnesses are returned in N/m directly (they need E* and L anyway).
 
 use super::quadrature::{REL_TOL, WorkBudget, integrate};
+use super::terms::{Term, Terms};
 use super::tooth::{ToothKind, ToothProfile};
 
 /// Dimensionless compliances `E·L/k` of one tooth (bending, shear, axial).
@@ -239,21 +240,16 @@ pub fn real_tooth(
     )
 }
 
-/// Dimensionless compliances `E·L/k` of one member of the real tooth at one
-/// contact: tooth (bending, shear, axial) and the fillet foundation.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
-pub struct MemberCompliance {
-    /// Tooth part.
-    pub tooth: ToothCompliance,
-    /// Fillet foundation.
-    pub foundation: f64,
-}
-
-impl MemberCompliance {
-    /// Sum of the four.
-    pub fn total(&self) -> f64 {
-        self.tooth.bending + self.tooth.shear + self.tooth.axial + self.foundation
-    }
+/// A member's terms from its tooth's compliances and its foundation's (all
+/// dimensionless `E·L/k`): the one place that says which formula is which
+/// [`Term`].
+pub fn member_terms(tooth: ToothCompliance, foundation: f64) -> Terms {
+    Terms::from_fn(|t| match t {
+        Term::Bending => tooth.bending,
+        Term::Shear => tooth.shear,
+        Term::Axial => tooth.axial,
+        Term::Foundation => foundation,
+    })
 }
 
 /// Where the load of a real-tooth contact at flank radius `r` (rack: height)
@@ -275,11 +271,11 @@ pub fn root_lever(p: &ToothProfile, r: f64) -> (f64, f64, f64) {
 }
 
 /// The member compliance of the real tooth at flank radius `r` (rack:
-/// height): [`real_tooth`] with the FE-fitted root correction
-/// ([`root_correction`], in the shear term) plus the FE-fitted fillet
-/// foundation [`fitted_foundation`]. `h_f` = r_f/r_bore and `theta_f` (the
-/// fillet–root junction's half angle) are clamped to the fit's box
-/// ([`FIT_HF`], [`FIT_THETA`]).
+/// height), dimensionless `E·L/k` per term: [`real_tooth`] with the FE-fitted
+/// root correction ([`root_correction`], in the shear term) plus the
+/// FE-fitted fillet foundation [`fitted_foundation`]. `h_f` = r_f/r_bore and
+/// `theta_f` (the fillet–root junction's half angle) are clamped to the fit's
+/// box ([`FIT_HF`], [`FIT_THETA`]).
 pub fn member_compliance(
     work: &WorkBudget<'_>,
     p: &ToothProfile,
@@ -287,7 +283,7 @@ pub fn member_compliance(
     nu: f64,
     h_f: f64,
     theta_f: f64,
-) -> MemberCompliance {
+) -> Terms {
     let (mut tooth, _) = real_tooth(work, p, r, nu);
     let (a1, q_l, q_c) = root_lever(p, r);
     let (h_f, theta_f) = (
@@ -296,10 +292,10 @@ pub fn member_compliance(
     );
     // The correction is negative; it never takes more than 90 % of the shear.
     tooth.shear = (tooth.shear + root_correction(&FILLET_FIT, a1, theta_f)).max(0.1 * tooth.shear);
-    MemberCompliance {
+    member_terms(
         tooth,
-        foundation: fitted_foundation(&FILLET_FIT, a1, q_l, q_c, h_f, theta_f),
-    }
+        fitted_foundation(&FILLET_FIT, a1, q_l, q_c, h_f, theta_f),
+    )
 }
 
 /// Coefficients of the real tooth's FE-fitted foundation and root correction

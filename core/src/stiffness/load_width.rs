@@ -86,7 +86,7 @@ pub struct WidthInputs {
 
 /// One gear contact for the fit ([`crate::fe::width_fit`]): the law's inputs
 /// and the gear's compliances per unit width, µm/N·mm (from
-/// [`super::mesh::gear_width_sample`]).
+/// [`super::gear_width_sample`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WidthSample {
     /// The law's inputs.

@@ -17,21 +17,30 @@
 //! - Per pair in contact, slices act in parallel and each slice is its own
 //!   series chain (Hertz + both teeth); the per-pair component values reported
 //!   in [`PairContact`] are the sums over the contacting slices of each
-//!   component (equivalent per-pair component stiffness).
+//!   component (equivalent per-pair component stiffness), indexed by
+//!   [`Term`] and member ([`terms`]).
 //!
 //! The library never prints: warnings are collected in [`MeshStiffness::warnings`].
 
 pub mod components;
+mod contact;
+pub mod cycle;
 pub mod geometry;
 pub mod iso6336;
 pub mod load_width;
-pub mod mesh;
+mod member;
 pub mod quadrature;
+pub mod results;
+mod summary;
+pub mod terms;
 pub mod tooth;
+mod warnings;
 
+pub use cycle::gear_width_sample;
 pub use geometry::{MemberGeometry, PairGeometry, SectionGeometry, SectionKind};
 pub use iso6336::Iso6336;
-pub use mesh::{Breakdown, Components, CurvePoint, Harmonic, MeshStiffness, PairContact};
+pub use results::{Breakdown, CurvePoint, Harmonic, MeshStiffness, PairContact};
+pub use terms::{Components, Span, Term, Terms};
 pub use tooth::{ToothKind, ToothProfile};
 
 use crate::gear::GearPair;
@@ -114,7 +123,7 @@ pub fn setting_word<T: Serialize>(v: T) -> String {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MeshSettings {
-    /// Slices along the face width (parallel helical pairs; see [`mesh`]).
+    /// Slices along the face width (parallel helical pairs; docs/model.md §3.6).
     pub slices: usize,
     /// Positions per mesh cycle.
     pub positions: usize,
@@ -263,7 +272,7 @@ pub fn mesh_stiffness(
     pair: &GearPair,
     settings: &MeshSettings,
 ) -> Result<MeshStiffness, GeometryError> {
-    mesh::compute(pair, settings, &quadrature::WorkBudget::unguarded())
+    cycle::compute(pair, settings, &quadrature::WorkBudget::unguarded())
 }
 
 /// [`mesh_stiffness`], every integral charged to `work` (see
@@ -273,5 +282,5 @@ pub fn mesh_stiffness_within(
     settings: &MeshSettings,
     work: &quadrature::WorkBudget<'_>,
 ) -> Result<MeshStiffness, GeometryError> {
-    mesh::compute(pair, settings, work)
+    cycle::compute(pair, settings, work)
 }
