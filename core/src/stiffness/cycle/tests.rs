@@ -3,8 +3,8 @@
 
 use super::super::geometry;
 use super::super::{
-    GeometryError, HertzModel, LoadWidth, MeshSettings, ToothModel, WormModel, mesh_stiffness,
-    normal_force_from_gear_torque,
+    GeometryError, HertzModel, LoadWidth, MeshSettings, MeshStiffness, ToothModel, WormModel,
+    mesh_stiffness, normal_force_from_gear_torque,
 };
 use crate::gear::{GearPair, PairKind};
 use crate::gear::{Material, Member, ToothForm};
@@ -99,6 +99,19 @@ fn all_finite(v: &serde_json::Value) -> bool {
     }
 }
 
+/// A coarse discretisation for the parallel pairs, whose every slice at every
+/// position is its own tooth integral (the default 40 slices × 720 positions
+/// cost seconds per call): what these tests assert holds at any resolution or
+/// scales with it (mean pairs within 2/M), and the convergence test below
+/// checks the discretisation itself.
+fn coarse() -> MeshSettings {
+    MeshSettings {
+        slices: 8,
+        positions: 120,
+        ..Default::default()
+    }
+}
+
 #[test]
 fn source_pair_geometry_matches_model_md() {
     let r = mesh_stiffness(&source_pair(), &MeshSettings::default()).unwrap();
@@ -157,45 +170,52 @@ fn source_pair_stiffness() {
     );
 }
 
+/// The discretisation. k(t) jumps where a pair (or a slice) enters or leaves
+/// contact, so k_m from M samples is a rectangle rule of a periodic function
+/// with jumps: first order, its error within (k_max − k_min)/M. And k_m does
+/// not depend on the slices in the limit (each slice's cycle mean is the same
+/// path integral), so N changes k_m only through that sampling error too.
+/// The crossed pair (one contact per pair, cheap) at the default 720/40 and
+/// doubled; the helical pair at coarse pairs, M 90 → 180 → 360 and N 8 → 16.
 #[test]
 fn convergence_in_positions_and_slices() {
-    let base = MeshSettings::default();
-    for p in [source_pair(), helical_pair()] {
-        let r1 = mesh_stiffness(&p, &base).unwrap();
-        let r2 = mesh_stiffness(
-            &p,
-            &MeshSettings {
-                positions: 2 * base.positions,
-                ..base.clone()
-            },
-        )
-        .unwrap();
-        let r3 = mesh_stiffness(
-            &p,
-            &MeshSettings {
-                slices: 2 * base.slices,
-                ..base.clone()
-            },
-        )
-        .unwrap();
-        let dm = (r2.km / r1.km - 1.0).abs();
-        let dn = (r3.km / r1.km - 1.0).abs();
-        println!(
-            "{:?}: M→2M Δkm {dm:.2e} Δk1 {:.2e}; N→2N Δkm {dn:.2e} Δk1 {:.2e}",
-            p.kind,
-            r2.k1 - r1.k1,
-            r3.k1 - r1.k1
-        );
-        assert!(dm < 2e-3, "M→2M {dm}");
-        assert!(dn < 2e-3, "N→2N {dn}");
-        assert!((r2.k1 - r1.k1).abs() < 0.01 && (r3.k1 - r1.k1).abs() < 0.01);
+    let with = |slices, positions| MeshSettings {
+        slices,
+        positions,
+        ..Default::default()
+    };
+    let run = |p: &GearPair, s: MeshSettings| mesh_stiffness(p, &s).unwrap();
+    let change = |a: &MeshStiffness, b: &MeshStiffness| {
+        let bound = (a.k_max - a.k_min) / (a.km * a.settings.positions as f64);
+        ((b.km / a.km - 1.0).abs(), bound, (b.k1 - a.k1).abs())
+    };
+    let cases = [
+        (source_pair(), (40, 720), vec![(40, 1440), (80, 720)]),
+        (helical_pair(), (8, 90), vec![(8, 180)]),
+        (helical_pair(), (8, 180), vec![(8, 360), (16, 180)]),
+    ];
+    for (p, (n, m), finer) in cases {
+        let base = run(&p, with(n, m));
+        for (n2, m2) in finer {
+            let (d, bound, dk1) = change(&base, &run(&p, with(n2, m2)));
+            println!(
+                "{:?} {n}/{m} → {n2}/{m2}: Δkm {d:.2e} (first-order bound {bound:.2e}), Δk1 {dk1:.2e}",
+                p.kind
+            );
+            assert!(d < bound, "{n}/{m} → {n2}/{m2}: {d} vs {bound}");
+            assert!(dk1 < 0.01, "{dk1}");
+            if p.kind == PairKind::WormHelical {
+                // The default discretisation of the preset pair: within 2e-3.
+                assert!(d < 2e-3, "{d}");
+            }
+        }
     }
 }
 
 #[test]
 fn spur_pair_contact_ratio_and_iso_range() {
     let p = spur_pair();
-    let r = mesh_stiffness(&p, &MeshSettings::default()).unwrap();
+    let r = mesh_stiffness(&p, &coarse()).unwrap();
     let g = &r.geometry;
     let (m, a) = (2.0_f64, 20f64.to_radians());
     let (ra, rb) = (22.0_f64, 20.0 * a.cos());
@@ -236,7 +256,7 @@ fn working_centre_distance_from_profile_shift() {
     let mut p = spur_pair();
     p.driver.profile_shift = 0.3;
     p.driven.profile_shift = 0.2;
-    let r = mesh_stiffness(&p, &MeshSettings::default()).unwrap();
+    let r = mesh_stiffness(&p, &coarse()).unwrap();
     let at = 20f64.to_radians();
     let aw = r.geometry.working_pressure_angle_deg.to_radians();
     assert_relative_eq!(
@@ -254,7 +274,7 @@ fn working_centre_distance_from_profile_shift() {
 
 #[test]
 fn helical_pair_overlap_and_mean_pairs() {
-    let r = mesh_stiffness(&helical_pair(), &MeshSettings::default()).unwrap();
+    let r = mesh_stiffness(&helical_pair(), &coarse()).unwrap();
     assert_relative_eq!(
         r.overlap_ratio,
         20.0 * 15f64.to_radians().sin() / (PI * 2.0),
@@ -268,19 +288,19 @@ fn helical_pair_overlap_and_mean_pairs() {
         max_relative = 4.0 / r.settings.positions as f64
     );
     // Helical slicing smooths the curve: a much smaller k1 than the spur pair.
-    let spur = mesh_stiffness(&spur_pair(), &MeshSettings::default()).unwrap();
+    let spur = mesh_stiffness(&spur_pair(), &coarse()).unwrap();
     assert!(r.k1 < 0.5 * spur.k1, "{} vs {}", r.k1, spur.k1);
 }
 
 #[test]
 fn hertz_models_and_scaling() {
     let p = spur_pair();
-    let ys = mesh_stiffness(&p, &MeshSettings::default()).unwrap();
+    let ys = mesh_stiffness(&p, &coarse()).unwrap();
     let src = mesh_stiffness(
         &p,
         &MeshSettings {
             hertz: HertzModel::Source,
-            ..Default::default()
+            ..coarse()
         },
     )
     .unwrap();
@@ -294,7 +314,7 @@ fn hertz_models_and_scaling() {
         &p,
         &MeshSettings {
             hertz: HertzModel::Point,
-            ..Default::default()
+            ..coarse()
         },
     )
     .unwrap();
@@ -304,12 +324,12 @@ fn hertz_models_and_scaling() {
     let mut wide = p.clone();
     wide.driver.face_width_mm = 40.0;
     wide.driven.face_width_mm = 40.0;
-    let rw = mesh_stiffness(&wide, &MeshSettings::default()).unwrap();
+    let rw = mesh_stiffness(&wide, &coarse()).unwrap();
     assert_relative_eq!(rw.km, 2.0 * ys.km, max_relative = 1e-10);
     let mut stiff = p.clone();
     stiff.driver.material.youngs_modulus_mpa *= 3.0;
     stiff.driven.material.youngs_modulus_mpa *= 3.0;
-    let rs = mesh_stiffness(&stiff, &MeshSettings::default()).unwrap();
+    let rs = mesh_stiffness(&stiff, &coarse()).unwrap();
     assert_relative_eq!(rs.km, 3.0 * ys.km, max_relative = 1e-10);
     // Point Hertz on the crossed pair is load dependent (stiffer at higher load).
     let s = source_pair();
@@ -317,7 +337,7 @@ fn hertz_models_and_scaling() {
         &s,
         &MeshSettings {
             hertz: HertzModel::Point,
-            ..Default::default()
+            ..coarse()
         },
     )
     .unwrap();
@@ -326,7 +346,7 @@ fn hertz_models_and_scaling() {
         &MeshSettings {
             hertz: HertzModel::Point,
             load_n: 100.0,
-            ..Default::default()
+            ..coarse()
         },
     )
     .unwrap();
@@ -421,7 +441,7 @@ fn field_of(e: &GeometryError) -> &str {
 
 #[test]
 fn bad_geometries_give_the_right_error() {
-    let d = MeshSettings::default();
+    let d = coarse();
     let mut p = spur_pair();
     p.driver.teeth = -5;
     let e = err_field(&p, &d);
@@ -489,7 +509,7 @@ fn bad_geometries_give_the_right_error() {
         &p,
         &MeshSettings {
             slices: 0,
-            ..Default::default()
+            ..coarse()
         },
     );
     assert_eq!(field_of(&e), "settings.slices");
@@ -497,7 +517,7 @@ fn bad_geometries_give_the_right_error() {
         &p,
         &MeshSettings {
             load_n: f64::INFINITY,
-            ..Default::default()
+            ..coarse()
         },
     );
     assert_eq!(field_of(&e), "settings.load_n");
@@ -515,7 +535,7 @@ fn bad_geometries_give_the_right_error() {
 fn fillet_range_warnings() {
     let mut p = spur_pair();
     p.driver.bore_radius_mm = 0.0; // solid shaft: h_f = ∞ → clamped to 7 with a warning
-    let r = mesh_stiffness(&p, &MeshSettings::default()).unwrap();
+    let r = mesh_stiffness(&p, &coarse()).unwrap();
     assert!(
         r.warnings
             .iter()
@@ -529,7 +549,7 @@ fn fillet_range_warnings() {
 
 #[test]
 fn fourier_fit_reconstructs_the_curve_mean_and_phase() {
-    let r = mesh_stiffness(&spur_pair(), &MeshSettings::default()).unwrap();
+    let r = mesh_stiffness(&spur_pair(), &coarse()).unwrap();
     // Reconstruct with 8 harmonics; the L2 residual is much smaller than the raw variation.
     let mut res = 0.0;
     let mut var = 0.0;
@@ -550,12 +570,12 @@ fn fourier_fit_reconstructs_the_curve_mean_and_phase() {
 fn fillet_tooth_model_runs_on_every_pair_kind() {
     let fillet = MeshSettings {
         tooth_model: ToothModel::Fillet,
-        ..Default::default()
+        ..coarse()
     };
     for p in [spur_pair(), helical_pair(), source_pair()] {
         let block_settings = MeshSettings {
             tooth_model: ToothModel::Block,
-            ..Default::default()
+            ..coarse()
         };
         let block = mesh_stiffness(&p, &block_settings).unwrap();
         let real = mesh_stiffness(&p, &fillet).unwrap();
