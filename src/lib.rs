@@ -1,6 +1,7 @@
 //! gearscope, the application: the command line, the terminal explorer, SVG
 //! figures and the reproduction report, on top of the pure numerical core
-//! `gearscope-core` (crate `gearscope_core`, folder `core/`).
+//! `gearscope-core` (crate `gearscope_core`, folder `core/`) and its
+//! finite-element checks `gearscope-fe` (folder `fe/`).
 //!
 //! The core's modules are re-exported here under their own names, so the
 //! application and its tests write `gearscope::simulate::simulate` whether an
@@ -10,9 +11,11 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, budget, diagnose, dimensionless, equation, fe, gear, numfmt, orbit,
+    analysis, bifurcation, budget, diagnose, dimensionless, equation, gear, numfmt, orbit,
     physical, preset, preset_access, regime_map, simulate, solver, stiffness,
 };
+/// The finite-element checks (crate `gearscope-fe`, folder `fe/`).
+pub use gearscope_fe as fe;
 
 pub mod atomic_write;
 pub mod plot;

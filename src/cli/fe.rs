@@ -54,7 +54,7 @@ pub struct FeArgs {
 /// A validation grid's FE table: z, x, r_f/r_bore, r, FE compliance and the
 /// tooth-alone part (µm·mm/N).
 fn run_grid(args: &FeArgs) -> Result<(), CliError> {
-    use gearscope::fe::grid;
+    use gearscope::fe::validation as grid;
     let cases = if args.holdout {
         grid::holdout_cases()
     } else {
@@ -78,7 +78,7 @@ fn run_grid(args: &FeArgs) -> Result<(), CliError> {
 
 /// Fit `components::FILLET_FIT` to a grid table and print it.
 fn run_fit(args: &FeArgs) -> Result<(), CliError> {
-    use gearscope::fe::{fit, grid};
+    use gearscope::fe::{foundation_fit as fit, validation as grid};
     let path = args
         .input
         .as_deref()

@@ -263,7 +263,7 @@ impl<'a> Ctx<'a> {
     /// The [`LoadWidth::Effective`] law's inputs for member `i` (0 worm, 1
     /// gear) at path position `s`. The gear's contact sits on the line of
     /// action through the pitch point at mid-face (the 3-D FE's convention,
-    /// `fe::solid_gear`); the worm's, at the middle of its face.
+    /// `gearscope_fe::solid_gear`); the worm's, at the middle of its face.
     pub fn width_inputs(&self, i: usize, s: f64, h: f64, ellipse: f64) -> load_width::WidthInputs {
         let g = &self.d.geometry;
         let m = if i == 0 { &g.driver } else { &g.driven };

@@ -358,8 +358,11 @@ fn involute_section(
     })
 }
 
-/// Everything the mesh model needs, plus the serialisable geometry.
-pub(crate) struct Derived {
+/// Everything the mesh model needs (and the 3-D FE check's contact
+/// kinematics, `gearscope_fe::solid_gear`), plus the serialisable geometry.
+#[derive(Debug, Clone)]
+pub struct Derived {
+    /// The pair's geometry as reported.
     pub geometry: PairGeometry,
     /// Start of contact → pitch point distance on the path, mm.
     pub s_pitch: f64,
@@ -484,8 +487,9 @@ fn contact_ratio_at_least_one(eps: f64) -> Result<(), GeometryError> {
     Ok(())
 }
 
-/// Validate the pair and derive its geometry and contact kinematics.
-pub(crate) fn derive(
+/// Validate the pair and derive its geometry and contact kinematics
+/// (warnings about clamped fit ranges go to `warnings`).
+pub fn derive(
     pair: &GearPair,
     worm: WormModel,
     warnings: &mut Vec<String>,

@@ -1,7 +1,7 @@
 //! The effective loaded widths of a point-contact (crossed-pair) tooth: one
 //! width for the tooth's own terms (bending, shear, axial) and one for the
 //! body's (the fillet foundation), fitted to the built-in 3-D finite elements
-//! ([`crate::fe::solid_gear`]); docs/model.md §11 ("The effective loaded width") says why two and how fitted.
+//! (`gearscope_fe::solid_gear`); docs/model.md §11 ("The effective loaded width") says why two and how fitted.
 //!
 //! Conventions: lengths in mm. Inputs are those of one member at one contact:
 //! the normal-section whole depth `H` (tip minus root of the section tooth),
@@ -84,7 +84,7 @@ pub struct WidthInputs {
     pub bore_radius: f64,
 }
 
-/// One gear contact for the fit ([`crate::fe::width_fit`]): the law's inputs
+/// One gear contact for the fit (`gearscope_fe::width_fit`): the law's inputs
 /// and the gear's compliances per unit width, µm/N·mm (from
 /// [`super::gear_width_sample`]).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -105,7 +105,7 @@ pub enum ToothModel {
     /// The real tooth: involute then the trochoidal fillet down to the
     /// fillet–root junction, Sainsot's θ_f, S_f, u_f at that junction
     /// (docs/model.md §11), with the foundation and root
-    /// correction fitted to the built-in FE (`fe::fit`). Default.
+    /// correction fitted to the built-in FE (`gearscope_fe::foundation_fit`). Default.
     #[default]
     Fillet,
 }

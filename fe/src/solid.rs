@@ -1,4 +1,4 @@
-//! 3-D linear elasticity on a transverse P2 triangle mesh ([`super::mesh::Mesh`])
+//! 3-D linear elasticity on a transverse P2 triangle mesh ([`crate::gear_mesh::Mesh`])
 //! extruded along z in layers, each plane of nodes rotated about the z axis by
 //! θ(z) = twist·z (a helical sweep: twist = tan β / r for helix angle β at
 //! radius r, i.e. tan β_b / r_b), into quadratic 15-node wedges (serendipity
@@ -15,7 +15,7 @@
 //! coordinates: barycentric (L0, L1, L2) of the triangle, ζ ∈ [−1, 1] from the
 //! bottom to the top plane. Dof order: (u_x, u_y, u_z) per free node.
 
-use super::mesh::Mesh;
+use crate::gear_mesh::Mesh;
 use faer::Side;
 use faer::prelude::Solve;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};

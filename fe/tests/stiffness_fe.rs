@@ -1,16 +1,21 @@
 //! The real-tooth potential energy method against the independent converged
 //! 2-D FE of `tests/data/fe-spur-m2-z40.json` (copied from the project's
-//! shared reference data; the file says how it was made).
+//! shared reference data; the file says how it was made), the built-in 2-D FE
+//! against it, the cached grid tables against the built-in FE, and the
+//! core's `FILLET_FIT` against its fit to them (the workspace's `tests/data/`).
 
-use gearscope::stiffness::components::member_compliance;
-use gearscope::stiffness::quadrature::WorkBudget;
-use gearscope::stiffness::tooth::{Cutter, ToothProfile};
-use gearscope::stiffness::{Span, Term};
+// Integration tests print what they measured (the crate denies prints outside tests).
+#![allow(clippy::print_stdout)]
+
+use gearscope_core::stiffness::components::member_compliance;
+use gearscope_core::stiffness::quadrature::WorkBudget;
+use gearscope_core::stiffness::tooth::{Cutter, ToothProfile};
+use gearscope_core::stiffness::{Span, Term};
 
 fn reference() -> serde_json::Value {
     let s = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/fe-spur-m2-z40.json"
+        "/../tests/data/fe-spur-m2-z40.json"
     ))
     .unwrap();
     serde_json::from_str(&s).unwrap()
@@ -99,7 +104,7 @@ fn real_tooth_pem_against_reference_fe() {
 
 #[test]
 fn built_in_fe_reproduces_reference_fe() {
-    use gearscope::fe::{Plane, compliance};
+    use gearscope_fe::{Plane, compliance};
     let v = reference();
     let (p, bore) = gear(&v);
     let e = v["material"]["youngs_modulus_mpa"].as_f64().unwrap();
@@ -131,14 +136,14 @@ fn built_in_fe_reproduces_reference_fe() {
 /// A cached grid table: tests/data/fe-grid.csv (`gearscope fe --grid
 /// --output tests/data/fe-grid.csv`) or tests/data/fe-holdout.csv (`gearscope
 /// fe --grid --holdout --output tests/data/fe-holdout.csv`).
-fn table(name: &str) -> Vec<gearscope::fe::grid::GridRow> {
-    let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
-    gearscope::fe::grid::parse_table(&std::fs::read_to_string(path).unwrap()).unwrap()
+fn table(name: &str) -> Vec<gearscope_fe::validation::GridRow> {
+    let path = format!("{}/../tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    gearscope_fe::validation::parse_table(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 /// Re-solve `cases` with the built-in FE and compare with the cached table.
-fn table_is_the_built_in_fe(name: &str, cases: &[gearscope::fe::grid::GridCase]) {
-    use gearscope::fe::grid;
+fn table_is_the_built_in_fe(name: &str, cases: &[gearscope_fe::validation::GridCase]) {
+    use gearscope_fe::validation as grid;
     let rows = table(name);
     for c in cases {
         let (radii, fe, tooth) = grid::solve(c).unwrap();
@@ -154,7 +159,7 @@ fn table_is_the_built_in_fe(name: &str, cases: &[gearscope::fe::grid::GridCase])
 
 #[test]
 fn grid_table_is_the_built_in_fe() {
-    use gearscope::fe::grid;
+    use gearscope_fe::validation as grid;
     assert_eq!(
         table("fe-grid.csv").len(),
         grid::cases().len() * grid::RADII
@@ -164,7 +169,7 @@ fn grid_table_is_the_built_in_fe() {
 
 #[test]
 fn holdout_table_is_the_built_in_fe() {
-    use gearscope::fe::grid;
+    use gearscope_fe::validation as grid;
     let h = grid::holdout_cases();
     assert_eq!(table("fe-holdout.csv").len(), h.len() * grid::RADII);
     // No hold-out gear is in the fit grid.
@@ -174,8 +179,8 @@ fn holdout_table_is_the_built_in_fe() {
 
 #[test]
 fn fitted_table_is_the_fit_of_the_cached_grid() {
-    use gearscope::stiffness::components::FILLET_FIT;
-    let f = gearscope::fe::fit::fit(&table("fe-grid.csv")).unwrap();
+    use gearscope_core::stiffness::components::FILLET_FIT;
+    let f = gearscope_fe::foundation_fit::fit(&table("fe-grid.csv")).unwrap();
     for (a, b) in f
         .body
         .iter()
@@ -192,7 +197,7 @@ fn fitted_table_is_the_fit_of_the_cached_grid() {
 /// Worst |PEM/FE − 1| of the real-tooth PEM (as the stiffness computes it)
 /// over a cached table, printing each gear's range.
 fn pem_against(name: &str) -> f64 {
-    use gearscope::fe::grid;
+    use gearscope_fe::validation as grid;
     let mut worst: f64 = 0.0;
     let rows = table(name);
     for chunk in rows.chunks(grid::RADII) {

@@ -9,7 +9,7 @@
 //! Units: mm. Node order of a triangle: vertices 0, 1, 2 counter-clockwise,
 //! then the mid-side nodes of edges 01, 12, 20.
 
-use crate::stiffness::tooth::ToothProfile;
+use gearscope_core::stiffness::tooth::ToothProfile;
 use spade::{
     AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation,
 };

@@ -3,7 +3,8 @@
 //! loaded tooth — mesh, assembly, one factorisation and 15 solves.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gearscope_core::fe::{Plane, compliance, grid};
+use gearscope_fe::validation as grid;
+use gearscope_fe::{Plane, compliance};
 
 fn fe_one_gear(c: &mut Criterion) {
     let case = grid::GridCase {

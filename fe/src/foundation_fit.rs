@@ -1,6 +1,6 @@
 //! Least-squares fit of the real tooth's fillet foundation and root
-//! correction ([`crate::stiffness::components::FoundationFit`]) against the
-//! built-in FE over the fit grid ([`super::grid::cases`]), in two separate
+//! correction ([`gearscope_core::stiffness::components::FoundationFit`]) against the
+//! built-in FE over the fit grid ([`crate::validation::cases`]), in two separate
 //! stages, each against its own FE measure:
 //! 1. **Body**: the FE's body part (compliance clamped at the bore minus the
 //!    tooth alone clamped at the root circle) by the Sainsot-type form of
@@ -15,13 +15,13 @@
 //! column-pivoted QR solve (faer). Units: the dimensionless E·L/k of
 //! `components` (FE µm·mm/N × E [MPa] / 1e3).
 
-use super::grid::{self, GridRow};
-use crate::stiffness::components::{
-    FoundationFit, fit_basis, fitted_foundation, foundation_terms, real_tooth, root_lever,
-};
-use crate::stiffness::quadrature::WorkBudget;
+use crate::validation::{self as grid, GridRow};
 use faer::Mat;
 use faer::linalg::solvers::SolveLstsq;
+use gearscope_core::stiffness::components::{
+    FoundationFit, fit_basis, fitted_foundation, foundation_terms, real_tooth, root_lever,
+};
+use gearscope_core::stiffness::quadrature::WorkBudget;
 
 /// Column-scaled least squares min |A x − b| (rows of `a` all of equal length).
 fn lstsq(a: &[Vec<f64>], b: &[f64]) -> Vec<f64> {
@@ -126,7 +126,7 @@ pub fn rust_source(f: &FoundationFit) -> String {
 }
 
 /// Worst and signed range of PEM/FE − 1 per case of `rows` with the fit `f`
-/// (the PEM as [`crate::stiffness::components::member_compliance`] computes it
+/// (the PEM as [`gearscope_core::stiffness::components::member_compliance`] computes it
 /// when `f` is `FILLET_FIT`): (case, lowest, highest).
 pub fn deviations(
     rows: &[GridRow],
@@ -135,7 +135,7 @@ pub fn deviations(
     let prep = prepare(rows)?;
     let mut out: Vec<(grid::GridCase, f64, f64)> = Vec::new();
     for (row, q) in rows.iter().zip(&prep) {
-        let corr = crate::stiffness::components::root_correction(f, q.a1, q.theta_f);
+        let corr = gearscope_core::stiffness::components::root_correction(f, q.a1, q.theta_f);
         let found = fitted_foundation(f, q.a1, q.q_l, q.q_c, q.h_f, q.theta_f);
         let d = (q.beam + corr + found) / q.fe - 1.0;
         match out.last_mut() {

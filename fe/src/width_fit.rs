@@ -1,13 +1,13 @@
 //! Least-squares fit of the effective loaded width
-//! ([`crate::stiffness::load_width::WidthLaw`]) to cached 3-D FE compliances
-//! of crossed-pair gears ([`super::solid_gear`], `tests/data/fe3d/`).
+//! ([`gearscope_core::stiffness::load_width::WidthLaw`]) to cached 3-D FE compliances
+//! of crossed-pair gears ([`crate::solid_gear`], `tests/data/fe3d/`).
 //!
 //! Residuals: PEM / FE − 1 of the gear's compliance at each point (the
 //! relative error the PEM is judged by). Solver: Levenberg–Marquardt
 //! (`levenberg-marquardt`, nalgebra) on the seven coefficients, with a
 //! central-difference Jacobian (step 1e-6 relative). Inputs in mm and µm/N.
 
-use crate::stiffness::load_width::{WidthLaw, WidthSample};
+use gearscope_core::stiffness::load_width::{WidthLaw, WidthSample};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 
@@ -114,7 +114,7 @@ pub fn fit(points: &[WidthPoint], start: &WidthLaw) -> Option<WidthFit> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stiffness::load_width::{FITTED, WidthInputs};
+    use gearscope_core::stiffness::load_width::{FITTED, WidthInputs};
 
     /// Synthetic points made by a known law are fitted back to it from a
     /// start 20 % off.

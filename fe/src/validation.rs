@@ -3,7 +3,7 @@
 //! E 206 GPa, ν 0.3, plane stress, 1 mm face).
 //! - The **fit grid** ([`cases`]): z ∈ {17, 20, 25, 40, 60, 100},
 //!   r_f/r_bore ∈ {1.5, 3, 6}, x ∈ {−0.3, 0, +0.5} (54 gears); the fillet
-//!   foundation of the PEM is fitted on it ([`super::fit`]).
+//!   foundation of the PEM is fitted on it ([`crate::foundation_fit`]).
 //! - The **hold-out grid** ([`holdout_cases`]): z ∈ {30, 80},
 //!   r_f/r_bore ∈ {2, 4.5}, x ∈ {−0.15, +0.2} (8 gears), used only to validate.
 //!
@@ -12,8 +12,8 @@
 //! higher) to the tip less the load's half-width (the FE's elliptic pressure
 //! must lie on the flank), with the boundary spacing [`H_MODULES`]·m.
 
-use crate::stiffness::geometry::{inv, inv_inverse};
-use crate::stiffness::tooth::{Cutter, ToothProfile};
+use gearscope_core::stiffness::geometry::{inv, inv_inverse};
+use gearscope_core::stiffness::tooth::{Cutter, ToothProfile};
 
 /// One gear of the grid.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,7 +66,7 @@ pub fn holdout_cases() -> Vec<GridCase> {
 }
 
 /// The tooth of a case.
-pub fn tooth(c: &GridCase) -> Result<ToothProfile, crate::stiffness::GeometryError> {
+pub fn tooth(c: &GridCase) -> Result<ToothProfile, gearscope_core::stiffness::GeometryError> {
     ToothProfile::gear(
         c.teeth as f64,
         &Cutter {
@@ -93,7 +93,7 @@ pub fn path_radii(p: &ToothProfile, n: usize, h: f64) -> Vec<f64> {
     let rho0 = (centre * aw.sin() - rho_tip).max(0.0);
     let r0 = (rb * rb + rho0 * rho0).sqrt().max(p.form_radius_mm);
     // dr = ds cos α_r along the involute.
-    let r1 = p.tip_radius_mm - super::load_half_width(p, h) * rb / p.tip_radius_mm;
+    let r1 = p.tip_radius_mm - crate::load_half_width(p, h) * rb / p.tip_radius_mm;
     (0..n)
         .map(|i| r0 + (r1 - r0) * i as f64 / (n - 1).max(1) as f64)
         .collect()
@@ -105,7 +105,7 @@ pub type CaseSolution = (Vec<f64>, Vec<f64>, Vec<f64>);
 
 /// The FE of one case at its path radii.
 pub fn solve(c: &GridCase) -> Result<CaseSolution, String> {
-    use super::{Clamp, Plane, compliance_clamped};
+    use crate::{Clamp, Plane, compliance_clamped};
     let p = tooth(c).map_err(|e| e.to_string())?;
     let h = H_MODULES * p.module_mm;
     let radii = path_radii(&p, RADII, h);

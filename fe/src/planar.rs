@@ -1,7 +1,7 @@
 //! 2-D linear-elastic finite-element check of one member's tooth + body
 //! compliance: the whole gear (all teeth) clamped at the bore, quadratic (P2)
-//! triangles ([`mesh`]), one sparse Cholesky factorisation (faer) shared by
-//! every load case.
+//! triangles ([`crate::gear_mesh`]), one sparse Cholesky factorisation (faer)
+//! shared by every load case.
 //!
 //! Conventions: mm, N, MPa; face width 1 mm (compliances in µm·mm/N, i.e. µm
 //! per N for 1 mm of face). Loaded tooth = tooth 0, centre line along +y, load
@@ -13,17 +13,11 @@
 //! which the Hertz term covers) — the `fe_cl` measure of the project's
 //! reference FE.
 
-pub mod fit;
-pub mod grid;
-pub mod mesh;
-pub mod solid;
-pub mod solid_gear;
-pub mod width_fit;
-
-use crate::stiffness::tooth::ToothProfile;
+use crate::gear_mesh as mesh;
 use faer::Side;
 use faer::prelude::Solve;
 use faer::sparse::{SparseColMat, Triplet};
+use gearscope_core::stiffness::tooth::ToothProfile;
 
 /// Plane stress or plane strain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]

@@ -4,10 +4,10 @@
 //! solves. Target (issue 9): ≤ 60 s on 2 cores.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gearscope_core::fe::solid_gear::{SolidSettings, helical_gear, path_positions};
 use gearscope_core::physical::mesh_settings;
 use gearscope_core::preset::Preset;
 use gearscope_core::stiffness::{mesh_stiffness, normal_force_from_gear_torque};
+use gearscope_fe::solid_gear::{SolidSettings, helical_gear, path_positions};
 
 fn fe3d_source_pair(c: &mut Criterion) {
     let preset = Preset::builtin("default").unwrap();

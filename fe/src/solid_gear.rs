@@ -1,6 +1,6 @@
 //! The 3-D FE check of the crossed (worm–helical) pair's gear: the whole
-//! helical gear ([`super::mesh`]'s transverse P2 mesh with the real tooth,
-//! extruded along its helix into 15-node wedges, [`super::solid`]) clamped at
+//! helical gear ([`crate::gear_mesh`]'s transverse P2 mesh with the real tooth,
+//! extruded along its helix into 15-node wedges, [`crate::solid`]) clamped at
 //! the bore, loaded at points of the path of contact by the Hertz ellipse the
 //! potential energy method uses there, and compared with the PEM's gear
 //! compliance (bending + shear + axial + foundation, no Hertz).
@@ -12,7 +12,7 @@
 //! reference helix angle and radius: the lead 2π r / tan β; equivalently
 //! tan β_b / r_b). The pitch point of the path sits at mid-face; a contact at
 //! path position s (mm along the common normal from the start of contact, as in
-//! [`crate::stiffness::cycle`]) lies on the fixed line of action n̂ through the
+//! [`gearscope_core::stiffness::cycle`]) lies on the fixed line of action n̂ through the
 //! pitch point: transverse roll length ρ_t = ρ_t,pitch − (s − s_pitch) cos β_b,
 //! axial z = b/2 + (s − s_pitch) n̂_z. Load: a unit resultant along n̂ (the flank
 //! normal, into the tooth), distributed as the semi-ellipsoidal Hertz pressure
@@ -23,13 +23,14 @@
 //! out the local indentation, which the Hertz term covers). One tooth loaded
 //! at a time: the single-tooth compliance the PEM sums per pair.
 
-use super::solid::{self, Solid};
-use super::{Clamp, FeError, mesh, on_flank};
-use crate::gear::{GearPair, PairKind};
-use crate::stiffness::components::hertz_point;
-use crate::stiffness::geometry::{Derived, derive};
-use crate::stiffness::tooth::{Cutter, ToothProfile};
-use crate::stiffness::{MeshSettings, MeshStiffness, PairContact};
+use crate::gear_mesh as mesh;
+use crate::solid::{self, Solid};
+use crate::{Clamp, FeError, on_flank};
+use gearscope_core::gear::{GearPair, PairKind};
+use gearscope_core::stiffness::components::hertz_point;
+use gearscope_core::stiffness::geometry::{Derived, derive};
+use gearscope_core::stiffness::tooth::{Cutter, ToothProfile};
+use gearscope_core::stiffness::{MeshSettings, MeshStiffness, PairContact};
 use std::collections::HashMap;
 
 /// Discretisation of the 3-D check.
@@ -253,7 +254,7 @@ fn cases(
     let rho_pitch = (p.pitch_radius_mm.powi(2) - rb * rb).sqrt();
     let (_, n0, _) = flank_frame(p, twist, p.pitch_radius_mm, 0.0);
     let cos_bb = (1.0 - n0[2] * n0[2]).sqrt();
-    let inv_e = |m: &crate::gear::Member| {
+    let inv_e = |m: &gearscope_core::gear::Member| {
         (1.0 - m.material.poisson_ratio.powi(2)) / m.material.youngs_modulus_mpa
     };
     let e_star = 1.0 / (inv_e(&pair.driver) + inv_e(&pair.driven));
@@ -433,9 +434,9 @@ fn on_face(cs: &[Case], at: &[(f64, usize)], b: f64) -> Result<(), String> {
     {
         Some((c, &(s, _))) => Err(format!(
             "the contact at s = {} mm lies at z = {} mm, off the face [0, {}] (driven.face_width_mm): the face is narrower than the path's axial travel",
-            crate::numfmt::msg_num(s),
-            crate::numfmt::msg_num(c.c[2]),
-            crate::numfmt::msg_num(b)
+            gearscope_core::numfmt::msg_num(s),
+            gearscope_core::numfmt::msg_num(c.c[2]),
+            gearscope_core::numfmt::msg_num(b)
         )),
         None => Ok(()),
     }
@@ -550,14 +551,14 @@ pub fn helical_gear_clamped(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fe::{Plane, compliance};
-    use crate::stiffness::tooth::Cutter;
+    use crate::{Plane, compliance};
+    use gearscope_core::stiffness::tooth::Cutter;
 
     /// The normal of the swept flank is the involute helicoid's: its axial
     /// component is sin β_b = sin β cos α_n at every radius and section.
     #[test]
     fn swept_flank_normal_has_the_base_helix_angle() {
-        let pair = crate::preset::Preset::builtin("default")
+        let pair = gearscope_core::preset::Preset::builtin("default")
             .unwrap()
             .gear_pair();
         let p = transverse_tooth(&pair).unwrap();
