@@ -12,7 +12,7 @@
 
 pub use gearscope_core::{
     analysis, bifurcation, budget, diagnose, dimensionless, equation, gear, numfmt, orbit,
-    physical, preset, preset_access, regime_map, simulate, solver, stiffness,
+    physical, preset, range, regime_map, simulate, solver, stiffness,
 };
 /// The finite-element checks (crate `gearscope-fe`, folder `fe/`).
 pub use gearscope_fe as fe;

@@ -12,7 +12,8 @@ use gearscope::stiffness::{
 };
 use serde::Serialize;
 
-use super::{CliError, Common, Format, Sink, figures, num};
+use super::output::{self, Csv, Render, field};
+use super::{CliError, Common, figures, num};
 
 #[derive(Debug, Args)]
 pub struct StiffnessArgs {
@@ -84,25 +85,42 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
     } else {
         Some(convergence(&pair, &settings, &ms)?)
     };
-    let mut out = Sink::new(args.common.output.as_deref());
-    match args.common.format {
-        Format::Json => {
-            let r = Report {
-                preset: &preset.name,
-                stiffness: &ms,
-                convergence: conv.as_ref(),
-            };
-            serde_json::to_writer_pretty(&mut out, &r).map_err(CliError::failure)?;
-            writeln!(out)?;
-        }
-        Format::Csv => write_csv(&mut out, &ms)?,
-        Format::Table => write_table(&mut out, &preset.name, &ms, conv.as_ref())?,
+    let result = StiffnessResult {
+        name: &preset.name,
+        ms: &ms,
+        conv: conv.as_ref(),
+    };
+    args.common
+        .out
+        .emit(&result, || figures::stiffness(&ms, &preset.name))
+}
+
+/// The stiffness as the command prints it.
+struct StiffnessResult<'a> {
+    name: &'a str,
+    ms: &'a MeshStiffness,
+    conv: Option<&'a Convergence>,
+}
+
+impl Render for StiffnessResult<'_> {
+    fn table(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        write_table(out, self.name, self.ms, self.conv)
     }
-    if let Some(path) = &args.common.svg {
-        super::output::write_atomic(path, figures::stiffness(&ms, &preset.name).as_bytes())?;
+
+    fn csv(&self, out: &mut Csv<'_>) -> Result<(), CliError> {
+        write_csv(out, self.ms)
     }
-    out.finish()?;
-    Ok(())
+
+    fn json(&self, out: &mut dyn Write) -> Result<(), CliError> {
+        output::json(
+            out,
+            &Report {
+                preset: self.name,
+                stiffness: self.ms,
+                convergence: self.conv,
+            },
+        )
+    }
 }
 
 fn pct(v: f64) -> String {
@@ -110,7 +128,7 @@ fn pct(v: f64) -> String {
 }
 
 fn write_table(
-    out: &mut Sink,
+    out: &mut dyn Write,
     name: &str,
     ms: &MeshStiffness,
     conv: Option<&Convergence>,
@@ -139,7 +157,7 @@ fn write_table(
 }
 
 /// The preset, the mesh settings and, for the real tooth, its form.
-fn write_settings(out: &mut Sink, name: &str, ms: &MeshStiffness) -> std::io::Result<()> {
+fn write_settings(out: &mut dyn Write, name: &str, ms: &MeshStiffness) -> std::io::Result<()> {
     let g = &ms.geometry;
     let s = &ms.settings;
     writeln!(out, "preset              {name} ({})", g.kind.as_str())?;
@@ -179,7 +197,7 @@ fn write_settings(out: &mut Sink, name: &str, ms: &MeshStiffness) -> std::io::Re
 }
 
 /// Each member's geometry.
-fn write_members(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
+fn write_members(out: &mut dyn Write, ms: &MeshStiffness) -> std::io::Result<()> {
     let g = &ms.geometry;
     for (label, m) in [("driver", &g.driver), ("driven", &g.driven)] {
         writeln!(
@@ -200,7 +218,7 @@ fn write_members(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
 }
 
 /// Contact ratio, the Fourier fit, the zones and the harmonics.
-fn write_summary(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
+fn write_summary(out: &mut dyn Write, ms: &MeshStiffness) -> std::io::Result<()> {
     let g = &ms.geometry;
     let exact = g.contact_ratio_crossed_exact.map_or(String::new(), |e| {
         format!(" (exact crossed-axes geometry {})", num(e, 5))
@@ -235,7 +253,7 @@ fn write_summary(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
 }
 
 /// The compliance shares and the ISO 6336-1 Method B cross-check.
-fn write_shares_and_iso(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
+fn write_shares_and_iso(out: &mut dyn Write, ms: &MeshStiffness) -> std::io::Result<()> {
     let b = &ms.breakdown;
     writeln!(out, "compliance shares   hertz {}", pct(b.shares.hertz))?;
     for (i, label) in ["driver", "driven"].into_iter().enumerate() {
@@ -271,32 +289,28 @@ fn write_shares_and_iso(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<(
 
 /// The curve as CSV: one row per mesh position, every component of up to
 /// two tooth pairs.
-fn write_csv(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
-    write!(out, "position,k,pairs")?;
+fn write_csv(out: &mut Csv<'_>, ms: &MeshStiffness) -> Result<(), CliError> {
     let names: Vec<String> = Components::names().collect();
+    let mut head: Vec<String> = ["position", "k", "pairs"].map(String::from).to_vec();
     for i in 1..=2 {
-        write!(out, ",radius_1_{i},radius_2_{i}")?;
-        for n in &names {
-            write!(out, ",{n}_{i}")?;
-        }
-        write!(out, ",k_{i}")?;
+        head.extend([format!("radius_1_{i}"), format!("radius_2_{i}")]);
+        head.extend(names.iter().map(|n| format!("{n}_{i}")));
+        head.push(format!("k_{i}"));
     }
-    writeln!(out)?;
+    out.row(&head)?;
     for c in &ms.curve {
-        write!(out, "{},{},{}", c.position, c.k, c.pairs.len())?;
+        let mut row = vec![field(c.position), field(c.k), c.pairs.len().to_string()];
         for i in 0..2 {
             match c.pairs.get(i) {
                 Some(p) => {
-                    write!(out, ",{},{}", p.radius_1, p.radius_2)?;
-                    for v in p.components.values() {
-                        write!(out, ",{v}")?;
-                    }
-                    write!(out, ",{}", p.k)?;
+                    row.extend([field(p.radius_1), field(p.radius_2)]);
+                    row.extend(p.components.values().map(field));
+                    row.push(field(p.k));
                 }
-                None => write!(out, "{}", ",".repeat(names.len() + 3))?,
+                None => row.extend(std::iter::repeat_n(String::new(), names.len() + 3)),
             }
         }
-        writeln!(out)?;
+        out.row(&row)?;
     }
     Ok(())
 }
