@@ -33,7 +33,7 @@
 //!   The flank/rounding junction is at y_form = y_root + ρ(1 − sin α).
 
 use super::GeometryError;
-use super::geometry::inv;
+use super::involute::inv;
 use super::quadrature::{REL_TOL, WorkBudget, integrate};
 use serde::Serialize;
 use std::f64::consts::PI;
