@@ -35,7 +35,7 @@ use gearscope::numfmt::clean;
 use gearscope::physical::{Model, ModelError};
 use gearscope::preset::{Preset, line_of_key};
 
-pub use output::{Format, OutputArgs, Sink};
+pub use output::{OutputArgs, Sink};
 
 /// Mesh stiffness and nonlinear dynamics of a worm + helical gear pair.
 #[derive(Debug, Parser)]
