@@ -132,8 +132,8 @@ fn every_cited_path_exists() {
 #[test]
 fn the_citation_scanner_finds_what_it_must() {
     assert_eq!(
-        cited("see docs/model.md §3, `core/src/fe/`. And tests/data/{name}.csv."),
-        ["docs/model.md", "core/src/fe/", "tests/data/"]
+        cited("see docs/model.md §3, `core/src/stiffness/`. And tests/data/{name}.csv."),
+        ["docs/model.md", "core/src/stiffness/", "tests/data/"]
     );
     assert!(cited("gearscope-core/src/lib.rs target/docs/x").is_empty());
     assert_eq!(
