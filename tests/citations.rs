@@ -7,7 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-mod common;
+use crate::common;
 use common::{read, repo};
 
 /// The folders of the repository a citation can start with.

@@ -4,7 +4,7 @@
 use std::io::Write;
 use std::process::Stdio;
 
-mod common;
+use crate::common;
 use common::{command, gearscope, json, refused, stderr};
 
 /// Fast solver settings for CLI tests (the contract, not the numerics).

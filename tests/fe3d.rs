@@ -10,7 +10,7 @@ use gearscope::stiffness::{
     LoadWidth, MeshStiffness, ToothModel, mesh_stiffness, normal_force_from_gear_torque,
 };
 
-mod common;
+use crate::common;
 use common::{gearscope, json, ok, read, refused, repo};
 
 /// A coarse mesh (≈ 70 000 dofs): h = 0.2 m_t on the loaded tooth, layers of

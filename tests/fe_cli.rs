@@ -1,7 +1,7 @@
 //! `gearscope fe`: FE and PEM side by side; bad input is a one-line error
 //! naming the member and the value.
 
-mod common;
+use crate::common;
 use common::{gearscope, read, refused, repo, stderr, stdout};
 
 /// `gearscope ARGS`: (success, stdout, stderr).

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-mod common;
+use crate::common;
 use common::{command, gearscope, ok, read, refused, stderr};
 
 /// The jump-hysteresis preset (its [dimensionless] table fixes c, k1, φ, fn)

@@ -12,7 +12,7 @@ use gearscope::orbit::{
 use gearscope::preset::Preset;
 use gearscope::simulate::{Control, SimulationSettings, simulate};
 
-mod common;
+use crate::common;
 use common::{command, gearscope, ok, refused};
 
 fn run(preset: &str, key: &str, from: f64, to: f64) -> (Preset, PresetFamily, Continuation) {

@@ -6,7 +6,7 @@
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-mod common;
+use crate::common;
 use common::{command, gearscope, json, stderr};
 
 const FAST: [&str; 4] = [

@@ -14,7 +14,7 @@ use gearscope::reproduce::{
 };
 use gearscope::simulate::Control;
 
-mod common;
+use crate::common;
 use common::{command, ok, read, repo};
 
 fn committed_report() -> String {

@@ -6,7 +6,7 @@ use gearscope::stiffness::components::member_compliance;
 use gearscope::stiffness::quadrature::WorkBudget;
 use gearscope::stiffness::tooth::{Cutter, ToothProfile};
 
-mod common;
+use crate::common;
 use common::{read, repo};
 
 fn reference() -> serde_json::Value {

@@ -1,11 +1,12 @@
-//! Helpers shared by the integration tests (`mod common;` in each): the
-//! `gearscope` binary and its outputs, the one-line refusal every bad input
-//! gets, files of the repository, and the dependencies a test needs from the
+//! Helpers shared by the integration tests (`mod common;` in tests/suite.rs
+//! and in each test binary of its own): the `gearscope` binary and its
+//! outputs, the one-line refusal every bad input gets, files of the
+//! repository, and the dependencies a test needs from the
 //! machine (tmux, a Slurm cluster) — such a test is `#[ignore]`d with its
 //! reason and, once asked to run (`-- --include-ignored`, as `.ci/run` does),
 //! fails when the dependency is missing instead of passing silently.
 
-// Each test file is its own crate and uses a part of this module.
+// Each test binary (tests/suite.rs, tui_e2e, slurm, fuzz) uses a part of this module.
 #![allow(dead_code)]
 
 use std::ffi::OsStr;
