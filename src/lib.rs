@@ -10,9 +10,12 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, budget, diagnose, dimensionless, equation, fe, gear, numfmt, orbit,
-    physical, preset, range, regime_map, simulate, solver, stiffness,
+    analysis, bifurcation, diagnose, dimensionless, equation, fe, gear, model, numfmt, orbit,
+    preset, range, regime_map, simulate, solver, step_budget, stiffness,
 };
+// The application's old paths of two renamed core modules, until it imports
+// from the core's curated API.
+pub use gearscope_core::{model as physical, step_budget as budget};
 
 pub mod atomic_write;
 pub mod plot;

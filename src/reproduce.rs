@@ -29,7 +29,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::bifurcation::{Direction, Sweep, SweepError, SweepSpec, sweep};
+use crate::bifurcation::{Direction, Sweep, SweepControl, SweepError, SweepSpec, sweep};
 use crate::physical::{Model, ModelError, StiffnessCache};
 use crate::preset::{Preset, PresetError};
 use crate::simulate::{Control, Simulation, SimulationError, SimulationSettings, simulate};
@@ -440,7 +440,7 @@ pub fn run(
     // The studies and the named points share one stiffness cache (the
     // stiffness depends on the geometry and the load only).
     let cache = StiffnessCache::new();
-    let shared = Control {
+    let shared = SweepControl {
         cancel: control.cancel,
         progress: None,
         stiffness: Some(&cache),
@@ -459,7 +459,7 @@ pub fn run(
         let n = (2 * steps) as f64;
         let offset = done;
         let inner_progress = |f: f64| report(offset + f * n);
-        let inner = Control {
+        let inner = SweepControl {
             cancel: control.cancel,
             progress: Some(&inner_progress),
             stiffness: Some(&cache),
@@ -509,7 +509,7 @@ fn clearance_amplitudes(
     base: &Preset,
     s: &Study,
     resolution: &Resolution,
-    control: &Control,
+    control: &SweepControl,
 ) -> Result<Vec<(f64, f64, f64)>, ReproduceError> {
     let values = crate::bifurcation::values(s.from, s.to, resolution.amplitude_points);
     values
@@ -525,7 +525,7 @@ fn clearance_amplitudes(
 }
 
 /// Every named point simulated, in [`POINTS`] order; an error names its preset.
-fn named_points(base: &Preset, control: &Control) -> Result<Vec<PointRun>, ReproduceError> {
+fn named_points(base: &Preset, control: &SweepControl) -> Result<Vec<PointRun>, ReproduceError> {
     POINTS
         .par_iter()
         .map(|pt| {
@@ -546,7 +546,7 @@ fn named_points(base: &Preset, control: &Control) -> Result<Vec<PointRun>, Repro
         .collect()
 }
 
-fn simulate_preset(p: &Preset, control: &Control) -> Result<Simulation, ReproduceError> {
+fn simulate_preset(p: &Preset, control: &SweepControl) -> Result<Simulation, ReproduceError> {
     let model = Model::from_preset_cached(p, Guard::default(), control.stiffness)?;
     let settings = SimulationSettings::from_preset(p);
     let inner = Control {

@@ -5,7 +5,7 @@
 
 use std::process::Command;
 
-use gearscope::bifurcation::{Direction, SweepSpec, sweep};
+use gearscope::bifurcation::{Direction, SweepControl, SweepSpec, sweep};
 use gearscope::orbit::floquet::flip_test;
 use gearscope::orbit::{
     Continuation, ContinuationError, ContinuationSettings, PresetFamily, ShootingOptions,
@@ -72,7 +72,7 @@ fn jump_hysteresis_folds_bound_the_brute_force_jumps() {
         direction: Direction::Both,
         parallel: true,
     };
-    let sw = sweep(&preset, &spec, &Control::default()).unwrap();
+    let sw = sweep(&preset, &spec, &SweepControl::default()).unwrap();
     let up = largest_jump(&sw.points, Direction::Up);
     let down = largest_jump(&sw.points, Direction::Down);
     eprintln!("folds {folds:?}; up sweep jumps in {up:?}, down sweep in {down:?}");

@@ -5,7 +5,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gearscope_core::fe::solid_gear::{SolidSettings, helical_gear, path_positions};
-use gearscope_core::physical::mesh_settings;
+use gearscope_core::model::mesh_settings;
 use gearscope_core::preset::Preset;
 use gearscope_core::stiffness::{mesh_stiffness, normal_force_from_gear_torque};
 

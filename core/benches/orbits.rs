@@ -9,8 +9,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gearscope_core::analysis::RegimeKind;
-use gearscope_core::bifurcation::{Direction, Sweep, SweepSpec, sweep_with};
-use gearscope_core::physical::Model;
+use gearscope_core::bifurcation::{Direction, Sweep, SweepControl, SweepSpec, sweep_with};
+use gearscope_core::model::Model;
 use gearscope_core::preset::Preset;
 use gearscope_core::simulate::{Control, SimulationSettings, simulate};
 use std::hint::black_box;
@@ -59,7 +59,7 @@ fn bench_sweep(c: &mut Criterion) {
         direction: Direction::Up,
         parallel: true,
     };
-    let run = |early| sweep_with(&preset, &spec, early, &Control::default()).unwrap();
+    let run = |early| sweep_with(&preset, &spec, early, &SweepControl::default()).unwrap();
     let (fast, slow) = (run(true), run(false));
     let mut differ = 0;
     for i in 0..slow.points.len() {

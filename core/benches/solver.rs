@@ -15,10 +15,10 @@
 #![allow(clippy::print_stderr)] // a benchmark reports its RHS evaluations per step once
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use gearscope_core::bifurcation::{Direction, SweepSpec, sweep};
+use gearscope_core::bifurcation::{Direction, SweepControl, SweepSpec, sweep};
 use gearscope_core::dimensionless::DimensionlessParams;
 use gearscope_core::equation::GearOde;
-use gearscope_core::physical::Model;
+use gearscope_core::model::Model;
 use gearscope_core::preset::Preset;
 use gearscope_core::simulate::{Control, SimulationSettings, simulate};
 use gearscope_core::solver::{Dopri5, SolverOptions, SolverStats, StepControl};
@@ -109,21 +109,25 @@ fn bench_sweep(c: &mut Criterion) {
         .build()
         .unwrap();
     let all = rayon::ThreadPoolBuilder::new().build().unwrap();
-    let sw = all.install(|| sweep(&preset, &spec(true), &Control::default()).unwrap());
+    let sw = all.install(|| sweep(&preset, &spec(true), &SweepControl::default()).unwrap());
     report("sweep/200_points", sw.steps, sw.rhs_evaluations);
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10);
     g.throughput(Throughput::Elements(sw.steps));
     g.bench_function("200_points_1_thread", |b| {
         b.iter(|| {
-            one.install(|| black_box(sweep(&preset, &spec(true), &Control::default()).unwrap()))
+            one.install(|| {
+                black_box(sweep(&preset, &spec(true), &SweepControl::default()).unwrap())
+            })
         })
     });
     g.bench_function(
         format!("200_points_{}_threads", all.current_num_threads()),
         |b| {
             b.iter(|| {
-                all.install(|| black_box(sweep(&preset, &spec(true), &Control::default()).unwrap()))
+                all.install(|| {
+                    black_box(sweep(&preset, &spec(true), &SweepControl::default()).unwrap())
+                })
             })
         },
     );

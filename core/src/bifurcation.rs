@@ -16,13 +16,13 @@
 //!   sweep order (all `up` points ascending, then all `down` points descending).
 
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::analysis::Regime;
-use crate::physical::{Model, ModelError, StiffnessCache};
+use crate::model::{Model, ModelError, StiffnessCache};
 use crate::preset::{KeyKind, Preset, PresetError, key_spec};
 use crate::simulate::{Control, Simulation, SimulationError, SimulationSettings, simulate};
 use crate::stiffness::quadrature::Guard;
@@ -172,11 +172,39 @@ pub fn values(from: f64, to: f64, steps: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Cancellation flag, progress callback and stiffness cache of a sweep.
+#[derive(Default)]
+pub struct SweepControl<'a> {
+    /// Set to true to stop as soon as possible.
+    pub cancel: Option<&'a AtomicBool>,
+    /// Called with the fraction of values done, in [0, 1].
+    pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
+    /// Mesh stiffnesses to reuse across the models of the sweep's values (and
+    /// across sweeps: a map's rows); a sweep without one keeps its own.
+    pub stiffness: Option<&'a StiffnessCache>,
+}
+
+impl<'a> From<&Control<'a>> for SweepControl<'a> {
+    /// A sweep with the cancel flag and progress of a simulation's control,
+    /// and a stiffness cache of its own.
+    fn from(c: &Control<'a>) -> Self {
+        SweepControl {
+            cancel: c.cancel,
+            progress: c.progress,
+            stiffness: None,
+        }
+    }
+}
+
 /// Points, accepted steps and RHS evaluations of one continuation segment.
 type SegmentResult = Result<(Vec<SweepPoint>, u64, u64), SweepError>;
 
 /// Run a sweep of `spec` on `preset`.
-pub fn sweep(preset: &Preset, spec: &SweepSpec, control: &Control) -> Result<Sweep, SweepError> {
+pub fn sweep(
+    preset: &Preset,
+    spec: &SweepSpec,
+    control: &SweepControl,
+) -> Result<Sweep, SweepError> {
     sweep_with(preset, spec, true, control)
 }
 
@@ -186,7 +214,7 @@ pub fn sweep_with(
     preset: &Preset,
     spec: &SweepSpec,
     early_stop: bool,
-    control: &Control,
+    control: &SweepControl,
 ) -> Result<Sweep, SweepError> {
     let (vals, note) = checked_values(preset, spec)?;
     let jobs = segments(&vals, spec);
@@ -286,7 +314,7 @@ struct SegmentRunner<'a> {
     preset: &'a Preset,
     spec: &'a SweepSpec,
     early_stop: bool,
-    control: &'a Control<'a>,
+    control: &'a SweepControl<'a>,
     cache: &'a StiffnessCache,
     /// Values done over all segments, for the progress callback.
     done: AtomicUsize,

@@ -13,8 +13,8 @@
 //!   to adjacent integers), so it is "about" that range only within that
 //!   tolerance and where passing is not one interval between the samples.
 
+use crate::model::{Model, ModelError};
 use crate::numfmt::msg_num;
-use crate::physical::{Model, ModelError};
 use crate::preset::{KeyKind, Preset, key_spec};
 use crate::stiffness::quadrature::Guard;
 

@@ -27,30 +27,30 @@
 
 pub mod analysis;
 pub mod bifurcation;
-pub mod budget;
 pub mod diagnose;
 pub mod dimensionless;
 pub mod equation;
 pub mod fe;
 pub mod gear;
+pub mod model;
 pub mod numfmt;
 pub mod orbit;
-pub mod physical;
 pub mod preset;
 pub mod range;
 pub mod regime_map;
 pub mod simulate;
 pub mod solver;
+pub mod step_budget;
 pub mod stiffness;
 
 // The items most callers need, at the crate root. The modules stay public for
 // the rest (the application uses them by path).
 pub use analysis::{ImpactClass, Regime, RegimeKind};
-pub use bifurcation::{Direction, Sweep, SweepError, SweepPoint, SweepSpec, sweep};
+pub use bifurcation::{Direction, Sweep, SweepControl, SweepError, SweepPoint, SweepSpec, sweep};
 pub use dimensionless::DimensionlessParams;
 pub use fe::{FeResult, compliance as fe_compliance};
+pub use model::{Model, ModelError, StiffnessCache};
 pub use orbit::{Continuation, ContinuationSettings, PeriodicOrbit, continuation, find_orbit};
-pub use physical::{Model, ModelError, StiffnessCache};
 pub use preset::{Preset, PresetError};
 pub use regime_map::{MapControl, MapError, MapSpec, compute_rows};
 pub use simulate::{Control, Simulation, SimulationError, SimulationSettings, simulate};

@@ -37,8 +37,8 @@ use serde::Serialize;
 
 use crate::analysis::period::CONVERGING_RATIO;
 use crate::analysis::{
-    ImpactClass, LyapunovAccumulator, Regime, RegimeEvidence, Spectrum, amplitude_spectrum,
-    classify, converging_period, detect_period, impact_class, lyapunov_threshold, zero_one_k_tol,
+    LyapunovAccumulator, Regime, RegimeEvidence, Spectrum, amplitude_spectrum, classify,
+    converging_period, detect_period, impact_with_crossings, lyapunov_threshold, zero_one_k_tol,
 };
 use crate::dimensionless::{DimensionlessParams, ParamError};
 use crate::equation::{GearOde, GearTangentOde};
@@ -185,16 +185,13 @@ impl SimulationError {
     }
 }
 
-/// Cancellation flag, progress callback and stiffness cache of long runs.
+/// Cancellation flag and progress callback of a simulation.
 #[derive(Default)]
 pub struct Control<'a> {
     /// Set to true to stop as soon as possible.
     pub cancel: Option<&'a AtomicBool>,
     /// Called with the fraction done, in [0, 1].
     pub progress: Option<&'a (dyn Fn(f64) + Sync)>,
-    /// Mesh stiffnesses to reuse across the models a run builds (a sweep's
-    /// values, a map's rows); a sweep without one keeps its own.
-    pub stiffness: Option<&'a crate::physical::StiffnessCache>,
 }
 
 /// Run one simulation: plan, transient, recording (stopped early on a
@@ -658,7 +655,7 @@ fn finish(plan: &Plan, rec: Recording, transient: SolverStats) -> Simulation {
             &poincare.iter().map(|q| q[0]).collect::<Vec<_>>(),
             scale_tol,
         ),
-        impact: impact(rec.xmin, rec.xmax, p.backlash, rec.crossings),
+        impact: impact_with_crossings(rec.xmin, rec.xmax, p.backlash, rec.crossings),
         dead_zone_fraction: rec.in_gap as f64 / rec.xs.len().max(1) as f64,
     };
     Simulation {
@@ -699,22 +696,6 @@ fn run_warnings(plan: &Plan, rec: &Recording, have_exponents: bool) -> Vec<Strin
         );
     }
     warnings
-}
-
-/// Impact class from the sampled range of x and the located crossings: a
-/// crossing of −β_b means back-flank contact even when no sample saw it.
-pub(crate) fn impact(xmin: f64, xmax: f64, backlash: f64, crossings: [u64; 2]) -> ImpactClass {
-    if backlash == 0.0 {
-        return impact_class(xmin, xmax, backlash);
-    }
-    let front = xmax > backlash || crossings[0] > 0;
-    let back = xmin < -backlash || crossings[1] > 0;
-    let gap = xmin <= backlash && xmax >= -backlash || crossings.iter().any(|&c| c > 0);
-    match (front, back) {
-        (true, true) => ImpactClass::DoubleSided,
-        _ if gap => ImpactClass::SingleSided,
-        _ => ImpactClass::None,
-    }
 }
 
 fn check_settings(s: &SimulationSettings) -> Result<(), SimulationError> {

@@ -4,7 +4,7 @@
 
 use approx::assert_relative_eq;
 use gearscope_core::analysis::{ImpactClass, RegimeKind, zero_one_k};
-use gearscope_core::bifurcation::{Direction, SweepSpec, sweep};
+use gearscope_core::bifurcation::{Direction, SweepControl, SweepSpec, sweep};
 use gearscope_core::dimensionless::DimensionlessParams;
 use gearscope_core::preset::Preset;
 use gearscope_core::simulate::{Control, SimulationSettings, simulate};
@@ -142,7 +142,7 @@ fn jump_hysteresis_gives_different_up_and_down_branches() {
         direction: Direction::Both,
         parallel: true,
     };
-    let sw = sweep(&preset, &spec, &Control::default()).unwrap();
+    let sw = sweep(&preset, &spec, &SweepControl::default()).unwrap();
     assert_eq!(sw.points.len(), 82);
     let amplitude = |dir: Direction, value: f64| {
         let p = sw

@@ -7,7 +7,7 @@
 //! both runs integrate the same transient.
 
 use gearscope_core::analysis::RegimeKind;
-use gearscope_core::physical::Model;
+use gearscope_core::model::Model;
 use gearscope_core::preset::Preset;
 use gearscope_core::simulate::{Control, Simulation, SimulationSettings, simulate};
 

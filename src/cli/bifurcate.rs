@@ -180,7 +180,7 @@ fn run_sweep(preset: &Preset, spec: &SweepSpec, param: &str) -> Result<Sweep, Cl
             1
         }) as u64;
     let bar = terminal_bar(total, COUNT_TEMPLATE, format!("sweeping {param}"));
-    let result = with_bar(bar, |control| sweep(preset, spec, control));
+    let result = with_bar(bar, |control| sweep(preset, spec, &control.into()));
     result.map_err(|e| match e {
         gearscope::bifurcation::SweepError::Simulation { .. } => CliError::failure(e),
         other => CliError::input(other),

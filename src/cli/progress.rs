@@ -44,7 +44,6 @@ pub fn with_bar<T>(bar: Option<ProgressBar>, f: impl FnOnce(&Control) -> T) -> T
     let control = Control {
         cancel: None,
         progress: Some(&progress),
-        stiffness: None,
     };
     let result = f(&control);
     if let Some(b) = &bar {

@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::Sender;
 use std::time::Instant;
 
-use gearscope::bifurcation::{Direction, SweepSpec, sweep};
+use gearscope::bifurcation::{Direction, SweepControl, SweepSpec, sweep};
 use gearscope::budget;
 use gearscope::physical::{Model, StiffnessCache};
 use gearscope::preset::{Preset, builtin_names};
@@ -88,7 +88,6 @@ pub fn compute_response(
     let control = Control {
         cancel: Some(cancel),
         progress: Some(progress),
-        stiffness: None,
     };
     let physics = Physics::from_model(&model);
     match simulate(&model.params, &settings, &control) {
@@ -129,7 +128,7 @@ fn compute_sweep(
         direction: job.direction,
         parallel: true,
     };
-    let control = Control {
+    let control = SweepControl {
         cancel: Some(cancel),
         progress: Some(progress),
         stiffness: Some(cache),

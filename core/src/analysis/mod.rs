@@ -27,7 +27,8 @@ pub mod zero_one;
 pub use lyapunov::{LyapunovAccumulator, LyapunovError};
 pub use period::{converging_period, detect_period};
 pub use regime::{
-    ImpactClass, Regime, RegimeEvidence, RegimeKind, classify, impact_class, lyapunov_threshold,
+    ImpactClass, Regime, RegimeEvidence, RegimeKind, classify, impact_class, impact_with_crossings,
+    lyapunov_threshold,
 };
 pub use spectrum::{Spectrum, amplitude_spectrum};
 pub use zero_one::{zero_one_k, zero_one_k_tol};

@@ -132,6 +132,27 @@ pub fn impact_class(min_x: f64, max_x: f64, backlash: f64) -> ImpactClass {
     }
 }
 
+/// Impact class from the sampled range of x and the located crossings: a
+/// crossing of −β_b means back-flank contact even when no sample saw it.
+pub fn impact_with_crossings(
+    xmin: f64,
+    xmax: f64,
+    backlash: f64,
+    crossings: [u64; 2],
+) -> ImpactClass {
+    if backlash == 0.0 {
+        return impact_class(xmin, xmax, backlash);
+    }
+    let front = xmax > backlash || crossings[0] > 0;
+    let back = xmin < -backlash || crossings[1] > 0;
+    let gap = xmin <= backlash && xmax >= -backlash || crossings.iter().any(|&c| c > 0);
+    match (front, back) {
+        (true, true) => ImpactClass::DoubleSided,
+        _ if gap => ImpactClass::SingleSided,
+        _ => ImpactClass::None,
+    }
+}
+
 /// Lyapunov threshold `δ = max(1e−3, 0.02 ζ c)`, **per unit τ**.
 ///
 /// Choice: δ is kept per unit τ, the unit of λ1 and of the damping rate: the

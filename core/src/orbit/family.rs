@@ -11,7 +11,7 @@
 //! with the list of the keys that can ([`continuable_keys`]).
 
 use crate::dimensionless::DimensionlessParams;
-use crate::physical::{Model, StiffnessCache};
+use crate::model::{Model, StiffnessCache};
 use crate::preset::{KeyKind, KeySpec, Preset, key_spec, keys};
 
 /// Why the family has no equation at a value.

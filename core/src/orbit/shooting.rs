@@ -24,11 +24,10 @@ use std::sync::atomic::AtomicBool;
 
 use serde::Serialize;
 
-use crate::analysis::ImpactClass;
+use crate::analysis::{ImpactClass, impact_with_crossings};
 use crate::dimensionless::{DimensionlessParams, ParamError};
 use crate::equation::GearTangentOde;
 use crate::orbit::floquet::{Floquet, floquet};
-use crate::simulate::impact;
 use crate::solver::{Dopri5, SampleGrid, SolverError, SolverOptions, SolverStats, StepControl};
 
 /// Largest period `p` (in mesh periods) of an orbit.
@@ -329,7 +328,7 @@ fn orbit_from(
         period,
         y,
         floquet: floquet(map.monodromy, period as f64 * p.period()),
-        impact: impact(map.x_range[0], map.x_range[1], p.backlash, map.crossings),
+        impact: impact_with_crossings(map.x_range[0], map.x_range[1], p.backlash, map.crossings),
         monodromy: map.monodromy,
         points: map.points,
         crossings: map.crossings,

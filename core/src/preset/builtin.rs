@@ -1,6 +1,8 @@
 //! The built-in presets, compiled into the binary: the default pair, check
 //! cases for the stiffness engine, and the source's parameter studies and
-//! named points.
+//! named points; and [`Preset::load`], a file or else a built-in name.
+
+use std::path::Path;
 
 use super::error::PresetError;
 use super::parse::Origin;
@@ -91,6 +93,21 @@ impl Default for Preset {
 }
 
 impl Preset {
+    /// Load `spec`: an existing file path, or else a built-in name.
+    pub fn load(spec: &str) -> Result<Preset, PresetError> {
+        let path = Path::new(spec);
+        if path.is_file() {
+            Preset::from_file(path)
+        } else if Preset::builtin_text(spec).is_some() {
+            Preset::builtin(spec)
+        } else {
+            Err(PresetError::UnknownPreset {
+                name: spec.into(),
+                available: builtin_names().join(", "),
+            })
+        }
+    }
+
     /// A built-in preset by name.
     pub fn builtin(name: &str) -> Result<Preset, PresetError> {
         let (_, text) =

@@ -7,7 +7,6 @@ use std::path::{Path, PathBuf};
 
 use crate::numfmt::clean;
 
-use super::builtin::builtin_names;
 use super::error::PresetError;
 use super::schema::Preset;
 
@@ -33,21 +32,6 @@ impl fmt::Display for Origin {
 }
 
 impl Preset {
-    /// Load `spec`: an existing file path, or else a built-in name.
-    pub fn load(spec: &str) -> Result<Preset, PresetError> {
-        let path = Path::new(spec);
-        if path.is_file() {
-            Preset::from_file(path)
-        } else if Preset::builtin_text(spec).is_some() {
-            Preset::builtin(spec)
-        } else {
-            Err(PresetError::UnknownPreset {
-                name: spec.into(),
-                available: builtin_names().join(", "),
-            })
-        }
-    }
-
     /// Read and validate a preset file.
     pub fn from_file(path: &Path) -> Result<Preset, PresetError> {
         let text = std::fs::read_to_string(path).map_err(|source| PresetError::Io {

@@ -178,7 +178,7 @@ pub struct SolverSection {
     /// Samples per mesh period of the trace and the spectrum.
     pub samples_per_period: i64,
     /// Work budget: the most solver steps a simulation may be estimated to
-    /// take before it is refused (see [`crate::budget`]).
+    /// take before it is refused (see [`crate::step_budget`]).
     pub max_steps: i64,
 }
 
@@ -193,7 +193,7 @@ impl Default for SolverSection {
             recorded_periods: d.recorded_periods as i64,
             trace_periods: d.trace_periods as i64,
             samples_per_period: d.samples_per_period as i64,
-            max_steps: crate::budget::DEFAULT_MAX_STEPS,
+            max_steps: crate::step_budget::DEFAULT_MAX_STEPS,
         }
     }
 }

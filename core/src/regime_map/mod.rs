@@ -34,10 +34,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::{ImpactClass, RegimeKind};
-use crate::bifurcation::{self, Direction, SweepError, SweepPoint, SweepSpec, sweep};
-use crate::physical::StiffnessCache;
+use crate::bifurcation::{self, Direction, SweepControl, SweepError, SweepPoint, SweepSpec, sweep};
+use crate::model::StiffnessCache;
 use crate::preset::{KeyKind, Preset, PresetError, key_spec};
-use crate::simulate::Control;
 
 /// Largest number of values on one axis.
 pub const MAX_AXIS: usize = 10_000;
@@ -484,7 +483,7 @@ pub fn compute_row(
         direction: spec.direction.direction(),
         parallel: false,
     };
-    let control = Control {
+    let control = SweepControl {
         cancel,
         progress: Some(on_cell),
         stiffness: Some(stiffness),

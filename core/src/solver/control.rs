@@ -6,8 +6,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::Dopri5;
-use super::driver::StepLoop;
 use super::options::SolverError;
+use super::step_loop::StepLoop;
 use super::system::OdeSystem;
 
 // Controller constants (Hairer's DOPRI5 defaults).

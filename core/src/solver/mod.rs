@@ -80,6 +80,7 @@ mod dense;
 mod driver;
 mod events;
 pub mod options;
+mod step_loop;
 pub mod system;
 mod tableau;
 #[cfg(test)]

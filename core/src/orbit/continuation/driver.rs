@@ -6,24 +6,12 @@ use std::sync::atomic::AtomicBool;
 
 use super::corrector::{Problem, Solved, StepFailure, cross, dist, dot, unit};
 use super::predictor::{Step, step};
+use super::run::BranchRun;
 use super::special::{detect, half_period_gap};
 use super::switching::Seed;
-use super::types::{Branch, Continuation, ContinuationError, ContinuationSettings, SpecialPoint};
+use super::types::{Branch, Continuation, ContinuationError, ContinuationSettings};
 use crate::orbit::family::PresetFamily;
 use crate::orbit::shooting::{MAX_PERIOD, PeriodicOrbit, ShootingOptions, find_orbit};
-
-/// What one branch produced.
-pub(super) struct BranchRun {
-    pub(super) branch: Branch,
-    pub(super) special: Vec<SpecialPoint>,
-    pub(super) seeds: Vec<Seed>,
-    pub(super) steps: u64,
-    pub(super) cancelled: bool,
-    /// The seed's point and tangent (to recognise a closed branch).
-    pub(super) first: ([f64; 3], [f64; 3]),
-    /// The branch was switched onto at a PD (it may rejoin its parent).
-    pub(super) doubled: bool,
-}
 
 /// Continue periodic orbits of `family` from `settings.from` toward `settings.to`.
 pub fn continuation(

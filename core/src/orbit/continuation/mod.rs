@@ -33,6 +33,7 @@
 mod corrector;
 mod driver;
 mod predictor;
+mod run;
 mod special;
 mod switching;
 mod types;

@@ -3,8 +3,8 @@
 //! that moved across `±β_b`; a located PD seeds the doubled branch.
 
 use super::corrector::{Problem, Solved, StepFailure};
-use super::driver::BranchRun;
 use super::predictor::at_step;
+use super::run::BranchRun;
 use super::switching::switch_at_pd;
 use super::types::{BranchPoint, ContinuationSettings, SpecialKind, SpecialPoint};
 use crate::orbit::floquet::{flip_test, fold_test, torus_test};

@@ -1,5 +1,5 @@
-//! From a preset's physical data to the dimensionless parameters of the
-//! equation (docs/model.md §5, Kahraman & Singh scaling); the mesh stiffness is
+//! The model: from a preset's physical data to the dimensionless parameters
+//! of the equation (docs/model.md §5, Kahraman & Singh scaling); the mesh stiffness is
 //! computed per geometry, or taken from a caller's [`StiffnessCache`].
 //!
 //! Conventions (SI inside, preset units at the edges):

@@ -1,5 +1,7 @@
-//! Work budget of a simulation: an estimate of the solver steps it will take,
-//! made before it starts, and the refusal of runs beyond a budget.
+//! The step budget of a simulation (`solver.max_steps`, the "work budget" of
+//! its messages): an estimate of the solver steps it will take, made before it
+//! starts, and the refusal of runs beyond the budget. (Not the quadrature's
+//! evaluation budget of the stiffness engine.)
 //!
 //! Conventions (dimensionless time τ, see [`crate::dimensionless`]):
 //! - The run integrates `transient + recorded` mesh periods of `2π/ω` each;
@@ -29,7 +31,7 @@ pub const STEPS_PER_SECOND: f64 = 2.0e6;
 
 /// An up-front estimate of one simulation's work.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WorkEstimate {
+pub struct StepEstimate {
     /// Mesh periods integrated (transient and recorded).
     pub periods: f64,
     /// Mesh periods of transient.
@@ -51,7 +53,7 @@ pub struct WorkEstimate {
 )]
 pub struct OverBudget {
     /// The estimate.
-    pub estimate: WorkEstimate,
+    pub estimate: StepEstimate,
     /// The budget, steps.
     pub budget: i64,
     /// What to change, in words naming keys.
@@ -59,7 +61,7 @@ pub struct OverBudget {
 }
 
 /// Estimate the work of simulating `params` with `settings`.
-pub fn estimate(params: &DimensionlessParams, settings: &SimulationSettings) -> WorkEstimate {
+pub fn estimate(params: &DimensionlessParams, settings: &SimulationSettings) -> StepEstimate {
     let p = params;
     let period = std::f64::consts::TAU / p.omega;
     let decay = if p.zeta > 0.0 && p.c > 0.0 {
@@ -77,7 +79,7 @@ pub fn estimate(params: &DimensionlessParams, settings: &SimulationSettings) -> 
     let stability = 2.0 * p.zeta * p.c / 3.3;
     let rate = (per_cycle * oscillation.max(forcing)).max(stability);
     let steps = periods * period * rate;
-    WorkEstimate {
+    StepEstimate {
         periods,
         transient_periods: transient,
         steps,
@@ -90,7 +92,7 @@ pub fn check(
     params: &DimensionlessParams,
     settings: &SimulationSettings,
     budget: i64,
-) -> Result<WorkEstimate, OverBudget> {
+) -> Result<StepEstimate, OverBudget> {
     let e = estimate(params, settings);
     if e.steps <= budget as f64 {
         return Ok(e);
