@@ -2,9 +2,9 @@
 //!
 //! The commands are a stable contract others script against: `simulate`,
 //! `bifurcate`, `continue`, `map`, `merge`, `stiffness`, `fe`, `fe3d`,
-//! `presets`, `reproduce` and `tui`. Output goes to stdout (or `--output
-//! FILE`, written atomically) as `table`, `csv` or `json`; `--svg FILE`
-//! writes a figure (all of it in [`output`]).
+//! `presets`, `reproduce` and `tui` (docs/cli.md). Output goes to stdout (or
+//! `--output FILE`, written atomically) as `table`, `csv` or `json`; `--svg
+//! FILE` writes a figure (all of it in [`output`]).
 
 mod bifurcate;
 mod continuation;
