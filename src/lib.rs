@@ -10,8 +10,8 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, diagnose, dimensionless, equation, fe, gear, model, numfmt, orbit,
-    preset, range, regime_map, simulate, solver, step_budget, stiffness,
+    analysis, bifurcation, diagnose, dimensionless, fe, gear, model, numfmt, orbit, preset,
+    regime_map, simulate, solver, step_budget, stiffness,
 };
 // The application's old paths of two renamed core modules, until it imports
 // from the core's curated API.

@@ -7,6 +7,23 @@
 //! the offending field, value and allowed range. Every number it formats goes
 //! through [`numfmt`].
 //!
+//! # API
+//!
+//! The crate root re-exports the curated API: what a caller needs to go from
+//! a preset to a simulation, a sweep, a regime map, a continuation, the mesh
+//! stiffness or a finite-element check ([`Preset`], [`Model`], [`simulate()`],
+//! [`sweep()`], [`compute_rows`], [`continuation()`], [`mesh_stiffness`],
+//! [`fe_compliance`], their settings, controls and errors), plus the public
+//! items of the private modules ([`GearOde`] and [`GearTangentOde`] of
+//! `equation`, the right-hand sides the solver integrates, and [`Range`], the
+//! allowed range of a key). The modules that the application uses by path
+//! (the CLI, the explorer and the figures reach into them for their details)
+//! are public: [`analysis`], [`bifurcation`], [`diagnose`], [`dimensionless`],
+//! [`fe`], [`gear`], [`model`], [`numfmt`], [`orbit`], [`preset`],
+//! [`regime_map`], [`simulate`], [`solver`], [`step_budget`], [`stiffness`].
+//! The others (`equation`, `range`) are private: their layout is the core's
+//! own business.
+//!
 //! The path from a preset to a labelled response:
 //!
 //! ```
@@ -29,22 +46,24 @@ pub mod analysis;
 pub mod bifurcation;
 pub mod diagnose;
 pub mod dimensionless;
-pub mod equation;
+mod equation;
 pub mod fe;
 pub mod gear;
 pub mod model;
 pub mod numfmt;
 pub mod orbit;
 pub mod preset;
-pub mod range;
+mod range;
 pub mod regime_map;
 pub mod simulate;
 pub mod solver;
 pub mod step_budget;
 pub mod stiffness;
 
-// The items most callers need, at the crate root. The modules stay public for
-// the rest (the application uses them by path).
+// The curated API (see the crate docs): the items most callers need, and the
+// public items of the private modules.
+pub use equation::{GearOde, GearTangentOde};
+pub use range::Range;
 pub use analysis::{ImpactClass, Regime, RegimeKind};
 pub use bifurcation::{Direction, Sweep, SweepControl, SweepError, SweepPoint, SweepSpec, sweep};
 pub use dimensionless::DimensionlessParams;

@@ -13,7 +13,7 @@
 //!   where `e_i` is the difference of the embedded 4th- and 5th-order solutions,
 //!   `y0` the state at the step start and `y1` at its end. Every component of the
 //!   state enters the norm (for the tangent system this includes the fundamental
-//!   matrix, see [`crate::equation`]). `rtol`/`atol` bound the *local* error per step;
+//!   matrix, see [`crate::GearTangentOde`]). `rtol`/`atol` bound the *local* error per step;
 //!   the global error is typically a small multiple of them.
 //! * **Step control.** Hairer's PI controller: safety 0.9, step ratio in
 //!   `[0.2, 10]` (at most 1 right after a rejection), `β = 0.04`,
