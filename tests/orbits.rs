@@ -3,7 +3,7 @@
 //! jump-hysteresis preset against up/down sweeps, the period doublings of the
 //! error-amplitude study against simulations on either side, and bad starts.
 
-use gearscope::bifurcation::{Direction, SweepSpec, sweep};
+use gearscope::bifurcation::{Direction, SweepControl, SweepSpec, sweep};
 use gearscope::orbit::floquet::flip_test;
 use gearscope::orbit::{
     Continuation, ContinuationError, ContinuationSettings, PresetFamily, ShootingOptions,
@@ -73,7 +73,7 @@ fn jump_hysteresis_folds_bound_the_brute_force_jumps() {
         direction: Direction::Both,
         parallel: true,
     };
-    let sw = sweep(&preset, &spec, &Control::default()).unwrap();
+    let sw = sweep(&preset, &spec, &SweepControl::default()).unwrap();
     let up = largest_jump(&sw.points, Direction::Up);
     let down = largest_jump(&sw.points, Direction::Down);
     eprintln!("folds {folds:?}; up sweep jumps in {up:?}, down sweep in {down:?}");

@@ -41,7 +41,6 @@ pub fn compute_response(
     let control = Control {
         cancel: Some(cancel),
         progress: Some(progress),
-        stiffness: None,
     };
     let physics = Physics::from_model(&model);
     match simulate(&model.params, &settings, &control) {
