@@ -536,11 +536,11 @@ fn the_core_modules_form_a_dag() {
 }
 
 /// Folders whose cycles lie wholly inside them and are being reshaped on
-/// another branch (`stiffness/`: mod.rs defines the types its children use and
-/// also calls mesh.rs; geometry.rs and tooth.rs share `inv`). A cycle that
-/// leaves such a folder still fails; once the folder has no cycle the test
-/// above asks for its entry here to go.
-const PENDING: &[&str] = &["stiffness/"];
+/// another branch. A cycle that leaves such a folder still fails; once the
+/// folder has no cycle the test above asks for its entry here to go. Empty:
+/// `stiffness/` became a DAG when its settings, error and entry points left
+/// its mod.rs and `inv` moved to the leaf involute.rs.
+const PENDING: &[&str] = &[];
 
 fn tree(files: &[(&str, &str)]) -> Graph {
     let owned: Vec<(String, String)> = files
