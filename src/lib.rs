@@ -10,10 +10,11 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, budget, diagnose, dimensionless, equation, fe, gear, numfmt, orbit,
-    physical, preset, range, regime_map, simulate, solver, stiffness,
+    analysis, bifurcation, budget, catalog, diagnose, dimensionless, equation, fe, gear, lesson,
+    numfmt, orbit, physical, preset, range, regime_map, simulate, solver, stiffness,
 };
 
 pub mod atomic_write;
+pub mod config;
 pub mod plot;
 pub mod reproduce;

@@ -19,7 +19,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::analysis::Regime;
 use crate::physical::{Model, ModelError, StiffnessCache};
@@ -33,8 +33,8 @@ pub const SEGMENT: usize = 20;
 /// Largest number of values of one sweep.
 pub const MAX_STEPS: usize = 100_000;
 
-/// Sweep direction.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+/// Sweep direction (in presets and lessons: `up`, `down`, `both`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Direction {
     /// Increasing parameter.

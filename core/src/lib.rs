@@ -28,11 +28,13 @@
 pub mod analysis;
 pub mod bifurcation;
 pub mod budget;
+pub mod catalog;
 pub mod diagnose;
 pub mod dimensionless;
 pub mod equation;
 pub mod fe;
 pub mod gear;
+pub mod lesson;
 pub mod numfmt;
 pub mod orbit;
 pub mod physical;

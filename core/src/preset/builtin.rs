@@ -1,4 +1,5 @@
-//! The built-in presets, compiled into the binary: the default pair, check
+//! The built-in presets, compiled into the binary: the default pair, the
+//! teaching set (one preset per regime, each with its `[expect]`), check
 //! cases for the stiffness engine, and the source's parameter studies and
 //! named points.
 
@@ -16,6 +17,26 @@ pub const BUILTIN: &[(&str, &str)] = &[
     (
         "jump-hysteresis",
         include_str!("../../presets/jump-hysteresis.toml"),
+    ),
+    // The teaching set: one preset per regime on the way to chaos (docs/presets.md).
+    (
+        "linear-no-impact",
+        include_str!("../../presets/linear-no-impact.toml"),
+    ),
+    (
+        "period-1-single-sided",
+        include_str!("../../presets/period-1-single-sided.toml"),
+    ),
+    ("period-2", include_str!("../../presets/period-2.toml")),
+    ("period-4", include_str!("../../presets/period-4.toml")),
+    ("chaos", include_str!("../../presets/chaos.toml")),
+    (
+        "double-sided",
+        include_str!("../../presets/double-sided.toml"),
+    ),
+    (
+        "quasi-periodic-undamped",
+        include_str!("../../presets/quasi-periodic-undamped.toml"),
     ),
     // Check cases for the stiffness engine on gears people know.
     (

@@ -23,6 +23,7 @@
 //! | `assign` | getting and setting one key ([`Preset::set`]) |
 //! | `parse` | reading text and files, with lines ([`Origin`], [`line_of_key`]) |
 //! | `error` | [`PresetError`] |
+//! | `explore` | the `[explore]` and `[expect]` tables ([`Explore`], [`Expect`]) |
 //! | `validate` | ranges, choices and cross-references ([`Preset::validate`]) |
 //! | `builtin` | the built-in presets ([`BUILTIN`]) |
 //! | `write` | TOML value tree and text |
@@ -30,6 +31,7 @@
 mod assign;
 mod builtin;
 mod error;
+mod explore;
 mod key;
 mod literal;
 mod parse;
@@ -43,6 +45,7 @@ pub use crate::range::Range;
 pub use assign::{number_literal, sweep_values};
 pub use builtin::{BUILTIN, builtin_names};
 pub use error::PresetError;
+pub use explore::{Expect, Explore, VIEW_NAMES, View};
 pub use key::{KeyKind, KeySpec, Slider, Step};
 pub use literal::{integer, number};
 pub use parse::{Origin, line_of_key};
@@ -53,3 +56,4 @@ pub use schema::{
     DimensionlessOverride, Inertia, MeshSection, Operating, PairSection, Preset, SolverSection,
     StiffnessOverride, VERSION,
 };
+pub(crate) use validate::flatten as flatten_value;

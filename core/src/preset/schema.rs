@@ -13,6 +13,8 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::dimensionless::params;
+
+use super::explore::{Expect, Explore};
 use crate::gear::{GearPair, Material, Member, MemberSpec, PairKind, ToothForm};
 use crate::simulate::SimulationSettings;
 use crate::stiffness::{HertzModel, LoadWidth, MeshSettings, ToothModel, WormModel};
@@ -59,6 +61,12 @@ pub struct Preset {
     /// Optional overrides of the dimensionless parameters.
     #[serde(default, skip_serializing_if = "DimensionlessOverride::is_empty")]
     pub dimensionless: DimensionlessOverride,
+    /// What the explorer opens on (focus, view, ranges, what to look for).
+    #[serde(default, skip_serializing_if = "Explore::is_empty")]
+    pub explore: Explore,
+    /// What the preset claims to show (checked by `gearscope presets check`).
+    #[serde(default, skip_serializing_if = "Expect::is_empty")]
+    pub expect: Expect,
 }
 
 /// `[pair]`.

@@ -50,7 +50,24 @@ impl Preset {
                 _ => {}
             }
         }
-        self.check_references(origin, text)
+        self.check_references(origin, text)?;
+        let located = |e: PresetError| match e {
+            PresetError::Value {
+                key,
+                value,
+                allowed,
+                ..
+            } => PresetError::Value {
+                origin: origin.to_string(),
+                line: text.and_then(|t| line_of_key(t, &key)),
+                key,
+                value,
+                allowed,
+            },
+            other => other,
+        };
+        self.explore.validate("explore").map_err(located)?;
+        self.expect.validate(&self.explore).map_err(located)
     }
 
     /// Checks that span keys: each member's material is defined.
