@@ -10,8 +10,8 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, budget, catalog, diagnose, dimensionless, equation, fe, gear, lesson,
-    numfmt, orbit, physical, preset, range, regime_map, simulate, solver, stiffness,
+    analysis, bifurcation, budget, catalog, check, diagnose, dimensionless, equation, fe, gear,
+    lesson, numfmt, orbit, physical, preset, range, regime_map, simulate, solver, stiffness,
 };
 
 pub mod atomic_write;

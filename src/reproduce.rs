@@ -661,6 +661,7 @@ mod tests {
             let mut expected = point_preset(&base, &pt).unwrap();
             expected.name = builtin.name.clone();
             expected.description = builtin.description.clone();
+            expected.expect = builtin.expect.clone();
             assert_eq!(builtin, expected, "{}", pt.preset);
         }
         for st in STUDIES {
@@ -668,6 +669,7 @@ mod tests {
             let mut expected = nominal(&base).unwrap();
             expected.name = builtin.name.clone();
             expected.description = builtin.description.clone();
+            expected.explore = builtin.explore.clone();
             assert_eq!(builtin, expected, "{}", st.preset_name());
         }
     }

@@ -29,6 +29,7 @@ pub mod analysis;
 pub mod bifurcation;
 pub mod budget;
 pub mod catalog;
+pub mod check;
 pub mod diagnose;
 pub mod dimensionless;
 pub mod equation;

@@ -245,7 +245,7 @@ pub fn load_preset(spec: &str) -> Result<Preset, CliError> {
             if !spec.contains('/') && !spec.is_empty() =>
         {
             // A preset saved by the explorer, by name.
-            let saved = crate::tui::presets_dir().map(|d| d.join(format!("{spec}.toml")));
+            let saved = gearscope::config::presets_dir().map(|d| d.join(format!("{spec}.toml")));
             match saved {
                 Some(path) if path.is_file() => Preset::from_file(&path).map_err(CliError::input),
                 _ => Err(CliError::input(e)),

@@ -18,6 +18,11 @@ pub struct SimulateArgs {
     /// Which series `--format csv` writes (default: trace).
     #[arg(long, value_enum)]
     pub data: Option<CsvData>,
+    /// Record exactly N Poincaré points (N mesh periods, the early stop off,
+    /// so a chaotic attractor is drawn densely); refused when over the work
+    /// budget (`solver.max_steps`).
+    #[arg(long, value_name = "N")]
+    pub poincare_points: Option<i64>,
 }
 
 /// The series of the CSV output.
@@ -118,7 +123,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     }
     let preset = args.common.preset()?;
     let model = args.common.model(&preset).map_err(CliError::input)?;
-    let settings = SimulationSettings::from_preset(&preset);
+    let mut settings = SimulationSettings::from_preset(&preset);
+    if let Some(n) = args.poincare_points {
+        dense(&mut settings, n)?;
+    }
     let sim = super::progress::run_simulation(&model, &settings, preset.solver.max_steps)?;
     let warnings: Vec<String> = model
         .warnings
@@ -137,6 +145,21 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     args.common
         .out
         .emit(&result, || figures::simulation(&sim, &preset.name))
+}
+
+/// `--poincare-points N`: N recorded periods, one Poincaré point each, and
+/// no early stop; N within the key `solver.recorded_periods`'s range.
+fn dense(settings: &mut SimulationSettings, n: i64) -> Result<(), CliError> {
+    let spec = gearscope::preset::key_spec("solver.recorded_periods").expect("a registry key");
+    if !spec.range().is_some_and(|r| r.contains(n as f64)) {
+        return Err(CliError::input(format!(
+            "--poincare-points = {n} is not allowed: expected {} (it sets solver.recorded_periods)",
+            spec.allowed()
+        )));
+    }
+    settings.recorded_periods = n as usize;
+    settings.early_stop = false;
+    Ok(())
 }
 
 fn write_table(
@@ -183,11 +206,17 @@ fn write_table(
     writeln!(out, "evidence          {}", r.reason)?;
     writeln!(
         out,
-        "lyapunov          l1 {}  l1+l2 {} (expected -2*zeta*c = {})  0-1 K {}",
+        "lyapunov          l1 {}  l1+l2 {} (expected -2*zeta*c = {})  0-1 K {}{}",
         opt(r.evidence.lyapunov, 4),
         opt(r.evidence.lyapunov_sum, 6),
         num(-2.0 * p.zeta * p.c, 6),
-        opt(r.evidence.zero_one_k, 3)
+        opt(r.evidence.zero_one_k, 3),
+        // A repeating Poincaré set decides; K is unreliable on a periodic record.
+        if r.kind == gearscope::analysis::RegimeKind::Periodic {
+            " (not used: a period was found)"
+        } else {
+            ""
+        }
     )?;
     writeln!(
         out,

@@ -26,7 +26,10 @@
 //! 3. No period, `λ1 > δ`, and (`K` unknown or `K >` [`K_CHAOS`]) → **chaotic**;
 //!    with `K ≤ K_CHAOS` → unresolved.
 //! 4. No period, `|λ1| ≤ δ`, and (`K` unknown or `K <` [`K_CHAOS`]) →
-//!    **quasi-periodic**; with `K ≥ K_CHAOS` → unresolved.
+//!    **quasi-periodic**, unless the flow is damped (`λ1 + λ2 < −δ`): then
+//!    no invariant torus can exist (the Poincaré map shrinks every area by
+//!    e^(−2ζcT)) and the label is unresolved (a period above the detector's
+//!    limit, or a bifurcation point); with `K ≥ K_CHAOS` → unresolved.
 //! 5. No period and `λ1 < −δ` (a stable orbit of period > max_period, or a
 //!    transient not yet settled), or no period and `λ1` unknown → unresolved.
 
@@ -238,7 +241,7 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
             )
         }
         (Some(p), _, _) => with_period(p, lam, delta),
-        (None, _, _) => without_period(lam, k, delta),
+        (None, _, _) => without_period(lam, evidence.lyapunov_sum, k, delta),
     };
     Regime {
         kind,
@@ -275,9 +278,22 @@ fn with_period(p: usize, lam: Option<f64>, delta: f64) -> (RegimeKind, String) {
     }
 }
 
-/// Rules 3 to 5: no period; `lam` = λ1 and `k` = the 0–1 test's K (finite
-/// or unknown).
-fn without_period(lam: Option<f64>, k: Option<f64>, delta: f64) -> (RegimeKind, String) {
+/// Whether the flow is dissipative: λ1 + λ2 = −2ζc known and below −δ. The
+/// Poincaré map then shrinks every area by e^(−2ζcT) < 1, so it has no
+/// invariant closed curve (its inside would map onto itself with less
+/// area): no torus, no quasi-periodic motion (docs/model.md §10).
+fn damped(sum: Option<f64>, delta: f64) -> bool {
+    sum.is_some_and(|s| s.is_finite() && s < -delta)
+}
+
+/// Rules 3 to 5: no period; `lam` = λ1, `sum` = λ1 + λ2 and `k` = the 0–1
+/// test's K (finite or unknown).
+fn without_period(
+    lam: Option<f64>,
+    sum: Option<f64>,
+    k: Option<f64>,
+    delta: f64,
+) -> (RegimeKind, String) {
     let k_text = match k {
         Some(k) => format!("0–1 test K = {}", num(k)),
         None => "0–1 test not available".to_string(),
@@ -303,6 +319,14 @@ fn without_period(lam: Option<f64>, k: Option<f64>, delta: f64) -> (RegimeKind, 
                 format!(
                     "no period and |λ1| = {} ≤ δ = {d} suggest quasi-periodicity but {k_text} ≥ {K_CHAOS}",
                     num(l.abs())
+                ),
+            ),
+            _ if damped(sum, delta) => (
+                RegimeKind::Unresolved,
+                format!(
+                    "no period detected and |λ1| = {} ≤ δ = {d}: a longer period or a bifurcation point, not quasi-periodic (with damping λ1 + λ2 = {} < 0 every area shrinks, so no invariant torus exists); {k_text}",
+                    num(l.abs()),
+                    num(sum.unwrap_or(f64::NAN))
                 ),
             ),
             _ => (
@@ -399,17 +423,31 @@ mod tests {
         assert!(r.reason.contains("K = 0.100"), "{}", r.reason);
     }
 
+    /// Evidence of an undamped flow (λ1 + λ2 = 0: ζ = 0).
+    fn undamped(period: Option<usize>, lyapunov: Option<f64>, k: Option<f64>) -> RegimeEvidence {
+        RegimeEvidence {
+            lyapunov_sum: Some(0.0),
+            ..ev(period, lyapunov, k)
+        }
+    }
+
     #[test]
     fn quasi_periodic_branches() {
         for k in [Some(0.04), None, Some(f64::NAN)] {
-            let r = classify(&ev(None, Some(-4e-4), k), D);
+            let r = classify(&undamped(None, Some(-4e-4), k), D);
             assert_eq!(r.kind, RegimeKind::QuasiPeriodic, "{}", r.reason);
         }
         assert_eq!(
-            classify(&ev(None, Some(D), None), D).kind,
+            classify(&undamped(None, Some(D), None), D).kind,
             RegimeKind::QuasiPeriodic
         );
-        let r = classify(&ev(None, Some(1e-4), Some(0.93)), D);
+        // λ1 + λ2 unknown: the area argument cannot be made.
+        let e = RegimeEvidence {
+            lyapunov_sum: None,
+            ..ev(None, Some(-4e-4), None)
+        };
+        assert_eq!(classify(&e, D).kind, RegimeKind::QuasiPeriodic);
+        let r = classify(&undamped(None, Some(1e-4), Some(0.93)), D);
         assert_eq!(r.kind, RegimeKind::Unresolved);
         assert!(r.reason.contains("K = 0.930"), "{}", r.reason);
     }
@@ -507,8 +545,14 @@ mod tests {
         assert_eq!(r.kind, RegimeKind::Periodic);
         assert_eq!(r.evidence.period, Some(4));
         assert!(r.reason.contains("still converging"), "{}", r.reason);
-        // Without the contraction the same numbers read as quasi-periodic.
+        // Without the contraction the same numbers are unresolved: a damped
+        // flow (λ1 + λ2 = −0.245) has no quasi-periodic motion.
         e.converging = None;
+        let r = classify(&e, 0.00245);
+        assert_eq!(r.kind, RegimeKind::Unresolved);
+        assert!(r.reason.contains("not quasi-periodic"), "{}", r.reason);
+        // Undamped, they are quasi-periodic.
+        e.lyapunov_sum = Some(0.0);
         assert_eq!(classify(&e, 0.00245).kind, RegimeKind::QuasiPeriodic);
         // A positive λ1 is never overruled by a contraction.
         let mut e = ev(None, Some(0.05), Some(0.9));
