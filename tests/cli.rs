@@ -185,10 +185,54 @@ fn bad_preset_files_name_file_line_and_key() {
 
 #[test]
 fn presets_list_and_show() {
-    let o = gearscope(&["presets"]);
+    // Built-ins, then the saved presets of the config folder, then the lessons.
+    let cfg = tempfile::tempdir().unwrap();
+    std::fs::create_dir(cfg.path().join("presets")).unwrap();
+    let text = gearscope::preset::Preset::builtin_text("period-2")
+        .unwrap()
+        .replace("description = \"", "description = \"my copy: ");
+    std::fs::write(cfg.path().join("presets/mine.toml"), &text).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .arg("presets")
+        .env("GEARSCOPE_CONFIG_DIR", cfg.path())
+        .output()
+        .unwrap();
     assert!(o.status.success());
     let out = String::from_utf8(o.stdout).unwrap();
-    assert!(out.lines().any(|l| l.starts_with("default ")), "{out}");
+    assert!(out.starts_with("presets:\n  default "), "{out}");
+    let mine = out.lines().find(|l| l.starts_with("  mine ")).expect(&out);
+    assert!(
+        mine.contains("my copy: ") && mine.ends_with("(saved)"),
+        "{mine}"
+    );
+    let lessons = out.split("lessons:\n").nth(1).expect(&out);
+    assert!(lessons.starts_with("  linear-to-chaos "), "{out}");
+    // A false claim fails the check with a table row and exit 1.
+    std::fs::write(
+        cfg.path().join("wrong.toml"),
+        text.replace("period = 2", "period = 4"),
+    )
+    .unwrap();
+    let o = gearscope(&[
+        "presets",
+        "check",
+        cfg.path().join("wrong.toml").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let table = String::from_utf8(o.stdout).unwrap();
+    let row = table
+        .lines()
+        .find(|l| l.contains(" period "))
+        .expect(&table);
+    assert!(
+        row.contains("MISMATCH") && row.split_whitespace().nth(3) == Some("2"),
+        "{row}"
+    );
+    assert!(
+        stderr(&o).contains("1 of 3 claims do not hold"),
+        "{}",
+        stderr(&o)
+    );
     let o = gearscope(&["presets", "show", "default"]);
     assert!(o.status.success());
     assert!(String::from_utf8(o.stdout).unwrap().contains("[operating]"));

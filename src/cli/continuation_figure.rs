@@ -68,9 +68,12 @@ fn dashes(pts: &[(f64, f64)], dash: f64) -> Vec<Vec<(f64, f64)>> {
 pub fn figure(c: &Continuation, name: &str) -> String {
     let key = &c.key;
     let mut panel = Panel::new(
-        format!("Periodic orbits continued in {key} (solid stable, dashed unstable)"),
-        key.as_str(),
-        "x at the mesh period (Poincaré)",
+        format!(
+            "Periodic orbits continued in {} (solid stable, dashed unstable)",
+            super::figures::axis_name(key)
+        ),
+        super::figures::axis_name(key),
+        "Poincaré x = X/b_c at the mesh period",
     );
     let (lo, hi) = (
         c.settings.from.min(c.settings.to),
@@ -120,7 +123,7 @@ pub fn figure(c: &Continuation, name: &str) -> String {
         .map(|s| (s.value, format!("{}{}", s.kind.label(), s.period)))
         .collect();
     Figure {
-        title: format!("{name}: continuation in {key}"),
+        title: format!("{name}: continuation in {}", super::figures::axis_name(key)),
         columns: 1,
         panels: vec![panel],
         panel_width: 900.0,

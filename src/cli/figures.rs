@@ -86,14 +86,14 @@ pub fn simulation(sim: &Simulation, name: &str) -> String {
     spec_panel.series.push(Series::line("|X|", spectrum));
     let r = &sim.regime;
     let title = format!(
-        "{name}: {}{} — λ1 {}, K {}, {} impact",
+        "{name}: {}{} — λ1 {}, K {}, {}",
         r.kind.as_str(),
         r.evidence
             .period
             .map_or(String::new(), |p| format!(" (period {p})")),
         super::opt(r.evidence.lyapunov, 3),
         super::opt(r.evidence.zero_one_k, 2),
-        r.evidence.impact.as_str()
+        impact_words(r.evidence.impact)
     );
     Figure {
         title,
@@ -102,6 +102,26 @@ pub fn simulation(sim: &Simulation, name: &str) -> String {
         ..Figure::default()
     }
     .to_svg()
+}
+
+/// An impact class in words, for titles.
+pub fn impact_words(i: gearscope::analysis::ImpactClass) -> &'static str {
+    use gearscope::analysis::ImpactClass as I;
+    match i {
+        I::None => "no impact",
+        I::SingleSided => "single-sided impacts",
+        I::DoubleSided => "double-sided impacts",
+    }
+}
+
+/// A key as an axis name: its help and unit from the registry
+/// ("driver speed (rpm)"), or the key itself when it has none.
+pub fn axis_name(key: &str) -> String {
+    match gearscope::preset::key_spec(key) {
+        Some(k) if k.unit.is_empty() => k.help.to_string(),
+        Some(k) => format!("{} ({})", k.help, k.unit),
+        None => key.to_string(),
+    }
 }
 
 /// Poincaré x against the swept parameter, one colour per regime; `marker`
@@ -114,9 +134,9 @@ pub fn bifurcation(sw: &Sweep, name: &str, marker: Option<f64>) -> String {
             continue;
         }
         let mut panel = Panel::new(
-            format!("{} sweep ({})", sw.param, dir.as_str()),
-            &sw.param,
-            "Poincaré x",
+            format!("{} sweep ({})", axis_name(&sw.param), dir.as_str()),
+            axis_name(&sw.param),
+            "Poincaré x = X/b_c at the mesh period",
         );
         for kind in [
             RegimeKind::Periodic,
@@ -143,7 +163,7 @@ pub fn bifurcation(sw: &Sweep, name: &str, marker: Option<f64>) -> String {
         panels.push(panel);
     }
     Figure {
-        title: format!("{name}: bifurcation diagram over {}", sw.param),
+        title: format!("{name}: bifurcation diagram over {}", axis_name(&sw.param)),
         columns: 1,
         panels,
         panel_width: 900.0,

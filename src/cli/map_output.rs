@@ -135,11 +135,17 @@ fn write_table(out: &mut dyn Write, doc: &MapDocument) -> std::io::Result<()> {
         m.y.n,
         m.direction.as_str()
     )?;
-    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    // By class: periods in numeric order (period-2 before period-10), then
+    // the other labels.
+    let mut counts: BTreeMap<(usize, String), usize> = BTreeMap::new();
     for c in &doc.cells {
-        *counts.entry(class_name(c)).or_default() += 1;
+        let order = match (c.regime, c.period) {
+            (RegimeKind::Periodic, Some(p)) => p,
+            _ => usize::MAX,
+        };
+        *counts.entry((order, class_name(c))).or_default() += 1;
     }
-    for (k, n) in &counts {
+    for ((_, k), n) in &counts {
         let noun = if *n == 1 { "cell" } else { "cells" };
         writeln!(out, "  {k:<15} {n:>7} {noun}")?;
     }

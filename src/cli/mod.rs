@@ -9,6 +9,7 @@
 mod bifurcate;
 mod continuation;
 mod continuation_figure;
+pub mod export;
 mod fe;
 mod fe3d;
 mod fe3d_fit;

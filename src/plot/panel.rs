@@ -106,10 +106,14 @@ pub(super) fn render_grid(s: &mut String, l: &PanelLayout) {
     }
 }
 
-/// Dashed vertical markers with their labels (kept inside the plot area).
+/// Dashed vertical markers with their labels (kept inside the plot area;
+/// a label that would overlap one already placed goes one line lower).
 pub(super) fn render_markers(s: &mut String, panel: &Panel, l: &PanelLayout) {
     let (left, top, plot_w, plot_h) = (l.left, l.top, l.plot_w, l.plot_h);
-    for (x, label) in &panel.markers_x {
+    let mut rows: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut markers: Vec<&(f64, String)> = panel.markers_x.iter().collect();
+    markers.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (x, label) in markers {
         let Some(p) = l
             .x_axis
             .px(*x)
@@ -128,16 +132,29 @@ pub(super) fn render_markers(s: &mut String, panel: &Panel, l: &PanelLayout) {
             continue;
         }
         let near_right = p + 4.0 + text_width(label, 10.0) > left + plot_w;
-        let (tx, anchor) = if near_right {
-            (p - 3.0, "end")
+        let width = text_width(label, 10.0);
+        let (tx, anchor, span) = if near_right {
+            (p - 3.0, "end", (p - 3.0 - width, p - 3.0))
         } else {
-            (p + 3.0, "start")
+            (p + 3.0, "start", (p + 3.0, p + 3.0 + width))
         };
+        let free = |row: &Vec<(f64, f64)>| {
+            row.iter()
+                .all(|(a, b)| span.1 + 2.0 < *a || span.0 > b + 2.0)
+        };
+        let row = match rows.iter().position(free) {
+            Some(r) => r,
+            None => {
+                rows.push(Vec::new());
+                rows.len() - 1
+            }
+        };
+        rows[row].push(span);
         let _ = writeln!(
             s,
             "<text x=\"{}\" y=\"{}\" font-size=\"10\" fill=\"#555\" text-anchor=\"{anchor}\">{}</text>",
             num(tx),
-            num(top + 11.0),
+            num(top + 11.0 * (row + 1) as f64),
             escape_xml(label)
         );
     }
