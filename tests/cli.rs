@@ -219,7 +219,7 @@ fn presets_list_and_show() {
         cfg.path().join("wrong.toml").to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    let table = String::from_utf8(o.stdout).unwrap();
+    let table = String::from_utf8_lossy(&o.stdout).into_owned();
     let row = table
         .lines()
         .find(|l| l.contains(" period "))
