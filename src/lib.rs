@@ -11,8 +11,8 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, diagnose, dimensionless, gear, model, numfmt, orbit, preset,
-    regime_map, simulate, solver, step_budget, stiffness,
+    analysis, bifurcation, catalog, check, diagnose, dimensionless, gear, lesson, model, numfmt,
+    orbit, preset, regime_map, simulate, solver, step_budget, stiffness,
 };
 /// The finite-element checks (crate `gearscope-fe`, folder `fe/`).
 pub use gearscope_fe as fe;
@@ -21,5 +21,6 @@ pub use gearscope_fe as fe;
 pub use gearscope_core::{model as physical, step_budget as budget};
 
 pub mod atomic_write;
+pub mod config;
 pub mod plot;
 pub mod reproduce;

@@ -44,10 +44,13 @@
 
 pub mod analysis;
 pub mod bifurcation;
+pub mod catalog;
+pub mod check;
 pub mod diagnose;
 pub mod dimensionless;
 mod equation;
 pub mod gear;
+pub mod lesson;
 pub mod model;
 pub mod numfmt;
 pub mod orbit;
