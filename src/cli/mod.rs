@@ -12,7 +12,7 @@ mod continuation_figure;
 mod fe;
 mod fe3d;
 mod fe3d_fit;
-mod figures;
+pub(crate) mod figures;
 mod map;
 mod map_output;
 mod map_progress;

@@ -95,6 +95,7 @@ pub fn fixed_response() -> Response {
             exponents: [-0.1225, -0.1225],
             stable: true,
         }),
+        final_state: [1.12, 0.0],
     }
 }
 
@@ -112,6 +113,7 @@ pub fn fixed_physics() -> Physics {
         omega_n: 2856.0,
         mesh_hz: 50.0,
         mass_kg: 0.02617,
+        overridden: Vec::new(),
     }
 }
 
@@ -136,6 +138,13 @@ pub fn fixed_sweep() -> SweepView {
         up,
         down: Default::default(),
         values: 61,
+        full: std::sync::Arc::new(gearscope::bifurcation::Sweep {
+            param: "operating.error_amplitude".into(),
+            points: Vec::new(),
+            steps: 0,
+            rhs_evaluations: 0,
+            notes: Vec::new(),
+        }),
     }
 }
 

@@ -44,6 +44,16 @@ pub enum Action {
     Reset,
     /// Show the help overlay.
     Help,
+    /// Show or hide the info panel (description, what to look for).
+    Info,
+    /// Zoom the bifurcation view or the map around the cursor.
+    Zoom,
+    /// Back to the window before the last zoom.
+    Unzoom,
+    /// Type the window (range and values) of the bifurcation view or the map.
+    Range,
+    /// Export the current view (SVG, PNG, CSV, the preset as TOML).
+    Export,
     /// Close the bifurcation view, else quit.
     Back,
     /// Quit.
@@ -202,12 +212,24 @@ pub const KEYS: &[KeyRow] = &[
         help: "regime map of the focused parameter × the next",
     },
     KeyRow {
+        groups: &[&[(ch('z'), A::Zoom)], &[(ch('Z'), A::Unzoom)]],
+        help: "zoom the diagram or map around the cursor / back",
+    },
+    KeyRow {
+        groups: &[&[(ch('R'), A::Range)]],
+        help: "type the diagram's or map's range and values",
+    },
+    KeyRow {
         groups: &[&[(ch('v'), A::PhasePlane)]],
         help: "phase plane under the Poincaré points",
     },
     KeyRow {
         groups: &[&[(ch('m'), A::Markers)]],
         help: "cycle chart markers",
+    },
+    KeyRow {
+        groups: &[&[(ch('E'), A::Export)]],
+        help: "export the view: SVG, PNG, CSV and the preset",
     },
     KeyRow {
         groups: &[&[(ch('s'), A::Save)]],
@@ -226,8 +248,12 @@ pub const KEYS: &[KeyRow] = &[
         help: "reset to the opened preset",
     },
     KeyRow {
+        groups: &[&[(ch('i'), A::Info)]],
+        help: "info: the preset or lesson step, what to look for",
+    },
+    KeyRow {
         groups: &[&[(ch('?'), A::Help)], &[(key(K::F(1)), A::Help)]],
-        help: "this help",
+        help: "this help (g: the glossary of symbols)",
     },
     KeyRow {
         groups: &[

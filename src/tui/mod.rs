@@ -34,11 +34,14 @@
 
 pub mod app;
 pub mod continuation;
+pub mod dense;
 pub mod dialogs;
+pub mod export;
 pub mod fmt;
 pub mod help;
 pub mod job;
 pub mod keys;
+pub mod lesson;
 pub mod map;
 pub mod note;
 pub mod presets;

@@ -1,6 +1,14 @@
 //! The 16-colour palette: named ANSI colours only, so the explorer looks the
 //! same on any terminal and over SSH. Every colour the explorer draws is
 //! named here (a test greps the other explorer files for `Color::`).
+//!
+//! The data colours follow the Okabe–Ito order (a palette chosen to stay
+//! apart for the common colour-vision deficiencies), each mapped onto the
+//! nearest of the 16 ANSI colours ([`OKABE_ITO`]): regimes are sky blue
+//! (periodic), orange (chaotic), reddish purple (quasi-periodic) and
+//! vermillion (unresolved) — never red against green — and every colour on
+//! screen has a letter or symbol beside it ([`kind_symbol`], the map's class
+//! labels), so nothing is told by colour alone.
 
 use ratatui::style::{Color, Modifier, Style};
 
@@ -23,7 +31,7 @@ pub const ERROR: Style = Style::new().fg(Color::Red).add_modifier(Modifier::BOLD
 /// Work in progress.
 pub const BUSY: Style = Style::new().fg(Color::Yellow);
 /// Success.
-pub const OK: Style = Style::new().fg(Color::Green);
+pub const OK: Style = Style::new().fg(Color::Cyan);
 /// Text on a regime badge (the badge's background is the regime's colour).
 pub const BADGE_TEXT: Color = Color::Black;
 /// The filled part of the focused slider's bar.
@@ -38,8 +46,9 @@ pub const CLEARANCE: Color = Color::DarkGray;
 pub const PHASE: Color = Color::Blue;
 /// The spectrum's stems.
 pub const SPECTRUM: Color = Color::Magenta;
-/// The current value's line in the bifurcation view.
-pub const NOW: Color = Color::Yellow;
+/// The current value's line in the bifurcation view (dotted, apart from
+/// every regime colour).
+pub const NOW: Color = Color::White;
 /// The legend glyph of the up branch (both directions drawn).
 pub const UP_BRANCH: Color = Color::White;
 /// The legend glyph of the down branch (both directions drawn).
@@ -61,29 +70,60 @@ pub const MAP_POINT: Color = Color::Gray;
 /// A map cell not computed yet (the terminal's background).
 pub const MAP_EMPTY: Color = Color::Reset;
 
+/// The Okabe–Ito colours in their order (black left out: it is the
+/// background) and the ANSI colour each is drawn with.
+pub const OKABE_ITO: [(&str, Color); 7] = [
+    ("orange", Color::Yellow),
+    ("sky blue", Color::Cyan),
+    ("bluish green", Color::Green),
+    ("yellow", Color::LightYellow),
+    ("blue", Color::Blue),
+    ("vermillion", Color::Red),
+    ("reddish purple", Color::Magenta),
+];
+
+const ORANGE: Color = OKABE_ITO[0].1;
+const SKY_BLUE: Color = OKABE_ITO[1].1;
+const BLUISH_GREEN: Color = OKABE_ITO[2].1;
+const YELLOW: Color = OKABE_ITO[3].1;
+const BLUE: Color = OKABE_ITO[4].1;
+const VERMILLION: Color = OKABE_ITO[5].1;
+const PURPLE: Color = OKABE_ITO[6].1;
+
 /// The colour and legend label of a map cell's class: periods 1, 2, 3, 4,
 /// 5–8 and longer apart, then quasi-periodic, chaotic and unresolved.
 pub fn map_class(kind: RegimeKind, period: Option<usize>) -> (Color, &'static str) {
     match (kind, period) {
-        (RegimeKind::Periodic, Some(1)) => (Color::Green, "1"),
-        (RegimeKind::Periodic, Some(2)) => (Color::Blue, "2"),
-        (RegimeKind::Periodic, Some(3)) => (Color::Yellow, "3"),
-        (RegimeKind::Periodic, Some(4)) => (Color::LightBlue, "4"),
-        (RegimeKind::Periodic, Some(p)) if p <= 8 => (Color::LightYellow, "5-8"),
-        (RegimeKind::Periodic, _) => (Color::LightGreen, ">8"),
-        (RegimeKind::QuasiPeriodic, _) => (Color::Cyan, "QP"),
-        (RegimeKind::Chaotic, _) => (Color::Red, "chaos"),
-        (RegimeKind::Unresolved, _) => (Color::Magenta, "?"),
+        (RegimeKind::Periodic, Some(1)) => (SKY_BLUE, "1"),
+        (RegimeKind::Periodic, Some(2)) => (BLUE, "2"),
+        (RegimeKind::Periodic, Some(3)) => (BLUISH_GREEN, "3"),
+        (RegimeKind::Periodic, Some(4)) => (YELLOW, "4"),
+        (RegimeKind::Periodic, Some(p)) if p <= 8 => (Color::LightBlue, "5-8"),
+        (RegimeKind::Periodic, _) => (Color::Gray, ">8"),
+        (RegimeKind::QuasiPeriodic, _) => (PURPLE, "QP"),
+        (RegimeKind::Chaotic, _) => (ORANGE, "chaos"),
+        (RegimeKind::Unresolved, _) => (VERMILLION, "?"),
     }
 }
 
 /// The colour of a regime.
 pub fn kind_color(k: RegimeKind) -> Color {
     match k {
-        RegimeKind::Periodic => Color::Green,
-        RegimeKind::QuasiPeriodic => Color::Cyan,
-        RegimeKind::Chaotic => Color::Red,
-        RegimeKind::Unresolved => Color::Magenta,
+        RegimeKind::Periodic => SKY_BLUE,
+        RegimeKind::QuasiPeriodic => PURPLE,
+        RegimeKind::Chaotic => ORANGE,
+        RegimeKind::Unresolved => VERMILLION,
+    }
+}
+
+/// The symbol drawn beside a regime's colour (legends, titles): the
+/// regime is never told by its colour alone.
+pub fn kind_symbol(k: RegimeKind) -> &'static str {
+    match k {
+        RegimeKind::Periodic => "P",
+        RegimeKind::QuasiPeriodic => "Q",
+        RegimeKind::Chaotic => "C",
+        RegimeKind::Unresolved => "?",
     }
 }
 
@@ -91,10 +131,10 @@ pub fn kind_color(k: RegimeKind) -> Color {
 /// drawn over the down branch in the normal (dimmer) colour.
 pub fn kind_color_bright(k: RegimeKind) -> Color {
     match k {
-        RegimeKind::Periodic => Color::LightGreen,
-        RegimeKind::QuasiPeriodic => Color::LightCyan,
-        RegimeKind::Chaotic => Color::LightRed,
-        RegimeKind::Unresolved => Color::LightMagenta,
+        RegimeKind::Periodic => Color::LightCyan,
+        RegimeKind::QuasiPeriodic => Color::LightMagenta,
+        RegimeKind::Chaotic => Color::LightYellow,
+        RegimeKind::Unresolved => Color::LightRed,
     }
 }
 

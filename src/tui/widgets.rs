@@ -141,3 +141,18 @@ pub fn render_chart(
         )
         .render(area, buf);
 }
+
+/// The graph area of a `Chart` drawn in `body` with y labels `y_label_w`
+/// wide and a first x label `x_label_w` wide (both axes labelled).
+pub fn graph_area(body: Rect, y_label_w: u16, x_label_w: u16) -> Rect {
+    let left = y_label_w
+        .max(x_label_w.saturating_sub(1))
+        .min(body.width / 3);
+    let x = body.x + left + 1;
+    Rect {
+        x,
+        y: body.y,
+        width: body.right().saturating_sub(x),
+        height: body.height.saturating_sub(2),
+    }
+}

@@ -26,7 +26,9 @@ use gearscope::preset::{Preset, builtin_names};
 use ratatui::symbols::Marker;
 
 use super::continuation::{ContJob, ContMsg, ContState};
+use super::dense::{DenseJob, DenseMsg, DenseState};
 use super::dialogs::Dialog;
+use super::export::{ExportJob, ExportMsg, ExportState};
 use super::job::Command;
 use super::map::worker::MapJob;
 use super::map::{MapMsg, MapViews};
@@ -75,6 +77,10 @@ pub struct App {
     pub marker: usize,
     /// Help overlay shown.
     pub help: bool,
+    /// The help shows the glossary (scrolled by this many lines), not the keys.
+    pub glossary: Option<u16>,
+    /// The info panel (`i`) is shown.
+    pub info: bool,
     /// Modal dialog.
     pub dialog: Option<Dialog>,
     /// The live simulation (src/tui/simulation).
@@ -87,6 +93,10 @@ pub struct App {
     pub mouse: mouse::MouseState,
     /// The continuation overlay of the bifurcation view (`c`, src/tui/continuation).
     pub cont: ContState,
+    /// The dense Poincaré section of a chaotic point (src/tui/dense).
+    pub dense: DenseState,
+    /// The last export (`E`, src/tui/export).
+    pub export: ExportState,
     /// The last status message.
     pub message: Option<Note>,
     /// Set when the user asked to quit.
@@ -123,6 +133,10 @@ pub enum Msg {
     Map(MapMsg),
     /// Progress, a part or the end of a continuation job.
     Cont(ContMsg),
+    /// A chunk or the end of a dense section.
+    Dense(DenseMsg),
+    /// The end of an export.
+    Export(ExportMsg),
     /// The presets that can be opened (answer to [`Effect::ListPresets`]).
     PresetList(Vec<PresetSource>),
     /// A preset was read (answer to [`Effect::Load`]).
@@ -142,6 +156,10 @@ pub enum Effect {
     Map(Command<MapJob>),
     /// Start or cancel a continuation (latest wins).
     Cont(Command<ContJob>),
+    /// Start or cancel the filling of a dense section (latest wins).
+    Dense(Command<DenseJob>),
+    /// Start an export (latest wins).
+    Export(Command<ExportJob>),
     /// List built-in and saved presets, answer with [`Msg::PresetList`].
     ListPresets,
     /// Read a preset, answer with [`Msg::Loaded`].
@@ -166,6 +184,8 @@ impl Effect {
             Effect::Sweep(_) => Some(1),
             Effect::Map(_) => Some(2),
             Effect::Cont(_) => Some(3),
+            Effect::Dense(_) => Some(4),
+            Effect::Export(_) => Some(5),
             Effect::ListPresets | Effect::Load(_) | Effect::Save { .. } => None,
         }
     }
@@ -192,12 +212,16 @@ impl App {
             phase_plane: false,
             marker: 0,
             help: false,
+            glossary: None,
+            info: false,
             dialog: None,
             sim: SimState::default(),
             sweep: SweepState::default(),
             map: MapViews::default(),
             mouse: mouse::MouseState::default(),
             cont: ContState::default(),
+            dense: DenseState::default(),
+            export: ExportState::default(),
             message: None,
             quit: false,
             signal: None,

@@ -57,10 +57,14 @@ pub enum Target {
 }
 
 /// The mouse's state between events.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct MouseState {
     /// The slider whose bar the left button was pressed on (a drag).
     pub drag: Option<usize>,
+    /// The diagram value the left button was pressed on (a range drag).
+    pub column: Option<f64>,
+    /// The map cell the left button was pressed on (a window drag).
+    pub cell: Option<(usize, usize)>,
 }
 
 /// The slider panel's track of slider `index` on a screen of `area`.
@@ -119,6 +123,14 @@ pub fn update(app: &mut App, ev: MouseEvent, area: Rect) -> Vec<Effect> {
     match ev.kind {
         MouseEventKind::Down(MouseButton::Left) => {
             app.mouse.drag = None;
+            app.mouse.column = match target {
+                Some(Target::Column(v)) => Some(v),
+                _ => None,
+            };
+            app.mouse.cell = match target {
+                Some(Target::MapCell { ix, upper, .. }) => Some((ix, upper)),
+                _ => None,
+            };
             match target {
                 Some(t) => click(app, t),
                 None => Vec::new(),
@@ -137,7 +149,25 @@ pub fn update(app: &mut App, ev: MouseEvent, area: Rect) -> Vec<Effect> {
         },
         MouseEventKind::Up(_) => {
             app.mouse.drag = None;
-            Vec::new()
+            if let (Some(a), Some(Target::MapCell { ix, upper, .. })) =
+                (app.mouse.cell.take(), target)
+                && a != (ix, upper)
+            {
+                return map_drag(app, a, (ix, upper));
+            }
+            match (app.mouse.column.take(), target) {
+                (Some(a), Some(Target::Column(b))) if a != b => {
+                    app.dirty = true;
+                    let steps = app.sweep.window_for(app.focused()).steps;
+                    let w = crate::tui::sweep::Window {
+                        from: a.min(b),
+                        to: a.max(b),
+                        steps,
+                    };
+                    app.set_sweep_window(w, true)
+                }
+                _ => Vec::new(),
+            }
         }
         MouseEventKind::ScrollUp | MouseEventKind::ScrollDown => match target {
             Some(Target::Slider(i) | Target::Track { index: i, .. }) => {
@@ -149,6 +179,32 @@ pub fn update(app: &mut App, ev: MouseEvent, area: Rect) -> Vec<Effect> {
             _ => Vec::new(),
         },
         _ => Vec::new(),
+    }
+}
+
+/// A drag over the map from cell `a` to cell `b`: the map of the cells
+/// between (their values at the ends), onto the zoom stack.
+fn map_drag(app: &mut App, a: (usize, usize), b: (usize, usize)) -> Vec<Effect> {
+    let Some(m) = &app.map.open else {
+        return Vec::new();
+    };
+    let (xs, ys) = (m.spec.x.values(), m.spec.y.values());
+    let nums = [
+        xs[a.0.min(b.0)],
+        xs[a.0.max(b.0)],
+        ys[a.1.min(b.1)],
+        ys[a.1.max(b.1)],
+    ];
+    if nums[0] == nums[1] || nums[2] == nums[3] {
+        return Vec::new(); // one row or column: a click, not a window
+    }
+    app.dirty = true;
+    match app.map.set_window(&nums, &app.preset) {
+        Ok(jobs) => jobs.into_iter().map(Effect::Map).collect(),
+        Err(e) => {
+            app.note(crate::tui::note::error(e));
+            Vec::new()
+        }
     }
 }
 
@@ -489,6 +545,7 @@ mod tests {
                 table()[1].key.to_string(),
                 app.preset.clone(),
                 app.sweep.direction,
+                crate::tui::sweep::Window::explore(&table()[1]),
             ));
             let right = screen(area(size)).unwrap().right;
             let y = right.y + right.height / 2;
@@ -514,8 +571,7 @@ mod tests {
                 let now_cols: Vec<u16> = (right.x..right.right())
                     .filter(|&c| {
                         let cell = &buf[(c, y)];
-                        cell.symbol() != " "
-                            && (cell.fg == Color::Yellow || cell.bg == Color::Yellow)
+                        cell.symbol() != " " && (cell.fg == Color::White || cell.bg == Color::White)
                     })
                     .collect();
                 assert_eq!(now_cols, vec![x], "{size:?}: value {v}");

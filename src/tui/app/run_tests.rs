@@ -63,7 +63,9 @@ fn answer(tx: &Sender<Msg>, effect: Effect) {
         Effect::Sim(Command::Cancel)
         | Effect::Sweep(Command::Cancel)
         | Effect::Map(_)
-        | Effect::Cont(_) => return,
+        | Effect::Cont(_)
+        | Effect::Dense(_)
+        | Effect::Export(_) => return,
     };
     let _ = tx.send(msg);
 }

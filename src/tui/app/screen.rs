@@ -9,6 +9,7 @@ use super::status::StatusLine;
 use super::{App, View};
 use crate::tui::dialogs::DialogView;
 use crate::tui::help::Help;
+use crate::tui::lesson::panel::InfoPanel;
 use crate::tui::map::panel::MapPanel;
 use crate::tui::simulation::physics::PhysicsLine;
 use crate::tui::simulation::poincare::PoincarePanel;
@@ -140,6 +141,8 @@ impl Widget for &App {
                     response,
                     marker: self.marker(),
                     phase: self.phase_plane,
+                    dense: self.dense.points_for(&self.preset),
+                    filling: self.dense.job.running,
                 }
                 .render(poincare, buf);
                 SpectrumPanel {
@@ -150,18 +153,35 @@ impl Widget for &App {
             }
             (None, View::Bifurcation) => self.bifurcation_panel().render(right, buf),
         }
+        if self.info {
+            self.info_panel().render(right, buf);
+        }
         PhysicsLine(&self.sim).render(physics, buf);
         StatusLine(self).render(status, buf);
         if let Some(d) = &self.dialog {
             DialogView(d).render(body, buf);
         }
         if self.help {
-            Help.render(body, buf);
+            Help {
+                glossary: self.glossary,
+            }
+            .render(body, buf);
         }
     }
 }
 
 impl App {
+    /// The info panel of the preset (and lesson step) shown.
+    pub fn info_panel(&self) -> InfoPanel<'_> {
+        InfoPanel {
+            title: &self.origin,
+            description: &self.preset.description,
+            look_for: None,
+            step: None,
+            regime: self.sim.result.as_ref().map(|r| &r.regime),
+        }
+    }
+
     /// The bifurcation panel of the focused slider.
     pub fn bifurcation_panel(&self) -> BifurcationPanel<'_> {
         BifurcationPanel {
@@ -290,10 +310,10 @@ pub(crate) mod tests {
                     .filter(|c| c.symbol() == glyph && c.fg == fg)
                     .count()
             };
-            assert!(count("•", Color::Green) > 3, "{w}×{h}: down periodic\n{s}");
+            assert!(count("•", Color::Cyan) > 3, "{w}×{h}: down periodic\n{s}");
             let up: usize = ["▀", "▄", "█"]
                 .iter()
-                .map(|g| count(g, Color::LightGreen))
+                .map(|g| count(g, Color::LightCyan))
                 .sum();
             assert!(up > 3, "{w}×{h}: up\n{s}");
         }
@@ -471,6 +491,16 @@ pub(crate) mod tests {
                 response: Some(&r),
                 marker,
                 phase: true,
+                dense: None,
+                filling: false,
+            }
+            .render(area, &mut buf);
+            PoincarePanel {
+                response: Some(&r),
+                marker,
+                phase: false,
+                dense: Some(&r.phase),
+                filling: true,
             }
             .render(area, &mut buf);
             SpectrumPanel {
@@ -481,7 +511,9 @@ pub(crate) mod tests {
             app.bifurcation_panel().render(area, &mut buf);
             PhysicsLine(&app.sim).render(area, &mut buf);
             StatusLine(&app).render(area, &mut buf);
-            Help.render(area, &mut buf);
+            Help { glossary: None }.render(area, &mut buf);
+            Help { glossary: Some(3) }.render(area, &mut buf);
+            app.info_panel().render(area, &mut buf);
             for d in &dialogs {
                 DialogView(d).render(area, &mut buf);
             }

@@ -398,12 +398,15 @@ fn reset_next_preset_marker_help_and_quit() {
     assert_eq!(app.origin, builtin_names()[1]);
     app.update(press(KeyCode::Char('p')));
     assert_eq!(app.origin, "default");
+    assert!(app.info, "n and p open the info panel");
     app.update(press(KeyCode::Char('m')));
     assert_eq!(app.marker(), Marker::Dot);
     app.update(press(KeyCode::Char('?')));
     assert!(app.help);
     app.update(press(KeyCode::Esc));
     assert!(!app.help && !app.quit, "Esc closes the help first");
+    app.update(press(KeyCode::Esc));
+    assert!(!app.info && !app.quit, "then the info panel");
     app.update(press(KeyCode::Esc));
     assert!(app.quit);
     let mut app = App::new(Preset::default());

@@ -15,14 +15,17 @@ use super::{App, Effect, MARKERS, Msg, View};
 use crate::tui::continuation;
 use crate::tui::dialogs::edit::EditDialog;
 use crate::tui::dialogs::open::OpenDialog;
+use crate::tui::dialogs::range::{RangeDialog, RangeFor};
 use crate::tui::dialogs::save::SaveDialog;
 use crate::tui::dialogs::{Dialog, Outcome};
+use crate::tui::export::{ExportJob, ExportView};
+use crate::tui::fmt::fmt_num;
 use crate::tui::keys::{self, Action};
 use crate::tui::map::MapKey;
 use crate::tui::note;
 use crate::tui::presets::PresetSource;
 use crate::tui::sliders::{self, table};
-use crate::tui::sweep::{direction_label, next_direction};
+use crate::tui::sweep::{Window, direction_label, next_direction, validate_window};
 
 impl App {
     /// Apply one message; returns the effects for the runtime.
@@ -48,6 +51,26 @@ impl App {
             }
             Msg::Sim(m) => {
                 self.dirty |= self.sim.apply(m);
+                self.fill_if_chaotic()
+            }
+            Msg::Dense(m) => {
+                self.dirty |= self.dense.update(m);
+                Vec::new()
+            }
+            Msg::Export(m) => {
+                if self.export.apply(m) && !self.export.running {
+                    self.dirty = true;
+                    let shown = match (&self.export.error, &self.export.result) {
+                        (Some(e), _) => note::error(format!("export failed: {e}")),
+                        (None, Some(r)) => note::info(format!(
+                            "exported {} to {}",
+                            r.files.join(", "),
+                            r.dir.display()
+                        )),
+                        (None, None) => note::info("export cancelled"),
+                    };
+                    self.note(shown);
+                }
                 Vec::new()
             }
             Msg::Sweep(m) => {
@@ -76,6 +99,7 @@ impl App {
     pub(super) fn after_change(&mut self, preset_changed: bool) -> Vec<Effect> {
         let mut out = Vec::new();
         if preset_changed {
+            out.extend(self.dense.drop_section().map(Effect::Dense));
             out.push(self.resimulate());
         }
         if self.view == View::Bifurcation
@@ -87,6 +111,23 @@ impl App {
         }
         out.extend(self.cont.after_change(&self.preset).map(Effect::Cont));
         out
+    }
+
+    /// Once the current point's result is in and chaotic, fill its
+    /// Poincaré section densely in the background (once per point).
+    fn fill_if_chaotic(&mut self) -> Vec<Effect> {
+        let Some(r) = self.sim.result.as_ref().filter(|_| !self.sim.running) else {
+            return Vec::new();
+        };
+        let chaotic = r.regime.kind == gearscope::analysis::RegimeKind::Chaotic;
+        if !chaotic
+            || self.sim.result_gen != self.sim.gen_
+            || self.dense.basis.as_ref() == Some(&self.preset)
+        {
+            return Vec::new();
+        }
+        let start = r.final_state;
+        vec![Effect::Dense(self.dense.start(&self.preset, start))]
     }
 
     /// Set slider `i` to `v` (clamped to the schema range).
@@ -178,17 +219,20 @@ impl App {
             return Vec::new();
         }
         if self.help {
-            // Any key closes the help; q still quits.
-            self.help = false;
-            if key.code == KeyCode::Char('q') {
-                self.quit = true;
-            }
+            self.help_key(key);
             return Vec::new();
         }
         if let Some(dialog) = self.dialog.take() {
             return self.dialog_key(dialog, key);
         }
         if self.map.open.is_some() {
+            // The keys the map view shares with the main screen's table.
+            if let Some(
+                a @ (Action::Zoom | Action::Unzoom | Action::Range | Action::Info | Action::Export),
+            ) = keys::action_for(&key)
+            {
+                return self.act(a);
+            }
             return self.map_key(key);
         }
         match keys::action_for(&key) {
@@ -196,6 +240,30 @@ impl App {
             None => {
                 self.dirty = false;
                 Vec::new()
+            }
+        }
+    }
+
+    /// A key in the help: `g` switches keys and glossary, the arrows and
+    /// pages scroll the glossary, any other key closes (q still quits).
+    fn help_key(&mut self, key: KeyEvent) {
+        const PAGE: u16 = 10;
+        let scroll = |by: i32, g: u16| (i32::from(g) + by).clamp(0, 500) as u16;
+        match (key.code, self.glossary) {
+            (KeyCode::Char('g'), None) => self.glossary = Some(0),
+            (KeyCode::Char('g'), Some(_)) => self.glossary = None,
+            (KeyCode::Down | KeyCode::Char('j'), Some(g)) => self.glossary = Some(scroll(1, g)),
+            (KeyCode::Up | KeyCode::Char('k'), Some(g)) => self.glossary = Some(scroll(-1, g)),
+            (KeyCode::PageDown | KeyCode::Char(' '), Some(g)) => {
+                self.glossary = Some(scroll(i32::from(PAGE), g))
+            }
+            (KeyCode::PageUp, Some(g)) => self.glossary = Some(scroll(-i32::from(PAGE), g)),
+            _ => {
+                self.help = false;
+                self.glossary = None;
+                if key.code == KeyCode::Char('q') {
+                    self.quit = true;
+                }
             }
         }
     }
@@ -230,6 +298,10 @@ impl App {
         let n = table().len();
         match action {
             Action::Back if self.cont.job.running => self.cancel_continuation(),
+            Action::Back if self.info => {
+                self.info = false;
+                Vec::new()
+            }
             Action::Back if self.view == View::Bifurcation => self.close_bifurcation(),
             Action::Back | Action::Quit | Action::ForceQuit => {
                 self.quit = true;
@@ -282,8 +354,17 @@ impl App {
             }
             Action::Help => {
                 self.help = true;
+                self.glossary = None;
                 Vec::new()
             }
+            Action::Info => {
+                self.info = !self.info;
+                Vec::new()
+            }
+            Action::Zoom => self.zoom(),
+            Action::Unzoom => self.unzoom(),
+            Action::Range => self.range_dialog(),
+            Action::Export => self.start_export(),
         }
     }
 
@@ -315,7 +396,9 @@ impl App {
             effects.extend(self.toggle_bifurcation());
         }
         let def = self.focused();
-        match continuation::job_for(&self.sim, def, self.value(self.focus), &self.preset) {
+        let w = self.sweep.window_for(def);
+        let range = (w.from, w.to);
+        match continuation::job_for(&self.sim, def, self.value(self.focus), range, &self.preset) {
             Ok(job) => {
                 let (start, shown) = self.cont.start(job, def.label);
                 self.note(shown);
@@ -324,6 +407,174 @@ impl App {
             Err(e) => self.note(note::error(e)),
         }
         effects
+    }
+
+    /// `E`: export the view on screen (the map, the bifurcation diagram or
+    /// the charts) in the background.
+    fn start_export(&mut self) -> Vec<Effect> {
+        let view = if let Some(m) = &self.map.open {
+            ExportView::Map {
+                cells: m.cells.iter().flatten().cloned().collect(),
+                keys: [m.spec.x.key.clone(), m.spec.y.key.clone()],
+            }
+        } else if self.view == View::Bifurcation {
+            let Some(v) = self
+                .sweep
+                .job
+                .result
+                .as_ref()
+                .filter(|v| v.key == self.focused().key)
+            else {
+                self.note(note::error("nothing to export yet: the sweep is not done"));
+                return Vec::new();
+            };
+            ExportView::Bifurcation {
+                sweep: v.full.clone(),
+                value: self.value(self.focus),
+            }
+        } else {
+            ExportView::Charts {
+                dense: self.dense.points_for(&self.preset).map(<[_]>::to_vec),
+            }
+        };
+        let name = if self.preset.name.is_empty() {
+            self.origin.clone()
+        } else {
+            self.preset.name.clone()
+        };
+        self.note(note::info("exporting…"));
+        let job = ExportJob {
+            preset: self.preset.clone(),
+            name,
+            view,
+        };
+        vec![Effect::Export(self.export.start(job))]
+    }
+
+    /// `z`: zoom the map around its cursor, or the bifurcation view around
+    /// the current value; a new sweep at full resolution.
+    fn zoom(&mut self) -> Vec<Effect> {
+        if self.map.open.is_some() {
+            return self
+                .map
+                .zoom(&self.preset)
+                .into_iter()
+                .map(Effect::Map)
+                .collect();
+        }
+        if self.view != View::Bifurcation {
+            self.note(note::info(
+                "z zooms the bifurcation view (b) or the map (M)",
+            ));
+            return Vec::new();
+        }
+        let def = self.focused();
+        let w = self.sweep.window_for(def).zoomed(self.value(self.focus));
+        self.set_sweep_window(w, true)
+    }
+
+    /// Sweep the focused parameter over `w` (validated here), on the zoom
+    /// stack when `zoom`.
+    pub(super) fn set_sweep_window(&mut self, w: Window, zoom: bool) -> Vec<Effect> {
+        let def = self.focused();
+        match validate_window(&self.preset, def.key, w) {
+            Ok(w) => {
+                self.sweep.set_window(def, w, zoom);
+                self.note(note::info(format!(
+                    "{} from {} to {}, {} values",
+                    def.label,
+                    fmt_num(w.from),
+                    fmt_num(w.to),
+                    w.steps
+                )));
+                self.after_change(false)
+            }
+            Err(e) => {
+                self.note(note::error(e));
+                Vec::new()
+            }
+        }
+    }
+
+    /// `Z`: back to the window before the last zoom.
+    fn unzoom(&mut self) -> Vec<Effect> {
+        if self.map.open.is_some() {
+            let jobs = self.map.unzoom(&self.preset);
+            if jobs.is_empty() {
+                self.note(note::info("the map is not zoomed"));
+            }
+            return jobs.into_iter().map(Effect::Map).collect();
+        }
+        if self.view == View::Bifurcation && self.sweep.unzoom(self.focused()) {
+            return self.after_change(false);
+        }
+        self.note(note::info("nothing to zoom back from"));
+        Vec::new()
+    }
+
+    /// `R`: the range dialog of the map or the bifurcation view.
+    fn range_dialog(&mut self) -> Vec<Effect> {
+        let (target, prompt, now) = if let Some(now) = self.map.window_text() {
+            (
+                RangeFor::Map,
+                "x from, x to, y from, y to [, x cells, y cells]".to_string(),
+                now,
+            )
+        } else if self.view == View::Bifurcation {
+            let def = self.focused();
+            let w = self.sweep.window_for(def);
+            (
+                RangeFor::Sweep,
+                format!("{} [{}]: from, to [, values]", def.label, def.unit()),
+                format!("{} {} {}", w.from, w.to, w.steps),
+            )
+        } else {
+            self.note(note::info(
+                "R types the range of the bifurcation view (b) or the map (M)",
+            ));
+            return Vec::new();
+        };
+        self.dialog = Some(Dialog::Range(RangeDialog::new(target, prompt, now)));
+        Vec::new()
+    }
+
+    /// The typed range: set it, or refuse it in the dialog.
+    fn submit_range(&mut self, mut d: RangeDialog, nums: Vec<f64>) -> Vec<Effect> {
+        let result = match d.target {
+            RangeFor::Map => self
+                .map
+                .set_window(&nums, &self.preset)
+                .map(|jobs| jobs.into_iter().map(Effect::Map).collect()),
+            RangeFor::Sweep => {
+                let def = self.focused();
+                let steps = match nums.get(2) {
+                    None => Ok(self.sweep.window_for(def).steps),
+                    Some(&n) if n.fract() == 0.0 && (0.0..=1e9).contains(&n) => Ok(n as usize),
+                    Some(n) => Err(format!(
+                        "{n} values is not allowed: expected a whole number"
+                    )),
+                };
+                steps
+                    .and_then(|steps| {
+                        validate_window(
+                            &self.preset,
+                            def.key,
+                            Window {
+                                from: nums[0],
+                                to: nums[1],
+                                steps,
+                            },
+                        )
+                    })
+                    .map(|w| self.set_sweep_window(w, true))
+            }
+        };
+        result.unwrap_or_else(|e| {
+            self.note(note::error(e.clone()));
+            d.refuse(e);
+            self.dialog = Some(Dialog::Range(d));
+            Vec::new()
+        })
     }
 
     fn cycle_direction(&mut self) -> Vec<Effect> {
@@ -366,6 +617,7 @@ impl App {
     }
 
     fn next_builtin(&mut self, forward: bool) -> Vec<Effect> {
+        self.info = true;
         let names = builtin_names();
         let here = names.iter().position(|n| *n == self.origin);
         let next = match (here, forward) {
@@ -425,6 +677,14 @@ impl App {
                 let outcome = d.key(&key);
                 self.open_outcome(d, outcome)
             }
+            Dialog::Range(mut d) => match d.key(&key) {
+                Outcome::Submit(nums) => self.submit_range(d, nums),
+                Outcome::Cancel => Vec::new(),
+                Outcome::Stay | Outcome::Refused(_) => {
+                    self.dialog = Some(Dialog::Range(d));
+                    Vec::new()
+                }
+            },
         }
     }
 

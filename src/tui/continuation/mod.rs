@@ -201,6 +201,7 @@ pub fn job_for(
     sim: &SimState,
     def: &SliderDef,
     value: f64,
+    (lo, hi): (f64, f64),
     preset: &Preset,
 ) -> Result<ContJob, String> {
     if sim.running {
@@ -220,7 +221,6 @@ pub fn job_for(
             r.regime.label()
         ));
     };
-    let (lo, hi) = crate::tui::sliders::swept(def);
     Ok(ContJob {
         preset: preset.clone(),
         key: def.key.to_string(),

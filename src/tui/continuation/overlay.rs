@@ -180,20 +180,7 @@ pub fn render_list(view: &BranchesView, area: Rect, buf: &mut Buffer) {
     }
 }
 
-/// The graph area of a `Chart` drawn in `body` with y labels `y_label_w`
-/// wide and a first x label `x_label_w` wide (both axes labelled).
-pub fn graph_area(body: Rect, y_label_w: u16, x_label_w: u16) -> Rect {
-    let left = y_label_w
-        .max(x_label_w.saturating_sub(1))
-        .min(body.width / 3);
-    let x = body.x + left + 1;
-    Rect {
-        x,
-        y: body.y,
-        width: body.right().saturating_sub(x),
-        height: body.height.saturating_sub(2),
-    }
-}
+pub use crate::tui::widgets::graph_area;
 
 /// The cell of (λ, x) in `graph` over bounds `xb` × `yb` (the canvas's rounding).
 pub fn cell(graph: Rect, xb: [f64; 2], yb: [f64; 2], p: (f64, f64)) -> Option<(u16, u16)> {

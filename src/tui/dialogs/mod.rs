@@ -10,11 +10,13 @@ use ratatui::widgets::{Block, Widget};
 
 pub mod edit;
 pub mod open;
+pub mod range;
 pub mod save;
 
 use super::theme;
 use edit::EditDialog;
 use open::OpenDialog;
+use range::RangeDialog;
 use save::SaveDialog;
 
 /// A modal dialog.
@@ -26,6 +28,8 @@ pub enum Dialog {
     Save(SaveDialog),
     /// Pick a preset to open.
     Open(OpenDialog),
+    /// Type the swept window of the bifurcation view or the map.
+    Range(RangeDialog),
 }
 
 /// What a dialog made of a key.
@@ -90,6 +94,7 @@ impl Widget for DialogView<'_> {
             Dialog::Edit(d) => d.render(area, buf),
             Dialog::Save(d) => d.render(area, buf),
             Dialog::Open(d) => d.render(area, buf),
+            Dialog::Range(d) => d.render(area, buf),
         }
     }
 }

@@ -10,6 +10,11 @@
 //! ([`row_order`]) so that the whole map takes shape early. A map is
 //! recomputed only when the preset differs from its base in a key other than
 //! its two axes (loading a cell changes only those). The panel is [`panel`].
+//!
+//! `z` zooms both axes to a quarter of their width around the cursor cell
+//! (at the same number of cells), `Z` goes back (a stack), and the window
+//! can be typed (`R`: `x_from x_to y_from y_to [nx ny]`, each end checked
+//! against its key's range; at most [`MAX_CELLS`] cells along an axis).
 
 pub mod panel;
 pub mod worker;
@@ -26,6 +31,9 @@ use worker::MapJob;
 pub const MAP_NX: usize = 32;
 /// Cells along y (two per character row: half-blocks).
 pub const MAP_NY: usize = 20;
+
+/// Most cells along an axis of a typed map.
+pub const MAX_CELLS: usize = 64;
 
 /// What the map worker posts: each finished row, then the end.
 pub type MapMsg = JobMsg<Box<Row>, ()>;
@@ -62,6 +70,8 @@ pub struct MapViews {
     pub last: Option<MapState>,
     /// Newest job generation.
     pub gen_: u64,
+    /// The windows zoomed out of (`Z` returns to the last).
+    pub zooms: Vec<MapSpec>,
 }
 
 /// What a key did in the map view.
@@ -114,6 +124,12 @@ impl MapState {
             y: axis(yi, MAP_NY),
             direction: Branch::Up,
         };
+        Self::with_spec(gen_, xi, yi, spec, preset)
+    }
+
+    /// A new map of `spec` over sliders `xi` × `yi` of `preset`, as job `gen_`.
+    pub fn with_spec(gen_: u64, xi: usize, yi: usize, spec: MapSpec, preset: &Preset) -> Self {
+        let n = spec.x.n * spec.y.n;
         let cursor = (
             nearest(&spec.x, preset.get_f64(&spec.x.key)),
             nearest(&spec.y, preset.get_f64(&spec.y.key)),
@@ -124,7 +140,7 @@ impl MapState {
             yi,
             spec,
             base: preset.clone(),
-            cells: vec![None; MAP_NX * MAP_NY],
+            cells: vec![None; n],
             rows_done: 0,
             cursor,
         }
@@ -238,11 +254,117 @@ impl MapViews {
 
     /// Start a map over sliders `xi` × `yi`.
     fn start(&mut self, xi: usize, yi: usize, preset: &Preset) -> Command<MapJob> {
+        self.zooms.clear();
         self.gen_ += 1;
         let m = MapState::new(self.gen_, xi, yi, preset);
         let start = m.command();
         self.open = Some(m);
         start
+    }
+
+    /// Replace the open map by one of `spec` (same sliders), cancelling a
+    /// running job; the old window goes on the zoom stack when `push`.
+    fn restart(&mut self, spec: MapSpec, preset: &Preset, push: bool) -> Vec<Command<MapJob>> {
+        let Some(old) = self.open.take() else {
+            return Vec::new();
+        };
+        let mut jobs = Vec::new();
+        if old.job.running {
+            jobs.push(Command::Cancel);
+        }
+        if push {
+            self.zooms.push(old.spec.clone());
+        }
+        self.gen_ += 1;
+        let m = MapState::with_spec(self.gen_, old.xi, old.yi, spec, preset);
+        jobs.push(m.command());
+        self.open = Some(m);
+        jobs
+    }
+
+    /// `z`: both axes a quarter as wide around the cursor cell.
+    pub fn zoom(&mut self, preset: &Preset) -> Vec<Command<MapJob>> {
+        let Some(m) = &self.open else {
+            return Vec::new();
+        };
+        let narrow = |a: &Axis, i: usize| {
+            let w = crate::tui::sweep::Window {
+                from: a.from,
+                to: a.to,
+                steps: a.n,
+            }
+            .zoomed(a.values()[i]);
+            Axis {
+                key: a.key.clone(),
+                from: w.from,
+                to: w.to,
+                n: a.n,
+            }
+        };
+        let spec = MapSpec {
+            x: narrow(&m.spec.x, m.cursor.0),
+            y: narrow(&m.spec.y, m.cursor.1),
+            direction: m.spec.direction,
+        };
+        self.restart(spec, preset, true)
+    }
+
+    /// `Z`: back to the window before the last zoom (empty when none).
+    pub fn unzoom(&mut self, preset: &Preset) -> Vec<Command<MapJob>> {
+        match self.zooms.pop() {
+            Some(spec) if self.open.is_some() => self.restart(spec, preset, false),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The open map's window as the range dialog shows it.
+    pub fn window_text(&self) -> Option<String> {
+        let m = self.open.as_ref()?;
+        let (x, y) = (&m.spec.x, &m.spec.y);
+        Some(format!(
+            "{} {} {} {} {} {}",
+            x.from, x.to, y.from, y.to, x.n, y.n
+        ))
+    }
+
+    /// A typed window `[x_from, x_to, y_from, y_to, (nx, ny)]`, checked
+    /// against both keys' ranges; the map restarts on it.
+    pub fn set_window(
+        &mut self,
+        nums: &[f64],
+        preset: &Preset,
+    ) -> Result<Vec<Command<MapJob>>, String> {
+        let Some(m) = &self.open else {
+            return Err("no map is open".into());
+        };
+        let count = |v: Option<&f64>, now: usize, what: &str| match v {
+            None => Ok(now),
+            Some(&n) if n.fract() == 0.0 && (2.0..=MAX_CELLS as f64).contains(&n) => Ok(n as usize),
+            Some(n) => Err(format!(
+                "{n} cells along {what} is not allowed: expected a whole number from 2 to {MAX_CELLS}"
+            )),
+        };
+        let nx = count(nums.get(4), m.spec.x.n, "x")?;
+        let ny = count(nums.get(5), m.spec.y.n, "y")?;
+        let check = |a: &Axis, from: f64, to: f64, n: usize| {
+            crate::tui::sweep::validate_window(
+                preset,
+                &a.key,
+                crate::tui::sweep::Window { from, to, steps: n },
+            )
+            .map(|w| Axis {
+                key: a.key.clone(),
+                from: w.from,
+                to: w.to,
+                n,
+            })
+        };
+        let spec = MapSpec {
+            x: check(&m.spec.x, nums[0], nums[1], nx)?,
+            y: check(&m.spec.y, nums[2], nums[3], ny)?,
+            direction: m.spec.direction,
+        };
+        Ok(self.restart(spec, preset, true))
     }
 
     /// Close the view, cancelling a running job (the finished map is kept

@@ -533,12 +533,12 @@ mod tests {
         assert!(
             halves
                 .iter()
-                .any(|c| c.fg == Color::Green || c.bg == Color::Green)
+                .any(|c| c.fg == Color::Cyan || c.bg == Color::Cyan)
         );
         assert!(
             halves
                 .iter()
-                .any(|c| c.fg == Color::Red || c.bg == Color::Red)
+                .any(|c| c.fg == Color::Yellow || c.bg == Color::Yellow)
         );
         assert!(
             halves

@@ -23,6 +23,8 @@ use gearscope::preset::{Preset, builtin_names};
 
 use super::app::{Effect, Msg};
 use super::continuation::ContJob;
+use super::dense::DenseJob;
+use super::export::ExportJob;
 use super::map::worker::MapJob;
 use super::presets::PresetSource;
 use super::simulation::SimJob;
@@ -69,6 +71,8 @@ pub struct Runtime {
     sweep: JobRunner<SweepJob>,
     map: JobRunner<MapJob>,
     cont: JobRunner<ContJob>,
+    dense: JobRunner<DenseJob>,
+    export: JobRunner<ExportJob>,
     presets_dir: Option<PathBuf>,
 }
 
@@ -80,6 +84,8 @@ impl Runtime {
             sweep: JobRunner::spawn(tx.clone(), Msg::Sweep),
             map: JobRunner::spawn(tx.clone(), Msg::Map),
             cont: JobRunner::spawn(tx.clone(), Msg::Cont),
+            dense: JobRunner::spawn(tx.clone(), Msg::Dense),
+            export: JobRunner::spawn(tx.clone(), Msg::Export),
             tx,
             presets_dir,
         }
@@ -92,6 +98,8 @@ impl Runtime {
             Effect::Sweep(c) => self.sweep.perform(c),
             Effect::Map(c) => self.map.perform(c),
             Effect::Cont(c) => self.cont.perform(c),
+            Effect::Dense(c) => self.dense.perform(c),
+            Effect::Export(c) => self.export.perform(c),
             Effect::ListPresets => {
                 let list = list_presets(self.presets_dir.as_deref());
                 let _ = self.tx.send(Msg::PresetList(list));

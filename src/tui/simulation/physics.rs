@@ -1,7 +1,9 @@
 //! The physics line: the mesh stiffness of the current geometry and the
 //! physical quantities behind the equation (k_m, k1/k_m, ε_α, the Hertz
 //! model, ω_n, f_mesh, …). Less important items are left out when the line
-//! is narrow; a number is never cut, and a missing one is "—".
+//! is narrow; a number is never cut, and a missing one is "—". k1/k_m and φ
+//! are the values the equation uses; a value the preset sets by hand
+//! (`[dimensionless]`, `[stiffness]`) carries the override mark `*`.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -9,7 +11,7 @@ use ratatui::text::Span;
 use ratatui::widgets::Widget;
 
 use super::SimState;
-use super::view_model::Physics;
+use super::view_model::{OVERRIDE_MARK, Physics};
 use crate::tui::fmt::{fmt_num, fmt_opt};
 use crate::tui::theme;
 use crate::tui::widgets::fit_items;
@@ -28,6 +30,15 @@ fn item(name: &str, value: String, unit: &str, stale: bool) -> Vec<Span<'static>
     v
 }
 
+/// `value` with the override mark when the preset sets `name` by hand.
+fn marked(p: &Physics, name: &str, value: String) -> String {
+    if p.is_overridden(name) {
+        format!("{value}{OVERRIDE_MARK}")
+    } else {
+        value
+    }
+}
+
 /// The items of the line: (priority, spans), in display order.
 pub fn items(p: &Physics, stale: bool) -> Vec<(u8, Vec<Span<'static>>)> {
     let hertz = p.hertz.unwrap_or(if p.source.starts_with("[stiffness]") {
@@ -36,10 +47,10 @@ pub fn items(p: &Physics, stale: bool) -> Vec<(u8, Vec<Span<'static>>)> {
         "—"
     });
     vec![
-        (0, item("k_m", fmt_num(p.km), "N/m", stale)),
-        (1, item("k1/k_m", fmt_num(p.k1), "", stale)),
+        (0, item("k_m", marked(p, "km", fmt_num(p.km)), "N/m", stale)),
+        (1, item("k1/k_m", marked(p, "k1", fmt_num(p.k1)), "", stale)),
         (2, item("ε", fmt_opt(p.contact_ratio), "", stale)),
-        (6, item("φ", fmt_num(p.phi), "rad", stale)),
+        (6, item("φ", marked(p, "phi", fmt_num(p.phi)), "rad", stale)),
         (5, item("Hertz", hertz.to_string(), "", stale)),
         (4, item("ω_n", fmt_num(p.omega_n), "rad/s", stale)),
         (3, item("f_mesh", fmt_num(p.mesh_hz), "Hz", stale)),

@@ -1,8 +1,12 @@
 //! The regime badge with its evidence, and the dimensionless parameters the
 //! sliders produce. When the simulation stopped on a periodic orbit that
 //! Newton confirmed, the evidence shows its Floquet multipliers as modulus
-//! and argument, `|μ|∠arg°`, and its exponents `ln|μ|/(pT)`; otherwise it
-//! says there is no orbit (the exponents are then finite-time averages).
+//! as a complex pair `|μ|∠±arg°` or two signed reals, to three significant
+//! digits, and its exponents `ln|μ|/(pT)`; otherwise it says there is no
+//! orbit (the exponents are then finite-time averages, shown to two
+//! significant digits: they come from a finite record). The 0–1 test's K
+//! is "n/a" once a period is detected (the period outranks it). A
+//! parameter the preset sets by hand carries the override mark `*`.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -14,8 +18,8 @@ use gearscope::analysis::Regime;
 use gearscope::dimensionless::DimensionlessParams;
 
 use super::SimState;
-use super::view_model::{OrbitSummary, badge, impact_label, polar};
-use crate::tui::fmt::{fmt_num, fmt_opt};
+use super::view_model::{OVERRIDE_MARK, OrbitSummary, badge, impact_label, polar};
+use crate::tui::fmt::{fmt_num, fmt_sig};
 use crate::tui::theme;
 use crate::tui::widgets::fit_items;
 
@@ -56,29 +60,42 @@ fn badge_line(g: &Regime, stale: bool) -> Line<'static> {
     Line::from(spans)
 }
 
-/// A multiplier as `|μ|∠arg°`.
-fn mu_text(z: [f64; 2]) -> String {
-    let (m, a) = polar(z);
-    if a.is_finite() {
-        format!("{}∠{a:.0}°", fmt_num(m))
+/// The multipliers as text: a complex pair once as `|μ|∠±arg°`, two real
+/// ones as signed numbers, three significant digits each.
+pub fn mu_text(m: [[f64; 2]; 2]) -> String {
+    let [a, b] = m;
+    let scale = a[0].hypot(a[1]).max(1e-300);
+    let complex = a[1].abs() > 1e-9 * scale;
+    if complex {
+        let (r, arg) = polar(a);
+        format!("{}∠±{:.0}°", fmt_sig(r, 3), arg.abs())
     } else {
-        fmt_num(m)
+        format!("{} {}", fmt_sig(a[0], 3), fmt_sig(b[0], 3))
     }
 }
 
-/// The orbit's multipliers: `μ |μ0|∠arg |μ1|∠arg`.
+/// The orbit's multipliers: `μ |μ|∠±arg°` or `μ μ0 μ1`.
 fn multipliers(o: &OrbitSummary) -> Vec<Span<'static>> {
     vec![
         Span::styled("μ ", theme::DIM),
-        Span::styled(
-            format!(
-                "{} {}",
-                mu_text(o.multipliers[0]),
-                mu_text(o.multipliers[1])
-            ),
-            theme::VALUE,
-        ),
+        Span::styled(mu_text(o.multipliers), theme::VALUE),
     ]
+}
+
+/// λ1 of a record without an orbit: two significant digits.
+fn lyapunov(g: &Regime) -> String {
+    g.evidence
+        .lyapunov
+        .map_or_else(|| "—".into(), |v| fmt_sig(v, 2))
+}
+
+/// K of the 0–1 test, or "n/a" once a period is detected (the period wins).
+fn zero_one(g: &Regime) -> String {
+    match (g.evidence.period, g.evidence.zero_one_k) {
+        (Some(_), _) => "n/a".into(),
+        (None, Some(k)) => fmt_sig(k, 2),
+        (None, None) => "—".into(),
+    }
 }
 
 /// The width of `spans` in cells.
@@ -105,17 +122,11 @@ fn orbit_rows(g: &Regime, orbit: Option<&OrbitSummary>) -> Vec<Line<'static>> {
             Line::from([exponents(o), vec![Span::styled(" = ln|μ|/pT", theme::DIM)]].concat()),
         ],
         None => vec![
+            Line::from([pair("p ", period_text(g)), pair("K ", zero_one(g))].concat()),
             Line::from(
                 [
-                    pair("p ", period_text(g)),
-                    pair("K ", fmt_opt(g.evidence.zero_one_k)),
-                ]
-                .concat(),
-            ),
-            Line::from(
-                [
-                    pair("λ1", fmt_opt(g.evidence.lyapunov)),
-                    pair("Σλ", fmt_opt(g.evidence.lyapunov_sum)),
+                    pair("λ1", lyapunov(g)),
+                    pair("Σλ", g.evidence.lyapunov_sum.map_or("—".into(), fmt_num)),
                     vec![Span::styled("no orbit", theme::DIM)],
                 ]
                 .concat(),
@@ -137,8 +148,8 @@ fn packed(
         Some(o) => [pair("p", period_text(g)), multipliers(o)].concat(),
         None => [
             pair("p", period_text(g)),
-            pair("λ1", fmt_opt(g.evidence.lyapunov)),
-            pair("K", fmt_opt(g.evidence.zero_one_k)),
+            pair("λ1", lyapunov(g)),
+            pair("K", zero_one(g)),
         ]
         .concat(),
     };
@@ -210,29 +221,38 @@ fn evidence(
     lines
 }
 
-/// The dimensionless parameters, three a row (β and φ left out when cramped).
-fn parameters(p: &DimensionlessParams, cramped: bool) -> Vec<Line<'static>> {
+/// The dimensionless parameters, three a row (β and φ left out when
+/// cramped); one the preset sets by hand carries the override mark.
+fn parameters(p: &DimensionlessParams, overridden: &[&str], cramped: bool) -> Vec<Line<'static>> {
+    let v = |name: &str| {
+        let value = fmt_num(p.get(name).unwrap_or(f64::NAN));
+        if overridden.contains(&name) {
+            format!("{value}{OVERRIDE_MARK}")
+        } else {
+            value
+        }
+    };
     let mut lines = vec![
         Line::from(
             [
-                pair("ζ ", fmt_num(p.zeta)),
-                pair("c ", fmt_num(p.c)),
-                pair("k1", fmt_num(p.k1)),
+                pair("ζ ", v("zeta")),
+                pair("c ", v("c")),
+                pair("k1", v("k1")),
             ]
             .concat(),
         ),
         Line::from(
             [
-                pair("fn", fmt_num(p.fn_)),
-                pair("fe", fmt_num(p.fe)),
-                pair("ω ", fmt_num(p.omega)),
+                pair("fn", v("fn")),
+                pair("fe", v("fe")),
+                pair("ω ", v("omega")),
             ]
             .concat(),
         ),
     ];
     if !cramped {
         lines.push(Line::from(
-            [pair("β ", fmt_num(p.backlash)), pair("φ ", fmt_num(p.phi))].concat(),
+            [pair("β ", v("backlash")), pair("φ ", v("phi"))].concat(),
         ));
     }
     lines
@@ -271,7 +291,8 @@ impl Widget for RegimePanel<'_> {
             (tall, cramped),
             inner.width as usize,
         );
-        lines.extend(parameters(&r.params, cramped));
+        let overridden = r.physics.as_ref().map_or(&[][..], |p| &p.overridden[..]);
+        lines.extend(parameters(&r.params, overridden, cramped));
         // The badge on its own row (a wrapped paragraph would trim its padding).
         badge_line(&r.regime, stale).render(Rect { height: 1, ..inner }, buf);
         let rest = Rect {
@@ -308,13 +329,14 @@ mod tests {
         for (w, h) in [(36, 7), (38, 12)] {
             let s = panel_text(true, w, h);
             // |μ| = e^{λ1 T} with T = 2π/1.1, arg ±53°: a complex pair
-            assert!(s.contains("μ 0.4967∠53° 0.4967∠-53°"), "{s}");
+            assert!(s.contains("μ 0.497∠±53°"), "{s}");
             assert!(s.contains("λ1 -0.1225 λ2 -0.1225"), "{s}");
             assert!(s.contains("no impact"), "{s}");
             assert!(!s.contains("no orbit"), "{s}");
             let s = panel_text(false, w, h);
             assert!(s.contains("no orbit"), "{s}");
-            assert!(s.contains("λ1 -0.1225") && !s.contains('μ'), "{s}");
+            assert!(s.contains("λ1 -0.12") && !s.contains('μ'), "{s}");
+            assert!(s.contains("n/a"), "a period outranks K: {s}");
         }
         let (m, a) = polar([0.3007, 0.3953]);
         let t = std::f64::consts::TAU / 1.1;

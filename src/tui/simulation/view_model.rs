@@ -53,18 +53,43 @@ pub struct Physics {
     pub mesh_hz: f64,
     /// Equivalent mass m_e, kg.
     pub mass_kg: f64,
+    /// The parameters the preset sets by hand, as [`DimensionlessParams`]
+    /// names (`k1`, `phi`, `zeta`, …) plus `km`: its `[dimensionless]`
+    /// table and its `[stiffness]` table. The screen marks them.
+    pub overridden: Vec<&'static str>,
 }
 
+/// Mark of a value the preset sets by hand (`[dimensionless]` or
+/// `[stiffness]`), shown after it; the help's glossary explains it.
+pub const OVERRIDE_MARK: &str = "*";
+
 impl Physics {
-    /// The physics of a model.
-    pub fn from_model(m: &Model) -> Self {
+    /// Whether the parameter `name` is set by hand in the preset.
+    pub fn is_overridden(&self, name: &str) -> bool {
+        self.overridden.contains(&name)
+    }
+
+    /// The physics of a model built from `preset`: k1 and φ as the equation
+    /// uses them (after `[dimensionless]`), with what the preset overrides.
+    pub fn from_model(m: &Model, preset: &gearscope::preset::Preset) -> Self {
+        let mut overridden = m.derived.overridden.clone();
+        let st = &preset.stiffness;
+        for (set, name) in [
+            (st.km_n_per_m.is_some(), "km"),
+            (st.k1.is_some(), "k1"),
+            (st.phi_rad.is_some(), "phi"),
+        ] {
+            if set && !overridden.contains(&name) {
+                overridden.push(name);
+            }
+        }
         let d = &m.derived;
         let s = m.stiffness.as_deref();
         let positive = |v: f64| (v.is_finite() && v > 0.0).then_some(v);
         Physics {
             km: d.km_n_per_m,
-            k1: d.k1,
-            phi: d.phi,
+            k1: m.params.k1,
+            phi: m.params.phi,
             contact_ratio: s.and_then(|s| positive(s.contact_ratio)),
             hertz: s.map(|s| hertz_name(s.settings.hertz)),
             source: d.stiffness_source.clone(),
@@ -73,6 +98,7 @@ impl Physics {
             omega_n: d.natural_frequency_rad_s,
             mesh_hz: d.mesh_frequency_hz,
             mass_kg: d.equivalent_mass_kg,
+            overridden,
         }
     }
 }
@@ -98,6 +124,8 @@ pub struct Response {
     pub x_range: [f64; 2],
     /// The periodic orbit the recording stopped on (its Floquet data), if any.
     pub orbit: Option<OrbitSummary>,
+    /// The state at the end of the recording (at excitation phase 0).
+    pub final_state: [f64; 2],
 }
 
 /// Mesh periods shown in the time trace.
@@ -185,6 +213,7 @@ impl Response {
             spectrum,
             x_range: sim.x_range,
             orbit: sim.orbit.as_ref().map(OrbitSummary::from_orbit),
+            final_state: sim.final_state,
         }
     }
 }

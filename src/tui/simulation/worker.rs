@@ -43,7 +43,7 @@ pub fn compute_response(
         progress: Some(progress),
         stiffness: None,
     };
-    let physics = Physics::from_model(&model);
+    let physics = Physics::from_model(&model, preset);
     match simulate(&model.params, &settings, &control) {
         Ok(sim) => Ok(Some(Response::from_simulation(&sim, Some(physics)))),
         Err(e) if e.is_cancelled() => Ok(None),

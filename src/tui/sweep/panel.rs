@@ -71,6 +71,16 @@ pub fn down_marker(up: Marker) -> Marker {
     }
 }
 
+/// The marker of the current value's line: thin dots, never the points'
+/// marker (a full █ column would read as a chaotic column in monochrome).
+fn now_marker(up: Marker) -> Marker {
+    if up == Marker::Dot {
+        Marker::Braille
+    } else {
+        Marker::Dot
+    }
+}
+
 /// The colour of regime `k` on a branch: with both branches drawn, the up
 /// branch is bright and the down branch the normal, dimmer colour (a chart
 /// draws colours only, no modifiers).
@@ -158,8 +168,8 @@ fn render_head(p: &BifurcationPanel, both: bool, head: Rect, buf: &mut Buffer) {
             ))
             .ratio(s.progress.clamp(0.0, 1.0))
             .render(head, buf);
-    } else if let Some(e) = &s.error {
-        Line::styled(format!("sweep failed: {e}"), theme::ERROR).render(head, buf);
+    } else if s.error.is_some() {
+        Line::styled("sweep failed (the whole message below)", theme::ERROR).render(head, buf);
     } else {
         legend(p, both, head.width as usize).render(head, buf);
     }
@@ -194,7 +204,10 @@ fn legend(p: &BifurcationPanel, both: bool, room: usize) -> Line<'static> {
             if !spans.is_empty() {
                 spans.push(Span::raw(" "));
             }
-            spans.push(Span::styled("■ ", Style::new().fg(theme::kind_color(*k))));
+            spans.push(Span::styled(
+                format!("■{} ", theme::kind_symbol(*k)),
+                Style::new().fg(theme::kind_color(*k)),
+            ));
             spans.push(Span::styled(name, theme::DIM));
         }
         spans
@@ -227,6 +240,25 @@ fn legend(p: &BifurcationPanel, both: bool, room: usize) -> Line<'static> {
                 format!("{} values in {ms} ms", v.values),
                 theme::DIM,
             )],
+        ));
+    }
+    let depth = p.sweep.zooms.len();
+    if depth > 0 {
+        items.push((
+            2,
+            vec![
+                Span::styled(format!("zoom {depth} "), theme::DIM),
+                Span::styled("Z", theme::KEY),
+                Span::styled(" back", theme::DIM),
+            ],
+        ));
+    } else {
+        items.push((
+            2,
+            vec![
+                Span::styled("z", theme::KEY),
+                Span::styled(" zoom", theme::DIM),
+            ],
         ));
     }
     items.push((
@@ -272,11 +304,11 @@ fn sweep_sets(view: &SweepView, both: bool, up_marker: Marker) -> Vec<Dataset<'_
     sets
 }
 
-/// The swept range of the focused parameter (as the sweep and the
+/// The swept window of the focused parameter (as the sweep and the
 /// continuation use it).
-fn focused_range(def: &SliderDef) -> [f64; 2] {
-    let (lo, hi) = crate::tui::sliders::swept(def);
-    [lo, hi.max(lo + 1e-12)]
+fn focused_range(p: &BifurcationPanel) -> [f64; 2] {
+    let w = p.sweep.window_for(p.def);
+    [w.from, w.to.max(w.from + 1e-12)]
 }
 
 /// The diagram: the sweep by regime, the continued branches over it, and
@@ -291,24 +323,29 @@ fn render_sweep(
     let s = &p.sweep.job;
     let def = p.def;
     let up_marker = p.marker;
+    if let (Some(e), false) = (&s.error, s.running) {
+        // The whole message, wrapped: it names the key, the value and the range.
+        let lines: Vec<Line> =
+            crate::tui::help::wrap(&format!("sweep failed: {e}"), body.width as usize)
+                .into_iter()
+                .map(|l| Line::styled(l, theme::ERROR))
+                .collect();
+        ratatui::widgets::Paragraph::new(lines).render(body, buf);
+        return;
+    }
     let view = s.result.as_ref().filter(|v| v.key == def.key);
     if view.is_none() && branches.is_none() {
-        match &s.result {
-            None if !s.running && s.error.is_none() => {
-                note(body, buf, "press b to sweep", theme::DIM)
-            }
-            Some(_) => note(body, buf, "sweeping the focused parameter…", theme::DIM),
-            None => {}
+        if s.running {
+            note(body, buf, "sweeping the focused parameter…", theme::DIM);
+        } else {
+            note(body, buf, "press b to sweep", theme::DIM);
         }
         return;
     }
     if !fits(body) {
         return;
     }
-    let xb = view.map_or_else(
-        || focused_range(def),
-        |v| [v.from, v.to.max(v.from + 1e-12)],
-    );
+    let xb = view.map_or_else(|| focused_range(p), |v| [v.from, v.to.max(v.from + 1e-12)]);
     let swept = view.into_iter().flat_map(|v| v.points());
     let continued = branches.into_iter().flat_map(|b| b.xy());
     let yb = bounds(swept.chain(continued).map(|p| &p.1), 0.05);
@@ -342,7 +379,7 @@ fn render_sweep(
         sets.push(
             Dataset::default()
                 .graph_type(GraphType::Line)
-                .marker(up_marker)
+                .marker(now_marker(up_marker))
                 .style(Style::new().fg(theme::NOW))
                 .data(&marker_line),
         );

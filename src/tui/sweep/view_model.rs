@@ -42,6 +42,8 @@ pub struct SweepView {
     pub down: [Vec<(f64, f64)>; 4],
     /// Number of parameter values (per direction).
     pub values: usize,
+    /// The sweep itself (for the export's figure and data).
+    pub full: std::sync::Arc<Sweep>,
 }
 
 impl SweepView {
@@ -77,6 +79,7 @@ impl SweepView {
             up,
             down,
             values: n_up.max(n_down),
+            full: std::sync::Arc::new(s.clone()),
         }
     }
 

@@ -1,0 +1,162 @@
+//! Benchmarks of the terminal explorer (`cargo bench --features bench --bench
+//! explorer`): how fast a chaotic point's Poincaré section fills in the
+//! background (the time to 5 000 points, and the points reached in 5 s,
+//! printed once), and how long a key press takes to redraw (update + draw of
+//! the 80×24 screen) while the section is filling on another thread and
+//! its density is on screen. The explorer lives in the binary, so its
+//! module tree is compiled into this bench as it is.
+#![allow(dead_code, unused_imports)]
+
+#[path = "../src/cli/mod.rs"]
+mod cli;
+#[path = "../src/tui/mod.rs"]
+mod tui;
+
+use std::hint::black_box;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use gearscope::physical::StiffnessCache;
+use gearscope::preset::Preset;
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+
+use tui::app::{App, Msg};
+use tui::dense::worker::fill;
+use tui::dense::{DENSE_TARGET, DenseJob, DenseMsg};
+use tui::job::JobMsg;
+use tui::simulation::worker::compute_response;
+
+/// The source's pair at 1900 rpm, f_e 0.04: chaotic (the lesson's step 9).
+fn chaos() -> Preset {
+    let mut p = Preset::default();
+    p.operating.speed_rpm = 1900.0;
+    p
+}
+
+/// A chaotic point's response and its final state.
+fn response(p: &Preset) -> tui::simulation::view_model::Response {
+    let cancel = AtomicBool::new(false);
+    compute_response(p, &StiffnessCache::new(), &cancel, &|_| {})
+        .expect("simulates")
+        .expect("not cancelled")
+}
+
+fn dense_fill(c: &mut Criterion) {
+    let p = chaos();
+    let r = response(&p);
+    assert_eq!(
+        r.regime.kind,
+        gearscope::analysis::RegimeKind::Chaotic,
+        "the bench point must be chaotic"
+    );
+    // Points reached in 5 s, once.
+    let cache = StiffnessCache::new();
+    let cancel = AtomicBool::new(false);
+    let n = AtomicUsize::new(0);
+    let t0 = Instant::now();
+    let job = DenseJob {
+        preset: p.clone(),
+        start: r.final_state,
+        target: DENSE_TARGET,
+    };
+    let post = |v: Vec<(f64, f64)>| {
+        n.fetch_add(v.len(), Ordering::Relaxed);
+        if t0.elapsed() >= Duration::from_secs(5) {
+            cancel.store(true, Ordering::Relaxed);
+        }
+    };
+    fill(&job, &cache, &cancel, &post).expect("fills");
+    eprintln!(
+        "dense: {} Poincaré points in {:.2} s",
+        n.load(Ordering::Relaxed),
+        t0.elapsed().as_secs_f64()
+    );
+    let mut g = c.benchmark_group("dense");
+    g.sample_size(10);
+    g.bench_function("time to 5000 points", |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let job = DenseJob {
+                    target: 5000,
+                    ..job.clone()
+                };
+                let cancel = AtomicBool::new(false);
+                let t = Instant::now();
+                fill(&job, &cache, &cancel, &|v| {
+                    black_box(v);
+                })
+                .expect("fills");
+                total += t.elapsed();
+            }
+            total
+        })
+    });
+    g.finish();
+}
+
+fn key_redraw(c: &mut Criterion) {
+    let p = chaos();
+    let r = response(&p);
+    let mut app = App::new(p.clone());
+    let start = app.start();
+    drop(start);
+    app.update(Msg::Sim(JobMsg::done(1, Ok(Box::new(r.clone())), 1)));
+    // The section as the worker fills it, so the density is drawn.
+    let gen_ = app.dense.job.gen_;
+    let mut pts = Vec::new();
+    let cache = StiffnessCache::new();
+    let stop = AtomicBool::new(false);
+    fill(
+        &DenseJob {
+            preset: p.clone(),
+            start: r.final_state,
+            target: DENSE_TARGET,
+        },
+        &cache,
+        &stop,
+        &|v| pts.extend(v),
+    )
+    .expect("fills");
+    app.update(Msg::Dense(DenseMsg::update(gen_, Box::new(pts))));
+    // Meanwhile another section fills on a second thread, as in the explorer.
+    let busy = std::sync::Arc::new(AtomicBool::new(false));
+    let worker = {
+        let busy = busy.clone();
+        let p = p.clone();
+        let start = r.final_state;
+        std::thread::spawn(move || {
+            let cache = StiffnessCache::new();
+            while !busy.load(Ordering::Relaxed) {
+                let job = DenseJob {
+                    preset: p.clone(),
+                    start,
+                    target: DENSE_TARGET,
+                };
+                let _ = fill(&job, &cache, &busy, &|v| {
+                    black_box(v);
+                });
+            }
+        })
+    };
+    let mut term = Terminal::new(TestBackend::new(80, 24)).expect("a test terminal");
+    let keys = [KeyCode::Char('v'), KeyCode::Char('m')];
+    let mut i = 0;
+    c.bench_function("key press to redraw, 80x24, dense section on screen", |b| {
+        b.iter(|| {
+            i += 1;
+            let fx = app.update(Msg::Key(KeyEvent::new(keys[i % 2], KeyModifiers::NONE)));
+            black_box(fx);
+            term.draw(|f| f.render_widget(&app, f.area()))
+                .expect("draws");
+        })
+    });
+    busy.store(true, Ordering::Relaxed);
+    let _ = worker.join();
+}
+
+criterion_group!(benches, dense_fill, key_redraw);
+criterion_main!(benches);
