@@ -63,9 +63,9 @@ impl App {
                     let shown = match (&self.export.error, &self.export.result) {
                         (Some(e), _) => note::error(format!("export failed: {e}")),
                         (None, Some(r)) => note::info(format!(
-                            "exported {} to {}",
-                            r.files.join(", "),
-                            r.dir.display()
+                            "exported to {}: {}",
+                            r.dir.display(),
+                            r.files.join(", ")
                         )),
                         (None, None) => note::info("export cancelled"),
                     };
@@ -525,7 +525,11 @@ impl App {
             let w = self.sweep.window_for(def);
             (
                 RangeFor::Sweep,
-                format!("{} [{}]: from, to [, values]", def.label, def.unit()),
+                if def.unit().is_empty() {
+                    format!("{}: from, to [, values]", def.label)
+                } else {
+                    format!("{} [{}]: from, to [, values]", def.label, def.unit())
+                },
                 format!("{} {} {}", w.from, w.to, w.steps),
             )
         } else {

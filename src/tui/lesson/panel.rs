@@ -47,7 +47,7 @@ impl InfoPanel<'_> {
         }
         if let Some(g) = self.regime {
             let symbol = theme::kind_symbol(g.kind);
-            let head = format!("now [{symbol}] {}: {}", g.label(), g.reason);
+            let head = format!("now [{symbol}] {}", g.reason);
             para(&mut out, &head, theme::DIM);
         }
         out

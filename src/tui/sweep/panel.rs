@@ -354,7 +354,11 @@ fn render_sweep(
     let ylabels = labels(yb, body.height * 3);
     let xlabels = vec![
         Line::from(fmt_num(xb[0])),
-        Line::from(format!("now {}", fmt_num(now))),
+        if now.is_finite() && now >= xb[0] && now <= xb[1] {
+            Line::from(format!("now {}", fmt_num(now)))
+        } else {
+            Line::from(fmt_num(0.5 * (xb[0] + xb[1])))
+        },
         Line::from(fmt_num(xb[1])),
     ];
     let graph = overlay::graph_area(
