@@ -540,10 +540,10 @@ fn keys_typed_right_after_o_go_to_the_open_dialog() {
     let config = tempfile::tempdir().unwrap();
     let s = session("open-burst", config.path());
     s.launch("", "");
-    // One send-keys: o j j Enter arrive together. The list starts with the
+    // One send-keys: o ↓ ↓ Enter arrive together. The list starts with the
     // built-ins, the open one (default) highlighted: two down is the third.
     let third = gearscope::preset::builtin_names()[2];
-    s.tmux(&["send-keys", "-t", &s.name, "o", "j", "j", "Enter"]);
+    s.tmux(&["send-keys", "-t", &s.name, "o", "Down", "Down", "Enter"]);
     s.wait("the third preset", 60, |t| {
         t.contains(&format!("┌ {third} ")) && t.contains("done in") && !t.contains("open preset")
     });

@@ -28,6 +28,16 @@ impl PresetSource {
     }
 }
 
+/// A preset in the open list: where it comes from and its description (or
+/// why the file cannot be read).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PresetEntry {
+    /// Where it comes from.
+    pub source: PresetSource,
+    /// Its one-line description.
+    pub description: String,
+}
+
 /// Whether two presets are equal apart from the dotted `key`.
 pub fn same_except(a: &Preset, b: &Preset, key: &str) -> bool {
     let strip = |p: &Preset| {

@@ -33,7 +33,7 @@ use super::job::Command;
 use super::map::worker::MapJob;
 use super::map::{MapMsg, MapViews};
 use super::note::Note;
-use super::presets::PresetSource;
+use super::presets::{PresetEntry, PresetSource};
 use super::simulation::{SimJob, SimMsg, SimState};
 use super::sliders::{self, SliderDef};
 use super::sweep::worker::SweepJob;
@@ -138,7 +138,7 @@ pub enum Msg {
     /// The end of an export.
     Export(ExportMsg),
     /// The presets that can be opened (answer to [`Effect::ListPresets`]).
-    PresetList(Vec<PresetSource>),
+    PresetList(Vec<PresetEntry>),
     /// A preset was read (answer to [`Effect::Load`]).
     Loaded(Box<Result<(Preset, PresetSource), String>>),
     /// A preset was written (answer to [`Effect::Save`]).

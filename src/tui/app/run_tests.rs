@@ -14,7 +14,7 @@ use ratatui::backend::TestBackend;
 use super::{App, Effect, Msg};
 use crate::tui::fixtures::{fixed_response, fixed_sweep, snapshot};
 use crate::tui::job::{Command, JobMsg};
-use crate::tui::presets::PresetSource;
+use crate::tui::presets::{PresetEntry, PresetSource};
 use crate::tui::runtime::event_loop::{Inbox, LoopOptions, event_loop};
 
 /// Answers to effects first, then the next step of the script once the loop
@@ -50,11 +50,19 @@ fn answer(tx: &Sender<Msg>, effect: Effect) {
         Effect::Sweep(Command::Start { gen_, .. }) => {
             Msg::Sweep(JobMsg::done(gen_, Ok(Box::new(fixed_sweep())), 1234))
         }
-        Effect::ListPresets => Msg::PresetList(vec![
-            PresetSource::Builtin("default".into()),
-            PresetSource::Builtin("linear-textbook".into()),
-            PresetSource::File(long_name_file().into()),
-        ]),
+        Effect::ListPresets => Msg::PresetList(
+            [
+                PresetSource::Builtin("default".into()),
+                PresetSource::Builtin("linear-textbook".into()),
+                PresetSource::File(long_name_file().into()),
+            ]
+            .into_iter()
+            .map(|source| PresetEntry {
+                description: format!("the preset {}", source.label()),
+                source,
+            })
+            .collect(),
+        ),
         Effect::Load(source) => Msg::Loaded(Box::new(Err(format!(
             "{}:3: expected a table",
             source.label()
@@ -144,10 +152,10 @@ fn save_dialog_then_saved() {
 
 #[test]
 fn open_dialog_takes_the_keys_of_one_burst() {
-    // `o j j Enter` in one burst: the third entry (a file) is loaded; its
+    // `o ↓ ↓ Enter` in one burst: the third entry (a file) is loaded; its
     // error shows in the dialog, which stays open.
-    let mut burst = chars("ojj");
-    burst.push(key(KeyCode::Enter));
+    let mut burst = chars("o");
+    burst.extend([key(KeyCode::Down), key(KeyCode::Down), key(KeyCode::Enter)]);
     let (app, t, effects) = run(vec![burst], 80, 24);
     let file = long_name_file();
     assert!(

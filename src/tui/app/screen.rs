@@ -448,6 +448,8 @@ pub(crate) mod tests {
             }),
             Dialog::Save(SaveDialog {
                 buffer: "x".into(),
+                description: "a long description".into(),
+                on_description: true,
                 error: Some("bad".into()),
             }),
             Dialog::Open({

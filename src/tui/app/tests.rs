@@ -15,7 +15,7 @@ use crate::tui::dialogs::{Dialog, edit_buffer};
 use crate::tui::fixtures::fixed_response;
 use crate::tui::job::{Command, JobMsg};
 use crate::tui::note::Level;
-use crate::tui::presets::PresetSource;
+use crate::tui::presets::{PresetEntry, PresetSource};
 use crate::tui::sweep::{SWEEP_STEPS, next_direction};
 
 fn press(code: KeyCode) -> Msg {
@@ -344,9 +344,21 @@ fn save_asks_for_a_valid_name() {
     for c in "lab-1".chars() {
         app.update(press(KeyCode::Char(c)));
     }
+    // Tab: the description, prefilled with the preset's; Ctrl-U clears it.
+    app.update(press(KeyCode::Tab));
+    app.update(Msg::Key(KeyEvent::new(
+        KeyCode::Char('u'),
+        KeyModifiers::CONTROL,
+    )));
+    for c in "period-2 at fe 0.0575".chars() {
+        app.update(press(KeyCode::Char(c)));
+    }
     let fx = app.update(press(KeyCode::Enter));
     assert!(
-        matches!(&fx[..], [Effect::Save { name, preset, .. }] if name == "lab-1" && preset.name == "lab-1")
+        matches!(&fx[..], [Effect::Save { name, preset, .. }]
+            if name == "lab-1" && preset.name == "lab-1"
+                && preset.description == "period-2 at fe 0.0575"),
+        "{fx:?}"
     );
     app.update(Msg::Saved(Ok("/x/presets/lab-1.toml".into())));
     assert_eq!(app.origin, "lab-1");
@@ -365,8 +377,14 @@ fn open_lists_then_loads_and_a_broken_file_keeps_running() {
     );
     let file = PresetSource::File("/x/presets/broken.toml".into());
     app.update(Msg::PresetList(vec![
-        PresetSource::Builtin("default".into()),
-        file.clone(),
+        PresetEntry {
+            source: PresetSource::Builtin("default".into()),
+            description: "nominal".into(),
+        },
+        PresetEntry {
+            source: file.clone(),
+            description: "cannot be read".into(),
+        },
     ]));
     app.update(press(KeyCode::End));
     assert_eq!(app.update(press(KeyCode::Enter)), vec![Effect::Load(file)]);

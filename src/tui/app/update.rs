@@ -23,7 +23,7 @@ use crate::tui::fmt::fmt_num;
 use crate::tui::keys::{self, Action};
 use crate::tui::map::MapKey;
 use crate::tui::note;
-use crate::tui::presets::PresetSource;
+use crate::tui::presets::{PresetEntry, PresetSource};
 use crate::tui::sliders::{self, table};
 use crate::tui::sweep::{Window, direction_label, next_direction, validate_window};
 
@@ -332,7 +332,8 @@ impl App {
             Action::Direction => self.cycle_direction(),
             Action::Continue => self.toggle_continuation(),
             Action::Save => {
-                self.dialog = Some(Dialog::Save(SaveDialog::new(self.save_name())));
+                let d = SaveDialog::new(self.save_name(), self.preset.description.clone());
+                self.dialog = Some(Dialog::Save(d));
                 Vec::new()
             }
             Action::Open => {
@@ -661,10 +662,10 @@ impl App {
                 }
             },
             Dialog::Save(mut d) => match d.key(&key) {
-                Outcome::Submit(name) => {
-                    let mut preset = self.preset.clone();
-                    preset.name = name.clone();
+                Outcome::Submit((name, description)) => {
                     self.preset.name = name.clone();
+                    self.preset.description = description;
+                    let preset = self.preset.clone();
                     vec![Effect::Save {
                         name,
                         preset: Box::new(preset),
@@ -729,7 +730,7 @@ impl App {
 
     /// The list of presets arrived: give it to the open dialog, which applies
     /// the keys typed meanwhile; keys typed after its Enter go to the screen.
-    fn preset_list(&mut self, entries: Vec<PresetSource>) -> Vec<Effect> {
+    fn preset_list(&mut self, entries: Vec<PresetEntry>) -> Vec<Effect> {
         let Some(Dialog::Open(mut d)) = self.dialog.take() else {
             return Vec::new(); // closed before the list came
         };

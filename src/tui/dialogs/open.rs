@@ -1,7 +1,9 @@
-//! The open dialog: pick a built-in or saved preset. It opens at once, before
-//! the list is read; keys typed meanwhile wait in the dialog and apply when
-//! the list arrives, so `o j j Enter` typed in one burst picks the third
-//! entry. Enter submits the highlighted entry; Esc or q cancels.
+//! The open dialog: pick a built-in or saved preset, each listed with its
+//! description; typing filters the list (by name or description, any case),
+//! ↑↓ (or Tab) move, Backspace edits the filter, Enter opens the highlighted
+//! entry, Esc cancels. It opens at once, before the list is read; keys typed
+//! meanwhile wait in the dialog and apply when the list arrives, so `o ↓ ↓
+//! Enter` typed in one burst picks the third entry.
 
 use crossterm::event::{KeyCode, KeyEvent};
 use ratatui::buffer::Buffer;
@@ -11,17 +13,22 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Clear, Paragraph, Widget, Wrap};
 use unicode_width::UnicodeWidthChar;
 
-use super::{Outcome, frame};
-use crate::tui::presets::PresetSource;
+use super::{Outcome, edit_buffer, frame};
+use crate::tui::presets::{PresetEntry, PresetSource};
 use crate::tui::theme;
 use crate::tui::widgets::centered;
+
+/// Longest filter, in characters.
+const MAX_FILTER: usize = 40;
 
 /// The open dialog.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct OpenDialog {
     /// Built-ins first, then saved files; `None` while the list is read.
-    pub entries: Option<Vec<PresetSource>>,
-    /// Highlighted entry.
+    pub entries: Option<Vec<PresetEntry>>,
+    /// What is typed: only the entries whose name or description contain it.
+    pub filter: String,
+    /// Highlighted entry, among those the filter shows.
     pub selected: usize,
     /// Why the last file could not be opened (shown in full in the dialog).
     pub error: Option<String>,
@@ -40,12 +47,12 @@ impl OpenDialog {
     /// `Stay` and the keys typed after it (for the main screen).
     pub fn listed(
         &mut self,
-        entries: Vec<PresetSource>,
+        entries: Vec<PresetEntry>,
         current: &str,
     ) -> (Outcome<PresetSource>, Vec<KeyEvent>) {
         self.selected = entries
             .iter()
-            .position(|e| e.label() == current)
+            .position(|e| e.source.label() == current)
             .unwrap_or(0);
         self.entries = Some(entries);
         let mut keys = std::mem::take(&mut self.pending).into_iter();
@@ -58,33 +65,51 @@ impl OpenDialog {
         (Outcome::Stay, Vec::new())
     }
 
+    /// The entries the filter shows, in order.
+    pub fn shown(&self) -> Vec<&PresetEntry> {
+        let f = self.filter.to_lowercase();
+        self.entries
+            .iter()
+            .flatten()
+            .filter(|e| {
+                f.is_empty()
+                    || e.source.label().to_lowercase().contains(&f)
+                    || e.description.to_lowercase().contains(&f)
+            })
+            .collect()
+    }
+
     /// One key.
     pub fn key(&mut self, key: &KeyEvent) -> Outcome<PresetSource> {
         if matches!(key.code, KeyCode::Esc) {
             return Outcome::Cancel;
         }
-        let Some(entries) = &self.entries else {
+        if self.entries.is_none() {
             self.pending.push(*key);
             return Outcome::Stay;
-        };
-        let n = entries.len().max(1);
-        let before = self.selected;
-        self.selected = match key.code {
-            KeyCode::Char('q') => return Outcome::Cancel,
+        }
+        let n = self.shown().len().max(1);
+        let before = (self.selected, self.filter.clone());
+        match key.code {
             KeyCode::Enter => {
-                return match entries.get(self.selected) {
-                    Some(e) => Outcome::Submit(e.clone()),
+                return match self.shown().get(self.selected) {
+                    Some(e) => Outcome::Submit(e.source.clone()),
                     None => Outcome::Stay,
                 };
             }
-            KeyCode::Up | KeyCode::Char('k') => (self.selected + n - 1) % n,
-            KeyCode::Down | KeyCode::Char('j') | KeyCode::Tab => (self.selected + 1) % n,
-            KeyCode::Home | KeyCode::Char('g') => 0,
-            KeyCode::End | KeyCode::Char('G') => n - 1,
-            _ => self.selected,
-        };
+            KeyCode::Up | KeyCode::BackTab => self.selected = (self.selected + n - 1) % n,
+            KeyCode::Down | KeyCode::Tab => self.selected = (self.selected + 1) % n,
+            KeyCode::Home => self.selected = 0,
+            KeyCode::End => self.selected = n - 1,
+            _ => {
+                edit_buffer(&mut self.filter, key, MAX_FILTER);
+                if self.filter != before.1 {
+                    self.selected = 0;
+                }
+            }
+        }
         // The error belongs to the entry it came from.
-        if self.selected != before {
+        if (self.selected, &self.filter) != (before.0, &before.1) {
             self.error = None;
         }
         Outcome::Stay
@@ -126,54 +151,64 @@ const KIND_W: u16 = 10;
 
 impl Widget for &OpenDialog {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let entries = self.entries.as_deref().unwrap_or(&[]);
-        let longest = entries
+        let shown = self.shown();
+        let longest = shown
             .iter()
             .map(|e| {
-                e.label()
+                e.source
+                    .label()
                     .chars()
                     .map(|c| c.width().unwrap_or(0))
                     .sum::<usize>()
             })
             .max()
-            .unwrap_or(0) as u16;
-        // Wide enough for the longest name when the terminal allows.
-        let width = (longest + KIND_W + 3).clamp(50, 80).min(area.width);
-        let name_w = width.saturating_sub(KIND_W + 3) as usize;
+            .unwrap_or(0);
+        let width = 80.min(area.width);
+        // The name column: the longest name, at most half the dialog.
+        let name_w = longest.clamp(8, (width as usize / 2).max(8));
+        let desc_w = (width as usize).saturating_sub(name_w + KIND_W as usize + 4);
         let error_h = self.error.as_ref().map_or(0, |e| {
             let w = width.saturating_sub(2).max(1) as usize;
             (e.chars().count().div_ceil(w) + 2) as u16 // a blank line, and slack for word wrap
         });
-        let rows = (area.height.saturating_sub(6 + error_h)).max(1) as usize;
-        let h = entries.len().min(rows) as u16 + 2 + error_h;
-        let rect = centered(area, width, h.max(3));
+        let rows = (area.height.saturating_sub(7 + error_h)).max(1) as usize;
+        let h = shown.len().min(rows).max(1) as u16 + 3 + error_h;
+        let rect = centered(area, width, h.max(4));
         Clear.render(rect, buf);
         let first = self.selected.saturating_sub(rows.saturating_sub(1));
-        let mut lines: Vec<Line> = entries
-            .iter()
-            .enumerate()
-            .skip(first)
-            .take(rows)
-            .map(|(i, e)| {
-                let kind = match e {
-                    PresetSource::Builtin(_) => "built-in",
-                    PresetSource::File(_) => "saved",
-                };
-                let style = if i == self.selected {
-                    theme::FOCUS.add_modifier(Modifier::REVERSED)
-                } else {
-                    Style::new()
-                };
-                Line::from(vec![
-                    Span::styled(format!(" {}", fit_cells(&e.label(), name_w)), style),
-                    Span::styled(format!("{kind:>9} "), theme::DIM),
-                ])
-            })
-            .collect();
+        let mut lines = vec![Line::from(vec![
+            Span::styled("filter ", theme::DIM),
+            Span::styled(self.filter.clone(), theme::VALUE),
+            Span::styled("█", theme::KEY),
+            Span::styled("  type to filter · ↑↓ Enter", theme::DIM),
+        ])];
+        lines.extend(
+            shown
+                .iter()
+                .enumerate()
+                .skip(first)
+                .take(rows)
+                .map(|(i, e)| {
+                    let kind = match e.source {
+                        PresetSource::Builtin(_) => "built-in",
+                        PresetSource::File(_) => "saved",
+                    };
+                    let style = if i == self.selected {
+                        theme::FOCUS.add_modifier(Modifier::REVERSED)
+                    } else {
+                        Style::new()
+                    };
+                    Line::from(vec![
+                        Span::styled(format!(" {} ", fit_cells(&e.source.label(), name_w)), style),
+                        Span::styled(fit_cells(&e.description, desc_w), theme::DIM),
+                        Span::styled(format!("{kind:>9} "), theme::DIM),
+                    ])
+                }),
+        );
         if self.entries.is_none() {
             lines.push(Line::styled("reading the presets…", theme::BUSY));
-        } else if lines.is_empty() {
-            lines.push(Line::styled("no presets", theme::DIM));
+        } else if shown.is_empty() {
+            lines.push(Line::styled("no preset matches", theme::DIM));
         }
         if let Some(e) = &self.error {
             lines.push(Line::raw(""));
@@ -199,24 +234,70 @@ mod tests {
     fn keys_typed_before_the_list_apply_to_it() {
         let mut d = OpenDialog::loading();
         for k in [
-            KeyCode::Char('j'),
-            KeyCode::Char('j'),
+            KeyCode::Down,
+            KeyCode::Down,
             KeyCode::Enter,
             KeyCode::Char('q'),
         ] {
             assert_eq!(d.key(&press(k)), Outcome::Stay);
         }
-        let list: Vec<PresetSource> = ["a", "b", "c", "d"]
+        let list: Vec<PresetEntry> = ["a", "b", "c", "d"]
             .iter()
-            .map(|n| PresetSource::Builtin(n.to_string()))
+            .map(|n| PresetEntry {
+                source: PresetSource::Builtin(n.to_string()),
+                description: format!("preset {n}"),
+            })
             .collect();
         let (out, rest) = d.listed(list.clone(), "a");
-        assert_eq!(out, Outcome::Submit(list[2].clone()));
+        assert_eq!(out, Outcome::Submit(list[2].source.clone()));
         assert_eq!(rest, vec![press(KeyCode::Char('q'))], "the rest goes back");
         // Esc while loading cancels at once.
         assert_eq!(
             OpenDialog::loading().key(&press(KeyCode::Esc)),
             Outcome::Cancel
+        );
+    }
+
+    #[test]
+    fn typing_filters_by_name_or_description() {
+        let mut d = OpenDialog::loading();
+        let entry = |n: &str, desc: &str| PresetEntry {
+            source: PresetSource::Builtin(n.into()),
+            description: desc.into(),
+        };
+        d.listed(
+            vec![
+                entry("default", "nominal point"),
+                entry("period-4", "four Poincaré points"),
+                entry("chaos", "a strange attractor at 1900 rpm"),
+            ],
+            "default",
+        );
+        for c in "ATTR".chars() {
+            d.key(&press(KeyCode::Char(c)));
+        }
+        let names: Vec<String> = d.shown().iter().map(|e| e.source.label()).collect();
+        assert_eq!(names, ["chaos"]);
+        assert_eq!(
+            d.key(&press(KeyCode::Enter)),
+            Outcome::Submit(PresetSource::Builtin("chaos".into()))
+        );
+        for _ in 0..4 {
+            d.key(&press(KeyCode::Backspace));
+        }
+        d.key(&press(KeyCode::Char('p')));
+        assert_eq!(d.shown().len(), 3, "p is in every name or description");
+        d.key(&press(KeyCode::Char('e')));
+        d.key(&press(KeyCode::Char('r')));
+        assert_eq!(d.shown().len(), 1);
+        for c in "zzz".chars() {
+            d.key(&press(KeyCode::Char(c)));
+        }
+        assert!(d.shown().is_empty());
+        assert_eq!(
+            d.key(&press(KeyCode::Enter)),
+            Outcome::Stay,
+            "nothing to open"
         );
     }
 

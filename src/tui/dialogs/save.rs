@@ -1,5 +1,6 @@
-//! The save dialog: type the name to save the preset under. Enter submits a
-//! valid file stem; Esc cancels; other keys edit the text.
+//! The save dialog: type the name to save the preset under and its one-line
+//! description (Tab or ↑↓ switch the field). Enter submits a valid file stem
+//! with the description; Esc cancels; other keys edit the field.
 
 use crossterm::event::{KeyCode, KeyEvent};
 use ratatui::buffer::Buffer;
@@ -14,35 +15,54 @@ use crate::tui::widgets::centered;
 /// Longest name, in characters (not bytes).
 pub const MAX_NAME_CHARS: usize = 64;
 
+/// Longest description, in characters.
+pub const MAX_DESCRIPTION_CHARS: usize = 200;
+
 /// The save dialog.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SaveDialog {
-    /// What is typed so far.
+    /// The name typed so far.
     pub buffer: String,
+    /// The description typed so far.
+    pub description: String,
+    /// The description field has the keys (else the name).
+    pub on_description: bool,
     /// The last refusal.
     pub error: Option<String>,
 }
 
 impl SaveDialog {
-    /// The dialog, prefilled with `name`.
-    pub fn new(name: String) -> Self {
+    /// The dialog, prefilled with `name` and `description`.
+    pub fn new(name: String, description: String) -> Self {
         SaveDialog {
             buffer: name,
+            description,
+            on_description: false,
             error: None,
         }
     }
 
-    /// One key.
-    pub fn key(&mut self, key: &KeyEvent) -> Outcome<String> {
+    /// One key: Enter submits (name, description).
+    pub fn key(&mut self, key: &KeyEvent) -> Outcome<(String, String)> {
         match key.code {
             KeyCode::Esc => Outcome::Cancel,
+            KeyCode::Tab | KeyCode::BackTab | KeyCode::Up | KeyCode::Down => {
+                self.on_description = !self.on_description;
+                Outcome::Stay
+            }
             KeyCode::Enter => match validate_name(&self.buffer) {
-                Ok(name) => Outcome::Submit(name),
+                Ok(name) => {
+                    Outcome::Submit((name, gearscope::numfmt::clean(self.description.trim())))
+                }
                 Err(e) => {
                     self.error = Some(e.clone());
                     Outcome::Refused(e)
                 }
             },
+            _ if self.on_description => {
+                edit_buffer(&mut self.description, key, MAX_DESCRIPTION_CHARS);
+                Outcome::Stay
+            }
             _ => {
                 // Room for a ".toml" the user may type.
                 edit_buffer(&mut self.buffer, key, MAX_NAME_CHARS + 5);
@@ -82,15 +102,24 @@ pub fn validate_name(name: &str) -> Result<String, String> {
 
 impl Widget for &SaveDialog {
     fn render(self, area: Rect, buf: &mut Buffer) {
+        let field = |text: &str, active: bool| {
+            if active {
+                input(text)
+            } else {
+                Line::styled(format!("  {text}"), theme::VALUE)
+            }
+        };
         let mut lines = vec![
             Line::styled("name (letters, digits, - _ .):", theme::DIM),
-            input(&self.buffer),
+            field(&self.buffer, !self.on_description),
+            Line::styled("description (one line; Tab switches):", theme::DIM),
+            field(&self.description, self.on_description),
         ];
         if let Some(e) = &self.error {
             lines.push(Line::styled(e.clone(), theme::ERROR));
         }
         // Wide enough for a 64-character name and the cursor.
-        let rect = centered(area, 72, 7);
+        let rect = centered(area, 72, 10);
         Clear.render(rect, buf);
         Paragraph::new(lines)
             .wrap(Wrap { trim: false })

@@ -26,7 +26,7 @@ use super::continuation::ContJob;
 use super::dense::DenseJob;
 use super::export::ExportJob;
 use super::map::worker::MapJob;
-use super::presets::PresetSource;
+use super::presets::{PresetEntry, PresetSource};
 use super::simulation::SimJob;
 use super::sweep::worker::SweepJob;
 use jobs::JobRunner;
@@ -45,11 +45,19 @@ pub fn presets_dir_in(config_override: Option<std::ffi::OsString>) -> Option<Pat
     Some(base.join("presets"))
 }
 
-/// Built-in presets, then the saved `*.toml` files of `dir` by name.
-pub fn list_presets(dir: Option<&std::path::Path>) -> Vec<PresetSource> {
-    let mut out: Vec<PresetSource> = builtin_names()
+/// Built-in presets, then the saved `*.toml` files of `dir` by name, each
+/// with its description (or why a file cannot be read).
+pub fn list_presets(dir: Option<&std::path::Path>) -> Vec<PresetEntry> {
+    let describe = |r: Result<Preset, gearscope::preset::PresetError>| match r {
+        Ok(p) => p.description,
+        Err(e) => format!("cannot be read: {e}"),
+    };
+    let mut out: Vec<PresetEntry> = builtin_names()
         .into_iter()
-        .map(|n| PresetSource::Builtin(n.to_string()))
+        .map(|n| PresetEntry {
+            source: PresetSource::Builtin(n.to_string()),
+            description: describe(Preset::builtin(n)),
+        })
         .collect();
     if let Some(dir) = dir
         && let Ok(rd) = std::fs::read_dir(dir)
@@ -59,7 +67,10 @@ pub fn list_presets(dir: Option<&std::path::Path>) -> Vec<PresetSource> {
             .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
             .collect();
         files.sort();
-        out.extend(files.into_iter().map(PresetSource::File));
+        out.extend(files.into_iter().map(|f| PresetEntry {
+            description: describe(Preset::from_file(&f)),
+            source: PresetSource::File(f),
+        }));
     }
     out
 }
@@ -164,10 +175,22 @@ mod tests {
         std::fs::write(dir.path().join("mine.toml"), "version = 1\n").unwrap();
         std::fs::write(dir.path().join("notes.txt"), "x").unwrap();
         let list = list_presets(Some(dir.path()));
-        assert!(list.contains(&PresetSource::Builtin("default".into())));
+        let sources: Vec<&PresetSource> = list.iter().map(|e| &e.source).collect();
+        assert!(sources.contains(&&PresetSource::Builtin("default".into())));
         assert_eq!(
-            list.last(),
-            Some(&PresetSource::File(dir.path().join("mine.toml")))
+            sources.last(),
+            Some(&&PresetSource::File(dir.path().join("mine.toml")))
+        );
+        assert!(
+            list[0].description.starts_with("Source Table 1"),
+            "{:?}",
+            list[0]
+        );
+        assert!(
+            list.last()
+                .unwrap()
+                .description
+                .starts_with("cannot be read")
         );
         assert_eq!(list.len(), builtin_names().len() + 1);
     }
