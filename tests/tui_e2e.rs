@@ -807,3 +807,153 @@ fn c_continues_the_current_orbit_in_the_background_and_esc_stops_it() {
     s.keys(&["q"]);
     assert_eq!(s.exit_code().0, 0);
 }
+
+/// The character rows of column `x` of `screen`'s rows `y0..y1` that are not blank.
+fn lit_rows(screen: &str, x: usize, y0: usize, y1: usize) -> usize {
+    screen
+        .lines()
+        .skip(y0)
+        .take(y1 - y0)
+        .filter(|l| l.chars().nth(x).is_some_and(|c| c != ' '))
+        .count()
+}
+
+/// The permission bits of a file.
+fn mode(path: &std::path::Path) -> u32 {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::metadata(path).unwrap().permissions().mode() & 0o777
+}
+
+/// A lecture at 80×24: the built-in lesson walked with `n` (each step's
+/// title and the start of its text on screen), the f_e bifurcation zoomed
+/// between two period doublings (period-4 and period-8 resolved on the
+/// zoomed diagram and at the cursor), and the view exported (SVG, PNG, CSV,
+/// TOML: they exist, parse, and have the mode the application's atomic
+/// write gives a new file).
+#[test]
+#[ignore = "a real terminal for a minute or more: run by .ci/run with --include-ignored"]
+fn a_lecture_walks_the_lesson_zooms_the_cascade_and_exports_at_80x24() {
+    if !tmux_available() {
+        return;
+    }
+    let config = tempfile::tempdir().unwrap();
+    let export = tempfile::tempdir().unwrap();
+    let s = session_sized("lecture", config.path(), 80, 24);
+    let env = format!("GEARSCOPE_EXPORT_DIR='{}'", export.path().display());
+    s.launch(&env, "tui --lesson linear-to-chaos");
+    let lesson = gearscope::lesson::Lesson::builtin("linear-to-chaos").unwrap();
+    let n = lesson.steps.len();
+    for (i, step) in lesson.steps.iter().enumerate() {
+        let counter = format!("({}/{n})", i + 1);
+        // The panel's title may be cut at 80 columns: its first words and
+        // the counter, then the first words of the text.
+        let title: String = step.title.chars().take(12).collect();
+        let words: Vec<&str> = step.text.split_whitespace().take(3).collect();
+        let start = words.join(" ");
+        s.wait(&format!("step {}", i + 1), 60, |t| {
+            t.contains(&counter) && t.contains(&title) && t.contains(&start)
+        });
+        if i + 1 < n {
+            s.keys(&["n"]);
+        }
+    }
+    s.keys(&["q"]);
+    assert_eq!(s.exit_code().0, 0);
+
+    // The cascade: f_e swept over its explore range, then zoomed twice
+    // around 0.1216 (the 4 → 8 doubling) into a window of 1/16 the range.
+    let s = session_sized("zoom", config.path(), 80, 24);
+    s.launch(&env, "");
+    s.keys(&["j", "e", "C-u"]);
+    s.type_text("0.1216");
+    s.keys(&["Enter"]);
+    s.wait("f_e set", 60, |t| {
+        slider_value(t, "error ampl. fe") == "0.1216"
+    });
+    s.keys(&["b"]);
+    s.wait("the sweep", 120, |t| t.contains("values in"));
+    s.keys(&["z"]);
+    s.wait("the first zoom", 120, |t| {
+        t.contains("zoom 1") && t.contains("values in")
+    });
+    s.keys(&["z"]);
+    let screen = s.wait("the second zoom", 120, |t| {
+        t.contains("zoom 2") && t.contains("values in")
+    });
+    // The diagram spans 0.1122–0.1309 with the cursor's label in the middle:
+    // period-4 left of it, period-8 right of it; count the lit rows of two columns.
+    let (x_now, y_axis) = find(&screen, "now 0.1216").expect("the cursor's label");
+    let right_edge = screen.lines().nth(y_axis).unwrap().chars().count() - 2;
+    // 8 columns are about 0.0043 at 80 columns: 0.117 (period-4), 0.126 (period-8).
+    let left = x_now.saturating_sub(8);
+    let right = (x_now + 8).min(right_edge);
+    let (p4, p8) = (
+        lit_rows(&screen, left, 2, y_axis - 1),
+        lit_rows(&screen, right, 2, y_axis - 1),
+    );
+    assert!(
+        p4 >= 4 && p8 > p4,
+        "period-4 then period-8 columns: {p4}, {p8} rows\n{screen}"
+    );
+    for (v, want) in [("0.118", "PERIOD-4"), ("0.125", "PERIOD-8")] {
+        s.keys(&["e", "C-u"]);
+        s.type_text(v);
+        s.keys(&["Enter"]);
+        s.wait(want, 60, |t| t.contains(want) && t.contains("done in"));
+    }
+
+    // Export the zoomed diagram.
+    s.keys(&["E"]);
+    let screen = s.wait("the export", 120, |t| t.contains("exported to"));
+    let dirs: Vec<_> = std::fs::read_dir(export.path())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(dirs.len(), 1, "one export folder: {dirs:?}\n{screen}");
+    let dir = &dirs[0];
+    let name = dir.file_name().unwrap().to_string_lossy().into_owned();
+    assert!(name.starts_with("default-20"), "{name}");
+    // The mode a new file gets from the application's atomic write here
+    // (issue 18 wants 0644 under umask 022: the reliability helper's fix).
+    let probe = export.path().join("probe");
+    gearscope::atomic_write::write_atomic(&probe, b"x").unwrap();
+    let want = mode(&probe);
+    for file in [
+        "bifurcation.svg",
+        "bifurcation.png",
+        "bifurcation.csv",
+        "preset.toml",
+    ] {
+        let path = dir.join(file);
+        assert!(path.is_file(), "{file} missing in {}", dir.display());
+        assert_eq!(mode(&path), want, "{file}: mode {:o}", mode(&path));
+    }
+    let svg = std::fs::read_to_string(dir.join("bifurcation.svg")).unwrap();
+    assert!(
+        svg.starts_with("<svg") || svg.starts_with("<?xml"),
+        "not an SVG"
+    );
+    assert!(svg.trim_end().ends_with("</svg>"));
+    let png = std::fs::read(dir.join("bifurcation.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "not a PNG");
+    let mut rows = csv::Reader::from_path(dir.join("bifurcation.csv")).unwrap();
+    let header = rows.headers().unwrap().clone();
+    assert_eq!(
+        header.iter().collect::<Vec<_>>(),
+        ["direction", "value", "regime", "period", "poincare_x"]
+    );
+    let mut periods = std::collections::BTreeSet::new();
+    for r in rows.records() {
+        let r = r.unwrap();
+        let v: f64 = r[1].parse().unwrap();
+        assert!((0.1121..=0.1310).contains(&v), "value {v} outside the zoom");
+        if let Ok(p) = r[3].parse::<usize>() {
+            periods.insert(p);
+        }
+    }
+    assert!(periods.contains(&4) && periods.contains(&8), "{periods:?}");
+    let preset = gearscope::preset::Preset::from_file(&dir.join("preset.toml")).unwrap();
+    assert_eq!(preset.operating.error_amplitude, 0.125);
+    s.keys(&["q"]);
+    assert_eq!(s.exit_code().0, 0);
+}

@@ -52,6 +52,10 @@ enum Command {
         /// Preset file or built-in name.
         #[arg(long, default_value = "default")]
         preset: String,
+        /// Walk a lesson (a file, a built-in or a saved lesson's name):
+        /// n / p step through it, i shows its text.
+        #[arg(long)]
+        lesson: Option<String>,
         /// Leave the mouse to the terminal (text selection) instead of
         /// clicking sliders, map cells and diagram columns.
         #[arg(long)]
@@ -341,8 +345,12 @@ pub fn check_output(path: Option<&std::path::Path>, flag: &str) -> Result<(), Cl
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
-        None => run_tui("default", true),
-        Some(Command::Tui { preset, no_mouse }) => run_tui(&preset, !no_mouse),
+        None => run_tui("default", None, true),
+        Some(Command::Tui {
+            preset,
+            lesson,
+            no_mouse,
+        }) => run_tui(&preset, lesson.as_deref(), !no_mouse),
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Bifurcate(a)) => bifurcate::run(&a),
         Some(Command::Continue(a)) => continuation::run(&a),
@@ -356,9 +364,15 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     }
 }
 
-fn run_tui(preset: &str, mouse: bool) -> Result<(), CliError> {
+fn run_tui(preset: &str, lesson: Option<&str>, mouse: bool) -> Result<(), CliError> {
     let preset = load_preset(preset)?;
-    crate::tui::run(preset, mouse).map_err(|e| CliError::Failure(format!("{e:#}")))
+    let lesson = lesson
+        .map(|spec| {
+            gearscope::lesson::Lesson::load(spec, gearscope::config::lessons_dir().as_deref())
+        })
+        .transpose()
+        .map_err(CliError::input)?;
+    crate::tui::run(preset, lesson, mouse).map_err(|e| CliError::Failure(format!("{e:#}")))
 }
 
 /// Format a number for tables: finite values with `digits` significant digits, else "—".

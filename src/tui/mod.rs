@@ -58,6 +58,7 @@ mod fixtures;
 use std::sync::atomic::Ordering;
 use std::sync::mpsc;
 
+use gearscope::lesson::Lesson;
 use gearscope::preset::Preset;
 
 use app::{App, Msg};
@@ -65,10 +66,10 @@ use runtime::event_loop::{LoopOptions, Timing, event_loop};
 pub use runtime::presets_dir;
 use runtime::{input, signals, terminal};
 
-/// Open the explorer on `preset` in the local terminal, with the mouse
-/// captured when `mouse`; returns when the user quits. On a signal the
-/// process exits here, with 128 + the signal's number.
-pub fn run(preset: Preset, mouse: bool) -> anyhow::Result<()> {
+/// Open the explorer on `preset` (or walking `lesson`) in the local
+/// terminal, with the mouse captured when `mouse`; returns when the user
+/// quits. On a signal the process exits here, with 128 + the signal's number.
+pub fn run(preset: Preset, lesson: Option<Lesson>, mouse: bool) -> anyhow::Result<()> {
     let mouse = mouse && std::env::var_os("GEARSCOPE_NO_MOUSE").is_none_or(|v| v.is_empty());
     let mut terminal = terminal::open(mouse)?;
     let (tx, mut rx) = mpsc::channel::<Msg>();
@@ -79,9 +80,11 @@ pub fn run(preset: Preset, mouse: bool) -> anyhow::Result<()> {
         timing: Timing::from_env(),
         panic_after_first_draw: std::env::var_os("GEARSCOPE_TUI_TEST_PANIC").is_some(),
     };
-    let result = event_loop(&mut terminal, App::new(preset), &mut rx, options, |e| {
-        runtime.perform(e)
-    });
+    let app = match lesson {
+        Some(l) => App::with_lesson(l),
+        None => App::new(preset),
+    };
+    let result = event_loop(&mut terminal, app, &mut rx, options, |e| runtime.perform(e));
     terminal::restore();
     let signo = signal.as_ref().map_or(0, |s| s.load(Ordering::SeqCst));
     if signo != 0 {

@@ -9,6 +9,7 @@
 //! [`mouse`] (hit testing and clicks), [`screen`] (the layout and `impl
 //! Widget for &App`), [`status`] (the status line).
 
+pub mod explore;
 pub mod mouse;
 pub mod screen;
 pub mod status;
@@ -30,6 +31,7 @@ use super::dense::{DenseJob, DenseMsg, DenseState};
 use super::dialogs::Dialog;
 use super::export::{ExportJob, ExportMsg, ExportState};
 use super::job::Command;
+use super::lesson::{LessonState, StepLoaded};
 use super::map::worker::MapJob;
 use super::map::{MapMsg, MapViews};
 use super::note::Note;
@@ -81,6 +83,11 @@ pub struct App {
     pub glossary: Option<u16>,
     /// The info panel (`i`) is shown.
     pub info: bool,
+    /// The lesson being walked (`--lesson`), if any.
+    pub lesson: Option<LessonState>,
+    /// Start a continuation once the current point's result is in (a
+    /// lesson step or preset that opens on the continuation view).
+    pub pending_continue: bool,
     /// Modal dialog.
     pub dialog: Option<Dialog>,
     /// The live simulation (src/tui/simulation).
@@ -143,6 +150,8 @@ pub enum Msg {
     Loaded(Box<Result<(Preset, PresetSource), String>>),
     /// A preset was written (answer to [`Effect::Save`]).
     Saved(Result<PathBuf, String>),
+    /// A lesson step was read (answer to [`Effect::LoadStep`]).
+    StepLoaded(Box<Result<StepLoaded, String>>),
 }
 
 /// What the runtime must do for the model.
@@ -164,6 +173,13 @@ pub enum Effect {
     ListPresets,
     /// Read a preset, answer with [`Msg::Loaded`].
     Load(PresetSource),
+    /// Read step `number` of `lesson`, answer with [`Msg::StepLoaded`].
+    LoadStep {
+        /// The lesson.
+        lesson: std::sync::Arc<gearscope::lesson::Lesson>,
+        /// The step (from 1).
+        number: usize,
+    },
     /// Write `preset` as `<presets dir>/<name>.toml`, answer with [`Msg::Saved`].
     Save {
         /// Validated file stem.
@@ -186,7 +202,10 @@ impl Effect {
             Effect::Cont(_) => Some(3),
             Effect::Dense(_) => Some(4),
             Effect::Export(_) => Some(5),
-            Effect::ListPresets | Effect::Load(_) | Effect::Save { .. } => None,
+            Effect::ListPresets
+            | Effect::Load(_)
+            | Effect::LoadStep { .. }
+            | Effect::Save { .. } => None,
         }
     }
 }
@@ -214,6 +233,8 @@ impl App {
             help: false,
             glossary: None,
             info: false,
+            lesson: None,
+            pending_continue: false,
             dialog: None,
             sim: SimState::default(),
             sweep: SweepState::default(),
@@ -229,9 +250,27 @@ impl App {
         }
     }
 
-    /// The effects to perform at start-up (the first simulation).
+    /// The effects to perform at start-up: the first simulation with the
+    /// preset's `[explore]` view, or the lesson's first step.
     pub fn start(&mut self) -> Vec<Effect> {
-        vec![self.resimulate()]
+        if let Some(l) = &self.lesson {
+            return vec![Effect::LoadStep {
+                lesson: l.lesson.clone(),
+                number: 1,
+            }];
+        }
+        let explore = self.preset.explore.clone();
+        let mut out = vec![self.resimulate()];
+        out.extend(self.apply_explore(&explore));
+        out
+    }
+
+    /// A new explorer walking `lesson` (its first step opens at start).
+    pub fn with_lesson(lesson: gearscope::lesson::Lesson) -> Self {
+        let mut app = App::new(Preset::default());
+        app.lesson = Some(LessonState::new(lesson));
+        app.info = true;
+        app
     }
 
     /// The marker of the charts.

@@ -74,6 +74,12 @@ fn answer(tx: &Sender<Msg>, effect: Effect) {
         | Effect::Cont(_)
         | Effect::Dense(_)
         | Effect::Export(_) => return,
+        Effect::LoadStep { lesson, number } => Msg::StepLoaded(Box::new(
+            lesson
+                .load_step(number, None)
+                .map(crate::tui::lesson::StepLoaded::from)
+                .map_err(|e| e.to_string()),
+        )),
     };
     let _ = tx.send(msg);
 }

@@ -173,12 +173,23 @@ impl Widget for &App {
 impl App {
     /// The info panel of the preset (and lesson step) shown.
     pub fn info_panel(&self) -> InfoPanel<'_> {
-        InfoPanel {
-            title: &self.origin,
-            description: &self.preset.description,
-            look_for: None,
-            step: None,
-            regime: self.sim.result.as_ref().map(|r| &r.regime),
+        let regime = self.sim.result.as_ref().map(|r| &r.regime);
+        let look_for = self.preset.explore.look_for.as_deref();
+        match &self.lesson {
+            Some(l) if l.number > 0 => InfoPanel {
+                title: &l.title,
+                description: &self.preset.description,
+                look_for: Some(&l.text),
+                step: Some((l.number, l.count())),
+                regime,
+            },
+            _ => InfoPanel {
+                title: &self.origin,
+                description: &self.preset.description,
+                look_for,
+                step: None,
+                regime,
+            },
         }
     }
 

@@ -480,3 +480,74 @@ fn ctrl_chords_edit_the_value_instead_of_typing_letters() {
     );
     assert_eq!(buffer, "7");
 }
+
+/// Answer a `LoadStep` effect as the runtime does (built-in presets only).
+fn answer_step(fx: &[Effect]) -> Msg {
+    let Some(Effect::LoadStep { lesson, number }) =
+        fx.iter().find(|e| matches!(e, Effect::LoadStep { .. }))
+    else {
+        panic!("no step asked for: {fx:?}");
+    };
+    Msg::StepLoaded(Box::new(
+        lesson
+            .load_step(*number, None)
+            .map(crate::tui::lesson::StepLoaded::from)
+            .map_err(|e| e.to_string()),
+    ))
+}
+
+#[test]
+fn a_lesson_walks_its_steps_with_their_views_and_texts() {
+    let lesson = gearscope::lesson::Lesson::builtin("linear-to-chaos").unwrap();
+    let n = lesson.steps.len();
+    let mut app = App::with_lesson(lesson.clone());
+    let mut fx = app.start();
+    for (i, step) in lesson.steps.iter().enumerate() {
+        fx = app.update(answer_step(&fx));
+        let l = app.lesson.as_ref().unwrap();
+        assert_eq!((l.number, l.count()), (i + 1, n));
+        assert!(app.info, "the info panel opens on each step");
+        let want = step.explore.view.or(app.preset.explore.view);
+        let focus = step
+            .explore
+            .focus
+            .clone()
+            .or(app.preset.explore.focus.clone());
+        if let Some(key) = focus {
+            assert_eq!(app.focused().key, key, "step {}", i + 1);
+        }
+        use gearscope::preset::View as V;
+        match want {
+            Some(V::Bifurcation | V::Continuation) => {
+                assert_eq!(app.view, View::Bifurcation, "step {}", i + 1);
+                if let Some([from, to]) = step.explore.range {
+                    let w = app.sweep.window_for(app.focused());
+                    assert_eq!((w.from, w.to), (from, to), "step {}", i + 1);
+                }
+            }
+            Some(V::Phase) => assert!(app.view == View::Charts && app.phase_plane),
+            Some(V::Trace) => assert!(app.view == View::Charts && !app.phase_plane),
+            Some(V::Map) => assert!(app.map.open.is_some()),
+            None => {}
+        }
+        let screen = crate::tui::app::screen::tests::text(&crate::tui::app::screen::tests::render(
+            &app, 120, 40,
+        ));
+        assert!(screen.contains(&format!("({}/{n})", i + 1)), "{screen}");
+        let first: Vec<&str> = step.text.split_whitespace().take(4).collect();
+        assert!(
+            screen.contains(&first.join(" ")),
+            "step {}: {screen}",
+            i + 1
+        );
+        if i + 1 < n {
+            fx = app.update(press(KeyCode::Char('n')));
+        }
+    }
+    // Past the end: nothing to load, a message; p goes back.
+    assert!(app.update(press(KeyCode::Char('n'))).is_empty());
+    assert!(app.message.as_ref().unwrap().0.contains("last step"));
+    let fx = app.update(press(KeyCode::Char('p')));
+    app.update(answer_step(&fx));
+    assert_eq!(app.lesson.as_ref().unwrap().number, n - 1);
+}

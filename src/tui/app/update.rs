@@ -21,6 +21,7 @@ use crate::tui::dialogs::{Dialog, Outcome};
 use crate::tui::export::{ExportJob, ExportView};
 use crate::tui::fmt::fmt_num;
 use crate::tui::keys::{self, Action};
+use crate::tui::lesson::StepLoaded;
 use crate::tui::map::MapKey;
 use crate::tui::note;
 use crate::tui::presets::{PresetEntry, PresetSource};
@@ -51,7 +52,12 @@ impl App {
             }
             Msg::Sim(m) => {
                 self.dirty |= self.sim.apply(m);
-                self.fill_if_chaotic()
+                let mut out = self.fill_if_chaotic();
+                if self.pending_continue && !self.sim.running && self.sim.result.is_some() {
+                    self.pending_continue = false;
+                    out.extend(self.toggle_continuation());
+                }
+                out
             }
             Msg::Dense(m) => {
                 self.dirty |= self.dense.update(m);
@@ -92,6 +98,7 @@ impl App {
             Msg::PresetList(entries) => self.preset_list(entries),
             Msg::Loaded(result) => self.loaded(*result),
             Msg::Saved(result) => self.saved(result),
+            Msg::StepLoaded(result) => self.step_loaded(*result),
         }
     }
 
@@ -157,12 +164,60 @@ impl App {
     }
 
     fn load(&mut self, preset: Preset, source: PresetSource) -> Vec<Effect> {
+        let explore = preset.explore.clone();
         self.reset_to = preset.clone();
         self.preset = preset;
         self.origin = source.label();
         self.source = Some(source);
+        self.pending_continue = false;
         self.note(note::info(format!("opened {}", self.origin)));
-        self.after_change(true)
+        let mut out = self.after_change(true);
+        out.extend(self.apply_explore(&explore));
+        out
+    }
+
+    /// A lesson step arrived: its preset, view and text.
+    fn step_loaded(&mut self, result: Result<StepLoaded, String>) -> Vec<Effect> {
+        self.dirty = true;
+        match result {
+            Ok(step) => {
+                if let Some(l) = &mut self.lesson {
+                    l.number = step.number;
+                    l.title = step.title.clone();
+                    l.text = step.text.clone();
+                }
+                self.info = true;
+                let out = self.load(step.preset, step.source);
+                self.note(note::info(format!(
+                    "step {} of {}: {}",
+                    step.number, step.count, step.title
+                )));
+                out
+            }
+            Err(e) => {
+                self.note(note::error(e));
+                Vec::new()
+            }
+        }
+    }
+
+    /// `n`/`p` in a lesson: the next or previous step.
+    fn next_step(&mut self, forward: bool) -> Vec<Effect> {
+        let Some(l) = &self.lesson else {
+            return Vec::new();
+        };
+        match l.neighbour(forward) {
+            Some(number) => vec![Effect::LoadStep {
+                lesson: l.lesson.clone(),
+                number,
+            }],
+            None => {
+                let at = if forward { "the last" } else { "the first" };
+                self.info = true;
+                self.note(note::info(format!("this is {at} step of the lesson")));
+                Vec::new()
+            }
+        }
     }
 
     fn loaded(&mut self, result: Result<(Preset, PresetSource), String>) -> Vec<Effect> {
@@ -342,6 +397,8 @@ impl App {
                 vec![Effect::ListPresets]
             }
             Action::Reset => self.reset(),
+            Action::NextPreset if self.lesson.is_some() => self.next_step(true),
+            Action::PrevPreset if self.lesson.is_some() => self.next_step(false),
             Action::NextPreset => self.next_builtin(true),
             Action::PrevPreset => self.next_builtin(false),
             Action::Markers => {

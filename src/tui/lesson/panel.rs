@@ -67,7 +67,7 @@ impl Widget for InfoPanel<'_> {
             ..area
         };
         let title = match self.step {
-            Some((i, n)) => format!(" {} ({i}/{n}) ", self.title),
+            Some((i, n)) => format!(" ({i}/{n}) {} ", self.title),
             None => format!(" {} ", self.title),
         };
         let keys = if self.step.is_some() {

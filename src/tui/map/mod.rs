@@ -239,7 +239,15 @@ impl MapViews {
     /// shown last when `preset` still fits it).
     pub fn open(&mut self, focus: usize, preset: &Preset) -> Vec<Command<MapJob>> {
         let xi = focus.min(table().len() - 1);
-        let yi = (xi + 1) % table().len();
+        self.open_axes(xi, (xi + 1) % table().len(), preset)
+    }
+
+    /// Open the map over sliders `xi` × `yi` (or reuse the map shown last
+    /// when it has these axes and `preset` still fits it).
+    pub fn open_axes(&mut self, xi: usize, yi: usize, preset: &Preset) -> Vec<Command<MapJob>> {
+        let n = table().len();
+        let (xi, yi) = (xi.min(n - 1), yi.min(n - 1));
+        let yi = if yi == xi { (xi + 1) % n } else { yi };
         if let Some(m) = &self.last
             && m.xi == xi
             && m.yi == yi

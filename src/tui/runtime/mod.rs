@@ -25,24 +25,16 @@ use super::app::{Effect, Msg};
 use super::continuation::ContJob;
 use super::dense::DenseJob;
 use super::export::ExportJob;
+use super::lesson::StepLoaded;
 use super::map::worker::MapJob;
 use super::presets::{PresetEntry, PresetSource};
 use super::simulation::SimJob;
 use super::sweep::worker::SweepJob;
 use jobs::JobRunner;
 
-/// `<config dir>/gearscope/presets`, or `$GEARSCOPE_CONFIG_DIR/presets`.
+/// The saved presets' folder (`gearscope::config`).
 pub fn presets_dir() -> Option<PathBuf> {
-    presets_dir_in(std::env::var_os("GEARSCOPE_CONFIG_DIR"))
-}
-
-/// The presets folder for a given `GEARSCOPE_CONFIG_DIR` value.
-pub fn presets_dir_in(config_override: Option<std::ffi::OsString>) -> Option<PathBuf> {
-    let base = match config_override {
-        Some(d) if !d.is_empty() => PathBuf::from(d),
-        _ => dirs::config_dir()?.join("gearscope"),
-    };
-    Some(base.join("presets"))
+    gearscope::config::presets_dir()
 }
 
 /// Built-in presets, then the saved `*.toml` files of `dir` by name, each
@@ -123,6 +115,13 @@ impl Runtime {
                 let result = result.map(|p| (p, source)).map_err(|e| e.to_string());
                 let _ = self.tx.send(Msg::Loaded(Box::new(result)));
             }
+            Effect::LoadStep { lesson, number } => {
+                let result = lesson
+                    .load_step(number, self.presets_dir.as_deref())
+                    .map(StepLoaded::from)
+                    .map_err(|e| e.to_string());
+                let _ = self.tx.send(Msg::StepLoaded(Box::new(result)));
+            }
             Effect::Save {
                 name,
                 preset,
@@ -166,11 +165,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn presets_dir_honours_the_override() {
-        assert_eq!(
-            presets_dir_in(Some("/tmp/gs-test-config".into())).unwrap(),
-            PathBuf::from("/tmp/gs-test-config/presets")
-        );
+    fn saved_presets_are_listed_after_the_built_ins_with_descriptions() {
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("mine.toml"), "version = 1\n").unwrap();
         std::fs::write(dir.path().join("notes.txt"), "x").unwrap();
