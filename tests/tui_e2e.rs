@@ -870,16 +870,15 @@ fn a_lecture_walks_the_lesson_zooms_the_cascade_and_exports_at_80x24() {
     s.wait("f_e set", 60, |t| {
         slider_value(t, "error ampl. fe") == "0.1216"
     });
+    // A finished sweep shows its legend (■P …) where the gauge was.
+    let done = |t: &str| t.contains("■P") && !t.contains("sweeping");
     s.keys(&["b"]);
-    s.wait("the sweep", 120, |t| t.contains("values in"));
+    s.wait("the sweep", 120, done);
     s.keys(&["z"]);
-    s.wait("the first zoom", 120, |t| {
-        t.contains("zoom 1") && t.contains("values in")
-    });
+    // The x axis names each window's ends: 0.0841–0.1591, then 0.1122–0.1309.
+    s.wait("the first zoom", 120, |t| t.contains("0.0841") && done(t));
     s.keys(&["z"]);
-    let screen = s.wait("the second zoom", 120, |t| {
-        t.contains("zoom 2") && t.contains("values in")
-    });
+    let screen = s.wait("the second zoom", 120, |t| t.contains("0.1122") && done(t));
     // The diagram spans 0.1122–0.1309 with the cursor's label in the middle:
     // period-4 left of it, period-8 right of it; count the lit rows of two columns.
     let (x_now, y_axis) = find(&screen, "now 0.1216").expect("the cursor's label");

@@ -223,8 +223,10 @@ fn legend(p: &BifurcationPanel, both: bool, room: usize) -> Line<'static> {
     ];
     let width = |v: &[Span]| v.iter().map(|s| s.width()).sum::<usize>();
     let long = kinds(false);
-    // Both branches need their legend: shorten the regime names for it.
-    let kinds = if both && width(&long) + 3 + width(&branches) > room {
+    // Both branches need their legend, and the regimes always show: shorten
+    // the regime names when they do not fit.
+    let need = if both { width(&branches) + 3 } else { 0 };
+    let kinds = if width(&long) + need > room {
         kinds(true)
     } else {
         long
