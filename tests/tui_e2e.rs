@@ -269,7 +269,9 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
     // Go to another preset, then reopen the saved one.
     s.keys(&["n"]);
     s.wait("the next built-in preset", 30, |t| !t.contains(" 0.51 mm"));
+    // Typing filters the list down to the saved preset.
     s.keys(&["o"]);
+    s.type_text("e2e");
     s.wait("the open dialog", 30, |t| {
         t.contains("open preset") && t.contains("e2e-lab")
     });
@@ -288,6 +290,7 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
     )
     .unwrap();
     s.keys(&["o"]);
+    s.type_text("zz-");
     s.wait("the open dialog", 30, |t| t.contains("zz-broken"));
     s.keys(&["End", "Enter"]);
     s.wait("the broken file's error", 30, |t| {
@@ -547,9 +550,22 @@ fn keys_typed_right_after_o_go_to_the_open_dialog() {
     s.wait("the third preset", 60, |t| {
         t.contains(&format!("┌ {third} ")) && t.contains("done in") && !t.contains("open preset")
     });
+    // The keys did not reach the main screen: the focus is the preset's
+    // own (its [explore] focus, else the first slider).
+    let focus = gearscope::preset::Preset::builtin(third)
+        .unwrap()
+        .explore
+        .focus
+        .and_then(|k| {
+            gearscope::preset::sliders()
+                .iter()
+                .find(|d| d.key == k)
+                .map(|d| d.label)
+        })
+        .unwrap_or("backlash b");
     assert!(
-        s.screen().contains("▶ backlash b"),
-        "the focus did not move"
+        s.screen().contains(&format!("▶ {focus}")),
+        "the focus moved"
     );
     s.keys(&["q"]);
     assert_eq!(s.exit_code().0, 0);
