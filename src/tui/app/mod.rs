@@ -9,6 +9,7 @@
 //! [`mouse`] (hit testing and clicks), [`screen`] (the layout and `impl
 //! Widget for &App`), [`status`] (the status line).
 
+pub mod explore;
 pub mod mouse;
 pub mod screen;
 pub mod status;
@@ -26,12 +27,15 @@ use gearscope::preset::{Preset, builtin_names};
 use ratatui::symbols::Marker;
 
 use super::continuation::{ContJob, ContMsg, ContState};
+use super::dense::{DenseJob, DenseMsg, DenseState};
 use super::dialogs::Dialog;
+use super::export::{ExportJob, ExportMsg, ExportState};
 use super::job::Command;
+use super::lesson::{LessonState, StepLoaded};
 use super::map::worker::MapJob;
 use super::map::{MapMsg, MapViews};
 use super::note::Note;
-use super::presets::PresetSource;
+use super::presets::{PresetEntry, PresetSource};
 use super::simulation::{SimJob, SimMsg, SimState};
 use super::sliders::{self, SliderDef};
 use super::sweep::worker::SweepJob;
@@ -75,6 +79,15 @@ pub struct App {
     pub marker: usize,
     /// Help overlay shown.
     pub help: bool,
+    /// The help shows the glossary (scrolled by this many lines), not the keys.
+    pub glossary: Option<u16>,
+    /// The info panel (`i`) is shown.
+    pub info: bool,
+    /// The lesson being walked (`--lesson`), if any.
+    pub lesson: Option<LessonState>,
+    /// Start a continuation once the current point's result is in (a
+    /// lesson step or preset that opens on the continuation view).
+    pub pending_continue: bool,
     /// Modal dialog.
     pub dialog: Option<Dialog>,
     /// The live simulation (src/tui/simulation).
@@ -87,6 +100,10 @@ pub struct App {
     pub mouse: mouse::MouseState,
     /// The continuation overlay of the bifurcation view (`c`, src/tui/continuation).
     pub cont: ContState,
+    /// The dense Poincaré section of a chaotic point (src/tui/dense).
+    pub dense: DenseState,
+    /// The last export (`E`, src/tui/export).
+    pub export: ExportState,
     /// The last status message.
     pub message: Option<Note>,
     /// Set when the user asked to quit.
@@ -123,12 +140,18 @@ pub enum Msg {
     Map(MapMsg),
     /// Progress, a part or the end of a continuation job.
     Cont(ContMsg),
+    /// A chunk or the end of a dense section.
+    Dense(DenseMsg),
+    /// The end of an export.
+    Export(ExportMsg),
     /// The presets that can be opened (answer to [`Effect::ListPresets`]).
-    PresetList(Vec<PresetSource>),
+    PresetList(Vec<PresetEntry>),
     /// A preset was read (answer to [`Effect::Load`]).
     Loaded(Box<Result<(Preset, PresetSource), String>>),
     /// A preset was written (answer to [`Effect::Save`]).
     Saved(Result<PathBuf, String>),
+    /// A lesson step was read (answer to [`Effect::LoadStep`]).
+    StepLoaded(Box<Result<StepLoaded, String>>),
 }
 
 /// What the runtime must do for the model.
@@ -142,10 +165,21 @@ pub enum Effect {
     Map(Command<MapJob>),
     /// Start or cancel a continuation (latest wins).
     Cont(Command<ContJob>),
+    /// Start or cancel the filling of a dense section (latest wins).
+    Dense(Command<DenseJob>),
+    /// Start an export (latest wins).
+    Export(Command<ExportJob>),
     /// List built-in and saved presets, answer with [`Msg::PresetList`].
     ListPresets,
     /// Read a preset, answer with [`Msg::Loaded`].
     Load(PresetSource),
+    /// Read step `number` of `lesson`, answer with [`Msg::StepLoaded`].
+    LoadStep {
+        /// The lesson.
+        lesson: std::sync::Arc<gearscope::lesson::Lesson>,
+        /// The step (from 1).
+        number: usize,
+    },
     /// Write `preset` as `<presets dir>/<name>.toml`, answer with [`Msg::Saved`].
     Save {
         /// Validated file stem.
@@ -166,7 +200,12 @@ impl Effect {
             Effect::Sweep(_) => Some(1),
             Effect::Map(_) => Some(2),
             Effect::Cont(_) => Some(3),
-            Effect::ListPresets | Effect::Load(_) | Effect::Save { .. } => None,
+            Effect::Dense(_) => Some(4),
+            Effect::Export(_) => Some(5),
+            Effect::ListPresets
+            | Effect::Load(_)
+            | Effect::LoadStep { .. }
+            | Effect::Save { .. } => None,
         }
     }
 }
@@ -192,12 +231,18 @@ impl App {
             phase_plane: false,
             marker: 0,
             help: false,
+            glossary: None,
+            info: false,
+            lesson: None,
+            pending_continue: false,
             dialog: None,
             sim: SimState::default(),
             sweep: SweepState::default(),
             map: MapViews::default(),
             mouse: mouse::MouseState::default(),
             cont: ContState::default(),
+            dense: DenseState::default(),
+            export: ExportState::default(),
             message: None,
             quit: false,
             signal: None,
@@ -205,9 +250,27 @@ impl App {
         }
     }
 
-    /// The effects to perform at start-up (the first simulation).
+    /// The effects to perform at start-up: the first simulation with the
+    /// preset's `[explore]` view, or the lesson's first step.
     pub fn start(&mut self) -> Vec<Effect> {
-        vec![self.resimulate()]
+        if let Some(l) = &self.lesson {
+            return vec![Effect::LoadStep {
+                lesson: l.lesson.clone(),
+                number: 1,
+            }];
+        }
+        let explore = self.preset.explore.clone();
+        let mut out = vec![self.resimulate()];
+        out.extend(self.apply_explore(&explore));
+        out
+    }
+
+    /// A new explorer walking `lesson` (its first step opens at start).
+    pub fn with_lesson(lesson: gearscope::lesson::Lesson) -> Self {
+        let mut app = App::new(Preset::default());
+        app.lesson = Some(LessonState::new(lesson));
+        app.info = true;
+        app
     }
 
     /// The marker of the charts.
