@@ -221,9 +221,14 @@ impl Write for Sink {
     }
 }
 
-/// Whether `path` is `-`, the name of stdout.
+/// Whether `path` names stdout: `-`, `/dev/stdout`, `/dev/fd/1` or
+/// `/proc/self/fd/1`. These are written through the process's own stdout,
+/// whatever it is (a terminal, a pipe, a file opened by the shell: written at
+/// its offset, `>>` appends), never replaced.
 pub fn is_stdout(path: &Path) -> bool {
-    path.as_os_str() == "-"
+    ["-", "/dev/stdout", "/dev/fd/1", "/proc/self/fd/1"]
+        .iter()
+        .any(|s| path.as_os_str() == *s)
 }
 
 /// Write `data` to `path` atomically, or to stdout for `-` (see the module
