@@ -223,7 +223,7 @@ fn output_paths_are_never_clobbered() {
     }
     // A regular file is replaced, and no temporary file stays behind; a
     // killed writer's leftover is cleaned by the next write.
-    let stale = dir.path().join(".out.csv.4194304.x1y2z3.tmp");
+    let stale = dir.path().join(".gearscope-4194304-x1y2z3.tmp");
     std::fs::write(&stale, "half").unwrap();
     let out = dir.path().join("out.csv");
     let o = out.to_str().unwrap().to_string();

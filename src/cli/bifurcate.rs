@@ -93,6 +93,7 @@ pub fn run(args: &BifurcateArgs) -> Result<(), CliError> {
         return Err(CliError::input("--from and --to must be finite numbers"));
     }
     super::progress::check_sweep_budget(
+        &args.common,
         &preset,
         &args.range.param,
         [args.range.from, args.range.to],

@@ -82,7 +82,8 @@ fn settings(args: &ContinueArgs) -> Result<ContinuationSettings, CliError> {
     if !(args.ds_max > d.ds_min && args.ds_max <= 0.5) {
         return Err(CliError::input(format!(
             "--ds-max = {} is not allowed: expected a number in ({}, 0.5]",
-            args.ds_max, d.ds_min
+            gearscope::numfmt::msg_num(args.ds_max),
+            gearscope::numfmt::msg_num(d.ds_min)
         )));
     }
     if args.max_points < 2 {
@@ -114,6 +115,9 @@ pub fn run(args: &ContinueArgs) -> Result<(), CliError> {
             .check_range(v)
             .map_err(|e| CliError::Input(format!("{flag}: {e}")))?;
     }
+    // Each point is a few simulations' worth of shooting: both ends within
+    // the simulation work budget, as for a bifurcation sweep.
+    super::progress::check_sweep_budget(&args.common, &preset, &args.range.param, [s.from, s.to])?;
     let start = Instant::now();
     let result = match continuation(&family, &s, None) {
         Ok(c) => c,

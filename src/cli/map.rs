@@ -19,6 +19,7 @@ use super::bifurcate::DirectionArg;
 use super::map_progress::Progress;
 use super::output::Format;
 use super::{CliError, Common};
+use gearscope::numfmt::msg_num;
 
 #[derive(Debug, Args)]
 pub struct MapArgs {
@@ -141,6 +142,47 @@ fn spec(args: &MapArgs, preset: &gearscope::preset::Preset) -> Result<MapSpec, C
     Ok(spec)
 }
 
+/// A map's total work budget, in units of `solver.max_steps` (the budget of
+/// one simulation): 100 × 10⁸ steps by default, about 1.4 h of one core.
+pub const MAP_BUDGET_SIMULATIONS: f64 = 100.0;
+
+/// Refuse a map before it starts when one of its corner cells is over the
+/// simulation budget, or when its `cells` cells to compute (at the corners'
+/// mean estimate) are over [`MAP_BUDGET_SIMULATIONS`] × `solver.max_steps`.
+fn check_budget(
+    common: &Common,
+    preset: &gearscope::preset::Preset,
+    spec: &MapSpec,
+    cells: usize,
+) -> Result<(), CliError> {
+    let mut steps = Vec::new();
+    for y in [spec.y.from, spec.y.to] {
+        let mut p = preset.clone();
+        if p.set_f64(&spec.y.key, y).is_ok() {
+            let ends = [spec.x.from, spec.x.to];
+            steps.extend(
+                super::progress::check_sweep_budget(common, &p, &spec.x.key, ends).map_err(
+                    |e| CliError::Input(format!("{} = {}, {e}", spec.y.key, msg_num(y))),
+                )?,
+            );
+        }
+    }
+    let mean = steps.iter().sum::<f64>() / steps.len().max(1) as f64;
+    let total = mean * cells as f64;
+    let budget = MAP_BUDGET_SIMULATIONS * preset.solver.max_steps as f64;
+    if total <= budget {
+        return Ok(());
+    }
+    Err(CliError::Input(format!(
+        "this map of {} would take about {} solver steps (≈ {} of one core), above the map's work budget of {} × solver.max_steps = {} steps: fewer values in --x-range / --y-range, shards (--shard K/N), or raise solver.max_steps",
+        super::map_progress::counted(cells as u64, "cell", "cells"),
+        gearscope::numfmt::sig(total, 3),
+        gearscope::budget::duration(total / gearscope::budget::STEPS_PER_SECOND),
+        MAP_BUDGET_SIMULATIONS,
+        gearscope::numfmt::sig(budget, 3)
+    )))
+}
+
 /// The checkpoint file of an output file: `FILE.partial`.
 pub fn checkpoint_path(output: &Path) -> PathBuf {
     let mut s = output.as_os_str().to_owned();
@@ -148,17 +190,24 @@ pub fn checkpoint_path(output: &Path) -> PathBuf {
     PathBuf::from(s)
 }
 
-/// Rows kept from an earlier run of the same map (`--resume`).
+/// Rows kept from an earlier run of the same map (`--resume`): its
+/// checkpoint, else its finished output, else none. Either is read only as a
+/// regular file of bounded size ([`super::input_file`]).
 fn resumed_rows(output: &Path, header: &MapHeader) -> Result<Vec<Row>, CliError> {
+    use super::input_file::{InputError, read_text};
     let ck = checkpoint_path(output);
-    let read = |p: &Path| std::fs::read_to_string(p).ok();
-    let name = |p: &Path| p.display().to_string();
+    let read = |p: &Path| match read_text(p) {
+        Ok(t) => Ok(Some(t)),
+        Err(InputError::Missing { .. }) => Ok(None),
+        Err(e) => Err(CliError::Input(format!("--resume: {e}"))),
+    };
+    let name = |p: &Path| super::clean(&p.display().to_string());
     // The file actually read names the error: the checkpoint of a killed
     // run, else the finished map.
-    let (found, rows, file) = if let Some(text) = read(&ck) {
+    let (found, rows, file) = if let Some(text) = read(&ck)? {
         let (h, rows) = read_checkpoint(&text, &name(&ck)).map_err(CliError::input)?;
         (h, rows, name(&ck))
-    } else if let Some(text) = read(output) {
+    } else if let Some(text) = read(output)? {
         let doc = MapDocument::parse(&text, &name(output)).map_err(CliError::input)?;
         (doc.header.clone(), doc.into_rows(), name(output))
     } else {
@@ -265,6 +314,8 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     check_modes(args, shard)?;
     let header = MapHeader::new(&preset, &spec);
     let (mut kept, todo) = plan(args, &spec, shard, &header)?;
+    let per_row = spec.x.n * spec.direction.multiplicity();
+    check_budget(&args.common, &preset, &spec, todo.len() * per_row)?;
     // A JSON output file gets a checkpoint: FILE.partial, one row per line.
     let ck_path = args
         .common
@@ -277,7 +328,6 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
         Some(p) => Some(Checkpoint::create(p, &header, shard, &kept)?),
         None => None,
     };
-    let per_row = spec.x.n * spec.direction.multiplicity();
     let progress = Progress::start((todo.len() * per_row) as u64, "map");
     let on_cell = || progress.inc();
     let on_row = |r: &Row| {

@@ -1,6 +1,8 @@
 //! `gearscope merge PART...`: join the parts of a sharded regime map (the
 //! JSON files of `gearscope map --shard K/N`) into the whole map, refusing
-//! parts of different maps, conflicting rows and an incomplete set.
+//! parts of different maps, conflicting rows, rows that fail their checksum
+//! and an incomplete set. A part is read only as a regular file of bounded
+//! size (a FIFO or `/dev/zero` is refused before it is read).
 
 use std::path::PathBuf;
 
@@ -34,9 +36,9 @@ pub fn run(args: &MergeArgs) -> Result<(), CliError> {
     }
     let mut docs = Vec::with_capacity(args.parts.len());
     for p in &args.parts {
-        let name = p.display().to_string();
-        let text = std::fs::read_to_string(p)
-            .map_err(|e| CliError::Input(format!("{name}: cannot read the part: {e}")))?;
+        let name = super::clean(&p.display().to_string());
+        let text = super::input_file::read_text(p)
+            .map_err(|e| CliError::Input(format!("cannot read the part: {e}")))?;
         docs.push((
             name.clone(),
             MapDocument::parse(&text, &name).map_err(CliError::input)?,

@@ -13,6 +13,7 @@ mod fe;
 mod fe3d;
 mod fe3d_fit;
 mod figures;
+mod input_file;
 mod map;
 mod map_output;
 mod map_progress;
@@ -104,6 +105,14 @@ impl Common {
     /// The model of `preset`, its stiffness from the command's cache.
     pub fn model(&self, preset: &Preset) -> Result<Model, ModelError> {
         Model::from_preset_cached(preset, Default::default(), Some(&self.cache))
+    }
+
+    /// The keys of the `--set` assignments, in order.
+    pub fn set_keys(&self) -> Vec<String> {
+        self.set
+            .iter()
+            .filter_map(|a| a.split_once('=').map(|(k, _)| k.trim().to_string()))
+            .collect()
     }
 
     /// The preset with every `--set` applied, checked through the model (the

@@ -119,6 +119,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let preset = args.common.preset()?;
     let model = args.common.model(&preset).map_err(CliError::input)?;
     let settings = SimulationSettings::from_preset(&preset);
+    super::progress::check_simulation(&args.common, &preset, &model, &settings)?;
     let sim = super::progress::run_simulation(&model, &settings, preset.solver.max_steps)?;
     let warnings: Vec<String> = model
         .warnings

@@ -12,6 +12,10 @@
 //! * Two documents belong to the same map when their headers are equal
 //!   ([`same_map`]); [`merge`] refuses anything else, a row present twice
 //!   with different cells, and an incomplete union.
+//! * Every row carries a checksum ([`row_checksum`]: FNV-1a 64 of the row's
+//!   canonical JSON, its work and its cells); a document or checkpoint row
+//!   that fails it is refused, naming the file and the line. Like the preset
+//!   hash it catches edits and corruption, not forgeries.
 //! * Cells are in ascending row order, each row's cells in sweep order; the
 //!   merged map of the parts is therefore the very document the single
 //!   process writes ([`MapDocument::to_json`] is deterministic, floats are
@@ -19,7 +23,9 @@
 //! * The JSON text has the header fields first and then `cells`, one cell
 //!   per line. A checkpoint ([`checkpoint_header_line`], [`checkpoint_row_line`])
 //!   is JSON lines: the header, then one row per line, appended as rows
-//!   finish; a torn last line is ignored on reading ([`read_checkpoint`]).
+//!   finish; a torn last line (no final newline) is ignored on reading
+//!   ([`read_checkpoint`]), a row repeated with the same content is read
+//!   once, and any other bad line is refused.
 
 use std::collections::BTreeMap;
 
@@ -31,8 +37,45 @@ use crate::preset::{Preset, key_spec};
 
 /// The `format` field of every map document.
 pub const FORMAT: &str = "gearscope-map";
-/// The document format version.
-pub const VERSION: u32 = 1;
+/// The document format version (2: rows carry checksums).
+pub const VERSION: u32 = 2;
+
+/// One row of a document: its work and the checksum of its content.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RowRecord {
+    /// Row index.
+    pub iy: usize,
+    /// Accepted solver steps.
+    pub steps: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: u64,
+    /// [`row_checksum`] of the row.
+    pub checksum: String,
+}
+
+impl RowRecord {
+    fn stats(&self) -> RowStats {
+        RowStats {
+            iy: self.iy,
+            steps: self.steps,
+            rhs_evaluations: self.rhs_evaluations,
+        }
+    }
+}
+
+/// The checksum of a row: FNV-1a 64 of its canonical JSON (stats, then the
+/// cells in order; floats in shortest round-trip form), 16 hex digits.
+pub fn row_checksum(row: &Row) -> String {
+    text_hash(&serde_json::to_string(row).expect("a row always serialises"))
+}
+
+/// A checkpoint line: a row and its checksum.
+#[derive(Serialize, Deserialize)]
+struct RowLine {
+    stats: RowStats,
+    cells: Vec<Cell>,
+    checksum: String,
+}
 
 /// Which shard a part is (0-based index).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -95,7 +138,7 @@ pub struct MapDocument {
     /// Rows of the full map.
     pub rows_total: usize,
     /// The rows held, ascending.
-    pub rows: Vec<RowStats>,
+    pub rows: Vec<RowRecord>,
     /// Their cells, row by row.
     pub cells: Vec<Cell>,
 }
@@ -134,6 +177,16 @@ pub enum PartError {
         part: String,
         /// What is wrong.
         detail: String,
+    },
+    /// A row whose content fails its checksum.
+    #[error(
+        "{at}: row {iy} fails its checksum: the file was edited or corrupted (recompute it, or remove the file to start afresh)"
+    )]
+    Checksum {
+        /// The file and line (`FILE:LINE`, or the file).
+        at: String,
+        /// The row.
+        iy: usize,
     },
     /// One row present with different cells in two parts.
     #[error("row {iy} is in {part} and {other} with different cells")]
@@ -233,7 +286,15 @@ impl MapDocument {
             header,
             shard,
             rows_total,
-            rows: rows.iter().map(|r| r.stats).collect(),
+            rows: rows
+                .iter()
+                .map(|r| RowRecord {
+                    iy: r.stats.iy,
+                    steps: r.stats.steps,
+                    rhs_evaluations: r.stats.rhs_evaluations,
+                    checksum: row_checksum(r),
+                })
+                .collect(),
             cells: rows.into_iter().flat_map(|r| r.cells).collect(),
         }
     }
@@ -246,9 +307,9 @@ impl MapDocument {
         }
         self.rows
             .into_iter()
-            .map(|stats| Row {
-                stats,
-                cells: by_row.remove(&stats.iy).unwrap_or_default(),
+            .map(|r| Row {
+                stats: r.stats(),
+                cells: by_row.remove(&r.iy).unwrap_or_default(),
             })
             .collect()
     }
@@ -265,7 +326,42 @@ impl MapDocument {
             detail: e.to_string(),
         })?;
         doc.check(part)?;
+        doc.check_rows(text, part)?;
         Ok(doc)
+    }
+
+    /// Refuse a row whose cells fail its checksum, naming the line of its
+    /// first cell in `text` (the layout of [`MapDocument::to_json`]).
+    fn check_rows(&self, text: &str, part: &str) -> Result<(), PartError> {
+        let per_row = self.header.map.x.n * self.header.map.direction.multiplicity();
+        let cell_lines: Vec<usize> = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| l.starts_with("{\"ix\":"))
+            .map(|(i, _)| i + 1)
+            .collect();
+        for (k, (record, cells)) in self
+            .rows
+            .iter()
+            .zip(self.cells.chunks(per_row.max(1)))
+            .enumerate()
+        {
+            let row = Row {
+                stats: record.stats(),
+                cells: cells.to_vec(),
+            };
+            if row_checksum(&row) != record.checksum {
+                let at = match cell_lines.get(k * per_row) {
+                    Some(l) if cell_lines.len() == self.cells.len() => format!("{part}:{l}"),
+                    _ => part.to_string(),
+                };
+                return Err(PartError::Checksum {
+                    at,
+                    iy: record.iy,
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Check the document against its header.
@@ -391,16 +487,25 @@ pub fn checkpoint_header_line(header: &MapHeader, shard: Option<Shard>) -> Strin
     format!("{v}\n")
 }
 
-/// One row of a checkpoint file.
+/// One row of a checkpoint file, with its checksum.
 pub fn checkpoint_row_line(row: &Row) -> String {
+    let line = RowLine {
+        stats: row.stats,
+        cells: row.cells.clone(),
+        checksum: row_checksum(row),
+    };
     format!(
         "{}\n",
-        serde_json::to_string(row).expect("a row always serialises")
+        serde_json::to_string(&line).expect("a row always serialises")
     )
 }
 
-/// The header and complete rows of a checkpoint file (a torn or unreadable
-/// last line is dropped; rows of a different map are the caller's check).
+/// The header and rows of a checkpoint file, ascending and each once. A torn
+/// last line (one without a final newline: the write a kill interrupted) is
+/// dropped; a repeated row with the same content is read once. Any other
+/// bad line (not a row, a row of another size or out of range, a failed
+/// checksum, a repeated row with other content) is refused naming `part`
+/// and the line. Whether the header is the map's is the caller's check.
 pub fn read_checkpoint(text: &str, part: &str) -> Result<(MapHeader, Vec<Row>), PartError> {
     #[derive(Deserialize)]
     struct Head {
@@ -414,10 +519,55 @@ pub fn read_checkpoint(text: &str, part: &str) -> Result<(MapHeader, Vec<Row>), 
             part: part.into(),
             detail: "no header line".into(),
         })?;
-    let per_row = head.header.map.x.n * head.header.map.direction.multiplicity();
-    let rows = lines
-        .map_while(|l| serde_json::from_str::<Row>(l).ok())
-        .filter(|r| r.cells.len() == per_row && r.stats.iy < head.header.map.rows())
-        .collect();
-    Ok((head.header, rows))
+    let map = &head.header.map;
+    let per_row = map.x.n * map.direction.multiplicity();
+    let count = text.lines().count();
+    let mut rows: BTreeMap<usize, (usize, Row)> = BTreeMap::new();
+    for (i, l) in lines.enumerate() {
+        let n = i + 2;
+        let bad = |detail: String| PartError::Corrupt {
+            part: format!("{part}:{n}"),
+            detail,
+        };
+        let Ok(line) = serde_json::from_str::<RowLine>(l) else {
+            if n == count && !text.ends_with('\n') {
+                break; // torn by a kill
+            }
+            return Err(bad("not a row of this map".into()));
+        };
+        let row = Row {
+            stats: line.stats,
+            cells: line.cells,
+        };
+        let iy = row.stats.iy;
+        let shape_ok = row.cells.len() == per_row
+            && iy < map.rows()
+            && row.cells.iter().all(|c| c.iy == iy && c.ix < map.x.n);
+        if !shape_ok {
+            return Err(bad(format!(
+                "row {iy}: {} cells or indices outside the {}×{} map",
+                row.cells.len(),
+                map.x.n,
+                map.rows()
+            )));
+        }
+        if row_checksum(&row) != line.checksum {
+            return Err(PartError::Checksum {
+                at: format!("{part}:{n}"),
+                iy,
+            });
+        }
+        match rows.get(&iy) {
+            Some((_, r)) if *r == row => {}
+            Some((first, _)) => {
+                return Err(bad(format!(
+                    "row {iy} is also on line {first} with different cells"
+                )));
+            }
+            None => {
+                rows.insert(iy, (n, row));
+            }
+        }
+    }
+    Ok((head.header, rows.into_values().map(|(_, r)| r).collect()))
 }
