@@ -9,9 +9,10 @@
 //! view up and both ways (`d`). A second session presses Ctrl-C during a
 //! two-way sweep.
 //!
-//! Further sessions: each of SIGTERM, SIGINT, SIGHUP and SIGQUIT sent to the
-//! running explorer (exit code 128 + n, terminal modes and alternate screen
-//! restored), a panic on the UI thread, `o j j Enter` typed in one burst, and
+//! Further sessions: every signal the explorer catches (TERM, INT, HUP, QUIT,
+//! USR1, USR2, ALRM, PIPE, ABRT, VTALRM, PROF, XCPU, XFSZ, IO, PWR, STKFLT,
+//! the first and last real-time signal) sent to the running explorer (exit
+//! code 128 + n, terminal modes and alternate screen restored), a panic on the UI thread, `o j j Enter` typed in one burst, and
 //! a 10 000-key burst (the final parameters' result on screen, memory within
 //! 2× of the start, no CPU once settled), and `c` continuing the current orbit
 //! in the background (the explorer answering keys meanwhile, Esc stopping it).
@@ -490,14 +491,36 @@ fn each_signal_restores_the_terminal_and_exits_128_plus_n() {
     if !tmux_available() {
         return;
     }
-    for (name, signo) in [("TERM", 15), ("INT", 2), ("HUP", 1), ("QUIT", 3)] {
+    // Linux numbers (x86-64 and aarch64); 34 and 64 are SIGRTMIN and SIGRTMAX
+    // as glibc gives them to programs.
+    let signals = [
+        ("TERM", 15),
+        ("INT", 2),
+        ("HUP", 1),
+        ("QUIT", 3),
+        ("USR1", 10),
+        ("USR2", 12),
+        ("ALRM", 14),
+        ("PIPE", 13),
+        ("ABRT", 6),
+        ("VTALRM", 26),
+        ("PROF", 27),
+        ("XCPU", 24),
+        ("XFSZ", 25),
+        ("IO", 29),
+        ("PWR", 30),
+        ("STKFLT", 16),
+        ("RTMIN", 34),
+        ("RTMAX", 64),
+    ];
+    for (name, signo) in signals {
         let config = tempfile::tempdir().unwrap();
         let s = session(&format!("sig{name}"), config.path());
         s.launch("", "");
         assert_eq!(s.format("#{alternate_on}"), "1");
         let pid = s.explorer_pid().to_string();
         let sent = Command::new("kill")
-            .args(["-s", name, &pid])
+            .args([&format!("-{signo}"), &pid])
             .status()
             .unwrap();
         assert!(sent.success());
