@@ -30,12 +30,13 @@ impl Preset {
         }
     }
 
-    /// Apply `KEY=VALUE` (the CLI's `--set`).
+    /// Apply `KEY=VALUE` (the CLI's `--set`). The value is taken as written:
+    /// white space around it is refused by the strict literal check.
     pub fn apply_assignment(&mut self, assignment: &str) -> Result<(), PresetError> {
         let (k, v) = assignment
             .split_once('=')
             .ok_or_else(|| PresetError::NotAssignment(escape(assignment)))?;
-        self.set(k.trim(), v.trim())
+        self.set(k.trim(), v)
     }
 
     /// Set the dotted `key` to `raw`, exactly one literal of the key's type
@@ -50,7 +51,11 @@ impl Preset {
             origin: String::new(),
             line: None,
             key: key.into(),
-            value: echo(raw),
+            value: if raw.is_empty() {
+                "(empty)".into()
+            } else {
+                echo(raw)
+            },
             allowed: spec.allowed(),
         };
         let lit = literal(spec.kind, raw).ok_or_else(bad)?;

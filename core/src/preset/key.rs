@@ -51,7 +51,9 @@ impl KeySpec {
             KeyKind::Int(r) => format!("an integer in {r}"),
             KeyKind::Choice(c) => format!("one of {}", c.join(", ")),
             KeyKind::Bool => "true or false".into(),
-            KeyKind::Text => "a string without control or bidirectional-format characters".into(),
+            KeyKind::Text => {
+                "a non-empty string without control or bidirectional-format characters".into()
+            }
         }
     }
 

@@ -6,7 +6,8 @@
 //!   (`1`, `-2.5`, `1e-3`; `inf`/`nan` parse and are then refused by the
 //!   range check), an integer (`40`), `true`/`false`, or a word / basic string
 //!   (`"yang-sun"`, `yang-sun`). Hex, octal, binary, `_` separators,
-//!   comments and anything after the literal are refused.
+//!   comments, a leading `+`, and any white space before or after the literal
+//!   (`" 5"`, `"5\n"`) are refused.
 
 use super::key::KeyKind;
 
@@ -26,7 +27,6 @@ pub(crate) enum Literal {
 /// Parse `raw` as exactly one literal of a key of kind `kind` (see the
 /// module conventions); `None` when it is not one.
 pub(crate) fn literal(kind: KeyKind, raw: &str) -> Option<Literal> {
-    let raw = raw.trim();
     match kind {
         KeyKind::Float(_) => number(raw).map(Literal::Num),
         KeyKind::Int(_) => integer(raw).map(Literal::Int),
@@ -39,10 +39,10 @@ pub(crate) fn literal(kind: KeyKind, raw: &str) -> Option<Literal> {
     }
 }
 
-/// A decimal float literal: sign, digits, optional fraction and exponent;
-/// or `inf` / `nan` with an optional sign.
+/// A decimal float literal: an optional `-`, digits, optional fraction and
+/// exponent; or `inf` / `nan` with an optional `-`.
 pub fn number(raw: &str) -> Option<f64> {
-    let body = raw.strip_prefix(['+', '-']).unwrap_or(raw);
+    let body = raw.strip_prefix('-').unwrap_or(raw);
     if matches!(body, "inf" | "nan") {
         return raw.replace("inf", "infinity").parse().ok();
     }
@@ -61,9 +61,9 @@ pub fn number(raw: &str) -> Option<f64> {
     if ok { raw.parse().ok() } else { None }
 }
 
-/// A decimal integer literal with an optional sign.
+/// A decimal integer literal with an optional `-`.
 pub fn integer(raw: &str) -> Option<i64> {
-    let body = raw.strip_prefix(['+', '-']).unwrap_or(raw);
+    let body = raw.strip_prefix('-').unwrap_or(raw);
     if !body.is_empty() && body.bytes().all(|b| b.is_ascii_digit()) {
         raw.parse().ok()
     } else {
@@ -111,10 +111,15 @@ mod tests {
             "",
             "1e",
             "--1",
+            " 5",
+            "5\n",
+            "5 ",
+            "+5",
+            "+inf",
         ] {
             assert_eq!(number(bad), None, "{bad:?}");
         }
-        for (ok, v) in [("1", 1.0), ("-2.5", -2.5), ("1e-3", 1e-3), ("+4E2", 400.0)] {
+        for (ok, v) in [("1", 1.0), ("-2.5", -2.5), ("1e-3", 1e-3), ("4E+2", 400.0)] {
             assert_eq!(number(ok), Some(v));
         }
         assert!(number("nan").unwrap().is_nan());
