@@ -158,7 +158,10 @@ fn item_1_and_4_resume_and_merge_dedupe_repeats_and_refuse_edited_rows() {
     std::fs::remove_file(partial(&out)).unwrap();
     // Item 4 for merge: one cell edited in a part.
     let text = read(&whole);
-    let cell = text.lines().find(|l| l.starts_with("{\"ix\":1,\"iy\":2")).unwrap();
+    let cell = text
+        .lines()
+        .find(|l| l.starts_with("{\"ix\":1,\"iy\":2"))
+        .unwrap();
     let line_no = text.lines().position(|l| l == cell).unwrap() + 1;
     let bad = dir.path().join("bad.json");
     std::fs::write(&bad, text.replace(cell, &edit_regime(cell))).unwrap();
@@ -297,7 +300,12 @@ fn item_8_and_11_work_budgets_refuse_up_front_naming_the_key_set() {
     );
     assert_refused(
         &o,
-        &["100000000 cells", "--x-range", "solver.max_steps", "work budget"],
+        &[
+            "100000000 cells",
+            "--x-range",
+            "solver.max_steps",
+            "work budget",
+        ],
     );
     assert!(start.elapsed() < Duration::from_secs(120));
 }
@@ -368,4 +376,47 @@ fn item_12_messages_and_stdout_as_a_file() {
     assert!(status.success());
     let text = read(&file);
     assert!(text.contains("\"regime\""), "{text}");
+}
+
+#[test]
+fn item_10_tiny_values_are_refused_naming_the_key() {
+    for cmd in [
+        vec!["simulate"],
+        vec![
+            "bifurcate",
+            "--param",
+            "operating.speed_rpm",
+            "--from",
+            "900",
+            "--to",
+            "1100",
+            "--steps",
+            "3",
+        ],
+    ] {
+        for v in ["1e-320", "1e-300", "5e-324"] {
+            let set = format!("dimensionless.c={v}");
+            let mut args = cmd.clone();
+            args.extend(["--set", &set]);
+            let o = within(&args, 60);
+            assert_refused(&o, &["dimensionless.c", "[1e-4, 2]"]);
+        }
+    }
+    for v in ["1e-10", "1e-320"] {
+        let set = format!("driven.bore_radius_mm={v}");
+        let o = within(&["fe", "--set", &set], 60);
+        assert_refused(&o, &["driven.bore_radius_mm", "[0.001, 10000]"]);
+    }
+}
+
+#[test]
+fn item_12_strict_literals_and_empty_values() {
+    for v in [" 5", "5\n", "+5", "5 "] {
+        let set = format!("operating.speed_rpm={v}");
+        let o = gearscope(&["simulate", "--set", &set]);
+        assert_refused(&o, &["operating.speed_rpm", "is not allowed"]);
+    }
+    let o = gearscope(&["simulate", "--set", "name="]);
+    let err = assert_refused(&o, &["name = (empty)", "non-empty string"]);
+    assert!(!err.contains("control characters"), "{err}");
 }

@@ -101,7 +101,7 @@ fn errors_name_the_key_the_user_set() {
 
 #[test]
 fn listed_values_are_accepted() {
-    for set in ["dimensionless.phi=6.28318", "dimensionless.c=1e-7"] {
+    for set in ["dimensionless.phi=6.28318", "dimensionless.c=1e-4"] {
         let mut args = vec!["simulate", "--format", "json", "--set", set];
         args.extend(FAST);
         let o = gearscope(&args);
@@ -497,7 +497,7 @@ fn keys_the_preset_overrides_are_refused() {
 fn offered_ranges_reach_their_edges() {
     refused(
         &["simulate", "--set", "driven.bore_radius_mm=4.5"],
-        &["driven.bore_radius_mm in about [0.01, 4.28374] would pass"],
+        &["driven.bore_radius_mm in about [0.001, 4.28374] would pass"],
     );
     refused(
         &["simulate", "--set", "driven.teeth=10"],

@@ -179,7 +179,7 @@ fn derived_refusal_names_quantity_key_and_a_passing_range() {
     assert!(Model::from_preset(&ok).is_ok(), "{hi}");
     // c set directly is never called derived.
     let mut q = Preset::default();
-    q.set("dimensionless.c", "1e-7").unwrap();
+    q.set("dimensionless.c", "1e-4").unwrap();
     Model::from_preset(&q).unwrap();
 }
 

@@ -24,8 +24,10 @@ macro_rules! params {
         $then! {
             /// Damping ratio ζ.
             zeta "zeta" Range::closed(0.0, 10.0), "", "ζ";
-            /// Helix-angle factor c = cos β_w + cos β_g.
-            c "c" Range::left_open(0.0, 2.0), "", "c = cos β_w + cos β_g";
+            /// Helix-angle factor c = cos β_w + cos β_g. At least 1e-4: below
+            /// it the transient outlasts the cap and the run ends unresolved
+            /// (c = 1e-6), and near the subnormals the state overflows.
+            c "c" Range::closed(1e-4, 2.0), "", "c = cos β_w + cos β_g";
             /// Relative stiffness fluctuation k1 (first harmonic amplitude / k_m).
             k1 "k1" Range::closed(0.0, 0.99), "", "relative stiffness fluctuation";
             /// Stiffness phase φ, rad.

@@ -111,7 +111,8 @@ macro_rules! member {
             helix_angle_deg: Float(Range::right_open(0.0, 90.0)), "deg",
                 "reference helix angle";
             profile_shift: Float(Range::closed(-1.0, 2.0)), "", "profile shift coefficient";
-            bore_radius_mm: Float(Range::left_open(0.0, 10_000.0)), "mm", "bore (shaft) radius";
+            // Below 1 µm the FE mesh of the bore degenerates (checked down to 1e-6 mm).
+            bore_radius_mm: Float(Range::closed(1e-3, 10_000.0)), "mm", "bore (shaft) radius";
             material: Text, "", "name of a [materials] entry";
         })
     };
