@@ -52,8 +52,12 @@ impl SaveDialog {
     }
 }
 
+/// Longest name in bytes: with ".toml" it is a legal file name (255 bytes).
+pub const MAX_NAME_BYTES: usize = 250;
+
 /// Check a preset name typed for saving: a plain file stem of at most
-/// [`MAX_NAME_CHARS`] characters.
+/// [`MAX_NAME_CHARS`] characters and [`MAX_NAME_BYTES`] bytes, that
+/// `--preset NAME` reads back as this file (not a flag, not a built-in).
 pub fn validate_name(name: &str) -> Result<String, String> {
     let name = name.trim();
     let name = name.strip_suffix(".toml").unwrap_or(name);
@@ -63,18 +67,33 @@ pub fn validate_name(name: &str) -> Result<String, String> {
     if name.starts_with('.') {
         return Err("a name may not start with '.'".into());
     }
+    if name.starts_with('-') {
+        return Err("a name may not start with '-' (`--preset -x` reads as a flag)".into());
+    }
+    if gearscope::preset::builtin_names().contains(&name) {
+        return Err(format!(
+            "'{name}' is a built-in preset: `--preset {name}` would load the built-in; choose another name"
+        ));
+    }
     if let Some(c) = name
         .chars()
         .find(|c| !(c.is_alphanumeric() || matches!(c, '-' | '_' | '.')))
     {
         return Err(format!(
-            "'{c}' is not allowed in a name (letters, digits, - _ . only; no path separators)"
+            "'{}' is not allowed in a name (letters, digits, - _ . only; no path separators)",
+            gearscope::numfmt::clean(&c.to_string())
         ));
     }
     let n = name.chars().count();
     if n > MAX_NAME_CHARS {
         return Err(format!(
             "a name has at most {MAX_NAME_CHARS} characters (this one has {n})"
+        ));
+    }
+    if name.len() > MAX_NAME_BYTES {
+        return Err(format!(
+            "a name has at most {MAX_NAME_BYTES} bytes (this one has {}; a letter outside ASCII takes 2 to 4)",
+            name.len()
         ));
     }
     Ok(name.to_string())
@@ -121,5 +140,23 @@ mod tests {
                 .count(),
             64
         );
+        // 64 four-byte letters: 256 bytes, no legal file name with ".toml".
+        let e = validate_name(&"𝒜".repeat(MAX_NAME_CHARS)).unwrap_err();
+        assert!(e.contains("at most 250 bytes") && e.contains("256"), "{e}");
+        assert!(validate_name(&"𝒜".repeat(62)).is_ok());
+    }
+
+    #[test]
+    fn names_that_would_not_read_back_are_refused_with_clean_messages() {
+        for (name, needle) in [
+            ("default", "built-in"),
+            ("-rf", "flag"),
+            ("a\u{202e}b", "\\u{202e}"),
+        ] {
+            let e = validate_name(name).unwrap_err();
+            assert!(e.contains(needle), "{name:?}: {e}");
+            assert!(!e.chars().any(gearscope::numfmt::is_unsafe), "{e:?}");
+        }
+        assert!(validate_name("a-rf").is_ok());
     }
 }
