@@ -15,5 +15,6 @@ pub use gearscope_core::{
 };
 
 pub mod atomic_write;
+pub mod input_file;
 pub mod plot;
 pub mod reproduce;

@@ -428,3 +428,378 @@ fn fuzz_presets_sets_and_runs() {
         );
     }
 }
+
+/// Mutated map documents and checkpoints (issue 19).
+const MAP_CASES: usize = 30_000;
+/// Extreme magnitudes, one `--set` each.
+const MAGNITUDE_CASES: usize = 30_000;
+/// Atomic writes with random names and modes.
+const WRITE_CASES: usize = 300;
+/// Reads of special and malformed input files.
+const INPUT_CASES: usize = 600;
+
+/// A tiny real map (2 × 2 cells, short recordings) and its JSON text.
+fn small_map() -> gearscope::regime_map::part::MapDocument {
+    use gearscope::regime_map::part::{MapDocument, MapHeader};
+    use gearscope::regime_map::{Axis, Branch, MapControl, MapSpec, compute_rows};
+    let mut p = Preset::builtin("jump-hysteresis").unwrap();
+    for (k, v) in [
+        ("solver.transient_periods", "20"),
+        ("solver.recorded_periods", "32"),
+        ("solver.rtol", "1e-7"),
+    ] {
+        p.set(k, v).unwrap();
+    }
+    let axis = |key: &str, from, to| Axis {
+        key: key.into(),
+        from,
+        to,
+        n: 2,
+    };
+    let spec = MapSpec {
+        x: axis("operating.speed_rpm", 800.0, 1200.0),
+        y: axis("operating.error_amplitude", 0.02, 0.06),
+        direction: Branch::Up,
+    };
+    let rows = compute_rows(&p, &spec, &[0, 1], &MapControl::default()).unwrap();
+    MapDocument::from_rows(MapHeader::new(&p, &spec), None, rows)
+}
+
+/// One random edit of `text`'s lines: a digit changed, a line repeated,
+/// deleted, cut, swapped, a word replaced or junk inserted.
+fn mutate_lines(rng: &mut Rng, text: &str) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let i = rng.below(lines.len());
+    match rng.below(8) {
+        0 | 1 => {
+            let digits: Vec<usize> = lines[i]
+                .char_indices()
+                .filter(|(_, c)| c.is_ascii_digit())
+                .map(|(j, _)| j)
+                .collect();
+            if let Some(&j) = digits.get(rng.below(digits.len().max(1))) {
+                let d = (b'0' + rng.below(10) as u8) as char;
+                lines[i].replace_range(j..j + 1, &d.to_string());
+            }
+        }
+        2 => {
+            let l = lines[i].clone();
+            lines.insert(i, l);
+        }
+        3 => {
+            lines.remove(i);
+        }
+        4 => {
+            let cut = rng.below(lines[i].len() + 1);
+            let cut = (0..=cut)
+                .rev()
+                .find(|&c| lines[i].is_char_boundary(c))
+                .unwrap_or(0);
+            lines[i].truncate(cut);
+        }
+        5 => {
+            let j = rng.below(lines.len());
+            lines.swap(i, j);
+        }
+        6 => {
+            for (a, b) in [
+                ("periodic", "chaotic"),
+                ("chaotic", "periodic"),
+                ("none", "flank"),
+            ] {
+                if lines[i].contains(a) {
+                    lines[i] = lines[i].replacen(a, b, 1);
+                    break;
+                }
+            }
+        }
+        _ => lines.insert(i, (*rng.pick(NASTY)).to_string()),
+    }
+    let mut out = lines.join("\n");
+    if rng.below(4) != 0 {
+        out.push('\n');
+    }
+    out
+}
+
+/// A corrupted map or checkpoint is refused or read as exactly the rows it
+/// holds: never a row with other content, never a row twice.
+fn map_case(
+    orig: &gearscope::regime_map::part::MapDocument,
+    rows: &[gearscope::regime_map::Row],
+    text: &str,
+    checkpoint: bool,
+) -> Result<(), String> {
+    use gearscope::regime_map::part::{MapDocument, merge, read_checkpoint};
+    let (header, got) = if checkpoint {
+        match read_checkpoint(text, "ck") {
+            Ok(r) => r,
+            Err(e) => return check_message(&e.to_string()),
+        }
+    } else {
+        match MapDocument::parse(text, "part") {
+            Ok(doc) => {
+                let h = doc.header.clone();
+                if let Err(e) = merge(vec![("part".into(), doc.clone())]) {
+                    check_message(&e.to_string())?;
+                }
+                (h, doc.into_rows())
+            }
+            Err(e) => return check_message(&e.to_string()),
+        }
+    };
+    if got.windows(2).any(|w| w[0].stats.iy >= w[1].stats.iy) {
+        return Err("rows repeated or out of order".into());
+    }
+    if header != orig.header {
+        return Ok(()); // the caller's same_map refuses another map
+    }
+    for r in &got {
+        if rows.get(r.stats.iy) != Some(r) {
+            return Err(format!("row {} accepted with other content", r.stats.iy));
+        }
+    }
+    Ok(())
+}
+
+/// A single `--set` of an extreme magnitude: refused naming the key, or
+/// accepted with (when `model`) a model in range or a model refusal naming
+/// the key, and (when `full`) a clean full run.
+fn magnitude_case(
+    base: &Preset,
+    key: &str,
+    value: &str,
+    model: bool,
+    full: bool,
+) -> Result<(), String> {
+    let mut p = base.clone();
+    if let Err(e) = p.set(key, value) {
+        let msg = e.to_string();
+        check_message(&msg)?;
+        return if msg.contains(key) {
+            Ok(())
+        } else {
+            Err(format!("refusal does not name {key}: {msg}"))
+        };
+    }
+    if !model {
+        return Ok(());
+    }
+    let mut coarse = p.clone();
+    coarse.mesh.positions = coarse.mesh.positions.min(16);
+    coarse.mesh.slices = coarse.mesh.slices.min(4);
+    match Model::from_preset(&coarse) {
+        Ok(m) => {
+            m.params
+                .validate()
+                .map_err(|e| format!("model out of range: {e}"))?;
+            if full {
+                full_run(&p)?;
+            }
+            Ok(())
+        }
+        Err(e) => {
+            let msg = explain(&coarse, &e, &[key.to_string()]);
+            check_message(&msg)?;
+            if msg.contains(key) {
+                Ok(())
+            } else {
+                Err(format!("model refusal does not name {key}: {msg}"))
+            }
+        }
+    }
+}
+
+/// A random legal file name of at most `max` bytes.
+fn random_name(rng: &mut Rng, max: usize) -> String {
+    const PIECES: [&str; 8] = ["a", "Z", "é", "歯", "𝒜", "-", "_", "9"];
+    let target = 1 + rng.below(max);
+    let mut s = String::new();
+    loop {
+        let p = *rng.pick(&PIECES);
+        if s.len() + p.len() > target {
+            break;
+        }
+        s.push_str(p);
+    }
+    if s.is_empty() { "n".into() } else { s }
+}
+
+/// New files follow the umask, replaced files keep their mode, any name up
+/// to 255 bytes is written, no temporary file stays.
+fn write_case(dir: &Path, name: &str, mode: u32, umask: u32) -> Result<(), String> {
+    use gearscope::atomic_write::write_atomic;
+    use std::os::unix::fs::PermissionsExt;
+    let p = dir.join(name);
+    let mode_of = |p: &Path| std::fs::metadata(p).map(|m| m.permissions().mode() & 0o7777);
+    write_atomic(&p, b"one").map_err(|e| format!("{} bytes: {e}", name.len()))?;
+    if mode_of(&p).ok() != Some(0o666 & !umask) {
+        return Err(format!("new file mode {:o}", mode_of(&p).unwrap_or(0)));
+    }
+    std::fs::set_permissions(&p, std::fs::Permissions::from_mode(mode))
+        .map_err(|e| e.to_string())?;
+    write_atomic(&p, b"two").map_err(|e| e.to_string())?;
+    if mode_of(&p).ok() != Some(mode) || std::fs::read(&p).ok().as_deref() != Some(b"two") {
+        return Err(format!(
+            "replaced file: mode {:o}, want {mode:o}",
+            mode_of(&p).unwrap_or(0)
+        ));
+    }
+    std::fs::remove_file(&p).map_err(|e| e.to_string())?;
+    let left = std::fs::read_dir(dir).map_or(1, |d| d.count());
+    if left != 0 {
+        return Err(format!("{left} files left"));
+    }
+    Ok(())
+}
+
+/// Special files are refused at once; a file with one invalid byte is
+/// refused naming its line.
+fn input_case(rng: &mut Rng, dir: &Path, i: usize) -> Result<(), String> {
+    use gearscope::input_file::read_text;
+    let start = Instant::now();
+    let specials = [
+        "/dev/zero",
+        "/dev/urandom",
+        "/dev/null",
+        "/dev/tty",
+        "/proc/self/fd/0",
+    ];
+    let r = match i % 4 {
+        0 => read_text(Path::new(specials[rng.below(specials.len())]))
+            .err()
+            .map(|e| e.to_string()),
+        1 => read_text(&dir.join("fifo")).err().map(|e| e.to_string()),
+        2 => read_text(dir).err().map(|e| e.to_string()),
+        _ => {
+            let lines = 1 + rng.below(50);
+            let bad = rng.below(lines);
+            let mut bytes = Vec::new();
+            for l in 0..lines {
+                bytes.extend_from_slice(if l == bad { b"x = \xff\xfe" } else { b"a = 1" });
+                bytes.push(b'\n');
+            }
+            let f = dir.join("bad.toml");
+            std::fs::write(&f, &bytes).map_err(|e| e.to_string())?;
+            let want = format!("line {}", bad + 1);
+            match read_text(&f) {
+                Err(e) if e.to_string().contains(&want) => None,
+                other => return Err(format!("want {want}: {other:?}")),
+            }
+        }
+    };
+    if let Some(msg) = &r {
+        check_message(msg)?;
+    } else if i % 4 != 3 {
+        return Err("a special file was read".into());
+    }
+    if start.elapsed() > Duration::from_secs(2) {
+        return Err(format!("took {:?}", start.elapsed()));
+    }
+    Ok(())
+}
+
+#[test]
+fn fuzz_maps_files_and_magnitudes() {
+    let scale: f64 = std::env::var("GEARSCOPE_FUZZ_SCALE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1.0);
+    let n = |c: usize| ((c as f64 * scale) as usize).max(1);
+    let start = Instant::now();
+    let mut tally = Tally {
+        cases: 0,
+        failures: Vec::new(),
+        slowest: Duration::ZERO,
+    };
+    let mut rng = Rng(0xD1B5_4A32_D192_ED03);
+    // Resume and merge corruption.
+    let doc = small_map();
+    let rows = doc.clone().into_rows();
+    let json = doc.to_json();
+    let mut ck = gearscope::regime_map::part::checkpoint_header_line(&doc.header, None);
+    for r in &rows {
+        ck.push_str(&gearscope::regime_map::part::checkpoint_row_line(r));
+    }
+    for i in 0..n(MAP_CASES) {
+        let checkpoint = i % 2 == 0;
+        let mut text = if checkpoint { ck.clone() } else { json.clone() };
+        for _ in 0..1 + rng.below(3) {
+            text = mutate_lines(&mut rng, &text);
+        }
+        tally.case(text.clone(), || map_case(&doc, &rows, &text, checkpoint));
+    }
+    let map_cases = tally.cases;
+    // Extreme magnitudes.
+    const EXTREME: [&str; 14] = [
+        "1e-320",
+        "5e-324",
+        "-5e-324",
+        "1e-300",
+        "2.2250738585072014e-308",
+        "1e-10",
+        "1e-4",
+        "1e10",
+        "1e300",
+        "1e308",
+        "-1e308",
+        "1.7976931348623157e308",
+        "-0",
+        "0",
+    ];
+    let numeric: Vec<_> = keys()
+        .filter(|k| matches!(k.kind, KeyKind::Float(_) | KeyKind::Int(_)))
+        .collect();
+    let base = Preset::default();
+    for i in 0..n(MAGNITUDE_CASES) {
+        let key = rng.pick(&numeric).path.replace('*', "steel");
+        let value = *rng.pick(&EXTREME);
+        tally.case(format!("{key}={value}"), || {
+            magnitude_case(&base, &key, value, i % MODEL_EVERY == 0, i % 97 == 0)
+        });
+    }
+    let magnitude_cases = tally.cases - map_cases;
+    // Long names and modes.
+    let dir = tempfile::tempdir().unwrap();
+    let status = std::fs::read_to_string("/proc/self/status").unwrap();
+    let umask = status
+        .lines()
+        .find_map(|l| l.strip_prefix("Umask:"))
+        .and_then(|v| u32::from_str_radix(v.trim(), 8).ok())
+        .unwrap();
+    for i in 0..n(WRITE_CASES) {
+        let name = random_name(&mut rng, if i % 3 == 0 { 255 } else { 60 });
+        let mode = 0o400 | (rng.below(0o1000) as u32 & 0o377) | 0o200 * (i % 2) as u32;
+        tally.case(name.clone(), || write_case(dir.path(), &name, mode, umask));
+    }
+    // Special files as inputs.
+    let inputs = tempfile::tempdir().unwrap();
+    let fifo_made = std::process::Command::new("mkfifo")
+        .arg(inputs.path().join("fifo"))
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(fifo_made, "mkfifo");
+    for i in 0..n(INPUT_CASES) {
+        tally.case(format!("input case {i}"), || {
+            input_case(&mut rng, inputs.path(), i)
+        });
+    }
+    let report = format!(
+        "fuzz (issue 19): {} cases ({map_cases} corrupted maps and checkpoints, {magnitude_cases} extreme magnitudes, {} writes of random names and modes, {} special or malformed inputs), {} failures, {:.1} s, slowest case {:.3} s",
+        tally.cases,
+        n(WRITE_CASES),
+        n(INPUT_CASES),
+        tally.failures.len(),
+        start.elapsed().as_secs_f64(),
+        tally.slowest.as_secs_f64()
+    );
+    println!("{report}");
+    let target = Path::new(env!("CARGO_MANIFEST_DIR")).join("target");
+    let _ = std::fs::write(target.join("fuzz-report-19.txt"), format!("{report}\n"));
+    if let Some((input, why)) = tally.failures.first() {
+        panic!(
+            "{report}\nfirst failure: {why}\ninput:\n{}",
+            input.chars().take(3000).collect::<String>()
+        );
+    }
+}

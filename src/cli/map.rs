@@ -192,9 +192,9 @@ pub fn checkpoint_path(output: &Path) -> PathBuf {
 
 /// Rows kept from an earlier run of the same map (`--resume`): its
 /// checkpoint, else its finished output, else none. Either is read only as a
-/// regular file of bounded size ([`super::input_file`]).
+/// regular file of bounded size ([`gearscope::input_file`]).
 fn resumed_rows(output: &Path, header: &MapHeader) -> Result<Vec<Row>, CliError> {
-    use super::input_file::{InputError, read_text};
+    use gearscope::input_file::{InputError, read_text};
     let ck = checkpoint_path(output);
     let read = |p: &Path| match read_text(p) {
         Ok(t) => Ok(Some(t)),

@@ -37,7 +37,7 @@ pub fn run(args: &MergeArgs) -> Result<(), CliError> {
     let mut docs = Vec::with_capacity(args.parts.len());
     for p in &args.parts {
         let name = super::clean(&p.display().to_string());
-        let text = super::input_file::read_text(p)
+        let text = gearscope::input_file::read_text(p)
             .map_err(|e| CliError::Input(format!("cannot read the part: {e}")))?;
         docs.push((
             name.clone(),

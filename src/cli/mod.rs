@@ -13,7 +13,6 @@ mod fe;
 mod fe3d;
 mod fe3d_fit;
 mod figures;
-mod input_file;
 mod map;
 mod map_output;
 mod map_progress;

@@ -82,16 +82,21 @@ fn over_budget(
         }
         // The preset with every other assignment (and the swept value).
         let mut q = base.clone();
-        let others = common.set.iter().filter(|a| {
-            a.split_once('=').is_none_or(|(key, _)| key.trim() != k)
-        });
+        let others = common
+            .set
+            .iter()
+            .filter(|a| a.split_once('=').is_none_or(|(key, _)| key.trim() != k));
         let applied = others.fold(Ok(()), |r, a| r.and_then(|_| q.apply_assignment(a)));
         if applied.is_err() || sweep.is_some_and(|(key, v)| q.set_f64(key, v).is_err()) {
             continue;
         }
         if steps_of(common, &q, sweep.is_some()).is_some_and(|s| s <= q.solver.max_steps as f64) {
             let shown = |x: &Preset| x.get_f64(&k).map_or("none".into(), msg_num);
-            blamed.push(format!("{k} = {} (the preset has {})", shown(p), shown(base)));
+            blamed.push(format!(
+                "{k} = {} (the preset has {})",
+                shown(p),
+                shown(base)
+            ));
         }
     }
     if blamed.is_empty() {

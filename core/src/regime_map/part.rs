@@ -355,10 +355,7 @@ impl MapDocument {
                     Some(l) if cell_lines.len() == self.cells.len() => format!("{part}:{l}"),
                     _ => part.to_string(),
                 };
-                return Err(PartError::Checksum {
-                    at,
-                    iy: record.iy,
-                });
+                return Err(PartError::Checksum { at, iy: record.iy });
             }
         }
         Ok(())

@@ -73,7 +73,7 @@ fn kind(ft: std::fs::FileType) -> &'static str {
 
 /// The text of the regular file `path` (see the module conventions).
 pub fn read_text(path: &Path) -> Result<String, InputError> {
-    let shown = gearscope::numfmt::clean(&path.display().to_string());
+    let shown = crate::numfmt::clean(&path.display().to_string());
     let unreadable = |e: std::io::Error| InputError::Unreadable {
         path: shown.clone(),
         detail: e.to_string(),
