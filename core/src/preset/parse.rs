@@ -50,11 +50,27 @@ impl Preset {
 
     /// Read and validate a preset file.
     pub fn from_file(path: &Path) -> Result<Preset, PresetError> {
-        let text = std::fs::read_to_string(path).map_err(|source| PresetError::Io {
+        let origin = Origin::File(path.to_path_buf());
+        let io = |source| PresetError::Io {
             path: path.to_path_buf(),
             source,
+        };
+        // Only a regular file: a FIFO or a device would block or never end.
+        let meta = std::fs::metadata(path).map_err(io)?;
+        if !meta.is_file() {
+            return Err(io(std::io::Error::other("not a regular file")));
+        }
+        let bytes = std::fs::read(path).map_err(io)?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let at = e.utf8_error().valid_up_to();
+            let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+            PresetError::Parse {
+                origin: origin.to_string(),
+                line: Some(line),
+                message: format!("invalid UTF-8 (byte 0x{:02x})", e.as_bytes()[at]),
+            }
         })?;
-        Preset::from_toml_str(&text, &Origin::File(path.to_path_buf()))
+        Preset::from_toml_str(&text, &origin)
     }
 
     /// Parse and validate preset text; errors name `origin` and the line.
@@ -148,6 +164,11 @@ mod tests {
             ..Preset::default()
         };
         std::fs::write(&path, p.to_toml_string()).unwrap();
+        // Invalid UTF-8 is refused naming its line.
+        let bad = path.with_extension("bad.toml");
+        std::fs::write(&bad, b"version = 1\n\nname = \"\xff\"\n").unwrap();
+        let e = Preset::from_file(&bad).unwrap_err().to_string();
+        assert!(e.contains(":3: invalid UTF-8 (byte 0xff)"), "{e}");
         let q = Preset::from_file(&path).unwrap();
         assert_eq!(p, q);
     }
