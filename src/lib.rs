@@ -22,5 +22,6 @@ pub use gearscope_core::{model as physical, step_budget as budget};
 
 pub mod atomic_write;
 pub mod config;
+pub mod input_file;
 pub mod plot;
 pub mod reproduce;

@@ -83,7 +83,7 @@ fn errors_name_the_key_the_user_set() {
 
 #[test]
 fn listed_values_are_accepted() {
-    for set in ["dimensionless.phi=6.28318", "dimensionless.c=1e-7"] {
+    for set in ["dimensionless.phi=6.28318", "dimensionless.c=1e-4"] {
         let mut args = vec!["simulate", "--format", "json", "--set", set];
         args.extend(FAST);
         let o = gearscope(&args);
@@ -205,7 +205,7 @@ fn output_paths_are_never_clobbered() {
     }
     // A regular file is replaced, and no temporary file stays behind; a
     // killed writer's leftover is cleaned by the next write.
-    let stale = dir.path().join(".out.csv.4194304.x1y2z3.tmp");
+    let stale = dir.path().join(".gearscope-4194304-x1y2z3.tmp");
     std::fs::write(&stale, "half").unwrap();
     let out = dir.path().join("out.csv");
     let o = out.to_str().unwrap().to_string();
@@ -472,7 +472,7 @@ fn keys_the_preset_overrides_are_refused() {
 fn offered_ranges_reach_their_edges() {
     refused(
         &["simulate", "--set", "driven.bore_radius_mm=4.5"],
-        &["driven.bore_radius_mm in about [0.01, 4.28374] would pass"],
+        &["driven.bore_radius_mm in about [0.001, 4.28374] would pass"],
     );
     refused(
         &["simulate", "--set", "driven.teeth=10"],

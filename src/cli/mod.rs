@@ -111,6 +111,14 @@ impl Common {
         Model::from_preset_cached(preset, Default::default(), Some(&self.cache))
     }
 
+    /// The keys of the `--set` assignments, in order.
+    pub fn set_keys(&self) -> Vec<String> {
+        self.set
+            .iter()
+            .filter_map(|a| a.split_once('=').map(|(k, _)| k.trim().to_string()))
+            .collect()
+    }
+
     /// The preset with every `--set` applied, checked through the model (the
     /// stiffness goes to the command's cache, so its own model costs nothing
     /// more): a refusal names the key the user set and a range of it that

@@ -127,6 +127,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     if let Some(n) = args.poincare_points {
         dense(&mut settings, n)?;
     }
+    super::progress::check_simulation(&args.common, &preset, &model, &settings)?;
     let sim = super::progress::run_simulation(&model, &settings, preset.solver.max_steps)?;
     let warnings: Vec<String> = model
         .warnings
