@@ -5,7 +5,7 @@
 //! the 80×24 screen) while the section is filling on another thread and
 //! its density is on screen. The explorer lives in the binary, so its
 //! module tree is compiled into this bench as it is.
-#![allow(dead_code, unused_imports)]
+#![allow(dead_code, unused_imports, unused_macros)]
 
 #[path = "../src/cli/mod.rs"]
 mod cli;
@@ -107,7 +107,7 @@ fn key_redraw(c: &mut Criterion) {
     app.update(Msg::Sim(JobMsg::done(1, Ok(Box::new(r.clone())), 1)));
     // The section as the worker fills it, so the density is drawn.
     let gen_ = app.dense.job.gen_;
-    let mut pts = Vec::new();
+    let pts = std::sync::Mutex::new(Vec::new());
     let cache = StiffnessCache::new();
     let stop = AtomicBool::new(false);
     fill(
@@ -118,9 +118,10 @@ fn key_redraw(c: &mut Criterion) {
         },
         &cache,
         &stop,
-        &|v| pts.extend(v),
+        &|v| pts.lock().unwrap().extend(v),
     )
     .expect("fills");
+    let pts = pts.into_inner().unwrap();
     app.update(Msg::Dense(DenseMsg::update(gen_, Box::new(pts))));
     // Meanwhile another section fills on a second thread, as in the explorer.
     let busy = std::sync::Arc::new(AtomicBool::new(false));

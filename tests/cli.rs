@@ -171,7 +171,7 @@ fn presets_list_and_show() {
         .unwrap()
         .replace("description = \"", "description = \"my copy: ");
     std::fs::write(cfg.path().join("presets/mine.toml"), &text).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
         .arg("presets")
         .env("GEARSCOPE_CONFIG_DIR", cfg.path())
         .output()

@@ -769,7 +769,7 @@ fn fuzz_maps_files_and_magnitudes() {
         .unwrap();
     for i in 0..n(WRITE_CASES) {
         let name = random_name(&mut rng, if i % 3 == 0 { 255 } else { 60 });
-        let mode = 0o400 | (rng.below(0o1000) as u32 & 0o377) | 0o200 * (i % 2) as u32;
+        let mode = 0o400 | (rng.below(0o1000) as u32 & 0o377) | (0o200 * (i % 2) as u32);
         tally.case(name.clone(), || write_case(dir.path(), &name, mode, umask));
     }
     // Special files as inputs.

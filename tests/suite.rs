@@ -22,6 +22,8 @@ mod fe_cli;
 mod map;
 #[path = "orbits.rs"]
 mod orbits;
+#[path = "reliability_19.rs"]
+mod reliability_19;
 #[path = "reliability_cli.rs"]
 mod reliability_cli;
 #[path = "reproduce.rs"]

@@ -902,11 +902,7 @@ fn a_lecture_walks_the_lesson_zooms_the_cascade_and_exports_at_80x24() {
     let probe = export.path().join("probe");
     gearscope::atomic_write::write_atomic(&probe, b"x").unwrap();
     let want = mode(&probe);
-    for file in [
-        "bifurcation.svg",
-        "bifurcation.csv",
-        "preset.toml",
-    ] {
+    for file in ["bifurcation.svg", "bifurcation.csv", "preset.toml"] {
         let path = dir.join(file);
         assert!(path.is_file(), "{file} missing in {}", dir.display());
         assert_eq!(mode(&path), want, "{file}: mode {:o}", mode(&path));

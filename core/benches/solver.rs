@@ -15,9 +15,9 @@
 #![allow(clippy::print_stderr)] // a benchmark reports its RHS evaluations per step once
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use gearscope_core::GearOde;
 use gearscope_core::bifurcation::{Direction, SweepControl, SweepSpec, sweep};
 use gearscope_core::dimensionless::DimensionlessParams;
-use gearscope_core::GearOde;
 use gearscope_core::model::Model;
 use gearscope_core::preset::Preset;
 use gearscope_core::simulate::{Control, SimulationSettings, simulate};

@@ -151,7 +151,7 @@ fn hysteresis(preset: &Preset, control: &Control) -> Result<(String, bool), Chec
         direction: Direction::Both,
         parallel: true,
     };
-    let s = sweep(preset, &spec, control)?;
+    let s = sweep(preset, &spec, &control.into())?;
     let (up, down): (Vec<&SweepPoint>, Vec<&SweepPoint>) =
         s.points.iter().partition(|p| p.direction == Direction::Up);
     let differ: Vec<f64> = up

@@ -64,14 +64,14 @@ pub mod stiffness;
 
 // The curated API (see the crate docs): the items most callers need, and the
 // public items of the private modules.
-pub use equation::{GearOde, GearTangentOde};
-pub use range::Range;
 pub use analysis::{ImpactClass, Regime, RegimeKind};
 pub use bifurcation::{Direction, Sweep, SweepControl, SweepError, SweepPoint, SweepSpec, sweep};
 pub use dimensionless::DimensionlessParams;
+pub use equation::{GearOde, GearTangentOde};
 pub use model::{Model, ModelError, StiffnessCache};
 pub use orbit::{Continuation, ContinuationSettings, PeriodicOrbit, continuation, find_orbit};
 pub use preset::{Preset, PresetError};
+pub use range::Range;
 pub use regime_map::{MapControl, MapError, MapSpec, compute_rows};
 pub use simulate::{Control, Simulation, SimulationError, SimulationSettings, simulate};
 pub use stiffness::quadrature::{Guard, QuadratureError, WorkBudget};

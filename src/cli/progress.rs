@@ -82,11 +82,11 @@ fn over_budget(
         }
         // The preset with every other assignment (and the swept value).
         let mut q = base.clone();
-        let others = common
+        let mut others = common
             .set
             .iter()
             .filter(|a| a.split_once('=').is_none_or(|(key, _)| key.trim() != k));
-        let applied = others.fold(Ok(()), |r, a| r.and_then(|_| q.apply_assignment(a)));
+        let applied = others.try_fold((), |(), a| q.apply_assignment(a));
         if applied.is_err() || sweep.is_some_and(|(key, v)| q.set_f64(key, v).is_err()) {
             continue;
         }

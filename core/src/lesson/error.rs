@@ -33,9 +33,10 @@ pub enum LessonError {
         origin: String,
         /// 1-based step number.
         step: usize,
-        /// The preset's error (names key, value and range).
+        /// The preset's error (names key, value and range), boxed: a
+        /// `PresetError` is large and a lesson's errors are rare.
         #[source]
-        source: PresetError,
+        source: Box<PresetError>,
     },
     /// A step number beyond the lesson.
     #[error("{origin}: no step {step}: the lesson has {count} steps")]

@@ -51,7 +51,7 @@ impl Lesson {
         let in_step = |source: PresetError| LessonError::Step {
             origin: self.origin.clone(),
             step: number,
-            source,
+            source: Box::new(source),
         };
         let source = self
             .preset_source(&step.preset, presets_dir)

@@ -165,7 +165,7 @@ impl Lesson {
                 parse_step(v).map_err(|source| LessonError::Step {
                     origin: origin.into(),
                     step: i + 1,
-                    source,
+                    source: Box::new(source),
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;

@@ -179,10 +179,10 @@ impl Explore {
             self.y_steps,
             MAX_AXIS as i64,
         )?;
-        if self.range.is_some() && self.focus.is_none() {
+        if let (Some(range), None) = (self.range, &self.focus) {
             return Err(err(
                 "range",
-                fmt_range(self.range.unwrap()),
+                fmt_range(range),
                 "a range together with `focus`".into(),
             ));
         }
@@ -202,10 +202,10 @@ impl Explore {
                 "only with view = \"map\"".into(),
             ));
         }
-        if self.y_range.is_some() && self.y.is_none() {
+        if let (Some(range), None) = (self.y_range, &self.y) {
             return Err(err(
                 "y_range",
-                fmt_range(self.y_range.unwrap()),
+                fmt_range(range),
                 "a range together with `y`".into(),
             ));
         }

@@ -43,10 +43,10 @@ impl App {
         match e.view {
             None => {}
             Some(ExploreView::Trace) => {
-                out.extend(self.to_charts(false));
+                out.extend(self.show_charts(false));
             }
             Some(ExploreView::Phase) => {
-                out.extend(self.to_charts(true));
+                out.extend(self.show_charts(true));
             }
             Some(ExploreView::Bifurcation) => self.view = View::Bifurcation,
             Some(ExploreView::Continuation) => {
@@ -60,7 +60,7 @@ impl App {
     }
 
     /// The charts, with the phase plane or not.
-    fn to_charts(&mut self, phase: bool) -> Vec<Effect> {
+    fn show_charts(&mut self, phase: bool) -> Vec<Effect> {
         self.phase_plane = phase;
         if self.view == View::Bifurcation {
             self.view = View::Charts;

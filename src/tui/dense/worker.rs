@@ -43,7 +43,6 @@ pub fn fill(
     let control = Control {
         cancel: Some(cancel),
         progress: None,
-        stiffness: None,
     };
     let (mut state, mut n) = (job.start, 0);
     while n < job.target {

@@ -95,7 +95,6 @@ pub fn files(
             let control = Control {
                 cancel: Some(cancel),
                 progress: None,
-                stiffness: None,
             };
             let sim = match simulate(&model.params, &settings, &control) {
                 Ok(s) => s,
