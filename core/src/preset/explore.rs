@@ -154,7 +154,11 @@ impl Explore {
                 && !sliders().iter().any(|s| s.key == k)
             {
                 let allowed = format!("a key with a slider ({})", slider_keys());
-                return Err(err(field, format!("\"{k}\""), allowed));
+                return Err(err(
+                    field,
+                    format!("\"{}\"", crate::numfmt::escape(k)),
+                    allowed,
+                ));
             }
         }
         let is_map = self.view == Some(View::Map);
@@ -191,7 +195,7 @@ impl Explore {
         {
             return Err(err(
                 "y",
-                format!("\"{y}\""),
+                format!("\"{}\"", crate::numfmt::escape(y)),
                 "a key other than `focus`".into(),
             ));
         }
