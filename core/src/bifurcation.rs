@@ -19,7 +19,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use crate::analysis::Regime;
 use crate::model::{Model, ModelError, StiffnessCache};
@@ -30,31 +30,7 @@ use crate::stiffness::quadrature::Guard;
 /// Values per continuation segment of a single-direction parallel sweep.
 pub const SEGMENT: usize = 20;
 
-/// Largest number of values of one sweep.
-pub const MAX_STEPS: usize = 100_000;
-
-/// Sweep direction (in presets and lessons: `up`, `down`, `both`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Direction {
-    /// Increasing parameter.
-    Up,
-    /// Decreasing parameter.
-    Down,
-    /// Both, each its own continuation.
-    Both,
-}
-
-impl Direction {
-    /// `up`, `down` or `both`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Direction::Up => "up",
-            Direction::Down => "down",
-            Direction::Both => "both",
-        }
-    }
-}
+pub use crate::sweep_axis::{Direction, MAX_STEPS};
 
 /// What to sweep.
 #[derive(Debug, Clone, PartialEq)]

@@ -61,6 +61,7 @@ pub mod simulate;
 pub mod solver;
 pub mod step_budget;
 pub mod stiffness;
+mod sweep_axis;
 
 // The curated API (see the crate docs): the items most callers need, and the
 // public items of the private modules.

@@ -52,7 +52,7 @@ pub enum Action {
     Unzoom,
     /// Type the window (range and values) of the bifurcation view or the map.
     Range,
-    /// Export the current view (SVG, PNG, CSV, the preset as TOML).
+    /// Export the current view (SVG, CSV, the preset as TOML).
     Export,
     /// Close the bifurcation view, else quit.
     Back,
@@ -229,7 +229,7 @@ pub const KEYS: &[KeyRow] = &[
     },
     KeyRow {
         groups: &[&[(ch('E'), A::Export)]],
-        help: "export the view: SVG, PNG, CSV and the preset",
+        help: "export the view: SVG, CSV and the preset",
     },
     KeyRow {
         groups: &[&[(ch('s'), A::Save)]],

@@ -12,10 +12,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::{ImpactClass, RegimeKind};
-use crate::bifurcation::Direction;
 use crate::numfmt::msg_num;
 use crate::orbit::shooting::MAX_PERIOD;
-use crate::regime_map::MAX_AXIS;
+use crate::sweep_axis::{Direction, MAX_AXIS, MAX_STEPS};
 
 use super::error::PresetError;
 use super::registry::sliders;
@@ -165,7 +164,7 @@ impl Explore {
         let max_steps = if is_map {
             MAX_AXIS as i64
         } else {
-            crate::bifurcation::MAX_STEPS as i64
+            MAX_STEPS as i64
         };
         check_axis(
             &err,

@@ -38,8 +38,7 @@ use crate::bifurcation::{self, Direction, SweepControl, SweepError, SweepPoint, 
 use crate::model::StiffnessCache;
 use crate::preset::{KeyKind, Preset, PresetError, key_spec};
 
-/// Largest number of values on one axis.
-pub const MAX_AXIS: usize = 10_000;
+pub use crate::sweep_axis::MAX_AXIS;
 
 /// Which axis a message is about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
