@@ -77,9 +77,10 @@ impl Lesson {
         {
             return Lesson::from_file(&saved);
         }
-        let mut available: Vec<String> = crate::catalog::lessons(dir)
+        let mut available: Vec<String> = builtin_lesson_names()
             .into_iter()
-            .map(|e| e.name)
+            .map(String::from)
+            .chain(saved_names(dir))
             .collect();
         available.dedup();
         Err(LessonError::UnknownLesson {
@@ -234,7 +235,7 @@ fn parse_step(value: toml::Value) -> Result<Step, PresetError> {
             line: None,
             message: clean(e.message().trim()),
         })?;
-    explore.validate("")?;
+    explore.validate("", crate::preset::sliders())?;
     Ok(Step {
         title,
         text,
@@ -248,4 +249,19 @@ fn parse_step(value: toml::Value) -> Result<Step, PresetError> {
 /// `{ operating = { speed_rpm = 1 } }` are the same.
 fn flatten_set(t: &toml::Table) -> Vec<(String, toml::Value)> {
     crate::preset::flatten_value(&toml::Value::Table(t.clone()))
+}
+
+/// The names of the lessons saved in `dir` (its `*.toml` files, sorted).
+fn saved_names(dir: Option<&Path>) -> Vec<String> {
+    let Some(entries) = dir.and_then(|d| std::fs::read_dir(d).ok()) else {
+        return Vec::new();
+    };
+    let mut names: Vec<String> = entries
+        .filter_map(|e| {
+            let name = e.ok()?.file_name().into_string().ok()?;
+            name.strip_suffix(".toml").map(String::from)
+        })
+        .collect();
+    names.sort();
+    names
 }

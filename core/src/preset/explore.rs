@@ -17,7 +17,7 @@ use crate::orbit::shooting::MAX_PERIOD;
 use crate::sweep_axis::{Direction, MAX_AXIS, MAX_STEPS};
 
 use super::error::PresetError;
-use super::registry::sliders;
+use super::key::Slider;
 
 /// The explorer's views a preset or a lesson step can open on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -62,7 +62,7 @@ impl View {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Explore {
-    /// The focused slider's key (a key with a slider, [`sliders`]).
+    /// The focused slider's key (a key with a slider, `preset::sliders()`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub focus: Option<String>,
     /// The view.
@@ -129,7 +129,7 @@ impl Explore {
 
     /// Check every field against the registry; `table` prefixes the keys in
     /// messages (`explore` in a preset, nothing in a lesson's step).
-    pub fn validate(&self, table: &str) -> Result<(), PresetError> {
+    pub fn validate(&self, table: &str, sliders: &[Slider]) -> Result<(), PresetError> {
         let err = |field: &str, value: String, allowed: String| PresetError::Value {
             origin: String::new(),
             line: None,
@@ -141,16 +141,10 @@ impl Explore {
             value,
             allowed,
         };
-        let slider_keys = || {
-            sliders()
-                .iter()
-                .map(|s| s.key)
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
+        let slider_keys = || sliders.iter().map(|s| s.key).collect::<Vec<_>>().join(", ");
         for (field, key) in [("focus", &self.focus), ("y", &self.y)] {
             if let Some(k) = key
-                && !sliders().iter().any(|s| s.key == k)
+                && !sliders.iter().any(|s| s.key == k)
             {
                 let allowed = format!("a key with a slider ({})", slider_keys());
                 return Err(err(
@@ -168,6 +162,7 @@ impl Explore {
         };
         check_axis(
             &err,
+            sliders,
             ("range", "steps"),
             self.focus.as_deref(),
             self.range,
@@ -176,6 +171,7 @@ impl Explore {
         )?;
         check_axis(
             &err,
+            sliders,
             ("y_range", "y_steps"),
             self.y.as_deref(),
             self.y_range,
@@ -238,6 +234,7 @@ impl Explore {
 /// [2, max].
 fn check_axis(
     err: &impl Fn(&str, String, String) -> PresetError,
+    sliders: &[Slider],
     (range_field, steps_field): (&str, &str),
     key: Option<&str>,
     range: Option<[f64; 2]>,
@@ -256,7 +253,7 @@ fn check_axis(
     let (Some(key), Some([a, b])) = (key, range) else {
         return Ok(());
     };
-    let slider = sliders()
+    let slider = sliders
         .iter()
         .find(|s| s.key == key)
         .expect("checked above");

@@ -66,7 +66,9 @@ impl Preset {
             },
             other => other,
         };
-        self.explore.validate("explore").map_err(located)?;
+        self.explore
+            .validate("explore", super::registry::sliders())
+            .map_err(located)?;
         self.expect.validate(&self.explore).map_err(located)
     }
 
