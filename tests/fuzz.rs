@@ -265,10 +265,24 @@ fn full_run(p: &Preset) -> Result<bool, String> {
     }
 }
 
+#[derive(Default)]
 struct Tally {
     cases: usize,
     failures: Vec<(String, String)>,
     slowest: Duration,
+}
+
+/// `GEARSCOPE_FUZZ_SCALE` (default 1): the factor on every case count.
+fn scale() -> f64 {
+    std::env::var("GEARSCOPE_FUZZ_SCALE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1.0)
+}
+
+/// `cases` scaled by [`scale`], at least 1.
+fn scaled(cases: usize) -> usize {
+    ((cases as f64 * scale()) as usize).max(1)
 }
 
 impl Tally {
@@ -338,17 +352,9 @@ fn corpus(tally: &mut Tally) {
 
 #[test]
 fn fuzz_presets_sets_and_runs() {
-    let scale: f64 = std::env::var("GEARSCOPE_FUZZ_SCALE")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1.0);
-    let n = |c: usize| ((c as f64 * scale) as usize).max(1);
+    let n = scaled;
     let start = Instant::now();
-    let mut tally = Tally {
-        cases: 0,
-        failures: Vec::new(),
-        slowest: Duration::ZERO,
-    };
+    let mut tally = Tally::default();
     corpus(&mut tally);
     let corpus_cases = tally.cases;
     let texts: Vec<&str> = builtin_names()
@@ -408,7 +414,7 @@ fn fuzz_presets_sets_and_runs() {
         tally.slowest.as_secs_f64()
     );
     println!("{report}");
-    if scale >= 1.0 {
+    if scale() >= 1.0 {
         assert!(parse_cases - corpus_cases >= 100_000, "{report}");
         assert!(finished >= 1_000, "{report}");
     }
@@ -701,17 +707,9 @@ fn input_case(rng: &mut Rng, dir: &Path, i: usize) -> Result<(), String> {
 
 #[test]
 fn fuzz_maps_files_and_magnitudes() {
-    let scale: f64 = std::env::var("GEARSCOPE_FUZZ_SCALE")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1.0);
-    let n = |c: usize| ((c as f64 * scale) as usize).max(1);
+    let n = scaled;
     let start = Instant::now();
-    let mut tally = Tally {
-        cases: 0,
-        failures: Vec::new(),
-        slowest: Duration::ZERO,
-    };
+    let mut tally = Tally::default();
     let mut rng = Rng(0xD1B5_4A32_D192_ED03);
     // Resume and merge corruption.
     let doc = small_map();

@@ -13,7 +13,7 @@ use common::{command, gearscope, ok, read, refused, stderr};
 
 /// The jump-hysteresis preset (its [dimensionless] table fixes c, k1, φ, fn)
 /// with short recordings: these tests check the bookkeeping, not the numerics.
-const FAST: [&str; 8] = [
+pub(crate) const FAST: [&str; 8] = [
     "--preset",
     "jump-hysteresis",
     "--set",

@@ -79,19 +79,9 @@ fn map(out: &Path, extra: &[&str]) -> Output {
         "operating.error_amplitude",
         "--y-range",
         "0.02:0.08:3",
-        "--preset",
-        "jump-hysteresis",
-        "--set",
-        "solver.transient_periods=40",
-        "--set",
-        "solver.recorded_periods=48",
-        "--set",
-        "solver.rtol=1e-7",
-        "--format",
-        "json",
-        "--output",
     ];
-    a.push(out.to_str().unwrap());
+    a.extend(crate::map::FAST);
+    a.extend(["--format", "json", "--output", out.to_str().unwrap()]);
     a.extend(extra);
     within(&a, 300)
 }
