@@ -500,13 +500,11 @@ fn saved_presets_open_by_name() {
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "the studies take minutes in a debug build; run cargo test --release"
+)]
 fn reproduce_writes_the_report_and_figures() {
-    if cfg!(debug_assertions) {
-        eprintln!(
-            "skipped in debug builds (the studies take minutes there); run cargo test --release"
-        );
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("repro");
     std::fs::create_dir_all(&out).unwrap();

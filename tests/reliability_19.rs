@@ -410,3 +410,126 @@ fn item_12_strict_literals_and_empty_values() {
     let err = assert_refused(&o, &["name = (empty)", "non-empty string"]);
     assert!(!err.contains("control characters"), "{err}");
 }
+
+/// A copy of the built-in `name` with `old` replaced by `new` (and `extra`
+/// appended) in a file of `dir`; the path and the 1-based line of `new`.
+fn edited_builtin(dir: &Path, name: &str, old: &str, new: &str, extra: &str) -> (String, usize) {
+    let text = gearscope::preset::Preset::builtin_text(name)
+        .unwrap()
+        .replacen(old, new, 1)
+        + extra;
+    let needle = if new.is_empty() { extra.trim() } else { new };
+    let first = needle.lines().last().unwrap();
+    let line = text.lines().position(|l| l == first).unwrap() + 1;
+    let path = dir.join(format!("{name}-edited.toml"));
+    std::fs::write(&path, text).unwrap();
+    (path.to_str().unwrap().to_string(), line)
+}
+
+#[test]
+fn item_11_a_preset_file_refusal_names_the_key_it_sets_and_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    // A derived quantity (the contact ratio) out of range from a file.
+    let (spur, line) = edited_builtin(
+        dir.path(),
+        "spur-steel-20-20",
+        "addendum_coefficient = 1.0",
+        "addendum_coefficient = 0.5",
+        "",
+    );
+    let o = within(&["simulate", "--preset", &spur], 120);
+    let err = assert_refused(
+        &o,
+        &[
+            &format!("{spur}:{line}: tooth_form.addendum_coefficient = 0.5"),
+            "the built-in spur-steel-20-20 has 1",
+            "contact_ratio = 0.8568",
+            "tooth_form.addendum_coefficient in about [",
+        ],
+    );
+    // The range named lies above the refused 0.5 and holds the built-in's 1.
+    let range = err.rsplit_once("in about [").unwrap().1;
+    let lo: f64 = range.split(',').next().unwrap().parse().unwrap();
+    let hi: f64 = range
+        .split([',', ']'])
+        .nth(1)
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    assert!(lo > 0.5 && lo < 1.0 && hi >= 1.0, "{err}");
+    // A work budget refusal from a file names the key the file sets.
+    let (km, line) = edited_builtin(
+        dir.path(),
+        "default",
+        "",
+        "",
+        "\n[stiffness]\nkm_n_per_m = 1e13\n",
+    );
+    for args in [
+        vec!["simulate", "--preset", &km],
+        vec![
+            "continue",
+            "--preset",
+            &km,
+            "--param",
+            "operating.speed_rpm",
+            "--from",
+            "900",
+            "--to",
+            "1100",
+        ],
+    ] {
+        let o = within(&args, 120);
+        assert_refused(
+            &o,
+            &[
+                &format!(
+                    "{km}:{line}: stiffness.km_n_per_m = 1e13 (the built-in default has none) makes the run too long"
+                ),
+                "solver.max_steps",
+            ],
+        );
+    }
+    // Invalid UTF-8: the file and the line.
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, b"version = 1\nname = \"x\xff\"\n").unwrap();
+    let o = gearscope(&["simulate", "--preset", bad.to_str().unwrap()]);
+    assert_refused(&o, &[&format!("{}:2: invalid UTF-8", bad.display())]);
+}
+
+#[test]
+fn item_9_fe3d_estimates_its_memory_and_refuses_up_front() {
+    let start = Instant::now();
+    let o = within(
+        &[
+            "fe3d",
+            "--h",
+            "0.05",
+            "--dz",
+            "0.1",
+            "--positions",
+            "40",
+            "--max-memory",
+            "1",
+        ],
+        120,
+    );
+    let err = assert_refused(
+        &o,
+        &[
+            "the 3-D finite elements would need about",
+            "above the memory limit of 1 GB",
+            "--max-memory 1",
+            "--h 0.05",
+            "--dz 0.1",
+        ],
+    );
+    assert!(
+        start.elapsed() < Duration::from_secs(60),
+        "refused after {:?}: {err}",
+        start.elapsed()
+    );
+    let o = gearscope(&["fe3d", "--max-memory", "0"]);
+    assert_refused(&o, &["--max-memory 0 is out of range"]);
+}

@@ -491,6 +491,72 @@ fn each_signal_restores_the_terminal_and_exits_128_plus_n() {
     }
 }
 
+/// Issue 19 item 7: a stop signal (TSTP, TTIN, TTOU) restores the terminal
+/// and stops the explorer; the shell's `fg` continues it on its own screen,
+/// redrawn, with the mouse on again; `q` then ends it normally.
+#[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
+fn stop_signals_restore_the_terminal_and_fg_redraws_the_explorer() {
+    require_tmux();
+    let bin = env!("CARGO_BIN_EXE_gearscope");
+    for (name, signo) in [("TSTP", 20), ("TTIN", 21), ("TTOU", 22)] {
+        let config = tempfile::tempdir().unwrap();
+        let s = session(&format!("stop{name}"), config.path());
+        // Job control on, and no list after the explorer: a stopped job
+        // would let the list go on.
+        s.type_text(&format!("set -m; '{bin}'"));
+        s.keys(&["Enter"]);
+        s.wait("the first result", 60, |t| {
+            t.contains("done in") && t.contains("x(τ)")
+        });
+        let pid = s.explorer_pid();
+        let sent = Command::new("kill")
+            .args([&format!("-{signo}"), &pid.to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
+        let state = || {
+            std::fs::read_to_string(format!("/proc/{pid}/stat"))
+                .ok()
+                .and_then(|t| t.rsplit_once(") ").map(|(_, r)| r.chars().next()))
+                .flatten()
+        };
+        let deadline = Instant::now() + Duration::from_secs(20);
+        while state() != Some('T') {
+            assert!(
+                Instant::now() < deadline,
+                "SIG{name}: not stopped: {:?}",
+                state()
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        s.wait("the shell's prompt", 20, |t| !t.contains("regime"));
+        s.assert_restored(&format!("SIG{name}"));
+        s.type_text("fg");
+        s.keys(&["Enter"]);
+        let back = s.wait("the explorer again", 30, |t| {
+            t.contains("regime") && t.contains("x(τ)")
+        });
+        assert_eq!(
+            s.format("#{alternate_on}"),
+            "1",
+            "SIG{name}: after fg\n{back}"
+        );
+        assert_eq!(
+            s.mouse_flags(),
+            "11010",
+            "SIG{name}: mouse on again after fg"
+        );
+        s.keys(&["q"]);
+        s.wait("the shell after q", 30, |t| !t.contains("regime"));
+        s.type_text("echo EXIT-CODE=$?");
+        s.keys(&["Enter"]);
+        let (code, after) = s.exit_code();
+        assert_eq!(code, 0, "SIG{name}: q after fg\n{after}");
+        s.assert_restored(&format!("SIG{name} then q"));
+    }
+}
+
 #[test]
 #[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn a_panic_on_the_ui_thread_restores_the_terminal() {

@@ -16,6 +16,7 @@
 use crate::model::{Model, ModelError};
 use crate::numfmt::msg_num;
 use crate::preset::{KeyKind, Preset, key_spec};
+use crate::stiffness::GeometryError;
 use crate::stiffness::quadrature::Guard;
 
 /// Samples of a key's range.
@@ -202,11 +203,30 @@ fn refine(preset: &Preset, key: &str, mut pass: f64, mut fail: f64) -> f64 {
     pass
 }
 
+/// The keys the transverse contact ratio is derived from (the module
+/// scales out), the addendum first (the usual edit that makes it fall below
+/// one).
+pub const CONTACT_RATIO_KEYS: [&str; 10] = [
+    "tooth_form.addendum_coefficient",
+    "driver.teeth",
+    "driven.teeth",
+    "driver.pressure_angle_deg",
+    "driven.pressure_angle_deg",
+    "driver.profile_shift",
+    "driven.profile_shift",
+    "driver.helix_angle_deg",
+    "driven.helix_angle_deg",
+    "mesh.worm_model",
+];
+
 /// The keys a model error is about, most specific first: the derived
 /// parameter's inputs, or the geometry field when it is a preset key.
 pub fn keys_of(error: &ModelError) -> Vec<String> {
     match error {
         ModelError::Param { causes, .. } => causes.iter().map(|(k, _)| k.to_string()).collect(),
+        ModelError::Geometry(GeometryError::ContactRatio { .. }) => {
+            CONTACT_RATIO_KEYS.iter().map(|k| k.to_string()).collect()
+        }
         ModelError::Geometry(_) => {
             // Every preset key the message names (a cross-check names two).
             let text = error.to_string();

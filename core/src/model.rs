@@ -523,6 +523,9 @@ mod tests {
 
     #[test]
     fn builtin_stiffness_uses_a_small_part_of_the_budget() {
+        // Built-ins with the same pair and mesh settings (most share the
+        // source pair) do the same computation: each is counted once.
+        let mut seen = std::collections::HashSet::new();
         for name in crate::preset::builtin_names() {
             let p = Preset::builtin(name).unwrap();
             let pair = p.gear_pair();
@@ -533,6 +536,9 @@ mod tests {
             // The CLI's convergence check doubles both.
             settings.slices *= 2;
             settings.positions *= 2;
+            if !seen.insert(format!("{pair:?} {settings:?}")) {
+                continue;
+            }
             let (r, used) = guarded_counting(Guard::default(), |work| {
                 mesh_stiffness_within(&pair, &settings, work)
             })

@@ -66,6 +66,26 @@ pub enum FeError {
         /// Largest allowed.
         max: u32,
     },
+    /// The 3-D stiffness and its Cholesky factor would not fit in the
+    /// memory limit (found before they are allocated).
+    #[error(
+        "{member}: the 3-D finite elements would need about {} GB ({dofs} dofs: the stiffness matrix{}), above the memory limit of {} GB",
+        gb(*bytes),
+        if *with_fill { " and its Cholesky factor" } else { " alone, before its factor" },
+        gb(*limit)
+    )]
+    Memory {
+        /// Member.
+        member: String,
+        /// Free dofs.
+        dofs: usize,
+        /// Estimated bytes.
+        bytes: f64,
+        /// Whether the estimate includes the factor's fill.
+        with_fill: bool,
+        /// The limit, bytes.
+        limit: f64,
+    },
     /// Meshing or factorisation failed.
     #[error("{member}: {what}")]
     Numerics {
@@ -74,6 +94,11 @@ pub enum FeError {
         /// What failed.
         what: String,
     },
+}
+
+/// Bytes as GB (10⁹) to two significant digits.
+fn gb(bytes: f64) -> String {
+    gearscope_core::numfmt::sig(bytes / 1e9, 2)
 }
 
 /// Elasticity matrix D (Voigt, engineering shear strain).

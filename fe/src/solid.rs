@@ -307,9 +307,57 @@ fn structure(nb: &[Vec<u32>], map: &[usize]) -> (Vec<usize>, Vec<usize>) {
     (col_ptr, rows)
 }
 
+/// Bytes per stored nonzero of K (its f64 value and usize row index).
+const BYTES_PER_K_ENTRY: f64 = 16.0;
+/// Bytes per value of the Cholesky factor L (the f64 value; faer's
+/// supernodal row indices and workspace are small beside it).
+const BYTES_PER_L_VALUE: f64 = 8.0;
+
+/// A factorisation that would not fit in its memory limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverMemory {
+    /// Free dofs.
+    pub dofs: usize,
+    /// Estimated bytes: K (assembled) plus, once known, the factor's fill.
+    pub bytes: f64,
+    /// Whether `bytes` includes the factor's fill (else K alone exceeds it).
+    pub with_fill: bool,
+    /// The limit, bytes.
+    pub limit: f64,
+}
+
+/// Why [`factor_within`] failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FactorError {
+    /// The memory estimate exceeds the limit (nothing large was allocated).
+    Memory(OverMemory),
+    /// The numerical factorisation failed.
+    Numerics(String),
+}
+
 /// Assemble the stiffness of `s` (Young's modulus e, Poisson ν) with the dofs
 /// `fixed[3·node + c]` held at zero, and factorise it.
 pub fn factor(s: &Solid, fixed: &[bool], e: f64, nu: f64) -> Result<Factor, String> {
+    factor_within(s, fixed, e, nu, f64::INFINITY).map_err(|e| match e {
+        FactorError::Numerics(m) => m,
+        FactorError::Memory(m) => format!(
+            "the factorisation of {} dofs needs about {} bytes, above its limit",
+            m.dofs, m.bytes
+        ),
+    })
+}
+
+/// [`factor`] within `max_bytes` of memory: K's size is known from its
+/// sparsity structure before any value is assembled, and the factor's fill
+/// (the values of L) from faer's symbolic Cholesky before the numerical one;
+/// either estimate over `max_bytes` ends it with [`FactorError::Memory`].
+pub fn factor_within(
+    s: &Solid,
+    fixed: &[bool],
+    e: f64,
+    nu: f64,
+    max_bytes: f64,
+) -> Result<Factor, FactorError> {
     let (lam, mu) = (
         e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)),
         e / (2.0 * (1.0 + nu)),
@@ -321,6 +369,32 @@ pub fn factor(s: &Solid, fixed: &[bool], e: f64, nu: f64) -> Result<Factor, Stri
         n += 1;
     }
     let (col_ptr, rows) = structure(&neighbours(s), &map);
+    let k_bytes = rows.len() as f64 * BYTES_PER_K_ENTRY;
+    let over = |bytes: f64, with_fill: bool| {
+        FactorError::Memory(OverMemory {
+            dofs: n,
+            bytes,
+            with_fill,
+            limit: max_bytes,
+        })
+    };
+    if k_bytes > max_bytes {
+        return Err(over(k_bytes, false));
+    }
+    let sym = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, rows);
+    let fill = faer::sparse::linalg::cholesky::factorize_symbolic_cholesky(
+        sym.as_ref(),
+        Side::Lower,
+        Default::default(),
+        Default::default(),
+    )
+    .map_err(|e| FactorError::Numerics(format!("symbolic Cholesky factorisation: {e:?}")))?
+    .len_val() as f64
+        * BYTES_PER_L_VALUE;
+    if k_bytes + fill > max_bytes {
+        return Err(over(k_bytes + fill, true));
+    }
+    let (col_ptr, rows) = (sym.col_ptr(), sym.row_idx());
     let mut val = vec![0.0; rows.len()];
     for chunk in s.wedges.chunks(4096) {
         let ks: Vec<Result<Box<[[f64; 45]; 45]>, String>> = chunk
@@ -328,15 +402,21 @@ pub fn factor(s: &Solid, fixed: &[bool], e: f64, nu: f64) -> Result<Factor, Stri
             .map(|w| element(&w.map(|i| s.nodes[i]), lam, mu))
             .collect();
         for (w, ke) in chunk.iter().zip(ks) {
-            scatter(w, &*ke?, &map, &col_ptr, &rows, &mut val);
+            scatter(
+                w,
+                &*ke.map_err(FactorError::Numerics)?,
+                &map,
+                col_ptr,
+                rows,
+                &mut val,
+            );
         }
     }
     let nnz = rows.len();
-    let sym = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, rows);
     let k = SparseColMatRef::new(sym.as_ref(), &val);
     let llt = k
         .sp_cholesky(Side::Lower)
-        .map_err(|e| format!("Cholesky factorisation: {e:?}"))?;
+        .map_err(|e| FactorError::Numerics(format!("Cholesky factorisation: {e:?}")))?;
     Ok(Factor {
         llt,
         map,

@@ -42,7 +42,14 @@ pub struct SolidSettings {
     pub dz_over_module: f64,
     /// Growth ratio of the layers from the loaded zone to the faces.
     pub growth: f64,
+    /// The most memory the stiffness matrix and its Cholesky factor may be
+    /// estimated to take, bytes (checked before either is allocated).
+    pub max_memory_bytes: f64,
 }
+
+/// The default of [`SolidSettings::max_memory_bytes`]: 8 GiB (the default
+/// check, 204 123 dofs, peaks at 2.0 GB).
+pub const MAX_MEMORY_BYTES: f64 = 8.0 * 1024.0 * 1024.0 * 1024.0;
 
 impl Default for SolidSettings {
     fn default() -> Self {
@@ -50,6 +57,7 @@ impl Default for SolidSettings {
             h_over_module: 0.1,
             dz_over_module: 0.5,
             growth: 1.6,
+            max_memory_bytes: MAX_MEMORY_BYTES,
         }
     }
 }
@@ -507,13 +515,23 @@ pub fn helical_gear_clamped(
     let s = solid::extrude(&m2, &planes, twist).map_err(num)?;
     let nl = planes.len() - 1;
     let clamped = solid::fix_lines(&s, &held_nodes(&m2, &p, clamp), [true; 3]);
-    let f = solid::factor(
+    let f = solid::factor_within(
         &s,
         &clamped,
         m.material.youngs_modulus_mpa,
         m.material.poisson_ratio,
+        fe.max_memory_bytes,
     )
-    .map_err(num)?;
+    .map_err(|e| match e {
+        solid::FactorError::Numerics(what) => num(what),
+        solid::FactorError::Memory(o) => FeError::Memory {
+            member: "driven".into(),
+            dofs: o.dofs,
+            bytes: o.bytes,
+            with_fill: o.with_fill,
+            limit: o.limit,
+        },
+    })?;
     let faces = flank_faces(&s, &p);
     let mut rhs = faer::Mat::<f64>::zeros(f.dofs, cs.len());
     for (col, case) in cs.iter().enumerate() {

@@ -119,7 +119,11 @@ pub fn run(args: &ContinueArgs) -> Result<(), CliError> {
     // the simulation work budget, as for a bifurcation sweep.
     super::progress::check_sweep_budget(&args.common, &preset, &args.range.param, [s.from, s.to])?;
     let start = Instant::now();
-    let result = match continuation(&family, &s, None) {
+    // A long continuation (at ζ = 0 the start alone takes tens of seconds)
+    // shows a spinner with the elapsed time on a terminal.
+    let what = format!("continuing the orbit in {}", args.range.param);
+    let run = || continuation(&family, &s, None);
+    let result = match super::progress::with_spinner(&what, run) {
         Ok(c) => c,
         Err(ContinuationError::Cancelled(c)) => *c,
         Err(e @ ContinuationError::Setting { .. }) => return Err(CliError::input(e)),

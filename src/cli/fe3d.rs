@@ -13,8 +13,10 @@ use std::time::Instant;
 
 use clap::Args;
 use gearscope::fe::Clamp;
+use gearscope::fe::FeError;
 use gearscope::fe::solid_gear::{
-    SolidPosition, SolidSettings, helical_gear_clamped, path_positions, pem_gear, pem_pair,
+    MAX_MEMORY_BYTES, SolidPosition, SolidSettings, helical_gear_clamped, path_positions, pem_gear,
+    pem_pair,
 };
 use gearscope::physical::mesh_settings;
 use gearscope::stiffness::{
@@ -39,6 +41,11 @@ pub struct Fe3dArgs {
     /// Layer thickness in the loaded zone, a fraction of the transverse module.
     #[arg(long, default_value_t = SolidSettings::default().dz_over_module)]
     pub dz: f64,
+    /// The most memory the 3-D stiffness and its Cholesky factor may take,
+    /// GB (estimated from the mesh before either is allocated; the default
+    /// run takes about 2 GB).
+    #[arg(long, value_name = "GB", default_value_t = MAX_MEMORY_BYTES / 1e9)]
+    pub max_memory: f64,
     /// Instead: fit the effective loaded width to the cached 3-D FE tables of
     /// `--input` (e.g. tests/data/fe3d: `default.csv` and `fit-*.toml`/`.csv`
     /// are fitted, `holdout-*` only checked) and print the Rust table of
@@ -143,6 +150,36 @@ fn check_range(flag: &str, v: f64, (lo, hi): (f64, f64)) -> Result<(), CliError>
     )))
 }
 
+/// Allowed `--max-memory`, GB.
+const MAX_MEMORY_RANGE: (f64, f64) = (0.01, 1e6);
+
+/// Refuse a `--max-memory` outside [`MAX_MEMORY_RANGE`].
+fn check_memory_flag(gb: f64) -> Result<(), CliError> {
+    let (lo, hi) = MAX_MEMORY_RANGE;
+    if gb.is_finite() && (lo..=hi).contains(&gb) {
+        return Ok(());
+    }
+    Err(CliError::Input(format!(
+        "--max-memory {} is out of range (allowed: [{lo}, {hi}] GB)",
+        gearscope::numfmt::msg_num(gb)
+    )))
+}
+
+/// An FE error as the CLI's: over the memory limit, the flags to change.
+fn memory_refusal(args: &Fe3dArgs, e: FeError) -> CliError {
+    let FeError::Memory { bytes, .. } = e else {
+        return CliError::input(e);
+    };
+    let need = bytes / 1e9;
+    CliError::Input(format!(
+        "{e} (--max-memory {}): coarsen the mesh (--h {} or --dz {} larger) or raise --max-memory to {} to run it anyway",
+        gearscope::numfmt::msg_num(args.max_memory),
+        gearscope::numfmt::msg_num(args.h),
+        gearscope::numfmt::msg_num(args.dz),
+        gearscope::numfmt::sig(need * 1.2, 2)
+    ))
+}
+
 /// Peak resident memory of this process, MB (Linux `VmHWM`).
 fn peak_rss_mb() -> Option<f64> {
     let s = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -157,6 +194,7 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
     }
     check_range("--h", args.h, H_RANGE)?;
     check_range("--dz", args.dz, DZ_RANGE)?;
+    check_memory_flag(args.max_memory)?;
     let preset = args.common.preset_geometry()?;
     let pair = preset.gear_pair();
     let load = normal_force_from_gear_torque(&pair, preset.operating.torque_nm);
@@ -169,23 +207,13 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
         };
         mesh_stiffness(&pair, &s).map_err(CliError::input)
     };
-    let by_width = WIDTHS
-        .iter()
-        .map(|&(lw, _)| pem_of(lw))
-        .collect::<Result<Vec<_>, _>>()?;
-    // The preset's own width is one of them (WIDTHS lists every model).
-    let own;
-    let pem = match WIDTHS.iter().position(|(w, _)| *w == settings.load_width) {
-        Some(i) => &by_width[i],
-        None => {
-            own = pem_of(settings.load_width)?;
-            &own
-        }
-    };
-    let at = path_positions(pem, args.positions as usize);
+    // The preset's own width first: the FE (and its memory check) needs only it.
+    let pem = pem_of(settings.load_width)?;
+    let at = path_positions(&pem, args.positions as usize);
     let fe = SolidSettings {
         h_over_module: args.h,
         dz_over_module: args.dz,
+        max_memory_bytes: args.max_memory * 1e9,
         ..SolidSettings::default()
     };
     let t0 = Instant::now();
@@ -193,13 +221,23 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
     let (bore, root) = super::progress::with_spinner("solving the 3-D finite elements", || {
         Ok::<_, gearscope::fe::FeError>((solve(Clamp::Bore)?, solve(Clamp::RootCircle)?))
     })
-    .map_err(CliError::input)?;
+    .map_err(|e| memory_refusal(args, e))?;
     let seconds = t0.elapsed().as_secs_f64();
+    let by_width = WIDTHS
+        .iter()
+        .map(|&(lw, _)| {
+            if lw == settings.load_width {
+                Ok(pem.clone())
+            } else {
+                pem_of(lw)
+            }
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     let rows = bore
         .positions
         .iter()
         .zip(&root.positions)
-        .map(|(p, t)| row(p, t, pem, &by_width))
+        .map(|(p, t)| row(p, t, &pem, &by_width))
         .collect();
     let report = Report {
         preset: preset.name.clone(),

@@ -7,6 +7,7 @@
 //! FILE` writes a figure (all of it in [`output`]).
 
 mod bifurcate;
+mod blame;
 mod continuation;
 mod continuation_figure;
 pub mod export;
@@ -31,7 +32,7 @@ use std::fmt;
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
-use gearscope::diagnose::explain;
+use gearscope::diagnose::{explain, passes};
 use gearscope::numfmt::clean;
 use gearscope::physical::{Model, ModelError};
 use gearscope::preset::{Preset, line_of_key};
@@ -152,21 +153,33 @@ impl Common {
     }
 
     /// A model refusal in the user's terms; for a preset file with no
-    /// `--set`, prefixed with the file and the line of the key blamed.
+    /// `--set`, led by the file and the line of the key blamed: of the keys
+    /// the error depends on that the file writes differently from its
+    /// reference built-in, the first whose reverting alone passes.
     fn refusal(&self, p: &Preset, e: &ModelError, set: &[String]) -> String {
-        let message = explain(p, e, set);
-        let path = std::path::Path::new(&self.preset);
-        if !set.is_empty() || !path.is_file() {
-            return message;
+        if !set.is_empty() {
+            return explain(p, e, set);
         }
-        let text = std::fs::read_to_string(path).unwrap_or_default();
-        let line = gearscope::diagnose::keys_of(e)
-            .iter()
-            .find_map(|k| line_of_key(&text, k));
-        let file = clean(&path.display().to_string());
+        let about = gearscope::diagnose::keys_of(e);
+        let keep = |k: &str| about.is_empty() || about.iter().any(|a| a == k);
+        let Some(blame) = blame::file_keys_that_fix(&self.preset, p, keep, passes) else {
+            return explain(p, e, set);
+        };
+        if let (Some(k), Some((lead, at))) = (blame.keys.first(), blame.lead(p)) {
+            let message = explain(p, e, std::slice::from_ref(&k.key));
+            let rest = message
+                .strip_prefix(&format!("{} = ", k.key))
+                .and_then(|m| m.split_once(" is refused: "))
+                .map_or(message.clone(), |(_, r)| format!("{lead} is refused: {r}"));
+            return format!("{at}: {rest}{}", blame.others());
+        }
+        // No key of the file alone: the line of the first key it is about.
+        let text = std::fs::read_to_string(&self.preset).unwrap_or_default();
+        let line = about.iter().find_map(|k| line_of_key(&text, k));
+        let message = explain(p, e, set);
         match line {
-            Some(l) => format!("{file}:{l}: {message}"),
-            None => format!("{file}: {message}"),
+            Some(l) => format!("{}:{l}: {message}", blame.file),
+            None => format!("{}: {message}", blame.file),
         }
     }
 }

@@ -99,10 +99,49 @@ fn over_budget(
             ));
         }
     }
+    if common.set.is_empty() {
+        return over_budget_of_file(common, p, sweep, e);
+    }
     if blamed.is_empty() {
         e.to_string()
     } else {
         format!("{} makes the run too long: {e}", blamed.join(" and "))
+    }
+}
+
+/// Sections whose keys leave the mesh stiffness as it is (so reverting
+/// one costs no new stiffness computation).
+const DYNAMIC_SECTIONS: [&str; 5] = [
+    "stiffness.",
+    "dimensionless.",
+    "operating.",
+    "inertia.",
+    "solver.",
+];
+
+/// An over-budget refusal of a preset file with no `--set`, led by the
+/// keys of the file without which (its reference built-in's value, or none)
+/// the run would fit, with their lines.
+fn over_budget_of_file(
+    common: &Common,
+    p: &Preset,
+    sweep: Option<(&str, f64)>,
+    e: &budget::OverBudget,
+) -> String {
+    let keep = |k: &str| DYNAMIC_SECTIONS.iter().any(|s| k.starts_with(s));
+    let fits = |q: &Preset| {
+        let mut q = q.clone();
+        if sweep.is_some_and(|(key, v)| q.set_f64(key, v).is_err()) {
+            return false;
+        }
+        steps_of(common, &q, sweep.is_some()).is_some_and(|s| s <= q.solver.max_steps as f64)
+    };
+    let Some(blame) = super::blame::file_keys_that_fix(&common.preset, p, keep, fits) else {
+        return e.to_string();
+    };
+    match blame.lead(p) {
+        Some((lead, at)) => format!("{at}: {lead} makes the run too long: {e}{}", blame.others()),
+        None => format!("{}: {e}", blame.file),
     }
 }
 

@@ -74,11 +74,13 @@ pub fn run(preset: Preset, lesson: Option<Lesson>, mouse: bool) -> anyhow::Resul
     let mut terminal = terminal::open(mouse)?;
     let (tx, mut rx) = mpsc::channel::<Msg>();
     let signal = signals::forward(tx.clone());
+    let suspend = move |signo| terminal::suspend(signo, mouse);
     input::spawn_local(tx.clone());
     let mut runtime = runtime::Runtime::new(tx, presets_dir());
     let options = LoopOptions {
         timing: Timing::from_env(),
         panic_after_first_draw: std::env::var_os("GEARSCOPE_TUI_TEST_PANIC").is_some(),
+        suspend: Some(Box::new(suspend)),
     };
     let app = match lesson {
         Some(l) => App::with_lesson(l),

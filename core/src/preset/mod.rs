@@ -22,6 +22,7 @@
 //! | `literal` | the strict parsing of one `--set` value |
 //! | `assign` | getting and setting one key ([`Preset::set`]) |
 //! | `parse` | reading text and files, with lines ([`Origin`], [`line_of_key`]) |
+//! | `revert` | the keys a file sets against a reference preset, and the file with one reverted ([`differing_keys`], [`reverted`]) |
 //! | `error` | [`PresetError`] |
 //! | `explore` | the `[explore]` and `[expect]` tables ([`Explore`], [`Expect`]) |
 //! | `validate` | ranges, choices and cross-references ([`Preset::validate`]) |
@@ -36,6 +37,7 @@ mod key;
 mod literal;
 mod parse;
 mod registry;
+mod revert;
 mod schema;
 mod slot;
 mod validate;
@@ -52,6 +54,7 @@ pub use parse::{Origin, line_of_key};
 pub use registry::{
     HERTZ_NAMES, LOAD_WIDTH_NAMES, PAIR_NAMES, TOOTH_NAMES, WORM_NAMES, key_spec, keys, sliders,
 };
+pub use revert::{FileKey, differing_keys, reference_of, reverted, written_keys};
 pub use schema::{
     DimensionlessOverride, Inertia, MeshSection, Operating, PairSection, Preset, SolverSection,
     StiffnessOverride, VERSION,

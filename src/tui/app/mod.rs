@@ -132,6 +132,9 @@ pub enum Msg {
     },
     /// The process got this signal: restore the terminal and exit.
     Signal(i32),
+    /// A stop signal (TSTP, TTIN, TTOU): the event loop has the runtime
+    /// leave the terminal and stop; once continued, everything is redrawn.
+    Suspend(i32),
     /// Progress or end of a simulation job.
     Sim(SimMsg),
     /// Progress or end of a sweep job.

@@ -36,7 +36,7 @@ impl App {
                 self.dirty = true;
                 self.key(key)
             }
-            Msg::Resize => {
+            Msg::Resize | Msg::Suspend(_) => {
                 self.dirty = true;
                 Vec::new()
             }

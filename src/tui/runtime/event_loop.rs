@@ -105,6 +105,10 @@ pub struct LoopOptions {
     pub timing: Timing,
     /// Panic after the first draw (the test that a panic restores the terminal).
     pub panic_after_first_draw: bool,
+    /// What a [`Msg::Suspend`] does before the screen is redrawn in full:
+    /// the local terminal is left, the process stopped and, once continued,
+    /// the terminal entered again (`None`: only the redraw).
+    pub suspend: Option<Box<dyn FnMut(i32)>>,
 }
 
 /// Run `app` on `terminal` until it quits: messages from `inbox`, effects
@@ -149,6 +153,12 @@ where
         while let Some(msg) = next {
             if matches!(msg, Msg::Key(_)) {
                 key_at = Instant::now();
+            }
+            if let Msg::Suspend(signo) = msg {
+                if let Some(suspend) = options.suspend.as_mut() {
+                    suspend(signo);
+                }
+                terminal.clear()?;
             }
             queue_effects(&mut effects, app.update(msg));
             next = if app.quit { None } else { inbox.try_next() };

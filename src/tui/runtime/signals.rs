@@ -5,10 +5,14 @@
 //! alternate screen left, cursor shown) and the process exits with
 //! 128 + the signal's number, as a shell expects. Should the UI thread not
 //! get there within [`GRACE`], this thread restores the terminal and exits.
-//! Not caught: KILL and STOP (they cannot be), the synchronous faults SEGV,
-//! BUS, ILL, FPE, TRAP and SYS (a handler that returns would re-run the
-//! faulting instruction), and the stop signals TSTP, TTIN, TTOU (the default
-//! stop is kept; the shell's `fg` resumes the explorer's screen).
+//! The stop signals TSTP, TTIN and TTOU ([`STOP`]) become a
+//! [`Msg::Suspend`]: the UI thread restores the terminal, stops the process
+//! (their default action) and, once the shell's `fg` continues it, sets the
+//! terminal up again and redraws the whole screen.
+//! Not caught: KILL and STOP (they cannot be), CONT (its default, to go on,
+//! is what is wanted; CHLD, URG and WINCH are ignored by default), and the
+//! synchronous faults SEGV, BUS, ILL, FPE, TRAP and SYS (a handler that
+//! returns would re-run the faulting instruction).
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicI32, Ordering};
@@ -43,6 +47,9 @@ pub fn handled() -> Vec<i32> {
     all
 }
 
+/// The stop signals: the explorer leaves the terminal, stops, and comes back.
+pub const STOP: [i32; 3] = [libc::SIGTSTP, libc::SIGTTIN, libc::SIGTTOU];
+
 /// How long the UI thread has to restore the terminal itself.
 const GRACE: Duration = Duration::from_secs(2);
 
@@ -51,16 +58,23 @@ pub fn exit_code(signo: i32) -> i32 {
     128 + signo
 }
 
-/// Forward the handled signals to `tx`; the last one is kept in the
-/// returned cell (0: none).
+/// Forward the handled signals to `tx` ([`STOP`] as a suspension); the
+/// last ending one is kept in the returned cell (0: none).
 pub fn forward(tx: Sender<Msg>) -> std::io::Result<Arc<AtomicI32>> {
-    let mut signals = Signals::new(handled())?;
+    let mut signals = Signals::new(handled().into_iter().chain(STOP))?;
     let got = Arc::new(AtomicI32::new(0));
     let cell = got.clone();
     std::thread::Builder::new()
         .name("gearscope-signals".into())
         .spawn(move || {
-            if let Some(signo) = signals.forever().next() {
+            let mut ending = signals.forever().filter(|signo| {
+                let stop = STOP.contains(signo);
+                if stop {
+                    let _ = tx.send(Msg::Suspend(*signo));
+                }
+                !stop
+            });
+            if let Some(signo) = ending.next() {
                 cell.store(signo, Ordering::SeqCst);
                 let _ = tx.send(Msg::Signal(signo));
                 std::thread::sleep(GRACE);

@@ -39,6 +39,47 @@ pub fn restore() {
     let _ = crossterm::execute!(std::io::stdout(), crossterm::cursor::Show);
 }
 
+/// Stop the process for the stop signal `signo` (TSTP, TTIN, TTOU) with the
+/// terminal restored, and set it up again (raw mode, alternate screen, the
+/// mouse when `mouse`) once a SIGCONT continues it; the caller redraws. A
+/// process outside the terminal's foreground group (a background job that
+/// got TTIN/TTOU for touching it) leaves the terminal alone: touching it
+/// again would only raise another TTOU.
+pub fn suspend(signo: i32, mouse: bool) {
+    if in_foreground() {
+        restore();
+    }
+    // The default action of a stop signal: SIGSTOP, until SIGCONT.
+    let _ = signal_hook::low_level::emulate_default_handler(signo);
+    let _ = crossterm::terminal::enable_raw_mode();
+    let _ = crossterm::execute!(
+        std::io::stdout(),
+        crossterm::terminal::EnterAlternateScreen,
+        crossterm::cursor::Hide
+    );
+    if mouse {
+        enable_mouse();
+    }
+}
+
+/// Whether this process is in its terminal's foreground process group
+/// (`/proc/self/stat`: the process group, field 5, equals the terminal's
+/// foreground group, field 8); true when that cannot be read.
+fn in_foreground() -> bool {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return true;
+    };
+    // After the command name, which is in parentheses and may hold spaces.
+    let Some((_, rest)) = stat.rsplit_once(") ") else {
+        return true;
+    };
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    match (fields.get(2), fields.get(5)) {
+        (Some(pgrp), Some(tpgid)) => pgrp == tpgid,
+        _ => true,
+    }
+}
+
 /// ratatui's hook restores the terminal; only do that for a panic of the UI
 /// thread. A worker's panic is caught and shown as an error instead.
 fn install_panic_hook() {
