@@ -502,25 +502,18 @@ fn item_11_a_preset_file_refusal_names_the_key_it_sets_and_its_line() {
 fn item_9_fe3d_estimates_its_memory_and_refuses_up_front() {
     let start = Instant::now();
     let o = within(
-        &[
-            "fe3d",
-            "--h",
-            "0.05",
-            "--dz",
-            "0.1",
-            "--positions",
-            "40",
-            "--max-memory",
-            "1",
-        ],
+        &["fe3d", "--h", "0.05", "--dz", "0.1", "--positions", "40"],
         120,
     );
+    // About 42 GB for 1.3 M dofs (the default check: 1.8 GB estimated, 2.0 GB
+    // measured peak), over the default 8 GiB.
     let err = assert_refused(
         &o,
         &[
             "the 3-D finite elements would need about",
-            "above the memory limit of 1 GB",
-            "--max-memory 1",
+            "1311465 dofs",
+            "above the memory limit of 8.6 GB",
+            "--max-memory",
             "--h 0.05",
             "--dz 0.1",
         ],

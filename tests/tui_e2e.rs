@@ -491,6 +491,27 @@ fn each_signal_restores_the_terminal_and_exits_128_plus_n() {
     }
 }
 
+/// Issue 19 item 8: a long `continue` (ζ = 0: tens of seconds) shows a
+/// spinner with the elapsed time on a terminal; Ctrl-C ends it.
+#[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
+fn a_long_continuation_shows_a_spinner_on_a_terminal() {
+    require_tmux();
+    let bin = env!("CARGO_BIN_EXE_gearscope");
+    let config = tempfile::tempdir().unwrap();
+    let s = session("contspin", config.path());
+    s.type_text(&format!(
+        "'{bin}' continue --param operating.speed_rpm --from 900 --to 1100 --set operating.damping_ratio=0 > /dev/null; echo EXIT-CODE=$?"
+    ));
+    s.keys(&["Enter"]);
+    s.wait("the spinner", 60, |t| {
+        t.contains("continuing the orbit in operating.speed_rpm")
+    });
+    s.keys(&["C-c"]);
+    let (code, after) = s.exit_code();
+    assert_eq!(code, 130, "Ctrl-C ends it\n{after}");
+}
+
 /// Issue 19 item 7: a stop signal (TSTP, TTIN, TTOU) restores the terminal
 /// and stops the explorer; the shell's `fg` continues it on its own screen,
 /// redrawn, with the mouse on again; `q` then ends it normally.

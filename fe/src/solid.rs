@@ -326,6 +326,51 @@ pub struct OverMemory {
     pub limit: f64,
 }
 
+/// How far over the limit the node graph's estimate must be for a refusal
+/// before the exact (dof graph) symbolic factorisation: its ordering is not
+/// faer's, so only a clear excess is taken from it.
+const NODE_ESTIMATE_MARGIN: f64 = 1.5;
+
+/// Bytes of K and its Cholesky factor estimated from the node graph: the
+/// free nodes' lower adjacency and its symbolic factor (faer), each node
+/// entry expanded to a 3 × 3 block (6 entries on the diagonal).
+fn node_estimate(nb: &[Vec<u32>], map: &[usize]) -> Result<f64, FactorError> {
+    let free: Vec<usize> = (0..nb.len())
+        .map(|a| (0..3).any(|c| map[3 * a + c] != usize::MAX))
+        .scan(0, |next, is_free| {
+            let id = if is_free { *next } else { usize::MAX };
+            *next += usize::from(is_free);
+            Some(id)
+        })
+        .collect();
+    let mut col_ptr = vec![0];
+    let mut rows = Vec::new();
+    for (a, list) in nb.iter().enumerate() {
+        if free[a] == usize::MAX {
+            continue;
+        }
+        rows.extend(
+            list.iter()
+                .map(|&b| free[b as usize])
+                .filter(|&r| r != usize::MAX),
+        );
+        col_ptr.push(rows.len());
+    }
+    let nodes = col_ptr.len() - 1;
+    let blocks = |entries: usize| (9 * entries.saturating_sub(nodes) + 6 * nodes) as f64;
+    let k = blocks(rows.len()) * BYTES_PER_K_ENTRY;
+    let sym = SymbolicSparseColMat::new_checked(nodes, nodes, col_ptr, None, rows);
+    let fill = faer::sparse::linalg::cholesky::factorize_symbolic_cholesky(
+        sym.as_ref(),
+        Side::Lower,
+        Default::default(),
+        Default::default(),
+    )
+    .map_err(|e| FactorError::Numerics(format!("symbolic Cholesky factorisation: {e:?}")))?
+    .len_val();
+    Ok(k + blocks(fill) * BYTES_PER_L_VALUE)
+}
+
 /// Why [`factor_within`] failed.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FactorError {
@@ -347,10 +392,12 @@ pub fn factor(s: &Solid, fixed: &[bool], e: f64, nu: f64) -> Result<Factor, Stri
     })
 }
 
-/// [`factor`] within `max_bytes` of memory: K's size is known from its
-/// sparsity structure before any value is assembled, and the factor's fill
-/// (the values of L) from faer's symbolic Cholesky before the numerical one;
-/// either estimate over `max_bytes` ends it with [`FactorError::Memory`].
+/// [`factor`] within `max_bytes` of memory: first estimated from the node
+/// graph (refused when over [`NODE_ESTIMATE_MARGIN`] × `max_bytes`), then
+/// K's size is known from its sparsity structure before any value is
+/// assembled, and the factor's fill (the values of L) from faer's symbolic
+/// Cholesky before the numerical one; an estimate over its limit ends it
+/// with [`FactorError::Memory`].
 pub fn factor_within(
     s: &Solid,
     fixed: &[bool],
@@ -368,8 +415,7 @@ pub fn factor_within(
         *slot = n;
         n += 1;
     }
-    let (col_ptr, rows) = structure(&neighbours(s), &map);
-    let k_bytes = rows.len() as f64 * BYTES_PER_K_ENTRY;
+    let nb = neighbours(s);
     let over = |bytes: f64, with_fill: bool| {
         FactorError::Memory(OverMemory {
             dofs: n,
@@ -378,6 +424,15 @@ pub fn factor_within(
             limit: max_bytes,
         })
     };
+    // First from the node graph (a ninth of the dof graph's entries, so its
+    // symbolic factorisation is cheap): refused at once when far over.
+    let estimate = node_estimate(&nb, &map)?;
+    if estimate > NODE_ESTIMATE_MARGIN * max_bytes {
+        return Err(over(estimate, true));
+    }
+    let (col_ptr, rows) = structure(&nb, &map);
+    drop(nb);
+    let k_bytes = rows.len() as f64 * BYTES_PER_K_ENTRY;
     if k_bytes > max_bytes {
         return Err(over(k_bytes, false));
     }
