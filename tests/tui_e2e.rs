@@ -539,8 +539,7 @@ fn stop_signals_restore_the_terminal_and_fg_redraws_the_explorer() {
         let state = || {
             std::fs::read_to_string(format!("/proc/{pid}/stat"))
                 .ok()
-                .and_then(|t| t.rsplit_once(") ").map(|(_, r)| r.chars().next()))
-                .flatten()
+                .and_then(|t| t.rsplit_once(") ").and_then(|(_, r)| r.chars().next()))
         };
         let deadline = Instant::now() + Duration::from_secs(20);
         while state() != Some('T') {

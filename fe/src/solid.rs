@@ -360,15 +360,20 @@ fn node_estimate(nb: &[Vec<u32>], map: &[usize]) -> Result<f64, FactorError> {
     let blocks = |entries: usize| (9 * entries.saturating_sub(nodes) + 6 * nodes) as f64;
     let k = blocks(rows.len()) * BYTES_PER_K_ENTRY;
     let sym = SymbolicSparseColMat::new_checked(nodes, nodes, col_ptr, None, rows);
-    let fill = faer::sparse::linalg::cholesky::factorize_symbolic_cholesky(
+    Ok(k + blocks(factor_values(&sym)?) * BYTES_PER_L_VALUE)
+}
+
+/// The values of the Cholesky factor of the lower-triangular structure
+/// `sym` (faer's symbolic factorisation: its ordering, supernodes and fill).
+fn factor_values(sym: &SymbolicSparseColMat<usize>) -> Result<usize, FactorError> {
+    faer::sparse::linalg::cholesky::factorize_symbolic_cholesky(
         sym.as_ref(),
         Side::Lower,
         Default::default(),
         Default::default(),
     )
-    .map_err(|e| FactorError::Numerics(format!("symbolic Cholesky factorisation: {e:?}")))?
-    .len_val();
-    Ok(k + blocks(fill) * BYTES_PER_L_VALUE)
+    .map(|f| f.len_val())
+    .map_err(|e| FactorError::Numerics(format!("symbolic Cholesky factorisation: {e:?}")))
 }
 
 /// Why [`factor_within`] failed.
@@ -437,15 +442,7 @@ pub fn factor_within(
         return Err(over(k_bytes, false));
     }
     let sym = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, rows);
-    let fill = faer::sparse::linalg::cholesky::factorize_symbolic_cholesky(
-        sym.as_ref(),
-        Side::Lower,
-        Default::default(),
-        Default::default(),
-    )
-    .map_err(|e| FactorError::Numerics(format!("symbolic Cholesky factorisation: {e:?}")))?
-    .len_val() as f64
-        * BYTES_PER_L_VALUE;
+    let fill = factor_values(&sym)? as f64 * BYTES_PER_L_VALUE;
     if k_bytes + fill > max_bytes {
         return Err(over(k_bytes + fill, true));
     }
