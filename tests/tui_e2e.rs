@@ -501,13 +501,16 @@ fn a_long_continuation_shows_a_spinner_on_a_terminal() {
     let config = tempfile::tempdir().unwrap();
     let s = session("contspin", config.path());
     s.type_text(&format!(
-        "'{bin}' continue --param operating.speed_rpm --from 900 --to 1100 --set operating.damping_ratio=0 > /dev/null; echo EXIT-CODE=$?"
+        "'{bin}' continue --param operating.speed_rpm --from 900 --to 1100 --set operating.damping_ratio=0 > /dev/null"
     ));
     s.keys(&["Enter"]);
     s.wait("the spinner", 60, |t| {
         t.contains("continuing the orbit in operating.speed_rpm")
     });
     s.keys(&["C-c"]);
+    // The shell drops the rest of a list that Ctrl-C interrupts.
+    s.type_text("echo EXIT-CODE=$?");
+    s.keys(&["Enter"]);
     let (code, after) = s.exit_code();
     assert_eq!(code, 130, "Ctrl-C ends it\n{after}");
 }

@@ -158,7 +158,11 @@ where
                 if let Some(suspend) = options.suspend.as_mut() {
                     suspend(signo);
                 }
-                terminal.clear()?;
+                // Clear the screen and forget the last frame, so the next
+                // draw is whole (`Terminal::clear` would ask the terminal
+                // for the cursor, whose answer the input thread takes).
+                let size = terminal.size()?;
+                terminal.resize(ratatui::layout::Rect::new(0, 0, size.width, size.height))?;
             }
             queue_effects(&mut effects, app.update(msg));
             next = if app.quit { None } else { inbox.try_next() };
