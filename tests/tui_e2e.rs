@@ -576,6 +576,10 @@ fn stop_signals_restore_the_terminal_and_fg_redraws_the_explorer() {
         s.keys(&["Enter"]);
         let (code, after) = s.exit_code();
         assert_eq!(code, 0, "SIG{name}: q after fg\n{after}");
+        // A clear screen: the first check's STTY-DONE must not answer the second.
+        s.type_text("clear");
+        s.keys(&["Enter"]);
+        s.wait("a clear screen", 20, |t| !t.contains("STTY-DONE"));
         s.assert_restored(&format!("SIG{name} then q"));
     }
 }
