@@ -4,6 +4,8 @@
 //! (one line on stderr), 1 when a computation fails.
 
 mod cli;
+#[cfg(feature = "serve")]
+mod serve;
 mod tui;
 
 use std::io::Write as _;

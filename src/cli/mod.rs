@@ -85,6 +85,15 @@ enum Command {
         #[command(subcommand)]
         action: Option<presets::PresetsAction>,
     },
+    /// Serve the explorer over SSH: every student their own, nothing else reachable.
+    #[cfg(feature = "serve")]
+    Serve(crate::serve::ServeArgs),
+    /// Serve the explorer over SSH (this build has no server: build with --features serve).
+    #[cfg(not(feature = "serve"))]
+    Serve {
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+        args: Vec<String>,
+    },
 }
 
 /// Options shared by the batch commands.
@@ -370,6 +379,16 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Fe3d(a)) => fe3d::run(&a),
         Some(Command::Presets { action }) => presets::run(action),
         Some(Command::Reproduce(a)) => reproduce::run(&a),
+        #[cfg(feature = "serve")]
+        Some(Command::Serve(a)) => {
+            crate::serve::run(&a).map_err(|e| CliError::Input(format!("serve: {e:#}")))
+        }
+        #[cfg(not(feature = "serve"))]
+        Some(Command::Serve { .. }) => Err(CliError::Input(
+            "serve: this gearscope was built without the SSH server; \
+             build it with `cargo build --release --features serve`"
+                .into(),
+        )),
     }
 }
 

@@ -79,6 +79,7 @@ pub fn run(preset: Preset, lesson: Option<Lesson>, mouse: bool) -> anyhow::Resul
     let options = LoopOptions {
         timing: Timing::from_env(),
         panic_after_first_draw: std::env::var_os("GEARSCOPE_TUI_TEST_PANIC").is_some(),
+        observe: None,
     };
     let app = match lesson {
         Some(l) => App::with_lesson(l),

@@ -505,6 +505,7 @@ impl App {
             preset: self.preset.clone(),
             name,
             view,
+            base: None,
         };
         vec![Effect::Export(self.export.start(job))]
     }

@@ -60,6 +60,9 @@ pub struct ExportJob {
     pub name: String,
     /// The view.
     pub view: ExportView,
+    /// The folder to export into; `None`: `$GEARSCOPE_EXPORT_DIR`, else the
+    /// working directory (a served session's runtime sets its own folder).
+    pub base: Option<std::path::PathBuf>,
 }
 
 /// Where an export went.

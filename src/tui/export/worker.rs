@@ -224,7 +224,10 @@ impl Task for ExportJob {
     const THREAD: &'static str = "gearscope-export";
 
     fn run(&self, ctx: &JobCtx<'_, f64>) -> Result<Option<Box<ExportReport>>, String> {
-        let base = export_base()?;
+        let base = match &self.base {
+            Some(b) => b.clone(),
+            None => export_base()?,
+        };
         let secs = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_secs());

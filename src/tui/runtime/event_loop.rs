@@ -105,6 +105,9 @@ pub struct LoopOptions {
     pub timing: Timing,
     /// Panic after the first draw (the test that a panic restores the terminal).
     pub panic_after_first_draw: bool,
+    /// Called with the app after each batch of messages (a server's view of
+    /// its sessions: preset and regime).
+    pub observe: Option<Box<dyn FnMut(&App) + Send>>,
 }
 
 /// Run `app` on `terminal` until it quits: messages from `inbox`, effects
@@ -132,6 +135,9 @@ where
         }
         if app.quit {
             return Ok(app);
+        }
+        if let Some(observe) = options.observe.as_mut() {
+            observe(&app);
         }
         if app.dirty {
             terminal.draw(|f| f.render_widget(&app, f.area()))?;

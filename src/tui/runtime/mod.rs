@@ -25,6 +25,7 @@ use super::app::{Effect, Msg};
 use super::continuation::ContJob;
 use super::dense::DenseJob;
 use super::export::ExportJob;
+use super::job::Command;
 use super::lesson::StepLoaded;
 use super::map::worker::MapJob;
 use super::presets::{PresetEntry, PresetSource};
@@ -77,6 +78,7 @@ pub struct Runtime {
     dense: JobRunner<DenseJob>,
     export: JobRunner<ExportJob>,
     presets_dir: Option<PathBuf>,
+    export_dir: Option<PathBuf>,
 }
 
 impl Runtime {
@@ -91,7 +93,15 @@ impl Runtime {
             export: JobRunner::spawn(tx.clone(), Msg::Export),
             tx,
             presets_dir,
+            export_dir: None,
         }
+    }
+
+    /// Exports go into `dir` (a served session's own folder) instead of
+    /// `$GEARSCOPE_EXPORT_DIR` or the working directory.
+    pub fn with_export_dir(mut self, dir: PathBuf) -> Self {
+        self.export_dir = Some(dir);
+        self
     }
 
     /// Perform one effect.
@@ -102,6 +112,12 @@ impl Runtime {
             Effect::Map(c) => self.map.perform(c),
             Effect::Cont(c) => self.cont.perform(c),
             Effect::Dense(c) => self.dense.perform(c),
+            Effect::Export(Command::Start { gen_, mut job }) => {
+                if let Some(dir) = &self.export_dir {
+                    job.base = Some(dir.clone());
+                }
+                self.export.perform(Command::Start { gen_, job })
+            }
             Effect::Export(c) => self.export.perform(c),
             Effect::ListPresets => {
                 let list = list_presets(self.presets_dir.as_deref());
