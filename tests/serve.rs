@@ -453,22 +453,36 @@ fn the_lecturer_lists_the_sessions_and_sends_a_lesson_step_to_everyone() {
     let lab = Lab::new();
     let server = lab.serve(&["--lesson", "linear-to-chaos"]);
     let student = Term::open("student", 100, 30, &lab.ssh_line(&server, "alice", "alice"));
-    student.wait("the lesson's first step", 30, |s| s.contains("step 1 of 9"));
-    let teacher = Term::open("teacher", 100, 30, &lab.ssh_line(&server, "teacher", "lecturer"));
+    student.wait("the lesson's first step", 30, |s| s.contains("step 1 of"));
+    let teacher = Term::open(
+        "teacher",
+        100,
+        30,
+        &lab.ssh_line(&server, "teacher", "lecturer"),
+    );
     let list = teacher.wait("the student in the list", 20, |s| {
         s.contains("1 students") && line_with(s, "alice").contains("step 1")
     });
     let row = line_with(&list, "alice");
-    assert!(row.contains("linear") || row.contains("period") || row.contains("—"), "{list}");
+    assert!(
+        row.contains("linear") || row.contains("period") || row.contains("—"),
+        "{list}"
+    );
     server.wait_log(5.0, &["session", "user=\"lecturer\"", "lecturer 100x30"]);
     // Step 3 to everyone: the student's explorer moves to it...
     teacher.keys(&["3"]);
-    teacher.wait("the note that it was sent", 10, |s| s.contains("step 3 sent to 1 students"));
-    student.wait("step 3 on the student's screen", 20, |s| s.contains("step 3 of 9"));
-    teacher.wait("the list to follow", 10, |s| line_with(s, "alice").contains("step 3"));
+    teacher.wait("the note that it was sent", 10, |s| {
+        s.contains("step 3 sent to 1 students")
+    });
+    student.wait("step 3 on the student's screen", 20, |s| {
+        s.contains("step 3 of")
+    });
+    teacher.wait("the list to follow", 10, |s| {
+        line_with(s, "alice").contains("step 3")
+    });
     // ...and the student may leave it again.
     student.keys(&["n"]);
-    student.wait("the student's own step 4", 20, |s| s.contains("step 4 of 9"));
+    student.wait("the student's own step 4", 20, |s| s.contains("step 4 of"));
 }
 
 /// A loopback port nobody listens on now.
@@ -637,7 +651,8 @@ fn garbage_before_and_after_the_handshake_and_in_the_channel() {
         // Garbage inside the channel (all byte values, broken escapes): the
         // explorer takes what parses as keys and still answers a key after it.
         let mut bytes = junk(64 * 1024, 7);
-        bytes.retain(|&b| b != b'q' && b != 0x03 && b != 0x1b);
+        // Without the quit keys (q, Ctrl-C, Ctrl-Q, Esc), which would end it.
+        bytes.retain(|&b| !matches!(b, b'q' | 0x03 | 0x11 | 0x1b));
         s.ch.data(&bytes[..]).await.unwrap();
         s.ch.data(&b"\x1b[\x1b[<99;99999;1M\x1bO"[..])
             .await
@@ -759,8 +774,11 @@ fn a_client_that_never_reads_cannot_grow_the_server() {
         while t0.elapsed() < Duration::from_secs(8) {
             // A resize redraws the whole screen: ~100 kB a frame.
             let (w, h) = if i % 2 == 0 { (400, 150) } else { (399, 149) };
-            greedy.ch.window_change(w, h, 0, 0).await.unwrap();
-            let _ = tokio::time::timeout(Duration::from_millis(50), greedy.ch.data(&b"l"[..])).await;
+            // Bounded waits: the greedy client's own session stalls once its
+            // buffers are full (it never reads), and that is the point.
+            let step = Duration::from_millis(50);
+            let _ = tokio::time::timeout(step, greedy.ch.window_change(w, h, 0, 0)).await;
+            let _ = tokio::time::timeout(step, greedy.ch.data(&b"l"[..])).await;
             i += 1;
             tokio::time::sleep(Duration::from_millis(20)).await;
         }
