@@ -98,6 +98,9 @@ impl Inbox for Receiver<Msg> {
     }
 }
 
+/// A view of the app after each batch of messages.
+pub type Observer = Box<dyn FnMut(&App) + Send>;
+
 /// What the event loop does besides drawing.
 #[derive(Default)]
 pub struct LoopOptions {
@@ -107,7 +110,7 @@ pub struct LoopOptions {
     pub panic_after_first_draw: bool,
     /// Called with the app after each batch of messages (a server's view of
     /// its sessions: preset and regime).
-    pub observe: Option<Box<dyn FnMut(&App) + Send>>,
+    pub observe: Option<Observer>,
 }
 
 /// Run `app` on `terminal` until it quits: messages from `inbox`, effects
