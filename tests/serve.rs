@@ -114,6 +114,19 @@ impl Lab {
         c
     }
 
+    /// An authorized `ssh … true` logs in (the host key as known) and is
+    /// told that commands are not run.
+    fn refuses_a_command(&self, server: &Server) {
+        let out = self
+            .ssh(server, "alice", "alice", &[])
+            .arg("true")
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("commands are not run"), "{out:?}");
+        assert_eq!(out.status.code(), Some(1), "{out:?}");
+    }
+
     /// The command line of an interactive student (for tmux).
     fn ssh_line(&self, server: &Server, key: &str, user: &str) -> String {
         let opts: Vec<String> = self
@@ -436,15 +449,7 @@ fn the_host_key_is_kept_with_mode_0600_across_restarts() {
     let server = lab.serve(&[]);
     assert_eq!(scan(&server), first);
     // A client that trusted the first key logs in to the second server.
-    let out = lab
-        .ssh(&server, "alice", "alice", &[])
-        .arg("true")
-        .output()
-        .unwrap();
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("commands are not run"),
-        "{out:?}"
-    );
+    lab.refuses_a_command(&server);
 }
 
 #[test]
@@ -661,15 +666,7 @@ fn garbage_before_and_after_the_handshake_and_in_the_channel() {
         eprintln!("key after 64 KiB of channel garbage answered in {took:?}");
     });
     // The server still logs people in.
-    let out = lab
-        .ssh(&server, "alice", "alice", &[])
-        .arg("ls")
-        .output()
-        .unwrap();
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("commands are not run"),
-        "{out:?}"
-    );
+    lab.refuses_a_command(&server);
 }
 
 #[test]
