@@ -9,6 +9,9 @@
 
 #[path = "../src/cli/mod.rs"]
 mod cli;
+#[cfg(feature = "serve")]
+#[path = "../src/serve/mod.rs"]
+mod serve;
 #[path = "../src/tui/mod.rs"]
 mod tui;
 

@@ -81,6 +81,7 @@ pub fn run(preset: Preset, lesson: Option<Lesson>, mouse: bool) -> anyhow::Resul
         timing: Timing::from_env(),
         panic_after_first_draw: std::env::var_os("GEARSCOPE_TUI_TEST_PANIC").is_some(),
         suspend: Some(Box::new(suspend)),
+        observe: None,
     };
     let app = match lesson {
         Some(l) => App::with_lesson(l),

@@ -98,6 +98,9 @@ impl Inbox for Receiver<Msg> {
     }
 }
 
+/// A view of the app after each batch of messages.
+pub type Observer = Box<dyn FnMut(&App) + Send>;
+
 /// What the event loop does besides drawing.
 #[derive(Default)]
 pub struct LoopOptions {
@@ -109,6 +112,9 @@ pub struct LoopOptions {
     /// the local terminal is left, the process stopped and, once continued,
     /// the terminal entered again (`None`: only the redraw).
     pub suspend: Option<Box<dyn FnMut(i32)>>,
+    /// Called with the app after each batch of messages (a server's view of
+    /// its sessions: preset and regime).
+    pub observe: Option<Observer>,
 }
 
 /// Run `app` on `terminal` until it quits: messages from `inbox`, effects
@@ -136,6 +142,9 @@ where
         }
         if app.quit {
             return Ok(app);
+        }
+        if let Some(observe) = options.observe.as_mut() {
+            observe(&app);
         }
         if app.dirty {
             terminal.draw(|f| f.render_widget(&app, f.area()))?;
