@@ -13,6 +13,43 @@ fn run(args: &[&str]) -> std::process::Output {
 
 /// The coefficient table in load_width.rs is the output of `gearscope fe3d
 /// --fit-width` over the cached tables, and a bad directory is named.
+/// `--body-model torsion` fits the same law with the annulus's torsion over
+/// the whole tooth: its output is `load_width::TORSION_FIT`, and the fit
+/// drives the bore term to ≈ 0 (|a_b| < 0.002 against 0.0236 without the
+/// torsion: the mechanics explains the fitted bore term).
+#[test]
+fn fit_width_under_the_torsion_body_reproduces_its_table() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe3d");
+    let o = run(&[
+        "fe3d",
+        "--fit-width",
+        "--body-model",
+        "torsion",
+        "--input",
+        dir,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let table: String = out
+        .lines()
+        .filter(|l| !l.starts_with("//"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert!(table.starts_with("pub const TORSION_FIT"), "{table}");
+    let src = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/core/src/stiffness/load_width.rs"
+    ))
+    .unwrap();
+    assert!(src.contains(&table), "{table}");
+    let a_b: f64 = table
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("bore_rate: "))
+        .and_then(|v| v.trim_end_matches(',').parse().ok())
+        .unwrap();
+    assert!(a_b.abs() < 0.002, "{a_b}");
+}
+
 #[test]
 fn fit_width_reproduces_the_source_table() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe3d");

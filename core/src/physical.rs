@@ -223,6 +223,7 @@ pub fn mesh_settings(preset: &Preset, load_n: f64) -> MeshSettings {
         worm_model: preset.mesh.worm_model,
         load_width: preset.mesh.load_width,
         tooth_model: preset.mesh.tooth_model,
+        body_model: Default::default(),
     }
 }
 

@@ -7,6 +7,7 @@
 //! (`levenberg-marquardt`, nalgebra) on the seven coefficients, with a
 //! central-difference Jacobian (step 1e-6 relative). Inputs in mm and µm/N.
 
+use gearscope_core::stiffness::BodyModel;
 use gearscope_core::stiffness::load_width::{WidthLaw, WidthSample};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
@@ -21,9 +22,9 @@ pub struct WidthPoint {
 }
 
 impl WidthPoint {
-    /// PEM / FE − 1 under `law`.
-    pub fn error(&self, law: &WidthLaw) -> f64 {
-        self.sample.compliance(law) / self.fe_um_per_n - 1.0
+    /// PEM / FE − 1 under `law` and the body model `body`.
+    pub fn error(&self, law: &WidthLaw, body: BodyModel) -> f64 {
+        self.sample.compliance_under(law, body) / self.fe_um_per_n - 1.0
     }
 }
 
@@ -42,13 +43,17 @@ pub struct WidthFit {
 
 struct Problem<'a> {
     points: &'a [WidthPoint],
+    body: BodyModel,
     x: DVector<f64>,
 }
 
 impl Problem<'_> {
     fn residuals_at(&self, x: &DVector<f64>) -> DVector<f64> {
         let law = law_of(x);
-        DVector::from_iterator(self.points.len(), self.points.iter().map(|p| p.error(&law)))
+        DVector::from_iterator(
+            self.points.len(),
+            self.points.iter().map(|p| p.error(&law, self.body)),
+        )
     }
 }
 
@@ -89,11 +94,13 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
     }
 }
 
-/// Fit the seven coefficients to `points` starting from `start`. None when
-/// the solver fails (a non-finite residual or no convergence).
-pub fn fit(points: &[WidthPoint], start: &WidthLaw) -> Option<WidthFit> {
+/// Fit the seven coefficients to `points` under the body model `body`,
+/// starting from `start`. None when the solver fails (a non-finite residual
+/// or no convergence).
+pub fn fit(points: &[WidthPoint], start: &WidthLaw, body: BodyModel) -> Option<WidthFit> {
     let problem = Problem {
         points,
+        body,
         x: DVector::from_row_slice(&start.to_array()),
     };
     let (done, report) = LevenbergMarquardt::new().minimize(problem);
@@ -101,7 +108,7 @@ pub fn fit(points: &[WidthPoint], start: &WidthLaw) -> Option<WidthFit> {
         return None;
     }
     let law = law_of(&done.x);
-    let errors: Vec<f64> = points.iter().map(|p| p.error(&law)).collect();
+    let errors: Vec<f64> = points.iter().map(|p| p.error(&law, body)).collect();
     let n = errors.len().max(1) as f64;
     Some(WidthFit {
         law,
@@ -117,9 +124,15 @@ mod tests {
     use gearscope_core::stiffness::load_width::{FITTED, WidthInputs};
 
     /// Synthetic points made by a known law are fitted back to it from a
-    /// start 20 % off.
+    /// start 20 % off, under either body model.
     #[test]
     fn recovers_a_known_law() {
+        for body in [BodyModel::Fitted, BodyModel::Torsion] {
+            recovers_under(body);
+        }
+    }
+
+    fn recovers_under(body: BodyModel) {
         let truth = FITTED;
         let mut points = Vec::new();
         for (i, b) in [1.5, 2.5, 4.0, 6.0].into_iter().enumerate() {
@@ -140,8 +153,9 @@ mod tests {
                     inputs,
                     tooth_um_mm: 0.5 + h,
                     foundation_um_mm: 1.8,
+                    torsion_share: 0.2 + 0.05 * j as f64,
                 };
-                let fe_um_per_n = sample.compliance(&truth);
+                let fe_um_per_n = sample.compliance_under(&truth, body);
                 points.push(WidthPoint {
                     sample,
                     fe_um_per_n,
@@ -149,10 +163,10 @@ mod tests {
             }
         }
         let start = WidthLaw::from_array(truth.to_array().map(|c| 1.2 * c));
-        let got = fit(&points, &start).expect("converges");
+        let got = fit(&points, &start, body).expect("converges");
         assert!(got.max_abs < 1e-8, "{got:?}");
         for (a, b) in got.law.to_array().iter().zip(truth.to_array()) {
-            assert!((a / b - 1.0).abs() < 1e-5, "{:?}", got.law);
+            assert!((a / b - 1.0).abs() < 1e-5, "{body:?}: {:?}", got.law);
         }
     }
 }

@@ -12,7 +12,7 @@
 use gearscope_core::physical::mesh_settings;
 use gearscope_core::preset::Preset;
 use gearscope_core::stiffness::{
-    LoadWidth, MeshStiffness, ToothModel, mesh_stiffness, normal_force_from_gear_torque,
+    BodyModel, LoadWidth, MeshStiffness, ToothModel, mesh_stiffness, normal_force_from_gear_torque,
 };
 use gearscope_fe::solid_gear::{SolidSettings, helical_gear, pem_gear};
 
@@ -47,10 +47,20 @@ fn cached(name: &str) -> Vec<(f64, f64)> {
 /// The preset as `gearscope fe3d` evaluates it (720 positions), with the
 /// tooth and loaded-width models given or the preset's own.
 fn pem(preset: &Preset, models: Option<(ToothModel, LoadWidth)>) -> MeshStiffness {
+    pem_with_body(preset, models, BodyModel::Fitted)
+}
+
+/// [`pem`] under the body model `body`.
+fn pem_with_body(
+    preset: &Preset,
+    models: Option<(ToothModel, LoadWidth)>,
+    body: BodyModel,
+) -> MeshStiffness {
     let pair = preset.gear_pair();
     let load = normal_force_from_gear_torque(&pair, preset.operating.torque_nm);
     let mut settings = mesh_settings(preset, load);
     settings.positions = settings.positions.max(720);
+    settings.body_model = body;
     if let Some((t, w)) = models {
         settings.tooth_model = t;
         settings.load_width = w;
@@ -99,7 +109,9 @@ fn effective_width_over_the_fit_and_holdout_variants() {
         .unwrap()
         .filter_map(|e| {
             let n = e.ok()?.file_name().into_string().ok()?;
-            n.strip_suffix(".toml").map(String::from)
+            n.strip_suffix(".toml")
+                .filter(|n| n.starts_with("fit-") || n.starts_with("holdout-"))
+                .map(String::from)
         })
         .collect();
     names.sort();
@@ -114,6 +126,26 @@ fn effective_width_over_the_fit_and_holdout_variants() {
             _ => 0.075,
         };
         assert!(worst(&g) < bound, "{name}: {g:?}");
+    }
+}
+
+/// Thin rims on a rigid bore (60 teeth, m_n 0.3 mm, rims of 2 and 4 m_n,
+/// `tests/data/fe3d/rim-*`): the default body is far too compliant there
+/// (its foundation is evaluated at the fit's edge r_f/r_bore = 1.5; measured
+/// +11 … +56 % and +5 … +32 %), the `torsion` body model with the rim's layer
+/// factor is within 8 % (measured −7.9 … +2.8 % on the rim of 2 m_n, whose
+/// FE fixed the one layer constant, and −4.2 … +7.7 % on the rim of 4 m_n).
+#[test]
+fn thin_rims_under_the_default_and_the_torsion_body() {
+    let dir = format!("{}/../tests/data/fe3d", env!("CARGO_MANIFEST_DIR"));
+    for (name, default_worst) in [("rim-z60-s2", 0.5), ("rim-z60-s4", 0.3)] {
+        let preset = Preset::load(&format!("{dir}/{name}.toml")).unwrap();
+        let rows = cached(name);
+        let fitted = gaps(&pem(&preset, None), &rows);
+        assert!(worst(&fitted) > default_worst, "{name} default: {fitted:?}");
+        let torsion = gaps(&pem_with_body(&preset, None, BodyModel::Torsion), &rows);
+        println!("{name}: default {fitted:.3?}, torsion {torsion:.3?}");
+        assert!(worst(&torsion) < 0.08, "{name} torsion: {torsion:?}");
     }
 }
 

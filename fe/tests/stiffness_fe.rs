@@ -245,3 +245,49 @@ fn real_tooth_pem_against_the_holdout_fe() {
     let worst = pem_against("fe-holdout.csv");
     assert!(worst < 0.05, "worst {worst}");
 }
+
+/// The body's dependence on the bore in the 2-D FE grid is the torsion of
+/// the annulus between bore and root circle (`components::annulus_torsion`,
+/// a closed form with no fitted constant): from r_f/r_bore = 3 to 6 the FE's
+/// body part (bore-clamped minus root-clamped) grows by the closed form's
+/// growth to within 10 % for 40 teeth and more, at every contact radius;
+/// for 17–25 teeth the FE grows by up to 1.6× more (the loaded tooth is no
+/// longer small beside the annulus, whose single-tooth load is far from the
+/// uniform shear flow of the closed form).
+#[test]
+fn the_body_s_bore_dependence_is_the_annulus_torsion() {
+    use gearscope_core::stiffness::components::annulus_torsion;
+    use gearscope_fe::validation::{self as grid, E_MPA, NU};
+    let rows = table("fe-grid.csv");
+    let body = |r: &grid::GridRow| r.fe - r.fe_tooth;
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    let mut small = 0.0f64;
+    for thick in rows.iter().filter(|r| r.case.bore_ratio == 6.0) {
+        let Some(thin) = rows.iter().find(|r| {
+            r.case.bore_ratio == 3.0
+                && r.case.teeth == thick.case.teeth
+                && r.case.shift == thick.case.shift
+                && (r.r_mm - thick.r_mm).abs() < 1e-9
+        }) else {
+            continue;
+        };
+        let p = grid::tooth(&thick.case).unwrap();
+        // E·L/k → µm·mm/N: 10³/E.
+        let closed = (annulus_torsion(&p, thick.r_mm, NU, 6.0)
+            - annulus_torsion(&p, thick.r_mm, NU, 3.0))
+            * 1e3
+            / E_MPA;
+        let ratio = (body(thick) - body(thin)) / closed;
+        if thick.case.teeth >= 40 {
+            lo = lo.min(ratio);
+            hi = hi.max(ratio);
+        } else {
+            small = small.max(ratio);
+        }
+    }
+    println!(
+        "FE/closed form of the body's growth from h_f 3 to 6: {lo:.4} … {hi:.4} (z ≥ 40), up to {small:.4} (z < 40)"
+    );
+    assert!(lo > 0.9 && hi < 1.1, "{lo} … {hi}");
+    assert!(small > 1.0 && small < 1.7, "{small}");
+}

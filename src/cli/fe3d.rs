@@ -48,6 +48,10 @@ pub struct Fe3dArgs {
     /// The directory read by --fit-width.
     #[arg(long, requires = "fit_width")]
     pub input: Option<std::path::PathBuf>,
+    /// Body model of the PEM's effective width (and of `--fit-width`):
+    /// `fitted` (the default) or `torsion` (docs/model.md §11).
+    #[arg(long, value_parser = super::stiffness::BODY_MODELS)]
+    pub body_model: Option<String>,
 }
 
 /// Allowed `--h` and `--dz` (fractions of the module): finer runs into
@@ -162,6 +166,7 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
     let load = normal_force_from_gear_torque(&pair, preset.operating.torque_nm);
     let mut settings = mesh_settings(&preset, load);
     settings.positions = settings.positions.max(720);
+    settings.body_model = super::stiffness::body_model(args.body_model.as_deref());
     let pem_of = |lw: LoadWidth| {
         let s = MeshSettings {
             load_width: lw,

@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 use gearscope::fe::width_fit::{self, WidthPoint};
 use gearscope::physical::mesh_settings;
 use gearscope::preset::Preset;
-use gearscope::stiffness::load_width::{FITTED, WidthLaw};
+use gearscope::stiffness::BodyModel;
+use gearscope::stiffness::load_width::{FITTED, TORSION_FIT, WidthLaw};
 use gearscope::stiffness::{gear_width_sample, normal_force_from_gear_torque};
 
 use super::fe3d::Fe3dArgs;
@@ -73,10 +74,18 @@ fn read_table(path: &Path) -> Result<Vec<(f64, usize, f64)>, String> {
 }
 
 /// The points of one variant: the PEM's gear at each FE row.
-fn variant(name: &str, preset: &Preset, table: &Path, fitted: bool) -> Result<Variant, String> {
+fn variant(
+    name: &str,
+    preset: &Preset,
+    (table, fitted): (&Path, bool),
+    body: BodyModel,
+) -> Result<Variant, String> {
     let pair = preset.gear_pair();
     let load = normal_force_from_gear_torque(&pair, preset.operating.torque_nm);
-    let settings = mesh_settings(preset, load);
+    let settings = gearscope::stiffness::MeshSettings {
+        body_model: body,
+        ..mesh_settings(preset, load)
+    };
     let points = read_table(table)?
         .into_iter()
         .map(|(s, pairs, fe)| {
@@ -95,14 +104,15 @@ fn variant(name: &str, preset: &Preset, table: &Path, fitted: bool) -> Result<Va
     })
 }
 
-/// Every variant of `dir`, the source pair first, then by name.
-fn variants(dir: &Path) -> Result<Vec<Variant>, String> {
+/// Every variant of `dir`, the source pair first, then by name, each gear
+/// under the body model `body`.
+fn variants(dir: &Path, body: BodyModel) -> Result<Vec<Variant>, String> {
     let builtin = Preset::builtin("default").map_err(|e| e.to_string())?;
     let mut out = vec![variant(
         "default",
         &builtin,
-        &dir.join("default.csv"),
-        true,
+        (&dir.join("default.csv"), true),
+        body,
     )?];
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|e| format!("{}: {e}", dir.display()))?
@@ -124,16 +134,16 @@ fn variants(dir: &Path) -> Result<Vec<Variant>, String> {
         out.push(variant(
             &name,
             &preset,
-            &toml.with_extension("csv"),
-            fitted,
+            (&toml.with_extension("csv"), fitted),
+            body,
         )?);
     }
     Ok(out)
 }
 
-/// The Rust source of `FITTED` for `law`, three significant digits.
-fn rust_source(law: &WidthLaw) -> String {
-    let mut s = String::from("pub const FITTED: WidthLaw = WidthLaw {\n");
+/// The Rust source of the table `name` for `law`, three significant digits.
+fn rust_source(name: &str, law: &WidthLaw) -> String {
+    let mut s = format!("pub const {name}: WidthLaw = WidthLaw {{\n");
     for (n, v) in WidthLaw::NAMES.iter().zip(law.to_array()) {
         let mut lit = gearscope::numfmt::sig(v, 3);
         if !lit.contains(['.', 'e']) {
@@ -145,10 +155,10 @@ fn rust_source(law: &WidthLaw) -> String {
     s
 }
 
-fn range(points: &[WidthPoint], law: &WidthLaw) -> (f64, f64) {
+fn range(points: &[WidthPoint], law: &WidthLaw, body: BodyModel) -> (f64, f64) {
     points
         .iter()
-        .map(|p| p.error(law))
+        .map(|p| p.error(law, body))
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), e| {
             (lo.min(e), hi.max(e))
         })
@@ -158,17 +168,22 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
     let dir = args.input.as_deref().ok_or_else(|| {
         CliError::Input("--fit-width needs --input <directory of 3-D FE tables>".into())
     })?;
-    let all =
-        variants(dir).map_err(|e| CliError::Input(format!("--input {}: {e}", dir.display())))?;
+    let body = super::stiffness::body_model(args.body_model.as_deref());
+    let all = variants(dir, body)
+        .map_err(|e| CliError::Input(format!("--input {}: {e}", dir.display())))?;
     let points: Vec<WidthPoint> = all
         .iter()
         .filter(|v| v.fitted)
         .flat_map(|v| v.points.iter().copied())
         .collect();
-    let fit = width_fit::fit(&points, &FITTED)
+    let (name, in_use) = match body {
+        BodyModel::Fitted => ("FITTED", FITTED),
+        BodyModel::Torsion => ("TORSION_FIT", TORSION_FIT),
+    };
+    let fit = width_fit::fit(&points, &in_use, body)
         .ok_or_else(|| CliError::Input("the width fit did not converge".into()))?;
     let mut out = Sink::new(args.common.out.output.as_deref());
-    write!(out, "{}", rust_source(&fit.law))?;
+    write!(out, "{}", rust_source(name, &fit.law))?;
     writeln!(
         out,
         "// {} points of {} fitted variants; Levenberg–Marquardt, {} evaluations; rms {:.2} %, worst {:.2} %",
@@ -179,8 +194,8 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
         100.0 * fit.max_abs
     )?;
     for v in &all {
-        let (lo, hi) = range(&v.points, &fit.law);
-        let (ulo, uhi) = range(&v.points, &FITTED);
+        let (lo, hi) = range(&v.points, &fit.law, body);
+        let (ulo, uhi) = range(&v.points, &in_use, body);
         writeln!(
             out,
             "// {:<20} {:>2} points: PEM/FE - 1 from {:+.2} % to {:+.2} % (the table in use: {:+.2} % to {:+.2} %){}",

@@ -8,7 +8,7 @@ use std::io::Write;
 use clap::Args;
 use gearscope::physical::{compute_stiffness, hertz_name, mesh_settings};
 use gearscope::stiffness::{
-    Components, MeshStiffness, SectionKind, ToothModel, normal_force_from_gear_torque,
+    BodyModel, Components, MeshStiffness, SectionKind, ToothModel, normal_force_from_gear_torque,
 };
 use serde::Serialize;
 
@@ -28,6 +28,22 @@ pub struct StiffnessArgs {
     /// default) or `block` (base-circle cantilever + rectangular block).
     #[arg(long, value_parser = ["block", "fillet"])]
     pub tooth_model: Option<String>,
+    /// Body model of the crossed pair's effective width: `fitted` (the
+    /// default: the fitted bore term) or `torsion` (the annulus's torsion
+    /// over the whole tooth, the rest local; docs/model.md §11).
+    #[arg(long, value_parser = BODY_MODELS)]
+    pub body_model: Option<String>,
+}
+
+/// The words of `--body-model`.
+pub const BODY_MODELS: [&str; 2] = ["fitted", "torsion"];
+
+/// The body model a `--body-model` word names (clap has checked it).
+pub fn body_model(word: Option<&str>) -> BodyModel {
+    match word {
+        Some("torsion") => BodyModel::Torsion,
+        _ => BodyModel::Fitted,
+    }
 }
 
 /// Relative change of the summary when the discretisation is doubled.
@@ -66,9 +82,11 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
             ToothModel::Block
         };
     }
+    settings.body_model = body_model(args.body_model.as_deref());
     // The preset's own tooth is what the preset check computed: take it from
-    // the command's cache; a tooth chosen by the flag is computed here.
-    let ms = if settings.tooth_model != preset.mesh.tooth_model {
+    // the command's cache; a tooth or body chosen by a flag is computed here.
+    let ms = if settings.tooth_model != preset.mesh.tooth_model || !settings.body_model.is_default()
+    {
         let ms = super::progress::with_spinner("computing the mesh stiffness", || {
             compute_stiffness(&pair, &settings, Default::default())
         })
@@ -171,6 +189,13 @@ fn write_settings(out: &mut dyn Write, name: &str, ms: &MeshStiffness) -> std::i
         s.load_width,
         num(s.load_n, 4)
     )?;
+    if !s.body_model.is_default() {
+        writeln!(
+            out,
+            "body model          {} (annulus torsion over the whole tooth, the rest local)",
+            gearscope::stiffness::setting_word(s.body_model)
+        )?;
+    }
     if s.tooth_model == ToothModel::Fillet {
         writeln!(
             out,

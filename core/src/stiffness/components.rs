@@ -298,6 +298,53 @@ pub fn member_compliance(
     )
 }
 
+/// The part of the body's compliance that is the torsion of the annulus
+/// between the bore (clamped) and the root circle (dimensionless, × 1/(E L)),
+/// for a real gear tooth at flank radius `r`: the load's moment about the
+/// axis, F·r_b, twists a plane annulus (inner radius a = r_f/h_f, outer r_f)
+/// by φ = F r_b (1/a² − 1/r_f²)/(4π G L) (the shear flow τ = T/(2π ρ² L) of
+/// an annulus in torsion; Timoshenko & Goodier §33), and the rotation moves
+/// the centre-line point at x_c along the load direction (angle α1 to the
+/// centre line's normal) by φ·x_c cos α1:
+///   E L δ/F = (1 + ν)/(2π) · (h_f² − 1) · r_b x_c cos α1 / r_f².
+/// Zero for a rack (no axis). `h_f` as the foundation uses it.
+pub fn annulus_torsion(p: &ToothProfile, r: f64, nu: f64, h_f: f64) -> f64 {
+    if p.kind == ToothKind::Rack {
+        return 0.0;
+    }
+    let (xc, _, a1) = p.contact(r);
+    let rf = p.root_radius_mm;
+    (1.0 + nu) / (2.0 * std::f64::consts::PI)
+        * (h_f * h_f - 1.0).max(0.0)
+        * p.base_radius_mm
+        * xc
+        * a1.cos()
+        / (rf * rf)
+}
+
+/// The thin rim's layer constant κ of [`rim_factor`]: fitted to one 3-D FE
+/// gear (60 teeth, m_n 0.3 mm, a rim of 2 m_n on a rigid bore:
+/// `tests/data/fe3d/rim-z60-s2`); the rim of 4 m_n is the check.
+pub const RIM_LAYER: f64 = 0.95;
+
+/// The factor on the body's compliance of a rim thinner than the fit's box
+/// (h_f = r_f/r_bore < [`FIT_HF`].0) on a rigid bore: the rim as an elastic
+/// layer of thickness s = r_f (1 − 1/h_f) under the root chord S_f = 2 r_f θ_f,
+/// whose stiffness adds to the thick body's (a layer on a rigid base is a
+/// Winkler spring ∝ 1/s in parallel with the half-plane's footing),
+///   C(s) ∝ s/(s + κ S_f),   factor = C(s)/C(s at h_f = 1.5),
+/// so 1 at the box edge, 0 for a rim of no thickness, monotone and smooth in
+/// between. 1 for a solid shaft (`None`) and inside the box.
+pub fn rim_factor(h_f: Option<f64>, theta_f: f64) -> f64 {
+    let Some(h) = h_f else { return 1.0 };
+    if h >= FIT_HF.0 {
+        return 1.0;
+    }
+    let x = |h: f64| (1.0 - 1.0 / h.max(1.0)) / (2.0 * theta_f.max(1e-6));
+    let c = |x: f64| x / (x + RIM_LAYER);
+    c(x(h)) / c(x(FIT_HF.0))
+}
+
 /// Coefficients of the real tooth's FE-fitted foundation and root correction
 /// (see [`fitted_foundation`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -646,6 +693,60 @@ mod tests {
             0.5 * (yc - yr).powi(3) / h0.powi(3),
             max_relative = 1e-10
         );
+    }
+
+    /// The annulus's torsion: zero without a rim (h_f = 1), growing like
+    /// h_f² − 1, and the rotation's lever is the load direction's distance
+    /// from the axis at the centre-line point, x_c cos α1 = r_b + h_c sin α1
+    /// (the load line is tangent to the base circle).
+    #[test]
+    fn annulus_torsion_scales_with_the_rim_and_the_base_circle() {
+        use crate::stiffness::tooth::{Cutter, ToothProfile};
+        let cutter = Cutter {
+            module_mm: 2.0,
+            alpha: 20f64.to_radians(),
+            addendum: 1.0,
+            dedendum: 1.25,
+            tip_radius: 0.38,
+            shift: 0.0,
+        };
+        let p = ToothProfile::gear(40.0, &cutter, "driven").unwrap();
+        let nu = 0.3;
+        for r in [38.5, 39.5, 40.5, 41.5] {
+            assert_eq!(annulus_torsion(&p, r, nu, 1.0), 0.0);
+            let t3 = annulus_torsion(&p, r, nu, 3.0);
+            assert_relative_eq!(
+                annulus_torsion(&p, r, nu, 6.0) / t3,
+                35.0 / 8.0,
+                max_relative = 1e-12
+            );
+            let (xc, hc, a1) = p.contact(r);
+            let rb = p.base_radius_mm;
+            assert_relative_eq!(xc * a1.cos() - hc * a1.sin(), rb, max_relative = 1e-9);
+            let rf = p.root_radius_mm;
+            let want = (1.0 + nu) / (2.0 * PI) * 8.0 * rb * (rb + hc * a1.sin()) / (rf * rf);
+            assert_relative_eq!(t3, want, max_relative = 1e-9);
+        }
+    }
+
+    /// The rim factor: 1 at and beyond the box edge and for a solid shaft, 0
+    /// for a rim of no thickness, increasing in between.
+    #[test]
+    fn rim_factor_is_monotone_between_no_rim_and_the_box_edge() {
+        assert_eq!(rim_factor(None, 0.05), 1.0);
+        assert_eq!(rim_factor(Some(2.0), 0.05), 1.0);
+        assert_relative_eq!(
+            rim_factor(Some(FIT_HF.0 - 1e-12), 0.05),
+            1.0,
+            max_relative = 1e-9
+        );
+        assert_eq!(rim_factor(Some(1.0), 0.05), 0.0);
+        let mut last = 0.0;
+        for i in 1..=50 {
+            let f = rim_factor(Some(1.0 + 0.01 * i as f64), 0.05);
+            assert!(f > last && f <= 1.0, "{i}: {f}");
+            last = f;
+        }
     }
 
     #[test]

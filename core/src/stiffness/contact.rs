@@ -27,7 +27,7 @@ use super::member::MemberContact;
 use super::quadrature::WorkBudget;
 use super::results::PairContact;
 use super::terms::Components;
-use super::{HertzModel, LoadWidth, MeshSettings, load_width};
+use super::{BodyModel, HertzModel, LoadWidth, MeshSettings, load_width};
 use crate::gear::GearPair;
 
 /// The components of one contact (N/m) in series: `kh` the Hertz stiffness,
@@ -87,7 +87,7 @@ impl<'a> Ctx<'a> {
         let rho1 = self.d.rho1_pitch + (s - self.d.s_pitch);
         let rho2 = self.d.rho2_start - s;
         let y_rack = (s - self.d.s_pitch) * an.sin();
-        let model = self.settings.tooth_model;
+        let model = (self.settings.tooth_model, self.settings.body_model);
         (
             MemberContact::at(model, self.work, s1, (rho1, y_rack), self.nu[0]),
             MemberContact::at(model, self.work, s2, (rho2, 0.0), self.nu[1]),
@@ -240,7 +240,12 @@ impl<'a> Ctx<'a> {
             }
             LoadWidth::FullFace => (lengths[i], lengths[i]),
             LoadWidth::Effective => {
-                load_width::FITTED.widths(&self.width_inputs(i, s, hts[i], 2.0 * half[i]))
+                let x = self.width_inputs(i, s, hts[i], 2.0 * half[i]);
+                match self.settings.body_model {
+                    BodyModel::Fitted => load_width::FITTED.widths(&x),
+                    BodyModel::Torsion => load_width::TORSION_FIT
+                        .widths_with_torsion(&x, [&m1, &m2][i].torsion_share()),
+                }
             }
         };
         let (w1, w2) = (w(0), w(1));

@@ -54,6 +54,7 @@ pub fn gear_width_sample(
         inputs: ctx.width_inputs(1, s, m2.height_above_root, 2.0 * half[1]),
         tooth_um_mm: m2.per_mm(ctx.e[1], Span::Tooth),
         foundation_um_mm: m2.per_mm(ctx.e[1], Span::Body),
+        torsion_share: m2.torsion_share(),
     })
 }
 

@@ -61,6 +61,20 @@ pub const FITTED: WidthLaw = WidthLaw {
     bore_rate: 0.0236,
 };
 
+/// The coefficients of [`super::BodyModel::Torsion`]: the same law, fitted
+/// with the annulus's torsion share of the foundation carried by the whole
+/// tooth length ([`WidthLaw::widths_with_torsion`]); the output of
+/// `gearscope fe3d --fit-width --body-model torsion --input tests/data/fe3d`.
+pub const TORSION_FIT: WidthLaw = WidthLaw {
+    per_depth: 1.21,
+    per_ellipse: 0.725,
+    root_rate: 2.89,
+    decay_modules: 2.95,
+    saturation_modules: 5.15,
+    root_shift: 0.459,
+    bore_rate: -4.12e-4,
+};
+
 /// One member at one contact (module docs for the symbols).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WidthInputs {
@@ -95,6 +109,9 @@ pub struct WidthSample {
     pub tooth_um_mm: f64,
     /// Foundation per unit width.
     pub foundation_um_mm: f64,
+    /// The fraction of the foundation that is the annulus's torsion
+    /// ([`super::components::annulus_torsion`]).
+    pub torsion_share: f64,
 }
 
 impl WidthSample {
@@ -102,6 +119,17 @@ impl WidthSample {
     pub fn compliance(&self, law: &WidthLaw) -> f64 {
         let (wt, wf) = law.widths(&self.inputs);
         self.tooth_um_mm / wt + self.foundation_um_mm / wf
+    }
+
+    /// The gear's compliance under `law` and the body model, µm/N.
+    pub fn compliance_under(&self, law: &WidthLaw, body: super::BodyModel) -> f64 {
+        match body {
+            super::BodyModel::Fitted => self.compliance(law),
+            super::BodyModel::Torsion => {
+                let (wt, wf) = law.widths_with_torsion(&self.inputs, self.torsion_share);
+                self.tooth_um_mm / wt + self.foundation_um_mm / wf
+            }
+        }
     }
 }
 
@@ -156,6 +184,18 @@ impl WidthLaw {
             cap(w_t, x.tooth_length),
             cap(self.foundation_width(x, h, depth), x.tooth_length),
         )
+    }
+
+    /// (w_T, w_B), mm, under [`super::BodyModel::Torsion`]: the body's width
+    /// w_B = 1/(t/L + (1 − t)/w_F) for a foundation whose fraction `t` is
+    /// the annulus's torsion (carried by the whole tooth length L: the rim
+    /// turns as one about the axis) and the rest local (over the string's
+    /// w_F).
+    pub fn widths_with_torsion(&self, x: &WidthInputs, torsion_share: f64) -> (f64, f64) {
+        let (w_t, w_f) = self.widths(x);
+        let t = torsion_share.clamp(0.0, 1.0);
+        let length = x.tooth_length.max(1e-9);
+        (w_t, cap(1.0 / (t / length + (1.0 - t) / w_f), length))
     }
 
     /// w_F, mm. Below the fitted faces (b < [`FITTED_FACE_MODULES`].0 · m_n)

@@ -9,11 +9,11 @@
 //! are kept on the active flank (clamped to the tip, and to the form radius
 //! for the real tooth). Stiffnesses in N/m for E in MPa and widths in mm.
 
-use super::ToothModel;
 use super::components::{self as c, member_terms};
 use super::geometry::{SectionGeometry, SectionKind};
 use super::quadrature::WorkBudget;
 use super::terms::{Span, Terms};
+use super::{BodyModel, ToothModel};
 
 /// Compliance data of one member at one contact.
 pub(super) struct MemberContact {
@@ -23,12 +23,15 @@ pub(super) struct MemberContact {
     pub radius: f64,
     /// Height of the contact above the root, mm.
     pub height_above_root: f64,
+    /// The part of the foundation's E·L/k that is the annulus's torsion
+    /// ([`c::annulus_torsion`]; 0 for the block tooth and the rack).
+    pub torsion: f64,
 }
 
 impl MemberContact {
     /// The member at a contact under `model`.
     pub fn at(
-        model: ToothModel,
+        (model, body): (ToothModel, BodyModel),
         work: &WorkBudget<'_>,
         sec: &SectionGeometry,
         (rho, y_rack): (f64, f64),
@@ -36,7 +39,16 @@ impl MemberContact {
     ) -> MemberContact {
         match model {
             ToothModel::Block => block(work, sec, rho, y_rack, nu),
-            ToothModel::Fillet => fillet(work, sec, rho, y_rack, nu),
+            ToothModel::Fillet => {
+                let mut m = fillet(work, sec, rho, y_rack, nu);
+                if body == BodyModel::Torsion {
+                    // A rim thinner than the fit's box (c::rim_factor).
+                    let f = c::rim_factor(sec.h_f_raw, sec.theta_f_fillet_rad);
+                    m.compliance[super::terms::Term::Foundation] *= f;
+                    m.torsion *= f;
+                }
+                m
+            }
         }
     }
 
@@ -50,6 +62,17 @@ impl MemberContact {
             };
             c::to_stiffness(self.compliance[t], e, w)
         })
+    }
+
+    /// The fraction of the foundation's compliance that is the annulus's
+    /// torsion, in [0, 1].
+    pub fn torsion_share(&self) -> f64 {
+        let f = self.compliance[super::terms::Term::Foundation];
+        if f > 0.0 {
+            (self.torsion / f).clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
     }
 
     /// The compliance of the terms over `span` per unit width, µm·mm/N, for
@@ -87,6 +110,7 @@ fn fillet(
         compliance: c::member_compliance(work, p, r, nu, sec.h_f, sec.theta_f_fillet_rad),
         radius,
         height_above_root: r - p.root_radius_mm,
+        torsion: c::annulus_torsion(p, r, nu, sec.h_f.clamp(c::FIT_HF.0, c::FIT_HF.1)),
     }
 }
 
@@ -117,6 +141,7 @@ fn block(
             ),
             radius: sec.pitch_radius_mm + y,
             height_above_root: y - sec.rack_root_mm,
+            torsion: 0.0,
         }
     } else {
         let rb = sec.base_radius_mm;
@@ -136,6 +161,7 @@ fn block(
             ),
             radius: r,
             height_above_root: r - rf,
+            torsion: 0.0,
         }
     }
 }
@@ -152,6 +178,7 @@ mod tests {
             compliance: Terms([2.0, 4.0, 8.0, 16.0]),
             radius: 1.0,
             height_above_root: 0.5,
+            torsion: 0.0,
         };
         let k = mc.stiffness(1000.0, (3.0, 5.0));
         for t in Term::ALL {

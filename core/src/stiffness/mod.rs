@@ -46,6 +46,8 @@ pub use error::GeometryError;
 pub use geometry::{MemberGeometry, PairGeometry, SectionGeometry, SectionKind};
 pub use iso6336::Iso6336;
 pub use results::{Breakdown, CurvePoint, Harmonic, MeshStiffness, PairContact};
-pub use settings::{HertzModel, LoadWidth, MeshSettings, ToothModel, WormModel, setting_word};
+pub use settings::{
+    BodyModel, HertzModel, LoadWidth, MeshSettings, ToothModel, WormModel, setting_word,
+};
 pub use terms::{Components, Span, Term, Terms};
 pub use tooth::{ToothKind, ToothProfile};

@@ -68,6 +68,30 @@ pub enum ToothModel {
     Fillet,
 }
 
+/// How the gear body under the tooth spreads along the face of a crossed
+/// pair's gear under [`LoadWidth::Effective`] (docs/model.md §11, "The body
+/// from mechanics").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BodyModel {
+    /// The whole fitted foundation over one string width whose decay length
+    /// shortens with the bore (the fitted bore term). Default.
+    #[default]
+    Fitted,
+    /// The foundation split by mechanics: the torsion of the annulus between
+    /// bore and root circle under the tooth's moment about the axis, carried
+    /// by the whole tooth length, and the local rest over the string width
+    /// (no bore term; `load_width::TORSION_FIT`).
+    Torsion,
+}
+
+impl BodyModel {
+    /// Whether this is the default (reports name the body model otherwise).
+    pub fn is_default(&self) -> bool {
+        *self == BodyModel::default()
+    }
+}
+
 /// A setting's word as presets and reports spell it (`effective`,
 /// `full-face`, `fillet`): its serde name, the one source of the words.
 pub fn setting_word<T: Serialize>(v: T) -> String {
@@ -97,6 +121,10 @@ pub struct MeshSettings {
     pub load_width: LoadWidth,
     /// Tooth model of the potential energy method.
     pub tooth_model: ToothModel,
+    /// Body model of the crossed pair's effective width (reported only when
+    /// not the default, so default reports keep their form).
+    #[serde(skip_serializing_if = "BodyModel::is_default")]
+    pub body_model: BodyModel,
 }
 
 impl Default for MeshSettings {
@@ -109,6 +137,7 @@ impl Default for MeshSettings {
             worm_model: WormModel::Rack,
             load_width: LoadWidth::Effective,
             tooth_model: ToothModel::Fillet,
+            body_model: BodyModel::Fitted,
         }
     }
 }
