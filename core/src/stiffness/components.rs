@@ -303,7 +303,7 @@ pub fn member_compliance(
 /// for a real gear tooth at flank radius `r`: the load's moment about the
 /// axis, F·r_b, twists a plane annulus (inner radius a = r_f/h_f, outer r_f)
 /// by φ = F r_b (1/a² − 1/r_f²)/(4π G L) (the shear flow τ = T/(2π ρ² L) of
-/// an annulus in torsion; Timoshenko & Goodier §33), and the rotation moves
+/// an annulus in torsion, from the equilibrium of each ring), and the rotation moves
 /// the centre-line point at x_c along the load direction (angle α1 to the
 /// centre line's normal) by φ·x_c cos α1:
 ///   E L δ/F = (1 + ν)/(2π) · (h_f² − 1) · r_b x_c cos α1 / r_f².
