@@ -250,10 +250,8 @@ fn real_tooth_pem_against_the_holdout_fe() {
 /// the annulus between bore and root circle (`components::annulus_torsion`,
 /// a closed form with no fitted constant): from r_f/r_bore = 3 to 6 the FE's
 /// body part (bore-clamped minus root-clamped) grows by the closed form's
-/// growth to within 10 % for 40 teeth and more, at every contact radius;
-/// for 17–25 teeth the FE grows by up to 1.6× more (the loaded tooth is no
-/// longer small beside the annulus, whose single-tooth load is far from the
-/// uniform shear flow of the closed form).
+/// growth to within 10 % for every gear of the grid (17–100 teeth), at every
+/// contact radius (measured 1.038 … 1.075).
 #[test]
 fn the_body_s_bore_dependence_is_the_annulus_torsion() {
     use gearscope_core::stiffness::components::annulus_torsion;
@@ -261,7 +259,7 @@ fn the_body_s_bore_dependence_is_the_annulus_torsion() {
     let rows = table("fe-grid.csv");
     let body = |r: &grid::GridRow| r.fe - r.fe_tooth;
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-    let mut small = 0.0f64;
+    let mut n = 0;
     for thick in rows.iter().filter(|r| r.case.bore_ratio == 6.0) {
         let Some(thin) = rows.iter().find(|r| {
             r.case.bore_ratio == 3.0
@@ -278,16 +276,15 @@ fn the_body_s_bore_dependence_is_the_annulus_torsion() {
             * 1e3
             / E_MPA;
         let ratio = (body(thick) - body(thin)) / closed;
-        if thick.case.teeth >= 40 {
-            lo = lo.min(ratio);
-            hi = hi.max(ratio);
-        } else {
-            small = small.max(ratio);
-        }
+        lo = lo.min(ratio);
+        hi = hi.max(ratio);
+        n += 1;
     }
-    println!(
-        "FE/closed form of the body's growth from h_f 3 to 6: {lo:.4} … {hi:.4} (z ≥ 40), up to {small:.4} (z < 40)"
+    println!("FE/closed form of the body's growth from h_f 3 to 6: {lo:.4} … {hi:.4} ({n} radii)");
+    assert_eq!(
+        n,
+        18 * grid::RADII,
+        "every gear of the grid at every radius"
     );
     assert!(lo > 0.9 && hi < 1.1, "{lo} … {hi}");
-    assert!(small > 1.0 && small < 1.7, "{small}");
 }
