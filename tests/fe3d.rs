@@ -11,37 +11,39 @@ fn run(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
-/// The coefficient table in load_width.rs is the output of `gearscope fe3d
-/// --fit-width` over the cached tables, and a bad directory is named.
-/// `--body-model torsion` fits the same law with the annulus's torsion over
-/// the whole tooth: its output is `load_width::TORSION_FIT`, and the fit
-/// drives the bore term to ≈ 0 (|a_b| < 0.002 against 0.0236 without the
-/// torsion: the mechanics explains the fitted bore term).
-#[test]
-fn fit_width_under_the_torsion_body_reproduces_its_table() {
+/// `gearscope fe3d --fit-width [extra…] --input tests/data/fe3d`: (the Rust
+/// table it prints, its whole output), after checking that the table is the
+/// one in load_width.rs.
+fn fit_table(extra: &[&str]) -> (String, String) {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe3d");
-    let o = run(&[
-        "fe3d",
-        "--fit-width",
-        "--body-model",
-        "torsion",
-        "--input",
-        dir,
-    ]);
+    let mut args = vec!["fe3d", "--fit-width"];
+    args.extend_from_slice(extra);
+    args.extend(["--input", dir]);
+    let o = run(&args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let out = String::from_utf8_lossy(&o.stdout);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
     let table: String = out
         .lines()
         .filter(|l| !l.starts_with("//"))
         .map(|l| format!("{l}\n"))
         .collect();
-    assert!(table.starts_with("pub const TORSION_FIT"), "{table}");
     let src = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/core/src/stiffness/load_width.rs"
     ))
     .unwrap();
     assert!(src.contains(&table), "{table}");
+    (table, out)
+}
+
+/// `--body-model torsion` fits the same law with the annulus's torsion over
+/// the whole tooth: its output is `load_width::TORSION_FIT`, and the fit
+/// drives the bore term to ≈ 0 (|a_b| < 0.002 against 0.0236 without the
+/// torsion: the mechanics explains the fitted bore term).
+#[test]
+fn fit_width_under_the_torsion_body_reproduces_its_table() {
+    let (table, _) = fit_table(&["--body-model", "torsion"]);
+    assert!(table.starts_with("pub const TORSION_FIT"), "{table}");
     let a_b: f64 = table
         .lines()
         .find_map(|l| l.trim().strip_prefix("bore_rate: "))
@@ -50,23 +52,13 @@ fn fit_width_under_the_torsion_body_reproduces_its_table() {
     assert!(a_b.abs() < 0.002, "{a_b}");
 }
 
+/// The coefficient table in load_width.rs is the output of `gearscope fe3d
+/// --fit-width` over the cached tables, and a bad directory is named.
 #[test]
 fn fit_width_reproduces_the_source_table() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe3d");
-    let o = run(&["fe3d", "--fit-width", "--input", dir]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let out = String::from_utf8_lossy(&o.stdout);
-    let table: String = out
-        .lines()
-        .filter(|l| !l.starts_with("//"))
-        .map(|l| format!("{l}\n"))
-        .collect();
-    let src = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/core/src/stiffness/load_width.rs"
-    ))
-    .unwrap();
-    assert!(src.contains(&table), "{table}");
+    let (table, out) = fit_table(&[]);
+    assert!(table.starts_with("pub const FITTED"), "{table}");
     assert!(out.contains("158 points of 22 fitted variants"), "{out}");
     let o = run(&["fe3d", "--fit-width", "--input", "/nonexistent"]);
     let err = String::from_utf8_lossy(&o.stderr);
