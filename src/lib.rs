@@ -11,12 +11,17 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, budget, diagnose, dimensionless, equation, gear, numfmt, orbit,
-    physical, preset, range, regime_map, simulate, solver, stiffness,
+    analysis, bifurcation, catalog, check, diagnose, dimensionless, gear, lesson, model, numfmt,
+    orbit, preset, regime_map, simulate, solver, step_budget, stiffness,
 };
 /// The finite-element checks (crate `gearscope-fe`, folder `fe/`).
 pub use gearscope_fe as fe;
+// The application's old paths of two renamed core modules, until it imports
+// from the core's curated API.
+pub use gearscope_core::{model as physical, step_budget as budget};
 
 pub mod atomic_write;
+pub mod config;
+pub mod input_file;
 pub mod plot;
 pub mod reproduce;

@@ -3,19 +3,11 @@
 //! what the user set, strict `--set` values, the work budget, `--help` to a
 //! full disk.
 
-use std::process::{Command, Output};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
-fn gearscope(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(args)
-        .output()
-        .expect("run gearscope")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use crate::common;
+use common::{command, gearscope, json, stderr};
 
 const FAST: [&str; 4] = [
     "--set",
@@ -24,20 +16,10 @@ const FAST: [&str; 4] = [
     "solver.recorded_periods=16",
 ];
 
-/// Exit 2, one line, every needle present, no control character but the newline.
+/// `gearscope ARGS` is refused: exit 2, one line, every needle present, no
+/// control character but the newline.
 fn refused(args: &[&str], needles: &[&str]) -> String {
-    let o = gearscope(args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    assert!(
-        !err.trim_end().chars().any(char::is_control),
-        "no control characters: {err:?}"
-    );
-    for n in needles {
-        assert!(err.contains(n), "{args:?}: {err:?} should contain {n:?}");
-    }
-    err
+    common::refused(&gearscope(args), needles)
 }
 
 #[test]
@@ -101,7 +83,7 @@ fn errors_name_the_key_the_user_set() {
 
 #[test]
 fn listed_values_are_accepted() {
-    for set in ["dimensionless.phi=6.28318", "dimensionless.c=1e-7"] {
+    for set in ["dimensionless.phi=6.28318", "dimensionless.c=1e-4"] {
         let mut args = vec!["simulate", "--format", "json", "--set", set];
         args.extend(FAST);
         let o = gearscope(&args);
@@ -223,7 +205,7 @@ fn output_paths_are_never_clobbered() {
     }
     // A regular file is replaced, and no temporary file stays behind; a
     // killed writer's leftover is cleaned by the next write.
-    let stale = dir.path().join(".out.csv.4194304.x1y2z3.tmp");
+    let stale = dir.path().join(".gearscope-4194304-x1y2z3.tmp");
     std::fs::write(&stale, "half").unwrap();
     let out = dir.path().join("out.csv");
     let o = out.to_str().unwrap().to_string();
@@ -245,13 +227,8 @@ fn output_paths_are_never_clobbered() {
 
 #[test]
 fn help_to_a_full_disk_fails() {
-    let full = std::fs::File::create("/dev/full");
-    let Ok(full) = full else { return };
-    let o = Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .arg("--help")
-        .stdout(full)
-        .output()
-        .unwrap();
+    let full = std::fs::File::create("/dev/full").expect("/dev/full (Linux)");
+    let o = command().arg("--help").stdout(full).output().unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let o = gearscope(&["--help"]);
     assert!(o.status.success() && !o.stdout.is_empty());
@@ -404,7 +381,7 @@ fn outputs_never_clobber_each_other_or_an_input() {
 /// `fe` honours `--format` and bounds its mesh spacing.
 #[test]
 fn fe_writes_json_and_bounds_the_mesh_spacing() {
-    let o = gearscope(&[
+    let v = json(&[
         "fe",
         "--preset",
         "spur-steel-20-20",
@@ -413,8 +390,6 @@ fn fe_writes_json_and_bounds_the_mesh_spacing() {
         "--format",
         "json",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
     let rows = v["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 2);
     for r in rows {
@@ -497,7 +472,7 @@ fn keys_the_preset_overrides_are_refused() {
 fn offered_ranges_reach_their_edges() {
     refused(
         &["simulate", "--set", "driven.bore_radius_mm=4.5"],
-        &["driven.bore_radius_mm in about [0.01, 4.28374] would pass"],
+        &["driven.bore_radius_mm in about [0.001, 4.28374] would pass"],
     );
     refused(
         &["simulate", "--set", "driven.teeth=10"],

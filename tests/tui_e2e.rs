@@ -9,18 +9,22 @@
 //! view up and both ways (`d`). A second session presses Ctrl-C during a
 //! two-way sweep.
 //!
-//! Further sessions: each of SIGTERM, SIGINT, SIGHUP and SIGQUIT sent to the
-//! running explorer (exit code 128 + n, terminal modes and alternate screen
-//! restored), a panic on the UI thread, `o j j Enter` typed in one burst, and
+//! Further sessions: every signal the explorer catches (TERM, INT, HUP, QUIT,
+//! USR1, USR2, ALRM, PIPE, ABRT, VTALRM, PROF, XCPU, XFSZ, IO, PWR, STKFLT,
+//! the first and last real-time signal) sent to the running explorer (exit
+//! code 128 + n, terminal modes and alternate screen restored), a panic on the UI thread, `o j j Enter` typed in one burst, and
 //! a 10 000-key burst (the final parameters' result on screen, memory within
 //! 2× of the start, no CPU once settled), and `c` continuing the current orbit
 //! in the background (the explorer answering keys meanwhile, Esc stopping it).
 //!
-//! Without tmux the tests print a note and pass — except under CI (`CI` set),
-//! where they fail: `.ci/run` installs tmux.
+//! They need tmux, so they are `#[ignore]`d: `cargo test --release` lists them
+//! as ignored, `cargo test --release -- --include-ignored` runs them (as
+//! `.ci/run` does, after installing tmux), and without tmux they then fail.
 
 use std::process::Command;
 use std::time::{Duration, Instant};
+
+mod common;
 
 const W: usize = 100;
 const H: usize = 30;
@@ -85,21 +89,9 @@ fn region(screen: &str, x0: usize, x1: usize, y0: usize, y1: usize) -> String {
         .collect()
 }
 
-/// Whether tmux runs here; prints a note when the test must be skipped.
-fn tmux_available() -> bool {
-    let ok = Command::new("tmux")
-        .arg("-V")
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !ok {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "tmux is not installed, and under CI the terminal end-to-end tests must run"
-        );
-        eprintln!("note: tmux is not installed; skipping the terminal end-to-end test");
-    }
-    ok
+/// Fails the test unless tmux runs here.
+fn require_tmux() {
+    common::require_program("tmux", &["-V"], "install it (apt-get install tmux)");
 }
 
 /// The shell the session starts: a plain prompt and the test's config dir.
@@ -111,47 +103,12 @@ fn shell_command(config: &std::path::Path) -> String {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn explore_save_reopen_and_quit_in_a_real_terminal() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let bin = env!("CARGO_BIN_EXE_gearscope");
-    let s = Session {
-        name: format!("gearscope-e2e-{}", std::process::id()),
-    };
-    let shell = shell_command(config.path());
-    let out = Command::new("tmux")
-        .args([
-            "new-session",
-            "-d",
-            "-s",
-            &s.name,
-            "-x",
-            &W.to_string(),
-            "-y",
-            &H.to_string(),
-            &shell,
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "tmux new-session: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    s.tmux(&[
-        "resize-window",
-        "-t",
-        &s.name,
-        "-x",
-        &W.to_string(),
-        "-y",
-        &H.to_string(),
-    ]);
-    s.type_text("echo BEFORE-$((6*7))");
-    s.keys(&["Enter"]);
-    s.wait("the shell", 30, |t| t.contains("BEFORE-42"));
+    let s = session("main", config.path());
 
     // The main command opens the explorer on the default preset.
     s.type_text(&format!("'{bin}'; echo EXIT-CODE=$?"));
@@ -269,7 +226,9 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
     // Go to another preset, then reopen the saved one.
     s.keys(&["n"]);
     s.wait("the next built-in preset", 30, |t| !t.contains(" 0.51 mm"));
+    // Typing filters the list down to the saved preset.
     s.keys(&["o"]);
+    s.type_text("e2e");
     s.wait("the open dialog", 30, |t| {
         t.contains("open preset") && t.contains("e2e-lab")
     });
@@ -288,6 +247,7 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
     )
     .unwrap();
     s.keys(&["o"]);
+    s.type_text("zz-");
     s.wait("the open dialog", 30, |t| t.contains("zz-broken"));
     s.keys(&["End", "Enter"]);
     s.wait("the broken file's error", 30, |t| {
@@ -305,7 +265,7 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
     });
     assert!(after.lines().any(|l| l == "EXIT-CODE=0"), "{after}");
     assert!(
-        after.contains("BEFORE-42"),
+        after.contains("READY-42"),
         "the pre-launch screen is back:\n{after}"
     );
     assert!(
@@ -321,10 +281,9 @@ fn explore_save_reopen_and_quit_in_a_real_terminal() {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn ctrl_c_during_a_two_way_sweep_restores_the_terminal() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session("ctrlc", config.path());
     s.launch("", "");
@@ -486,18 +445,39 @@ impl Session {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn each_signal_restores_the_terminal_and_exits_128_plus_n() {
-    if !tmux_available() {
-        return;
-    }
-    for (name, signo) in [("TERM", 15), ("INT", 2), ("HUP", 1), ("QUIT", 3)] {
+    require_tmux();
+    // Linux numbers (x86-64 and aarch64); 34 and 64 are SIGRTMIN and SIGRTMAX
+    // as glibc gives them to programs.
+    let signals = [
+        ("TERM", 15),
+        ("INT", 2),
+        ("HUP", 1),
+        ("QUIT", 3),
+        ("USR1", 10),
+        ("USR2", 12),
+        ("ALRM", 14),
+        ("PIPE", 13),
+        ("ABRT", 6),
+        ("VTALRM", 26),
+        ("PROF", 27),
+        ("XCPU", 24),
+        ("XFSZ", 25),
+        ("IO", 29),
+        ("PWR", 30),
+        ("STKFLT", 16),
+        ("RTMIN", 34),
+        ("RTMAX", 64),
+    ];
+    for (name, signo) in signals {
         let config = tempfile::tempdir().unwrap();
         let s = session(&format!("sig{name}"), config.path());
         s.launch("", "");
         assert_eq!(s.format("#{alternate_on}"), "1");
         let pid = s.explorer_pid().to_string();
         let sent = Command::new("kill")
-            .args(["-s", name, &pid])
+            .args([&format!("-{signo}"), &pid])
             .status()
             .unwrap();
         assert!(sent.success());
@@ -512,10 +492,9 @@ fn each_signal_restores_the_terminal_and_exits_128_plus_n() {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn a_panic_on_the_ui_thread_restores_the_terminal() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session("panic", config.path());
     let bin = env!("CARGO_BIN_EXE_gearscope");
@@ -533,23 +512,35 @@ fn a_panic_on_the_ui_thread_restores_the_terminal() {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn keys_typed_right_after_o_go_to_the_open_dialog() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session("open-burst", config.path());
     s.launch("", "");
-    // One send-keys: o j j Enter arrive together. The list starts with the
+    // One send-keys: o ↓ ↓ Enter arrive together. The list starts with the
     // built-ins, the open one (default) highlighted: two down is the third.
     let third = gearscope::preset::builtin_names()[2];
-    s.tmux(&["send-keys", "-t", &s.name, "o", "j", "j", "Enter"]);
+    s.tmux(&["send-keys", "-t", &s.name, "o", "Down", "Down", "Enter"]);
     s.wait("the third preset", 60, |t| {
         t.contains(&format!("┌ {third} ")) && t.contains("done in") && !t.contains("open preset")
     });
+    // The keys did not reach the main screen: the focus is the preset's
+    // own (its [explore] focus, else the first slider).
+    let focus = gearscope::preset::Preset::builtin(third)
+        .unwrap()
+        .explore
+        .focus
+        .and_then(|k| {
+            gearscope::preset::sliders()
+                .iter()
+                .find(|d| d.key == k)
+                .map(|d| d.label)
+        })
+        .unwrap_or("backlash b");
     assert!(
-        s.screen().contains("▶ backlash b"),
-        "the focus did not move"
+        s.screen().contains(&format!("▶ {focus}")),
+        "the focus moved"
     );
     s.keys(&["q"]);
     assert_eq!(s.exit_code().0, 0);
@@ -577,10 +568,9 @@ fn cpu_ticks(pid: u32) -> u64 {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn a_10000_key_burst_ends_on_the_final_result_with_bounded_memory_and_no_cpu() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session("burst", config.path());
     s.launch("", "");
@@ -677,10 +667,9 @@ fn slider_value(screen: &str, label: &str) -> String {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn the_mouse_sets_sliders_loads_map_cells_and_diagram_columns_at_80x24() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session_sized("mouse", config.path(), 80, 24);
     s.launch("", "");
@@ -756,10 +745,9 @@ fn the_mouse_sets_sliders_loads_map_cells_and_diagram_columns_at_80x24() {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn no_mouse_leaves_the_mouse_to_the_terminal() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session_sized("no-mouse", config.path(), 80, 24);
     s.launch("", "tui --no-mouse");
@@ -776,10 +764,9 @@ fn no_mouse_leaves_the_mouse_to_the_terminal() {
 }
 
 #[test]
+#[ignore = "needs tmux (apt-get install tmux); .ci/run runs it"]
 fn c_continues_the_current_orbit_in_the_background_and_esc_stops_it() {
-    if !tmux_available() {
-        return;
-    }
+    require_tmux();
     let config = tempfile::tempdir().unwrap();
     let s = session("continue", config.path());
     s.launch("", "");
@@ -804,6 +791,146 @@ fn c_continues_the_current_orbit_in_the_background_and_esc_stops_it() {
     assert!(t.contains("bifurcation") && t.contains("PD 0.048"), "{t}");
     s.keys(&["Escape"]);
     s.wait("the charts", 30, |t| t.contains("x(τ)"));
+    s.keys(&["q"]);
+    assert_eq!(s.exit_code().0, 0);
+}
+
+/// The character rows of column `x` of `screen`'s rows `y0..y1` that are not blank.
+fn lit_rows(screen: &str, x: usize, y0: usize, y1: usize) -> usize {
+    screen
+        .lines()
+        .skip(y0)
+        .take(y1 - y0)
+        .filter(|l| l.chars().nth(x).is_some_and(|c| c != ' '))
+        .count()
+}
+
+/// The permission bits of a file.
+fn mode(path: &std::path::Path) -> u32 {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::metadata(path).unwrap().permissions().mode() & 0o777
+}
+
+/// A lecture at 80×24: the built-in lesson walked with `n` (each step's
+/// title and the start of its text on screen), the f_e bifurcation zoomed
+/// between two period doublings (period-4 and period-8 resolved on the
+/// zoomed diagram and at the cursor), and the view exported (SVG, CSV,
+/// TOML; PNG is not built yet, issue 18: they exist, parse, and have the mode the application's atomic
+/// write gives a new file).
+#[test]
+#[ignore = "a real terminal for a minute or more: run by .ci/run with --include-ignored"]
+fn a_lecture_walks_the_lesson_zooms_the_cascade_and_exports_at_80x24() {
+    require_tmux();
+    let config = tempfile::tempdir().unwrap();
+    let export = tempfile::tempdir().unwrap();
+    let s = session_sized("lecture", config.path(), 80, 24);
+    let env = format!("GEARSCOPE_EXPORT_DIR='{}'", export.path().display());
+    s.launch(&env, "tui --lesson linear-to-chaos");
+    let lesson = gearscope::lesson::Lesson::builtin("linear-to-chaos").unwrap();
+    let n = lesson.steps.len();
+    for (i, step) in lesson.steps.iter().enumerate() {
+        let counter = format!("({}/{n})", i + 1);
+        // The panel's title may be cut at 80 columns: its first words and
+        // the counter, then the first words of the text.
+        let title: String = step.title.chars().take(12).collect();
+        let words: Vec<&str> = step.text.split_whitespace().take(3).collect();
+        let start = words.join(" ");
+        s.wait(&format!("step {}", i + 1), 60, |t| {
+            t.contains(&counter) && t.contains(&title) && t.contains(&start)
+        });
+        if i + 1 < n {
+            s.keys(&["n"]);
+        }
+    }
+    s.keys(&["q"]);
+    assert_eq!(s.exit_code().0, 0);
+
+    // The cascade: f_e swept over its explore range, then zoomed twice
+    // around 0.1216 (the 4 → 8 doubling) into a window of 1/16 the range.
+    let s = session_sized("zoom", config.path(), 80, 24);
+    s.launch(&env, "");
+    s.keys(&["j", "e", "C-u"]);
+    s.type_text("0.1216");
+    s.keys(&["Enter"]);
+    s.wait("f_e set", 60, |t| {
+        slider_value(t, "error ampl. fe") == "0.1216"
+    });
+    // A finished sweep shows its legend (■P …) where the gauge was.
+    let done = |t: &str| t.contains("■P") && !t.contains("sweeping");
+    s.keys(&["b"]);
+    s.wait("the sweep", 120, done);
+    s.keys(&["z"]);
+    // The x axis names each window's ends: 0.0841–0.1591, then 0.1122–0.1309.
+    s.wait("the first zoom", 120, |t| t.contains("0.0841") && done(t));
+    s.keys(&["z"]);
+    let screen = s.wait("the second zoom", 120, |t| t.contains("0.1122") && done(t));
+    // The diagram spans 0.1122–0.1309 with the cursor's label in the middle:
+    // period-4 left of it, period-8 right of it; count the lit rows of two columns.
+    let (x_now, y_axis) = find(&screen, "now 0.1216").expect("the cursor's label");
+    let right_edge = screen.lines().nth(y_axis).unwrap().chars().count() - 2;
+    // 8 columns are about 0.0043 at 80 columns: 0.117 (period-4), 0.126 (period-8).
+    let left = x_now.saturating_sub(8);
+    let right = (x_now + 8).min(right_edge);
+    let (p4, p8) = (
+        lit_rows(&screen, left, 2, y_axis - 1),
+        lit_rows(&screen, right, 2, y_axis - 1),
+    );
+    assert!(
+        p4 >= 4 && p8 > p4,
+        "period-4 then period-8 columns: {p4}, {p8} rows\n{screen}"
+    );
+    for (v, want) in [("0.118", "PERIOD-4"), ("0.125", "PERIOD-8")] {
+        s.keys(&["e", "C-u"]);
+        s.type_text(v);
+        s.keys(&["Enter"]);
+        s.wait(want, 60, |t| t.contains(want) && t.contains("done in"));
+    }
+
+    // Export the zoomed diagram.
+    s.keys(&["E"]);
+    let screen = s.wait("the export", 120, |t| t.contains("exported to"));
+    let dirs: Vec<_> = std::fs::read_dir(export.path())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(dirs.len(), 1, "one export folder: {dirs:?}\n{screen}");
+    let dir = &dirs[0];
+    let name = dir.file_name().unwrap().to_string_lossy().into_owned();
+    assert!(name.starts_with("default-20"), "{name}");
+    // The mode a new file gets from the application's atomic write here
+    // (0666 less the umask: 0644 under 022).
+    let probe = export.path().join("probe");
+    gearscope::atomic_write::write_atomic(&probe, b"x").unwrap();
+    let want = mode(&probe);
+    for file in ["bifurcation.svg", "bifurcation.csv", "preset.toml"] {
+        let path = dir.join(file);
+        assert!(path.is_file(), "{file} missing in {}", dir.display());
+        assert_eq!(mode(&path), want, "{file}: mode {:o}", mode(&path));
+    }
+    let svg = std::fs::read_to_string(dir.join("bifurcation.svg")).unwrap();
+    assert!(
+        svg.starts_with("<svg") || svg.starts_with("<?xml"),
+        "not an SVG"
+    );
+    assert!(svg.trim_end().ends_with("</svg>"));
+    let mut rows = csv::Reader::from_path(dir.join("bifurcation.csv")).unwrap();
+    let header = rows.headers().unwrap().clone();
+    assert_eq!(
+        header.iter().collect::<Vec<_>>(),
+        ["direction", "value", "regime", "period", "poincare_x"]
+    );
+    let mut periods = std::collections::BTreeSet::new();
+    for r in rows.records() {
+        let r = r.unwrap();
+        let v: f64 = r[1].parse().unwrap();
+        assert!((0.1121..=0.1310).contains(&v), "value {v} outside the zoom");
+        if let Ok(p) = r[3].parse::<usize>() {
+            periods.insert(p);
+        }
+    }
+    assert!(periods.contains(&4) && periods.contains(&8), "{periods:?}");
+    let preset = gearscope::preset::Preset::from_file(&dir.join("preset.toml")).unwrap();
+    assert_eq!(preset.operating.error_amplitude, 0.125);
     s.keys(&["q"]);
     assert_eq!(s.exit_code().0, 0);
 }

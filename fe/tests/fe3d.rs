@@ -9,7 +9,7 @@
 // Integration tests print what they measured (the crate denies prints outside tests).
 #![allow(clippy::print_stdout)]
 
-use gearscope_core::physical::mesh_settings;
+use gearscope_core::model::mesh_settings;
 use gearscope_core::preset::Preset;
 use gearscope_core::stiffness::{
     BodyModel, LoadWidth, MeshStiffness, ToothModel, mesh_stiffness, normal_force_from_gear_torque,

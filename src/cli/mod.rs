@@ -2,17 +2,18 @@
 //!
 //! The commands are a stable contract others script against: `simulate`,
 //! `bifurcate`, `continue`, `map`, `merge`, `stiffness`, `fe`, `fe3d`,
-//! `presets`, `reproduce` and `tui`. Output goes to stdout (or `--output
-//! FILE`, written atomically) as `table`, `csv` or `json`; `--svg FILE`
-//! writes a figure (all of it in [`output`]).
+//! `presets`, `reproduce` and `tui` (docs/cli.md). Output goes to stdout (or
+//! `--output FILE`, written atomically) as `table`, `csv` or `json`; `--svg
+//! FILE` writes a figure (all of it in [`output`]).
 
 mod bifurcate;
 mod continuation;
 mod continuation_figure;
+pub mod export;
 mod fe;
 mod fe3d;
 mod fe3d_fit;
-mod figures;
+pub(crate) mod figures;
 mod map;
 mod map_output;
 mod map_progress;
@@ -52,6 +53,10 @@ enum Command {
         /// Preset file or built-in name.
         #[arg(long, default_value = "default")]
         preset: String,
+        /// Walk a lesson (a file, a built-in or a saved lesson's name):
+        /// n / p step through it, i shows its text.
+        #[arg(long)]
+        lesson: Option<String>,
         /// Leave the mouse to the terminal (text selection) instead of
         /// clicking sliders, map cells and diagram columns.
         #[arg(long)]
@@ -104,6 +109,14 @@ impl Common {
     /// The model of `preset`, its stiffness from the command's cache.
     pub fn model(&self, preset: &Preset) -> Result<Model, ModelError> {
         Model::from_preset_cached(preset, Default::default(), Some(&self.cache))
+    }
+
+    /// The keys of the `--set` assignments, in order.
+    pub fn set_keys(&self) -> Vec<String> {
+        self.set
+            .iter()
+            .filter_map(|a| a.split_once('=').map(|(k, _)| k.trim().to_string()))
+            .collect()
     }
 
     /// The preset with every `--set` applied, checked through the model (the
@@ -245,7 +258,7 @@ pub fn load_preset(spec: &str) -> Result<Preset, CliError> {
             if !spec.contains('/') && !spec.is_empty() =>
         {
             // A preset saved by the explorer, by name.
-            let saved = crate::tui::presets_dir().map(|d| d.join(format!("{spec}.toml")));
+            let saved = gearscope::config::presets_dir().map(|d| d.join(format!("{spec}.toml")));
             match saved {
                 Some(path) if path.is_file() => Preset::from_file(&path).map_err(CliError::input),
                 _ => Err(CliError::input(e)),
@@ -341,8 +354,12 @@ pub fn check_output(path: Option<&std::path::Path>, flag: &str) -> Result<(), Cl
 /// Run the parsed command line.
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
-        None => run_tui("default", true),
-        Some(Command::Tui { preset, no_mouse }) => run_tui(&preset, !no_mouse),
+        None => run_tui("default", None, true),
+        Some(Command::Tui {
+            preset,
+            lesson,
+            no_mouse,
+        }) => run_tui(&preset, lesson.as_deref(), !no_mouse),
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Bifurcate(a)) => bifurcate::run(&a),
         Some(Command::Continue(a)) => continuation::run(&a),
@@ -356,9 +373,15 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     }
 }
 
-fn run_tui(preset: &str, mouse: bool) -> Result<(), CliError> {
+fn run_tui(preset: &str, lesson: Option<&str>, mouse: bool) -> Result<(), CliError> {
     let preset = load_preset(preset)?;
-    crate::tui::run(preset, mouse).map_err(|e| CliError::Failure(format!("{e:#}")))
+    let lesson = lesson
+        .map(|spec| {
+            gearscope::lesson::Lesson::load(spec, gearscope::config::lessons_dir().as_deref())
+        })
+        .transpose()
+        .map_err(CliError::input)?;
+    crate::tui::run(preset, lesson, mouse).map_err(|e| CliError::Failure(format!("{e:#}")))
 }
 
 /// Format a number for tables: finite values with `digits` significant digits, else "—".

@@ -13,6 +13,8 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::dimensionless::params;
+
+use super::explore::{Expect, Explore};
 use crate::gear::{GearPair, Material, Member, MemberSpec, PairKind, ToothForm};
 use crate::simulate::SimulationSettings;
 use crate::stiffness::{HertzModel, LoadWidth, MeshSettings, ToothModel, WormModel};
@@ -59,6 +61,12 @@ pub struct Preset {
     /// Optional overrides of the dimensionless parameters.
     #[serde(default, skip_serializing_if = "DimensionlessOverride::is_empty")]
     pub dimensionless: DimensionlessOverride,
+    /// What the explorer opens on (focus, view, ranges, what to look for).
+    #[serde(default, skip_serializing_if = "Explore::is_empty")]
+    pub explore: Explore,
+    /// What the preset claims to show (checked by `gearscope presets check`).
+    #[serde(default, skip_serializing_if = "Expect::is_empty")]
+    pub expect: Expect,
 }
 
 /// `[pair]`.
@@ -178,7 +186,7 @@ pub struct SolverSection {
     /// Samples per mesh period of the trace and the spectrum.
     pub samples_per_period: i64,
     /// Work budget: the most solver steps a simulation may be estimated to
-    /// take before it is refused (see [`crate::budget`]).
+    /// take before it is refused (see [`crate::step_budget`]).
     pub max_steps: i64,
 }
 
@@ -193,7 +201,7 @@ impl Default for SolverSection {
             recorded_periods: d.recorded_periods as i64,
             trace_periods: d.trace_periods as i64,
             samples_per_period: d.samples_per_period as i64,
-            max_steps: crate::budget::DEFAULT_MAX_STEPS,
+            max_steps: crate::step_budget::DEFAULT_MAX_STEPS,
         }
     }
 }

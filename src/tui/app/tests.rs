@@ -15,7 +15,7 @@ use crate::tui::dialogs::{Dialog, edit_buffer};
 use crate::tui::fixtures::fixed_response;
 use crate::tui::job::{Command, JobMsg};
 use crate::tui::note::Level;
-use crate::tui::presets::PresetSource;
+use crate::tui::presets::{PresetEntry, PresetSource};
 use crate::tui::sweep::{SWEEP_STEPS, next_direction};
 
 fn press(code: KeyCode) -> Msg {
@@ -344,9 +344,21 @@ fn save_asks_for_a_valid_name() {
     for c in "lab-1".chars() {
         app.update(press(KeyCode::Char(c)));
     }
+    // Tab: the description, prefilled with the preset's; Ctrl-U clears it.
+    app.update(press(KeyCode::Tab));
+    app.update(Msg::Key(KeyEvent::new(
+        KeyCode::Char('u'),
+        KeyModifiers::CONTROL,
+    )));
+    for c in "period-2 at fe 0.0575".chars() {
+        app.update(press(KeyCode::Char(c)));
+    }
     let fx = app.update(press(KeyCode::Enter));
     assert!(
-        matches!(&fx[..], [Effect::Save { name, preset, .. }] if name == "lab-1" && preset.name == "lab-1")
+        matches!(&fx[..], [Effect::Save { name, preset, .. }]
+            if name == "lab-1" && preset.name == "lab-1"
+                && preset.description == "period-2 at fe 0.0575"),
+        "{fx:?}"
     );
     app.update(Msg::Saved(Ok("/x/presets/lab-1.toml".into())));
     assert_eq!(app.origin, "lab-1");
@@ -365,8 +377,14 @@ fn open_lists_then_loads_and_a_broken_file_keeps_running() {
     );
     let file = PresetSource::File("/x/presets/broken.toml".into());
     app.update(Msg::PresetList(vec![
-        PresetSource::Builtin("default".into()),
-        file.clone(),
+        PresetEntry {
+            source: PresetSource::Builtin("default".into()),
+            description: "nominal".into(),
+        },
+        PresetEntry {
+            source: file.clone(),
+            description: "cannot be read".into(),
+        },
     ]));
     app.update(press(KeyCode::End));
     assert_eq!(app.update(press(KeyCode::Enter)), vec![Effect::Load(file)]);
@@ -398,12 +416,15 @@ fn reset_next_preset_marker_help_and_quit() {
     assert_eq!(app.origin, builtin_names()[1]);
     app.update(press(KeyCode::Char('p')));
     assert_eq!(app.origin, "default");
+    assert!(app.info, "n and p open the info panel");
     app.update(press(KeyCode::Char('m')));
     assert_eq!(app.marker(), Marker::Dot);
     app.update(press(KeyCode::Char('?')));
     assert!(app.help);
     app.update(press(KeyCode::Esc));
     assert!(!app.help && !app.quit, "Esc closes the help first");
+    app.update(press(KeyCode::Esc));
+    assert!(!app.info && !app.quit, "then the info panel");
     app.update(press(KeyCode::Esc));
     assert!(app.quit);
     let mut app = App::new(Preset::default());
@@ -458,4 +479,75 @@ fn ctrl_chords_edit_the_value_instead_of_typing_letters() {
         64,
     );
     assert_eq!(buffer, "7");
+}
+
+/// Answer a `LoadStep` effect as the runtime does (built-in presets only).
+fn answer_step(fx: &[Effect]) -> Msg {
+    let Some(Effect::LoadStep { lesson, number }) =
+        fx.iter().find(|e| matches!(e, Effect::LoadStep { .. }))
+    else {
+        panic!("no step asked for: {fx:?}");
+    };
+    Msg::StepLoaded(Box::new(
+        lesson
+            .load_step(*number, None)
+            .map(crate::tui::lesson::StepLoaded::from)
+            .map_err(|e| e.to_string()),
+    ))
+}
+
+#[test]
+fn a_lesson_walks_its_steps_with_their_views_and_texts() {
+    let lesson = gearscope::lesson::Lesson::builtin("linear-to-chaos").unwrap();
+    let n = lesson.steps.len();
+    let mut app = App::with_lesson(lesson.clone());
+    let mut fx = app.start();
+    for (i, step) in lesson.steps.iter().enumerate() {
+        fx = app.update(answer_step(&fx));
+        let l = app.lesson.as_ref().unwrap();
+        assert_eq!((l.number, l.count()), (i + 1, n));
+        assert!(app.info, "the info panel opens on each step");
+        let want = step.explore.view.or(app.preset.explore.view);
+        let focus = step
+            .explore
+            .focus
+            .clone()
+            .or(app.preset.explore.focus.clone());
+        if let Some(key) = focus {
+            assert_eq!(app.focused().key, key, "step {}", i + 1);
+        }
+        use gearscope::preset::View as V;
+        match want {
+            Some(V::Bifurcation | V::Continuation) => {
+                assert_eq!(app.view, View::Bifurcation, "step {}", i + 1);
+                if let Some([from, to]) = step.explore.range {
+                    let w = app.sweep.window_for(app.focused());
+                    assert_eq!((w.from, w.to), (from, to), "step {}", i + 1);
+                }
+            }
+            Some(V::Phase) => assert!(app.view == View::Charts && app.phase_plane),
+            Some(V::Trace) => assert!(app.view == View::Charts && !app.phase_plane),
+            Some(V::Map) => assert!(app.map.open.is_some()),
+            None => {}
+        }
+        let screen = crate::tui::app::screen::tests::text(&crate::tui::app::screen::tests::render(
+            &app, 120, 40,
+        ));
+        assert!(screen.contains(&format!("({}/{n})", i + 1)), "{screen}");
+        let first: Vec<&str> = step.text.split_whitespace().take(4).collect();
+        assert!(
+            screen.contains(&first.join(" ")),
+            "step {}: {screen}",
+            i + 1
+        );
+        if i + 1 < n {
+            fx = app.update(press(KeyCode::Char('n')));
+        }
+    }
+    // Past the end: nothing to load, a message; p goes back.
+    assert!(app.update(press(KeyCode::Char('n'))).is_empty());
+    assert!(app.message.as_ref().unwrap().0.contains("last step"));
+    let fx = app.update(press(KeyCode::Char('p')));
+    app.update(answer_step(&fx));
+    assert_eq!(app.lesson.as_ref().unwrap().number, n - 1);
 }

@@ -23,31 +23,33 @@ use gearscope::preset::{Preset, builtin_names};
 
 use super::app::{Effect, Msg};
 use super::continuation::ContJob;
+use super::dense::DenseJob;
+use super::export::ExportJob;
+use super::lesson::StepLoaded;
 use super::map::worker::MapJob;
-use super::presets::PresetSource;
+use super::presets::{PresetEntry, PresetSource};
 use super::simulation::SimJob;
 use super::sweep::worker::SweepJob;
 use jobs::JobRunner;
 
-/// `<config dir>/gearscope/presets`, or `$GEARSCOPE_CONFIG_DIR/presets`.
+/// The saved presets' folder (`gearscope::config`).
 pub fn presets_dir() -> Option<PathBuf> {
-    presets_dir_in(std::env::var_os("GEARSCOPE_CONFIG_DIR"))
+    gearscope::config::presets_dir()
 }
 
-/// The presets folder for a given `GEARSCOPE_CONFIG_DIR` value.
-pub fn presets_dir_in(config_override: Option<std::ffi::OsString>) -> Option<PathBuf> {
-    let base = match config_override {
-        Some(d) if !d.is_empty() => PathBuf::from(d),
-        _ => dirs::config_dir()?.join("gearscope"),
+/// Built-in presets, then the saved `*.toml` files of `dir` by name, each
+/// with its description (or why a file cannot be read).
+pub fn list_presets(dir: Option<&std::path::Path>) -> Vec<PresetEntry> {
+    let describe = |r: Result<Preset, gearscope::preset::PresetError>| match r {
+        Ok(p) => p.description,
+        Err(e) => format!("cannot be read: {e}"),
     };
-    Some(base.join("presets"))
-}
-
-/// Built-in presets, then the saved `*.toml` files of `dir` by name.
-pub fn list_presets(dir: Option<&std::path::Path>) -> Vec<PresetSource> {
-    let mut out: Vec<PresetSource> = builtin_names()
+    let mut out: Vec<PresetEntry> = builtin_names()
         .into_iter()
-        .map(|n| PresetSource::Builtin(n.to_string()))
+        .map(|n| PresetEntry {
+            source: PresetSource::Builtin(n.to_string()),
+            description: describe(Preset::builtin(n)),
+        })
         .collect();
     if let Some(dir) = dir
         && let Ok(rd) = std::fs::read_dir(dir)
@@ -57,7 +59,10 @@ pub fn list_presets(dir: Option<&std::path::Path>) -> Vec<PresetSource> {
             .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
             .collect();
         files.sort();
-        out.extend(files.into_iter().map(PresetSource::File));
+        out.extend(files.into_iter().map(|f| PresetEntry {
+            description: describe(Preset::from_file(&f)),
+            source: PresetSource::File(f),
+        }));
     }
     out
 }
@@ -69,6 +74,8 @@ pub struct Runtime {
     sweep: JobRunner<SweepJob>,
     map: JobRunner<MapJob>,
     cont: JobRunner<ContJob>,
+    dense: JobRunner<DenseJob>,
+    export: JobRunner<ExportJob>,
     presets_dir: Option<PathBuf>,
 }
 
@@ -80,6 +87,8 @@ impl Runtime {
             sweep: JobRunner::spawn(tx.clone(), Msg::Sweep),
             map: JobRunner::spawn(tx.clone(), Msg::Map),
             cont: JobRunner::spawn(tx.clone(), Msg::Cont),
+            dense: JobRunner::spawn(tx.clone(), Msg::Dense),
+            export: JobRunner::spawn(tx.clone(), Msg::Export),
             tx,
             presets_dir,
         }
@@ -92,6 +101,8 @@ impl Runtime {
             Effect::Sweep(c) => self.sweep.perform(c),
             Effect::Map(c) => self.map.perform(c),
             Effect::Cont(c) => self.cont.perform(c),
+            Effect::Dense(c) => self.dense.perform(c),
+            Effect::Export(c) => self.export.perform(c),
             Effect::ListPresets => {
                 let list = list_presets(self.presets_dir.as_deref());
                 let _ = self.tx.send(Msg::PresetList(list));
@@ -103,6 +114,13 @@ impl Runtime {
                 };
                 let result = result.map(|p| (p, source)).map_err(|e| e.to_string());
                 let _ = self.tx.send(Msg::Loaded(Box::new(result)));
+            }
+            Effect::LoadStep { lesson, number } => {
+                let result = lesson
+                    .load_step(number, self.presets_dir.as_deref())
+                    .map(StepLoaded::from)
+                    .map_err(|e| e.to_string());
+                let _ = self.tx.send(Msg::StepLoaded(Box::new(result)));
             }
             Effect::Save {
                 name,
@@ -147,19 +165,27 @@ mod tests {
     use super::*;
 
     #[test]
-    fn presets_dir_honours_the_override() {
-        assert_eq!(
-            presets_dir_in(Some("/tmp/gs-test-config".into())).unwrap(),
-            PathBuf::from("/tmp/gs-test-config/presets")
-        );
+    fn saved_presets_are_listed_after_the_built_ins_with_descriptions() {
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("mine.toml"), "version = 1\n").unwrap();
         std::fs::write(dir.path().join("notes.txt"), "x").unwrap();
         let list = list_presets(Some(dir.path()));
-        assert!(list.contains(&PresetSource::Builtin("default".into())));
+        let sources: Vec<&PresetSource> = list.iter().map(|e| &e.source).collect();
+        assert!(sources.contains(&&PresetSource::Builtin("default".into())));
         assert_eq!(
-            list.last(),
-            Some(&PresetSource::File(dir.path().join("mine.toml")))
+            sources.last(),
+            Some(&&PresetSource::File(dir.path().join("mine.toml")))
+        );
+        assert!(
+            list[0].description.starts_with("Source Table 1"),
+            "{:?}",
+            list[0]
+        );
+        assert!(
+            list.last()
+                .unwrap()
+                .description
+                .starts_with("cannot be read")
         );
         assert_eq!(list.len(), builtin_names().len() + 1);
     }

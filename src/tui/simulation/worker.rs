@@ -41,9 +41,8 @@ pub fn compute_response(
     let control = Control {
         cancel: Some(cancel),
         progress: Some(progress),
-        stiffness: None,
     };
-    let physics = Physics::from_model(&model);
+    let physics = Physics::from_model(&model, preset);
     match simulate(&model.params, &settings, &control) {
         Ok(sim) => Ok(Some(Response::from_simulation(&sim, Some(physics)))),
         Err(e) if e.is_cancelled() => Ok(None),

@@ -4,10 +4,9 @@
 
 use std::sync::atomic::AtomicBool;
 
-use gearscope::bifurcation::{Direction, SweepSpec, sweep};
+use gearscope::bifurcation::{Direction, SweepControl, SweepSpec, sweep};
 use gearscope::physical::StiffnessCache;
 use gearscope::preset::Preset;
-use gearscope::simulate::Control;
 
 use super::view_model::SweepView;
 use crate::tui::job::{JobCtx, Task, throttled};
@@ -50,7 +49,7 @@ fn compute_sweep(
         direction: job.direction,
         parallel: true,
     };
-    let control = Control {
+    let control = SweepControl {
         cancel: Some(cancel),
         progress: Some(progress),
         stiffness: Some(cache),
