@@ -130,7 +130,7 @@ fn effective_width_over_the_fit_and_holdout_variants() {
 }
 
 /// Thin rims on a rigid bore (60 teeth, m_n 0.3 mm, rims of 2 and 4 m_n,
-/// `tests/data/fe3d/rim-*`): the default body is far too compliant there
+/// `tests/data/fe3d/rim-z60-s2.csv` and `rim-z60-s4.csv`): the default body is far too compliant there
 /// (its foundation is evaluated at the fit's edge r_f/r_bore = 1.5; measured
 /// +11 … +56 % and +5 … +32 %), the `torsion` body model with the rim's layer
 /// factor is within 8 % (measured −7.9 … +2.8 % on the rim of 2 m_n, whose

@@ -324,7 +324,7 @@ pub fn annulus_torsion(p: &ToothProfile, r: f64, nu: f64, h_f: f64) -> f64 {
 
 /// The thin rim's layer constant κ of [`rim_factor`]: fitted to one 3-D FE
 /// gear (60 teeth, m_n 0.3 mm, a rim of 2 m_n on a rigid bore:
-/// `tests/data/fe3d/rim-z60-s2`); the rim of 4 m_n is the check.
+/// `tests/data/fe3d/rim-z60-s2.csv`); the rim of 4 m_n is the check.
 pub const RIM_LAYER: f64 = 0.95;
 
 /// The factor on the body's compliance of a rim thinner than the fit's box
