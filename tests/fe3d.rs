@@ -36,20 +36,27 @@ fn fit_table(extra: &[&str]) -> (String, String) {
     (table, out)
 }
 
-/// `--body-model torsion` fits the same law with the annulus's torsion over
-/// the whole tooth: its output is `load_width::TORSION_FIT`, and the fit
-/// drives the bore term to ≈ 0 (|a_b| < 0.002 against 0.0236 without the
-/// torsion: the mechanics explains the fitted bore term).
+/// `--body-model torsion` fits the same law with the body from mechanics,
+/// by parts (tooth and body each against its own FE part): its output is
+/// `load_width::TORSION_FIT`, and every one of the seven original hold-out
+/// gears is within 6.5 % of the 3-D FE (measured −5.5 … +6.0 %).
 #[test]
 fn fit_width_under_the_torsion_body_reproduces_its_table() {
-    let (table, _) = fit_table(&["--body-model", "torsion"]);
+    let (table, out) = fit_table(&["--body-model", "torsion"]);
     assert!(table.starts_with("pub const TORSION_FIT"), "{table}");
-    let a_b: f64 = table
+    let holdouts: Vec<&str> = out
         .lines()
-        .find_map(|l| l.trim().strip_prefix("bore_rate: "))
-        .and_then(|v| v.trim_end_matches(',').parse().ok())
-        .unwrap();
-    assert!(a_b.abs() < 0.002, "{a_b}");
+        .filter(|l| l.starts_with("// holdout-"))
+        .collect();
+    assert_eq!(holdouts.len(), 7, "{out}");
+    for l in holdouts {
+        let pct: Vec<f64> = l
+            .split_whitespace()
+            .filter_map(|w| w.trim_end_matches(',').parse::<f64>().ok())
+            .collect();
+        // points, from, to: the fit's own range first.
+        assert!(pct[1] > -6.5 && pct[2] < 6.5, "{l}");
+    }
 }
 
 /// The coefficient table in load_width.rs is the output of `gearscope fe3d
@@ -98,6 +105,37 @@ fn fit_width_reproduces_the_source_table() {
     );
     let o = run(&["fe3d", "--fit-width", "--input", dir, "--h", "5"]);
     assert!(!o.status.success(), "--h with --fit-width accepted");
+}
+
+/// The 3-D FE grid `stiffness` takes its band from (`stiffness::trust::GRID`)
+/// is the output of `gearscope fe3d --fit-width --trust-table` over the
+/// cached tables: every table, the wider grid's `grid-*` held out.
+#[test]
+fn trust_table_is_the_cached_grid() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe3d");
+    let o = run(&["fe3d", "--fit-width", "--trust-table", "--input", dir]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8_lossy(&o.stdout).into_owned();
+    let src = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/core/src/stiffness/trust.rs"
+    ))
+    .unwrap();
+    assert!(src.contains(&table), "{table}");
+    let rows = table.lines().filter(|l| l.contains("gear(\"")).count();
+    let csvs = std::fs::read_dir(dir)
+        .unwrap()
+        .filter(|e| {
+            let n = e.as_ref().unwrap().file_name().into_string().unwrap();
+            n.ends_with(".csv")
+        })
+        .count();
+    assert_eq!(rows, csvs, "{table}");
+    assert!(
+        table.contains("gear(\"grid-z100-bore20\", true,"),
+        "{table}"
+    );
+    assert!(table.contains("gear(\"fit-b2\", false,"), "{table}");
 }
 
 /// A face narrower than the path's axial travel is refused before meshing,

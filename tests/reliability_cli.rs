@@ -465,20 +465,20 @@ fn keys_the_preset_overrides_are_refused() {
     assert!(gearscope(&torque).status.success());
 }
 
-/// The range a refusal offers is refined to its edges: the largest bore is
-/// the root radius (4.28374 mm, printed inside it), the fewest teeth the
-/// first count without undercut (16), and both ends pass.
+/// The range a refusal offers is refined to its edges: the largest bore
+/// leaves the thinnest rim the model covers (1.5 m_n: 3.834 mm), the fewest
+/// teeth are the first count without undercut (16), and both ends pass.
 #[test]
 fn offered_ranges_reach_their_edges() {
     refused(
         &["simulate", "--set", "driven.bore_radius_mm=4.5"],
-        &["driven.bore_radius_mm in about [0.001, 4.28374] would pass"],
+        &["driven.bore_radius_mm in about [0.001, 3.834"],
     );
     refused(
         &["simulate", "--set", "driven.teeth=10"],
         &["driven.teeth in about [16, 10000] would pass"],
     );
-    for set in ["driven.bore_radius_mm=4.28374", "driven.teeth=16"] {
+    for set in ["driven.bore_radius_mm=3.83374", "driven.teeth=16"] {
         let mut a = vec!["simulate", "--set", set];
         a.extend(FAST);
         assert!(gearscope(&a).status.success(), "{set}");

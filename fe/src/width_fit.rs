@@ -2,8 +2,11 @@
 //! ([`gearscope_core::stiffness::load_width::WidthLaw`]) to cached 3-D FE compliances
 //! of crossed-pair gears ([`crate::solid_gear`], `tests/data/fe3d/`).
 //!
-//! Residuals: PEM / FE − 1 of the gear's compliance at each point (the
-//! relative error the PEM is judged by). Solver: Levenberg–Marquardt
+//! Residuals: under [`BodyModel::Fitted`], PEM / FE − 1 of the gear's
+//! compliance at each point (the relative error the PEM is judged by); under
+//! [`BodyModel::Torsion`], two per point, PEM / FE − 1 of the tooth (the FE
+//! clamped at the root circle) and of the body (bore-clamped minus
+//! root-clamped), so that neither part's width can make up for the other's. Solver: Levenberg–Marquardt
 //! (`levenberg-marquardt`, nalgebra) on the seven coefficients, with a
 //! central-difference Jacobian (step 1e-6 relative). Inputs in mm and µm/N.
 
@@ -12,19 +15,29 @@ use gearscope_core::stiffness::load_width::{WidthLaw, WidthSample};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 
-/// One fitted point: the gear contact and its FE compliance, µm/N.
+/// One fitted point: the gear contact and its FE compliances, µm/N.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WidthPoint {
     /// The PEM side.
     pub sample: WidthSample,
     /// The FE compliance, µm/N.
     pub fe_um_per_n: f64,
+    /// The FE's (tooth, body) parts, µm/N: clamped at the root circle, and
+    /// bore-clamped minus that.
+    pub fe_parts_um_per_n: (f64, f64),
 }
 
 impl WidthPoint {
     /// PEM / FE − 1 under `law` and the body model `body`.
     pub fn error(&self, law: &WidthLaw, body: BodyModel) -> f64 {
         self.sample.compliance_under(law, body) / self.fe_um_per_n - 1.0
+    }
+
+    /// PEM / FE − 1 of the (tooth, body) parts under `law` and `body`.
+    pub fn part_errors(&self, law: &WidthLaw, body: BodyModel) -> (f64, f64) {
+        let (t, b) = self.sample.parts_under(law, body);
+        let (ft, fb) = self.fe_parts_um_per_n;
+        (t / ft - 1.0, b / fb - 1.0)
     }
 }
 
@@ -50,10 +63,19 @@ struct Problem<'a> {
 impl Problem<'_> {
     fn residuals_at(&self, x: &DVector<f64>) -> DVector<f64> {
         let law = law_of(x);
-        DVector::from_iterator(
-            self.points.len(),
-            self.points.iter().map(|p| p.error(&law, self.body)),
-        )
+        match self.body {
+            BodyModel::Fitted => DVector::from_iterator(
+                self.points.len(),
+                self.points.iter().map(|p| p.error(&law, self.body)),
+            ),
+            BodyModel::Torsion => DVector::from_iterator(
+                2 * self.points.len(),
+                self.points.iter().flat_map(|p| {
+                    let (t, b) = p.part_errors(&law, self.body);
+                    [t, b]
+                }),
+            ),
+        }
     }
 }
 
@@ -81,7 +103,11 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 
     fn jacobian(&self) -> Option<DMatrix<f64>> {
         let n = self.x.len();
-        let mut j = DMatrix::zeros(self.points.len(), n);
+        let rows = match self.body {
+            BodyModel::Fitted => self.points.len(),
+            BodyModel::Torsion => 2 * self.points.len(),
+        };
+        let mut j = DMatrix::zeros(rows, n);
         for k in 0..n {
             let h = 1e-6 * self.x[k].abs().max(1e-3);
             let (mut up, mut dn) = (self.x.clone(), self.x.clone());
@@ -148,17 +174,20 @@ mod tests {
                     tan_base_helix: 0.25,
                     tooth_length: b / 0.966,
                     bore_radius: 1.5 + 0.5 * j as f64,
+                    root_radius: 4.3,
                 };
                 let sample = WidthSample {
                     inputs,
                     tooth_um_mm: 0.5 + h,
                     foundation_um_mm: 1.8,
                     torsion_share: 0.2 + 0.05 * j as f64,
+                    web_per_foundation: 0.01 * i as f64,
                 };
-                let fe_um_per_n = sample.compliance_under(&truth, body);
+                let fe_parts_um_per_n = sample.parts_under(&truth, body);
                 points.push(WidthPoint {
                     sample,
-                    fe_um_per_n,
+                    fe_um_per_n: fe_parts_um_per_n.0 + fe_parts_um_per_n.1,
+                    fe_parts_um_per_n,
                 });
             }
         }

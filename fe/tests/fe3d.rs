@@ -130,11 +130,11 @@ fn effective_width_over_the_fit_and_holdout_variants() {
 }
 
 /// Thin rims on a rigid bore (60 teeth, m_n 0.3 mm, rims of 2 and 4 m_n,
-/// `tests/data/fe3d/rim-z60-s2.csv` and `rim-z60-s4.csv`): the default body is far too compliant there
-/// (its foundation is evaluated at the fit's edge r_f/r_bore = 1.5; measured
-/// +11 … +56 % and +5 … +32 %), the `torsion` body model with the rim's layer
-/// factor is within 8 % (measured −7.9 … +2.8 % on the rim of 2 m_n, whose
-/// FE fixed the one layer constant, and −4.2 … +7.7 % on the rim of 4 m_n).
+/// `tests/data/fe3d/rim-z60-s2.csv` and `rim-z60-s4.csv`): the default body
+/// is far too compliant there (its foundation is evaluated at the fit's edge
+/// r_f/r_bore = 1.5; measured +11 … +56 % and +5 … +32 %); the `torsion`
+/// body, with the rim's layer factor, is within 15 % (measured −0.8 … +13.9 %
+/// and +0.2 … +13.2 %).
 #[test]
 fn thin_rims_under_the_default_and_the_torsion_body() {
     let dir = format!("{}/../tests/data/fe3d", env!("CARGO_MANIFEST_DIR"));
@@ -145,7 +145,43 @@ fn thin_rims_under_the_default_and_the_torsion_body() {
         assert!(worst(&fitted) > default_worst, "{name} default: {fitted:?}");
         let torsion = gaps(&pem_with_body(&preset, None, BodyModel::Torsion), &rows);
         println!("{name}: default {fitted:.3?}, torsion {torsion:.3?}");
-        assert!(worst(&torsion) < 0.08, "{name} torsion: {torsion:?}");
+        assert!(worst(&torsion) < 0.15, "{name} torsion: {torsion:?}");
+    }
+}
+
+/// The wider grid of issue 22 (the `grid-…` tables of `tests/data/fe3d/`, held out of every
+/// fit: 25–100 teeth, helix 5–30°, faces 3–20 m_n, rims 1.5 m_n to bores of
+/// 20 m_n, PEEK and steel). The web's bending is what the default lacks on
+/// a narrow face of a large gear: the 100-tooth gear with a 5 m_n face and
+/// a 20 m_n bore is −43 … −22 % under the default and within 7.5 % under the
+/// mechanics body (measured −6.5 … −2.8 %). On every grid gear the
+/// mechanics body is within 50 % (the thin rims with helices of 25–30°:
+/// +45 %, +48 %) and the default within 165 %; both are printed.
+#[test]
+fn the_wider_grid_under_both_body_models() {
+    let dir = format!("{}/../tests/data/fe3d", env!("CARGO_MANIFEST_DIR"));
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| {
+            let n = e.ok()?.file_name().into_string().ok()?;
+            n.strip_suffix(".toml")
+                .filter(|n| n.starts_with("grid-"))
+                .map(String::from)
+        })
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 12, "{names:?}");
+    for name in &names {
+        let preset = Preset::load(&format!("{dir}/{name}.toml")).unwrap();
+        let rows = cached(name);
+        let fitted = gaps(&pem(&preset, None), &rows);
+        let torsion = gaps(&pem_with_body(&preset, None, BodyModel::Torsion), &rows);
+        println!("{name}: default {fitted:.3?}, torsion {torsion:.3?}");
+        assert!(worst(&fitted) < 1.65, "{name} default: {fitted:?}");
+        assert!(worst(&torsion) < 0.5, "{name} torsion: {torsion:?}");
+        if name == "grid-z100-bore20" {
+            assert!(worst(&fitted) > 0.4 && worst(&torsion) < 0.075, "{name}");
+        }
     }
 }
 

@@ -48,6 +48,11 @@ pub struct Fe3dArgs {
     /// The directory read by --fit-width.
     #[arg(long, requires = "fit_width")]
     pub input: Option<std::path::PathBuf>,
+    /// With --fit-width: print instead the Rust table of the 3-D FE grid
+    /// (`stiffness::trust::GRID`: each table's gear and its PEM/FE − 1 range
+    /// under the default body), from which `stiffness` takes its band.
+    #[arg(long, requires = "fit_width", conflicts_with = "body_model")]
+    pub trust_table: bool,
     /// Body model of the PEM's effective width (and of `--fit-width`):
     /// `fitted` (the default) or `torsion` (docs/model.md §11).
     #[arg(long, value_parser = super::stiffness::BODY_MODELS)]

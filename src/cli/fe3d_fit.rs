@@ -2,8 +2,12 @@
 //! (`stiffness::load_width::FITTED`) fitted to the cached 3-D FE tables of DIR
 //! (`contrib/fe3d-grid.sh` writes them): the source pair (`default.csv`, the
 //! built-in preset) and every `fit-NAME.toml` beside its `fit-NAME.csv` are
-//! fitted; `holdout-NAME` pairs are only checked. Prints the Rust table and,
-//! per variant, the range of PEM/FE − 1 under the fit and under the table in use.
+//! fitted; `holdout-NAME`, `rim-NAME` and `grid-NAME` (the wider grid of
+//! issue 22) pairs are only checked. Prints the
+//! Rust table and, per variant, the range of PEM/FE − 1 under the fit and
+//! under the table in use; with `--trust-table`, instead the Rust table of
+//! `stiffness::trust::GRID` (each variant's place and its range under the
+//! default body's table).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -13,23 +17,30 @@ use gearscope::physical::mesh_settings;
 use gearscope::preset::Preset;
 use gearscope::stiffness::BodyModel;
 use gearscope::stiffness::load_width::{FITTED, TORSION_FIT, WidthLaw};
-use gearscope::stiffness::{gear_width_sample, normal_force_from_gear_torque};
+use gearscope::stiffness::trust::GridPoint;
+use gearscope::stiffness::{gear_width_sample, geometry, normal_force_from_gear_torque};
 
 use super::fe3d::Fe3dArgs;
 use super::output::read_csv;
 use super::{CliError, Sink};
 
-/// One variant: its name, whether it is fitted, and its points.
+/// One variant: its name, whether it is fitted, where it sits on the
+/// grid's axes, and its points.
 struct Variant {
     name: String,
     fitted: bool,
+    at: GridPoint,
     points: Vec<WidthPoint>,
 }
 
-/// (s, pairs, FE) of a `gearscope fe3d --format csv` table (read through
-/// the `csv` crate): s ≥ 0 mm, pairs a whole number 1–4, FE > 0 µm/N, at
-/// least one row (blank lines skipped).
-fn read_table(path: &Path) -> Result<Vec<(f64, usize, f64)>, String> {
+/// One row of a cached table: s (mm), pairs, and the FE's whole, tooth and
+/// body compliances (µm/N).
+type Row = (f64, usize, [f64; 3]);
+
+/// The rows of a `gearscope fe3d --format csv` table (read through the `csv`
+/// crate): s ≥ 0 mm, pairs a whole number 1–4, the FE compliance > 0 µm/N
+/// and its tooth and body parts ≥ 0, at least one row (blank lines skipped).
+fn read_table(path: &Path) -> Result<Vec<Row>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let table = read_csv(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     let (head, records) = (table.head, table.rows);
@@ -39,6 +50,7 @@ fn read_table(path: &Path) -> Result<Vec<(f64, usize, f64)>, String> {
             .ok_or_else(|| format!("{}: no column {k}", path.display()))
     };
     let (s, p, fe) = (col("s_mm")?, col("pairs")?, col("fe_um_per_n")?);
+    let (tooth, body) = (col("fe_tooth_um_per_n")?, col("fe_body_um_per_n")?);
     let rows = records
         .iter()
         .map(|(line, v)| {
@@ -60,10 +72,15 @@ fn read_table(path: &Path) -> Result<Vec<(f64, usize, f64)>, String> {
                 }
             };
             let whole = |x: f64| x.fract() == 0.0 && (1.0..=4.0).contains(&x);
+            let part = |c: usize, name: &str| at(c, name, &|x| x > 0.0, "> 0 µm/N");
             Ok((
                 at(s, "s_mm", &|x| x >= 0.0, "≥ 0 mm")?,
                 at(p, "pairs", &whole, "a whole number 1–4")? as usize,
-                at(fe, "fe_um_per_n", &|x| x > 0.0, "> 0 µm/N")?,
+                [
+                    part(fe, "fe_um_per_n")?,
+                    part(tooth, "fe_tooth_um_per_n")?,
+                    part(body, "fe_body_um_per_n")?,
+                ],
             ))
         })
         .collect::<Result<Vec<_>, String>>()?;
@@ -88,18 +105,22 @@ fn variant(
     };
     let points = read_table(table)?
         .into_iter()
-        .map(|(s, pairs, fe)| {
+        .map(|(s, pairs, [fe, tooth, body])| {
             let sample = gear_width_sample(&pair, &settings, s, pairs)
                 .map_err(|e| format!("{name}: {e}"))?;
             Ok(WidthPoint {
                 sample,
                 fe_um_per_n: fe,
+                fe_parts_um_per_n: (tooth, body),
             })
         })
         .collect::<Result<Vec<_>, String>>()?;
+    let d = geometry::derive(&pair, settings.worm_model, &mut Vec::new())
+        .map_err(|e| format!("{name}: {e}"))?;
     Ok(Variant {
         name: name.into(),
         fitted,
+        at: GridPoint::of(&d.geometry.driven, pair.driven.material.poisson_ratio),
         points,
     })
 }
@@ -127,7 +148,10 @@ fn variants(dir: &Path, body: BodyModel) -> Result<Vec<Variant>, String> {
             .to_string_lossy()
             .into_owned();
         let fitted = name.starts_with("fit-");
-        if !fitted && !name.starts_with("holdout-") {
+        let checked = ["holdout-", "rim-", "grid-"]
+            .iter()
+            .any(|p| name.starts_with(p));
+        if !fitted && !checked {
             continue;
         }
         let preset = Preset::load(&toml.to_string_lossy()).map_err(|e| e.to_string())?;
@@ -145,11 +169,7 @@ fn variants(dir: &Path, body: BodyModel) -> Result<Vec<Variant>, String> {
 fn rust_source(name: &str, law: &WidthLaw) -> String {
     let mut s = format!("pub const {name}: WidthLaw = WidthLaw {{\n");
     for (n, v) in WidthLaw::NAMES.iter().zip(law.to_array()) {
-        let mut lit = gearscope::numfmt::sig(v, 3);
-        if !lit.contains(['.', 'e']) {
-            lit.push_str(".0");
-        }
-        s.push_str(&format!("    {n}: {lit},\n"));
+        s.push_str(&format!("    {n}: {},\n", literal(v, 3)));
     }
     s.push_str("};\n");
     s
@@ -164,10 +184,55 @@ fn range(points: &[WidthPoint], law: &WidthLaw, body: BodyModel) -> (f64, f64) {
         })
 }
 
+/// A number as a Rust f64 literal, `digits` significant digits.
+fn literal(v: f64, digits: usize) -> String {
+    let mut lit = gearscope::numfmt::sig(v, digits);
+    if !lit.contains(['.', 'e']) {
+        lit.push_str(".0");
+    }
+    lit
+}
+
+/// The Rust source of `stiffness::trust::GRID`: every variant of `dir`, its
+/// place and its range of PEM/FE − 1 under the default body's `FITTED`.
+fn trust_table(dir: &Path) -> Result<String, String> {
+    let mut s = String::from("pub const GRID: &[GridGear] = &[\n");
+    for v in variants(dir, BodyModel::Fitted)? {
+        let (lo, hi) = range(&v.points, &FITTED, BodyModel::Fitted);
+        let p = &v.at;
+        let at = [
+            p.teeth,
+            p.helix_deg,
+            p.face_modules,
+            p.rim_modules,
+            p.poisson,
+        ]
+        .map(|x| literal(x, 4));
+        s.push_str(&format!(
+            "    gear({:?}, {}, [{}], [{}, {}]),\n",
+            v.name,
+            !v.fitted,
+            at.join(", "),
+            literal(lo, 3),
+            literal(hi, 3)
+        ));
+    }
+    s.push_str("];\n");
+    Ok(s)
+}
+
 pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
     let dir = args.input.as_deref().ok_or_else(|| {
         CliError::Input("--fit-width needs --input <directory of 3-D FE tables>".into())
     })?;
+    if args.trust_table {
+        let table = trust_table(dir)
+            .map_err(|e| CliError::Input(format!("--input {}: {e}", dir.display())))?;
+        let mut out = Sink::new(args.common.out.output.as_deref());
+        write!(out, "{table}")?;
+        out.finish()?;
+        return Ok(());
+    }
     let body = super::stiffness::body_model(args.body_model.as_deref());
     let all = variants(dir, body)
         .map_err(|e| CliError::Input(format!("--input {}: {e}", dir.display())))?;

@@ -155,6 +155,7 @@ fn write_table(
     write_members(out, ms)?;
     write_summary(out, ms)?;
     write_shares_and_iso(out, ms)?;
+    write_trust(out, ms)?;
     if let Some(c) = conv {
         writeln!(
             out,
@@ -310,6 +311,30 @@ fn write_shares_and_iso(out: &mut dyn Write, ms: &MeshStiffness) -> std::io::Res
         }
     )?;
     Ok(())
+}
+
+/// The band of the 3-D FE grid's nearest hold-out gears (crossed pairs'
+/// real tooth under the effective width).
+fn write_trust(out: &mut dyn Write, ms: &MeshStiffness) -> std::io::Result<()> {
+    let Some(t) = &ms.trust else { return Ok(()) };
+    let signed = |v: f64| format!("{:+.1} %", 100.0 * v);
+    let [lo, hi] = t.gear_compliance_error;
+    let [klo, khi] = t.km_error;
+    writeln!(
+        out,
+        "3-D FE band         gear compliance {} … {} of the 3-D FE, so k_m {} … {} (the {} nearest hold-out gears: {}){}",
+        signed(lo),
+        signed(hi),
+        signed(klo),
+        signed(khi),
+        t.neighbours.len(),
+        t.neighbours.join(", "),
+        if t.outside_grid.is_empty() {
+            ""
+        } else {
+            "; outside the grid, see the warnings"
+        }
+    )
 }
 
 /// The curve as CSV: one row per mesh position, every component of up to

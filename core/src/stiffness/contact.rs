@@ -46,8 +46,26 @@ pub(super) struct Ctx<'a> {
     pub e: [f64; 2],
     nu: [f64; 2],
     e_star: f64,
+    /// The web's out-of-plane bending of each member under
+    /// [`BodyModel::Torsion`] (E·δ per unit normal force, 1/mm; 0 otherwise
+    /// and for the worm's rack): [`web_bending`].
+    pub web: [f64; 2],
     pub settings: &'a MeshSettings,
     work: &'a WorkBudget<'a>,
+}
+
+/// E·δ (1/mm) along the flank normal of a member's web bending: the axial
+/// part sin β_b of a unit normal force bends the web (a plate of the face's
+/// thickness clamped at the bore, [`super::web::point_compliance`]) and its
+/// deflection counts sin β_b along the normal. A bore inside r_f/7 (or a
+/// solid shaft) is taken at r_f/6, where the foundation fit ends.
+fn web_bending(m: &super::geometry::MemberGeometry, beta_b: f64, nu: f64) -> f64 {
+    if m.section.kind == super::geometry::SectionKind::Rack {
+        return 0.0;
+    }
+    let rf = m.root_radius_mm;
+    let bore = m.bore_radius_mm.max(rf / c::FIT_HF.1);
+    beta_b.sin().powi(2) * super::web::point_compliance(rf, bore, m.face_width_mm, nu)
 }
 
 impl<'a> Ctx<'a> {
@@ -58,8 +76,19 @@ impl<'a> Ctx<'a> {
         work: &'a WorkBudget<'a>,
     ) -> Self {
         let (m1, m2) = (&pair.driver.material, &pair.driven.material);
+        let nu = [m1.poisson_ratio, m2.poisson_ratio];
+        let g = &d.geometry;
+        let web = if settings.body_model == BodyModel::Torsion {
+            [
+                web_bending(&g.driver, d.beta_b[0], nu[0]),
+                web_bending(&g.driven, d.beta_b[1], nu[1]),
+            ]
+        } else {
+            [0.0; 2]
+        };
         Ctx {
             d,
+            web,
             e: [m1.youngs_modulus_mpa, m2.youngs_modulus_mpa],
             nu: [m1.poisson_ratio, m2.poisson_ratio],
             e_star: c::effective_modulus(
@@ -243,8 +272,14 @@ impl<'a> Ctx<'a> {
                 let x = self.width_inputs(i, s, hts[i], 2.0 * half[i]);
                 match self.settings.body_model {
                     BodyModel::Fitted => load_width::FITTED.widths(&x),
-                    BodyModel::Torsion => load_width::TORSION_FIT
-                        .widths_with_torsion(&x, [&m1, &m2][i].torsion_share()),
+                    BodyModel::Torsion => {
+                        let m = [&m1, &m2][i];
+                        load_width::TORSION_FIT.widths_with_torsion(
+                            &x,
+                            m.torsion_share(),
+                            m.per_foundation(self.web[i]),
+                        )
+                    }
                 }
             }
         };
@@ -290,6 +325,7 @@ impl<'a> Ctx<'a> {
             tan_base_helix: bb.tan(),
             tooth_length: length,
             bore_radius: m.bore_radius_mm,
+            root_radius: m.root_radius_mm,
         }
     }
 }

@@ -13,8 +13,9 @@ use super::quadrature::WorkBudget;
 use super::results::{CurvePoint, MeshStiffness};
 use super::summary::{breakdown_of, harmonics_of, zone_mean};
 use super::terms::Span;
+use super::trust::{self, GridPoint};
 use super::warnings::{model_warnings, push_unique};
-use super::{GeometryError, MeshSettings, load_width};
+use super::{GeometryError, LoadWidth, MeshSettings, ToothModel, load_width};
 use crate::gear::{GearPair, PairKind};
 
 /// The gear (member 2) of a crossed pair at path position `s` with `pairs`
@@ -55,6 +56,7 @@ pub fn gear_width_sample(
         tooth_um_mm: m2.per_mm(ctx.e[1], Span::Tooth),
         foundation_um_mm: m2.per_mm(ctx.e[1], Span::Body),
         torsion_share: m2.torsion_share(),
+        web_per_foundation: m2.per_foundation(ctx.web[1]),
     })
 }
 
@@ -141,8 +143,9 @@ pub(crate) fn compute(
     check_settings(settings)?;
     let mut warnings = Vec::new();
     let d = geometry::derive(pair, settings.worm_model, &mut warnings)?;
-    let ctx = Ctx::new(&d, pair, settings, work);
     let crossed = pair.kind == PairKind::WormHelical;
+    let at = grid_point(pair, &d, settings)?;
+    let ctx = Ctx::new(&d, pair, settings, work);
     let mut warn_point = false;
     let curve = curve_of(&ctx, crossed, &mut warn_point);
     model_warnings(&d, settings, crossed, warn_point, &mut warnings);
@@ -170,6 +173,16 @@ pub(crate) fn compute(
         );
     }
     let breakdown = breakdown_of(&curve);
+    let trust =
+        at.and_then(|p| trust::trust(&p, settings.body_model, breakdown.member(1), trust::GRID));
+    for q in trust.iter().flat_map(|t| &t.outside_grid) {
+        push_unique(
+            &mut warnings,
+            format!(
+                "driven gear outside the 3-D FE grid: {q}; its stiffness band is extrapolated (docs/model.md §11)"
+            ),
+        );
+    }
     let iso = iso_check(pair, &d, settings, ctx.e, crossed);
     if crossed {
         push_unique(
@@ -197,10 +210,44 @@ pub(crate) fn compute(
         settings: settings.clone(),
         geometry: d.geometry,
         breakdown,
+        trust,
         curve,
         warnings,
     })
 }
 
+/// The crossed pair's gear on the 3-D FE grid's axes, for the model the grid
+/// checks (the real tooth under the effective width; `None` otherwise); a
+/// rim thinner than [`trust::MIN_RIM_MODULES`] is refused, naming the bore.
+fn grid_point(
+    pair: &GearPair,
+    d: &Derived,
+    settings: &MeshSettings,
+) -> Result<Option<GridPoint>, GeometryError> {
+    let checked = pair.kind == PairKind::WormHelical
+        && settings.tooth_model == ToothModel::Fillet
+        && settings.load_width == LoadWidth::Effective;
+    if !checked {
+        return Ok(None);
+    }
+    let g = &d.geometry.driven;
+    let p = GridPoint::of(g, pair.driven.material.poisson_ratio);
+    if g.bore_radius_mm > 0.0 && trust::rim_too_thin(p.rim_modules) {
+        let mn = g.normal_module_mm;
+        return Err(GeometryError::RimTooThin {
+            field: "driven.bore_radius_mm".into(),
+            bore_mm: g.bore_radius_mm,
+            rim_mm: g.root_radius_mm - g.bore_radius_mm,
+            rim_modules: p.rim_modules,
+            min_modules: trust::MIN_RIM_MODULES,
+            max_bore_mm: g.root_radius_mm - trust::MIN_RIM_MODULES * mn,
+        });
+    }
+    Ok(Some(p))
+}
+
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod rim_tests;

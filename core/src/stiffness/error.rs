@@ -47,6 +47,25 @@ pub enum GeometryError {
         /// Root radius.
         root_radius_mm: f64,
     },
+    /// A crossed pair's gear whose rim (root circle minus bore) is thinner
+    /// than the model covers ([`super::trust::MIN_RIM_MODULES`]).
+    #[error(
+        "{field} = {bore_mm} mm leaves a rim of {rim_mm:.4} mm ({rim_modules:.3} m_n) below the root circle: the stiffness model covers rims of {min_modules} m_n and more (allowed: {field} ≤ {max_bore_mm:.4} mm, or 0 for a solid shaft)"
+    )]
+    RimTooThin {
+        /// Field.
+        field: String,
+        /// Bore radius, mm.
+        bore_mm: f64,
+        /// Rim thickness r_f − r_bore, mm.
+        rim_mm: f64,
+        /// The rim in normal modules.
+        rim_modules: f64,
+        /// The thinnest rim covered, normal modules.
+        min_modules: f64,
+        /// The largest bore radius covered, mm.
+        max_bore_mm: f64,
+    },
     /// Contact ratio below one.
     #[error("{field} = {value:.4} is out of range (allowed: {allowed})")]
     ContactRatio {

@@ -61,18 +61,20 @@ pub const FITTED: WidthLaw = WidthLaw {
     bore_rate: 0.0236,
 };
 
-/// The coefficients of [`super::BodyModel::Torsion`]: the same law, fitted
-/// with the annulus's torsion share of the foundation carried by the whole
-/// tooth length ([`WidthLaw::widths_with_torsion`]); the output of
-/// `gearscope fe3d --fit-width --body-model torsion --input tests/data/fe3d`.
+/// The coefficients of [`super::BodyModel::Torsion`]: the same law with the
+/// body from mechanics ([`WidthLaw::widths_with_torsion`]: the annulus's
+/// torsion over its own decay length, the web's bending), fitted by parts
+/// (the tooth against the root-clamped FE, the body against the rest); the
+/// output of `gearscope fe3d --fit-width --body-model torsion --input
+/// tests/data/fe3d`.
 pub const TORSION_FIT: WidthLaw = WidthLaw {
-    per_depth: 1.21,
-    per_ellipse: 0.725,
-    root_rate: 2.89,
-    decay_modules: 2.95,
-    saturation_modules: 5.15,
-    root_shift: 0.459,
-    bore_rate: -4.12e-4,
+    per_depth: 1.14,
+    per_ellipse: 0.464,
+    root_rate: 3.25,
+    decay_modules: 4.11,
+    saturation_modules: 3.76,
+    root_shift: 1.34,
+    bore_rate: 0.02,
 };
 
 /// One member at one contact (module docs for the symbols).
@@ -96,6 +98,8 @@ pub struct WidthInputs {
     pub tooth_length: f64,
     /// r_bore, mm.
     pub bore_radius: f64,
+    /// r_f, the transverse root radius (the annulus's outer radius), mm.
+    pub root_radius: f64,
 }
 
 /// One gear contact for the fit (`gearscope_fe::width_fit`): the law's inputs
@@ -112,6 +116,9 @@ pub struct WidthSample {
     /// The fraction of the foundation that is the annulus's torsion
     /// ([`super::components::annulus_torsion`]).
     pub torsion_share: f64,
+    /// The web's bending over the foundation's E·L/k, 1/mm (see
+    /// [`WidthLaw::widths_with_torsion`]).
+    pub web_per_foundation: f64,
 }
 
 impl WidthSample {
@@ -123,13 +130,21 @@ impl WidthSample {
 
     /// The gear's compliance under `law` and the body model, µm/N.
     pub fn compliance_under(&self, law: &WidthLaw, body: super::BodyModel) -> f64 {
-        match body {
-            super::BodyModel::Fitted => self.compliance(law),
+        let (tooth, body) = self.parts_under(law, body);
+        tooth + body
+    }
+
+    /// The gear's (tooth, body) compliances under `law` and the body model,
+    /// µm/N: what the 3-D FE clamped at the root circle, and bore-clamped
+    /// minus root-clamped, measure.
+    pub fn parts_under(&self, law: &WidthLaw, body: super::BodyModel) -> (f64, f64) {
+        let (wt, wf) = match body {
+            super::BodyModel::Fitted => law.widths(&self.inputs),
             super::BodyModel::Torsion => {
-                let (wt, wf) = law.widths_with_torsion(&self.inputs, self.torsion_share);
-                self.tooth_um_mm / wt + self.foundation_um_mm / wf
+                law.widths_with_torsion(&self.inputs, self.torsion_share, self.web_per_foundation)
             }
-        }
+        };
+        (self.tooth_um_mm / wt, self.foundation_um_mm / wf)
     }
 }
 
@@ -187,15 +202,34 @@ impl WidthLaw {
     }
 
     /// (w_T, w_B), mm, under [`super::BodyModel::Torsion`]: the body's width
-    /// w_B = 1/(t/L + (1 − t)/w_F) for a foundation whose fraction `t` is
-    /// the annulus's torsion (carried by the whole tooth length L: the rim
-    /// turns as one about the axis) and the rest local (over the string's
-    /// w_F).
-    pub fn widths_with_torsion(&self, x: &WidthInputs, torsion_share: f64) -> (f64, f64) {
+    /// w_B = 1/(t/w_R + (1 − t)/w_F) for a foundation whose fraction `t` is
+    /// the annulus's torsion and the rest local (over the string's w_F). The
+    /// annulus's rotation spreads along the face as a string of its own
+    /// decay length ([`torsion_decay`]): w_R is that string's width at the
+    /// root point, in tooth length (× L/b); the whole tooth length for a
+    /// solid or small-bore body, a few rim thicknesses for a thin rim. The
+    /// web's bending, an absolute compliance E·δ_W (1/mm, [`super::web`]),
+    /// adds `web_per_foundation` = E·δ_W/(E·L/k)_F to 1/w_B.
+    pub fn widths_with_torsion(
+        &self,
+        x: &WidthInputs,
+        torsion_share: f64,
+        web_per_foundation: f64,
+    ) -> (f64, f64) {
         let (w_t, w_f) = self.widths(x);
         let t = torsion_share.clamp(0.0, 1.0);
         let length = x.tooth_length.max(1e-9);
-        (w_t, cap(1.0 / (t / length + (1.0 - t) / w_f), length))
+        let b = x.face_width.max(1e-9);
+        let w_r = match torsion_decay(x.root_radius, x.bore_radius) {
+            Some(ell) => {
+                let h = x.height_above_root.min(x.whole_depth).max(0.0);
+                let z = (x.axial_position - self.root_shift * h * x.tan_base_helix).clamp(0.0, b);
+                cap(string_width(ell, b, z) * length / b, length)
+            }
+            None => length,
+        };
+        let inverse = t / w_r + (1.0 - t) / w_f + web_per_foundation.max(0.0);
+        (w_t, cap(1.0 / inverse, length))
     }
 
     /// w_F, mm. Below the fitted faces (b < [`FITTED_FACE_MODULES`].0 · m_n)
@@ -219,6 +253,24 @@ impl WidthLaw {
             .max(0.0);
         scale * string_width(ell, b, z)
     }
+}
+
+/// The axial decay length of the annulus's rotation, mm (`None` for a solid
+/// body: no bore, no decay). The rotation φ(ρ, z) of the annulus r_bore ≤ ρ
+/// ≤ r_f under a torque at its rim, with the plane solution's radial shape
+/// g(ρ) = (1/r_bore² − 1/ρ²)/(1/r_bore² − 1/r_f²) (Ritz): the in-plane shear
+/// gives the rim a torsional spring 4πG/(1/r_bore² − 1/r_f²) per unit face,
+/// the axial shear a string of stiffness 2πG ∫ ρ³ g² dρ, so
+///   ℓ_R² = r_f² I/(2(h² − 1)),  I = (h⁴ − 1)/4 − (h² − 1) + ln h,  h = r_f/r_bore.
+/// ℓ_R ≈ s/√3 for a thin rim of thickness s, ≈ 2 r_f for h = 6.
+pub fn torsion_decay(root_radius: f64, bore_radius: f64) -> Option<f64> {
+    if bore_radius <= 0.0 || root_radius <= bore_radius {
+        return None;
+    }
+    let h = root_radius / bore_radius;
+    let h2 = h * h;
+    let i = (h2 * h2 - 1.0) / 4.0 - (h2 - 1.0) + h.ln();
+    Some((root_radius * root_radius * i.max(0.0) / (2.0 * (h2 - 1.0))).sqrt())
 }
 
 /// The width under its cap (the tooth length), floored at 1e-9 mm; min then
@@ -282,6 +334,7 @@ mod tests {
             tan_base_helix: 0.25,
             tooth_length: 2.59,
             bore_radius: 1.5,
+            root_radius: 4.3,
         };
         let (wt, wf) = FITTED.widths(&x);
         let top = FITTED.per_depth * 0.675 + FITTED.per_ellipse * 0.4;
@@ -315,6 +368,7 @@ mod tests {
                     tan_base_helix: 0.25,
                     tooth_length: 100.0,
                     bore_radius: 1.5,
+                    root_radius: 4.3,
                 })
                 .1
         };
@@ -325,5 +379,24 @@ mod tests {
         // Within the box the width grows with the face and stays below it.
         let (w4, w6) = (at(4.0), at(6.0));
         assert!(w4 < w6 && w6 < 6.0, "{w4} {w6}");
+    }
+
+    /// The annulus's decay length: s/√3 for a thin rim of thickness s (the
+    /// leading term of I = 4ε³/3 at h = 1 + ε), a direct evaluation at h = 6,
+    /// none for a solid body.
+    #[test]
+    fn torsion_decay_limits() {
+        let rf = 9.0;
+        for s in [0.01, 0.05] {
+            let ell = torsion_decay(rf, rf - s).unwrap();
+            assert_relative_eq!(ell, s / 3f64.sqrt(), max_relative = 2.0 * s / rf);
+        }
+        let i = (1296.0 - 1.0) / 4.0 - 35.0 + 6f64.ln();
+        assert_relative_eq!(
+            torsion_decay(rf, 1.5).unwrap(),
+            rf * (i / 70.0f64).sqrt(),
+            max_relative = 1e-14
+        );
+        assert_eq!(torsion_decay(rf, 0.0), None);
     }
 }

@@ -75,6 +75,14 @@ impl MemberContact {
         }
     }
 
+    /// `x` (E·δ of an absolute compliance, 1/mm) over the foundation's E·L/k:
+    /// what adds to 1/w of the body's width for that compliance to add to the
+    /// body's (0 without a foundation).
+    pub fn per_foundation(&self, x: f64) -> f64 {
+        let f = self.compliance[super::terms::Term::Foundation];
+        if f > 0.0 { x / f } else { 0.0 }
+    }
+
     /// The compliance of the terms over `span` per unit width, µm·mm/N, for
     /// modulus `e` (MPa).
     pub fn per_mm(&self, e: f64, span: Span) -> f64 {

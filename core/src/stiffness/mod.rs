@@ -38,7 +38,9 @@ mod settings;
 mod summary;
 pub mod terms;
 pub mod tooth;
+pub mod trust;
 mod warnings;
+pub mod web;
 
 pub use compute::{mesh_stiffness, mesh_stiffness_within, normal_force_from_gear_torque};
 pub use cycle::gear_width_sample;

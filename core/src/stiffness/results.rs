@@ -133,6 +133,11 @@ pub struct MeshStiffness {
     pub geometry: PairGeometry,
     /// Mean compliance shares.
     pub breakdown: Breakdown,
+    /// How far to trust the gear's compliance: the band of the 3-D FE
+    /// grid's nearest hold-out gears (the crossed pair's real tooth under
+    /// the effective width only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trust: Option<super::trust::Trust>,
     /// The curve (M points).
     pub curve: Vec<CurvePoint>,
     /// Warnings (fit ranges, fallbacks).

@@ -27,7 +27,7 @@ fn peek() -> Material {
 }
 
 /// The source pair (Table 1). Bores: worm 0.5 mm, gear 1.5 mm (test choice).
-fn source_pair() -> GearPair {
+pub(super) fn source_pair() -> GearPair {
     GearPair {
         kind: PairKind::WormHelical,
         driver: Member {
@@ -104,7 +104,7 @@ fn all_finite(v: &serde_json::Value) -> bool {
 /// cost seconds per call): what these tests assert holds at any resolution or
 /// scales with it (mean pairs within 2/M), and the convergence test below
 /// checks the discretisation itself.
-fn coarse() -> MeshSettings {
+pub(super) fn coarse() -> MeshSettings {
     MeshSettings {
         slices: 8,
         positions: 120,
@@ -431,6 +431,7 @@ fn field_of(e: &GeometryError) -> &str {
         | GeometryError::OutOfRange { field, .. }
         | GeometryError::Undercut { field, .. }
         | GeometryError::BoreTooLarge { field, .. }
+        | GeometryError::RimTooThin { field, .. }
         | GeometryError::ContactRatio { field, .. }
         | GeometryError::ShaftAngle { field, .. }
         | GeometryError::Mismatch { field, .. }
