@@ -68,6 +68,23 @@ fn pem_with_body(
     mesh_stiffness(&pair, &settings).unwrap()
 }
 
+/// The cached tables' directory and the sorted names of its presets that
+/// start with one of `prefixes`.
+fn tables(prefixes: &[&str]) -> (String, Vec<String>) {
+    let dir = format!("{}/../tests/data/fe3d", env!("CARGO_MANIFEST_DIR"));
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| {
+            let n = e.ok()?.file_name().into_string().ok()?;
+            n.strip_suffix(".toml")
+                .filter(|n| prefixes.iter().any(|p| n.starts_with(p)))
+                .map(String::from)
+        })
+        .collect();
+    names.sort();
+    (dir, names)
+}
+
 /// PEM / FE − 1 at each cached row.
 fn gaps(pem: &MeshStiffness, rows: &[(f64, f64)]) -> Vec<f64> {
     rows.iter()
@@ -104,17 +121,7 @@ fn source_pair_default_pem_within_5_percent_of_the_3d_fe() {
 /// bore term does not capture all of it; docs/model.md §11).
 #[test]
 fn effective_width_over_the_fit_and_holdout_variants() {
-    let dir = format!("{}/../tests/data/fe3d", env!("CARGO_MANIFEST_DIR"));
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| {
-            let n = e.ok()?.file_name().into_string().ok()?;
-            n.strip_suffix(".toml")
-                .filter(|n| n.starts_with("fit-") || n.starts_with("holdout-"))
-                .map(String::from)
-        })
-        .collect();
-    names.sort();
+    let (dir, names) = tables(&["fit-", "holdout-"]);
     assert_eq!(names.len(), 28, "{names:?}");
     for name in &names {
         let preset = Preset::load(&format!("{dir}/{name}.toml")).unwrap();
@@ -159,17 +166,7 @@ fn thin_rims_under_the_default_and_the_torsion_body() {
 /// +45 %, +48 %) and the default within 165 %; both are printed.
 #[test]
 fn the_wider_grid_under_both_body_models() {
-    let dir = format!("{}/../tests/data/fe3d", env!("CARGO_MANIFEST_DIR"));
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| {
-            let n = e.ok()?.file_name().into_string().ok()?;
-            n.strip_suffix(".toml")
-                .filter(|n| n.starts_with("grid-"))
-                .map(String::from)
-        })
-        .collect();
-    names.sort();
+    let (dir, names) = tables(&["grid-"]);
     assert_eq!(names.len(), 12, "{names:?}");
     for name in &names {
         let preset = Preset::load(&format!("{dir}/{name}.toml")).unwrap();

@@ -7,34 +7,51 @@ use super::super::{BodyModel, GeometryError, MeshSettings, mesh_stiffness};
 use super::tests::{coarse, source_pair};
 use crate::gear::GearPair;
 
-/// The source pair with a 60-tooth gear on a bore leaving a rim of
-/// `rim_modules` normal modules (0: a solid shaft).
-fn rim_pair(rim_modules: f64) -> GearPair {
+/// The source pair with a 60-tooth gear on a bore of `bore` mm (0: a solid
+/// shaft).
+fn bore_pair(bore: f64) -> GearPair {
     let mut p = source_pair();
     p.driven.teeth = 60;
-    let r = mesh_stiffness(&p, &coarse()).unwrap();
-    let g = &r.geometry.driven;
-    p.driven.bore_radius_mm = if rim_modules > 0.0 {
-        g.root_radius_mm - rim_modules * g.normal_module_mm
-    } else {
-        0.0
-    };
+    p.driven.bore_radius_mm = bore;
     p
 }
 
-fn km(rim_modules: f64, body: BodyModel) -> f64 {
+/// The 60-tooth gear's root radius and normal module, mm.
+fn root_and_module() -> (f64, f64) {
+    let r = mesh_stiffness(&bore_pair(0.0), &coarse()).unwrap();
+    let g = &r.geometry.driven;
+    (g.root_radius_mm, g.normal_module_mm)
+}
+
+/// [`bore_pair`] with a rim of `rim_modules` normal modules (0: solid).
+fn rim_pair(rim_modules: f64) -> GearPair {
+    let (rf, mn) = root_and_module();
+    bore_pair(if rim_modules > 0.0 {
+        rf - rim_modules * mn
+    } else {
+        0.0
+    })
+}
+
+fn km_of(p: &GearPair, body: BodyModel) -> f64 {
     let s = MeshSettings {
         body_model: body,
         ..coarse()
     };
-    mesh_stiffness(&rim_pair(rim_modules), &s).unwrap().km
+    mesh_stiffness(p, &s).unwrap().km
+}
+
+fn km(rim_modules: f64, body: BodyModel) -> f64 {
+    km_of(&rim_pair(rim_modules), body)
 }
 
 /// The rim sweep s_R = 1.5 … 20 m_n at 60 teeth (log-spaced) under the
 /// torsion body: k_m falls monotonically as the rim thickens (a thin rim on
 /// a rigid bore is the stiffest body), smoothly (no step: each change is
-/// within 2.5× its neighbour's), and reaches the solid body's value once the
-/// bore is inside r_f/6, where the 2-D foundation fit ends.
+/// within 2.5× its neighbour's), stays above the solid body's value, and
+/// tends to it as the bore closes (within 1e-4 at a bore of r_f/10⁴; beyond
+/// a rim of 25 m_n, where the foundation fit's r_f/r_bore = 6 is reached,
+/// only the width law's fitted bore term still moves k_m, by 0.4 %).
 #[test]
 fn rim_sweep_is_monotone_smooth_and_tends_to_the_solid_body() {
     let body = BodyModel::Torsion;
@@ -51,9 +68,9 @@ fn rim_sweep_is_monotone_smooth_and_tends_to_the_solid_body() {
     }
     let solid = km(0.0, body);
     assert!(solid < k[n], "{solid} {k:?}");
-    // 60 teeth: r_f = 29.8 m_n, so a bore of r_f/6 leaves a rim of 24.8 m_n.
-    let near = km(26.0, body);
-    assert!((near / solid - 1.0).abs() < 1e-9, "{near} {solid}");
+    let (rf, _) = root_and_module();
+    let near = km_of(&bore_pair(rf / 1e4), body);
+    assert!((near / solid - 1.0).abs() < 1e-4, "{near} {solid}");
 }
 
 /// A rim thinner than 1.5 m_n is refused with the bore, the rim and the
