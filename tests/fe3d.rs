@@ -11,14 +11,17 @@ fn run(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
-/// The coefficient table in load_width.rs is the output of `gearscope fe3d
-/// --fit-width` over the cached tables, and a bad directory is named.
-#[test]
-fn fit_width_reproduces_the_source_table() {
+/// `gearscope fe3d --fit-width [extra…] --input tests/data/fe3d`: (the Rust
+/// table it prints, its whole output), after checking that the table is the
+/// one in load_width.rs.
+fn fit_table(extra: &[&str]) -> (String, String) {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe3d");
-    let o = run(&["fe3d", "--fit-width", "--input", dir]);
+    let mut args = vec!["fe3d", "--fit-width"];
+    args.extend_from_slice(extra);
+    args.extend(["--input", dir]);
+    let o = run(&args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let out = String::from_utf8_lossy(&o.stdout);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
     let table: String = out
         .lines()
         .filter(|l| !l.starts_with("//"))
@@ -30,6 +33,39 @@ fn fit_width_reproduces_the_source_table() {
     ))
     .unwrap();
     assert!(src.contains(&table), "{table}");
+    (table, out)
+}
+
+/// `--body-model torsion` fits the same law with the body from mechanics,
+/// by parts (tooth and body each against its own FE part): its output is
+/// `load_width::TORSION_FIT`, and every one of the seven original hold-out
+/// gears is within 6.5 % of the 3-D FE (measured −5.5 … +6.0 %).
+#[test]
+fn fit_width_under_the_torsion_body_reproduces_its_table() {
+    let (table, out) = fit_table(&["--body-model", "torsion"]);
+    assert!(table.starts_with("pub const TORSION_FIT"), "{table}");
+    let holdouts: Vec<&str> = out
+        .lines()
+        .filter(|l| l.starts_with("// holdout-"))
+        .collect();
+    assert_eq!(holdouts.len(), 7, "{out}");
+    for l in holdouts {
+        let pct: Vec<f64> = l
+            .split_whitespace()
+            .filter_map(|w| w.trim_end_matches(',').parse::<f64>().ok())
+            .collect();
+        // points, from, to: the fit's own range first.
+        assert!(pct[1] > -6.5 && pct[2] < 6.5, "{l}");
+    }
+}
+
+/// The coefficient table in load_width.rs is the output of `gearscope fe3d
+/// --fit-width` over the cached tables, and a bad directory is named.
+#[test]
+fn fit_width_reproduces_the_source_table() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe3d");
+    let (table, out) = fit_table(&[]);
+    assert!(table.starts_with("pub const FITTED"), "{table}");
     assert!(out.contains("158 points of 22 fitted variants"), "{out}");
     let o = run(&["fe3d", "--fit-width", "--input", "/nonexistent"]);
     let err = String::from_utf8_lossy(&o.stderr);
@@ -69,6 +105,37 @@ fn fit_width_reproduces_the_source_table() {
     );
     let o = run(&["fe3d", "--fit-width", "--input", dir, "--h", "5"]);
     assert!(!o.status.success(), "--h with --fit-width accepted");
+}
+
+/// The 3-D FE grid `stiffness` takes its band from (`stiffness::trust::GRID`)
+/// is the output of `gearscope fe3d --fit-width --trust-table` over the
+/// cached tables: every table, the wider grid's `grid-*` held out.
+#[test]
+fn trust_table_is_the_cached_grid() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe3d");
+    let o = run(&["fe3d", "--fit-width", "--trust-table", "--input", dir]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8_lossy(&o.stdout).into_owned();
+    let src = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/core/src/stiffness/trust.rs"
+    ))
+    .unwrap();
+    assert!(src.contains(&table), "{table}");
+    let rows = table.lines().filter(|l| l.contains("gear(\"")).count();
+    let csvs = std::fs::read_dir(dir)
+        .unwrap()
+        .filter(|e| {
+            let n = e.as_ref().unwrap().file_name().into_string().unwrap();
+            n.ends_with(".csv")
+        })
+        .count();
+    assert_eq!(rows, csvs, "{table}");
+    assert!(
+        table.contains("gear(\"grid-z100-bore20\", true,"),
+        "{table}"
+    );
+    assert!(table.contains("gear(\"fit-b2\", false,"), "{table}");
 }
 
 /// A face narrower than the path's axial travel is refused before meshing,

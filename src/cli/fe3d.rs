@@ -55,6 +55,15 @@ pub struct Fe3dArgs {
     /// The directory read by --fit-width.
     #[arg(long, requires = "fit_width")]
     pub input: Option<std::path::PathBuf>,
+    /// With --fit-width: print instead the Rust table of the 3-D FE grid
+    /// (`stiffness::trust::GRID`: each table's gear and its PEM/FE − 1 range
+    /// under the default body), from which `stiffness` takes its band.
+    #[arg(long, requires = "fit_width", conflicts_with = "body_model")]
+    pub trust_table: bool,
+    /// Body model of the PEM's effective width (and of `--fit-width`):
+    /// `fitted` (the default) or `torsion` (docs/model.md §11).
+    #[arg(long, value_parser = super::stiffness::BODY_MODELS)]
+    pub body_model: Option<String>,
 }
 
 /// Allowed `--h` and `--dz` (fractions of the module): finer runs into
@@ -200,6 +209,7 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
     let load = normal_force_from_gear_torque(&pair, preset.operating.torque_nm);
     let mut settings = mesh_settings(&preset, load);
     settings.positions = settings.positions.max(720);
+    settings.body_model = super::stiffness::body_model(args.body_model.as_deref());
     let pem_of = |lw: LoadWidth| {
         let s = MeshSettings {
             load_width: lw,

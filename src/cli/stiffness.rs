@@ -8,7 +8,7 @@ use std::io::Write;
 use clap::Args;
 use gearscope::physical::{compute_stiffness, hertz_name, mesh_settings};
 use gearscope::stiffness::{
-    Components, MeshStiffness, SectionKind, ToothModel, normal_force_from_gear_torque,
+    BodyModel, Components, MeshStiffness, SectionKind, ToothModel, normal_force_from_gear_torque,
 };
 use serde::Serialize;
 
@@ -28,6 +28,22 @@ pub struct StiffnessArgs {
     /// default) or `block` (base-circle cantilever + rectangular block).
     #[arg(long, value_parser = ["block", "fillet"])]
     pub tooth_model: Option<String>,
+    /// Body model of the crossed pair's effective width: `fitted` (the
+    /// default: the fitted bore term) or `torsion` (the annulus's torsion
+    /// over the whole tooth, the rest local; docs/model.md §11).
+    #[arg(long, value_parser = BODY_MODELS)]
+    pub body_model: Option<String>,
+}
+
+/// The words of `--body-model`.
+pub const BODY_MODELS: [&str; 2] = ["fitted", "torsion"];
+
+/// The body model a `--body-model` word names (clap has checked it).
+pub fn body_model(word: Option<&str>) -> BodyModel {
+    match word {
+        Some("torsion") => BodyModel::Torsion,
+        _ => BodyModel::Fitted,
+    }
 }
 
 /// Relative change of the summary when the discretisation is doubled.
@@ -66,9 +82,11 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
             ToothModel::Block
         };
     }
+    settings.body_model = body_model(args.body_model.as_deref());
     // The preset's own tooth is what the preset check computed: take it from
-    // the command's cache; a tooth chosen by the flag is computed here.
-    let ms = if settings.tooth_model != preset.mesh.tooth_model {
+    // the command's cache; a tooth or body chosen by a flag is computed here.
+    let ms = if settings.tooth_model != preset.mesh.tooth_model || !settings.body_model.is_default()
+    {
         let ms = super::progress::with_spinner("computing the mesh stiffness", || {
             compute_stiffness(&pair, &settings, Default::default())
         })
@@ -137,6 +155,7 @@ fn write_table(
     write_members(out, ms)?;
     write_summary(out, ms)?;
     write_shares_and_iso(out, ms)?;
+    write_trust(out, ms)?;
     if let Some(c) = conv {
         writeln!(
             out,
@@ -171,6 +190,13 @@ fn write_settings(out: &mut dyn Write, name: &str, ms: &MeshStiffness) -> std::i
         s.load_width,
         num(s.load_n, 4)
     )?;
+    if !s.body_model.is_default() {
+        writeln!(
+            out,
+            "body model          {} (annulus torsion over the whole tooth, the rest local)",
+            gearscope::stiffness::setting_word(s.body_model)
+        )?;
+    }
     if s.tooth_model == ToothModel::Fillet {
         writeln!(
             out,
@@ -285,6 +311,30 @@ fn write_shares_and_iso(out: &mut dyn Write, ms: &MeshStiffness) -> std::io::Res
         }
     )?;
     Ok(())
+}
+
+/// The band of the 3-D FE grid's nearest hold-out gears (crossed pairs'
+/// real tooth under the effective width).
+fn write_trust(out: &mut dyn Write, ms: &MeshStiffness) -> std::io::Result<()> {
+    let Some(t) = &ms.trust else { return Ok(()) };
+    let signed = |v: f64| format!("{:+.1} %", 100.0 * v);
+    let [lo, hi] = t.gear_compliance_error;
+    let [klo, khi] = t.km_error;
+    writeln!(
+        out,
+        "3-D FE band         gear compliance {} … {} of the 3-D FE, so k_m {} … {} (the {} nearest hold-out gears: {}){}",
+        signed(lo),
+        signed(hi),
+        signed(klo),
+        signed(khi),
+        t.neighbours.len(),
+        t.neighbours.join(", "),
+        if t.outside_grid.is_empty() {
+            ""
+        } else {
+            "; outside the grid, see the warnings"
+        }
+    )
 }
 
 /// The curve as CSV: one row per mesh position, every component of up to

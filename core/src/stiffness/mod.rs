@@ -38,7 +38,9 @@ mod settings;
 mod summary;
 pub mod terms;
 pub mod tooth;
+pub mod trust;
 mod warnings;
+pub mod web;
 
 pub use compute::{mesh_stiffness, mesh_stiffness_within, normal_force_from_gear_torque};
 pub use cycle::gear_width_sample;
@@ -46,6 +48,8 @@ pub use error::GeometryError;
 pub use geometry::{MemberGeometry, PairGeometry, SectionGeometry, SectionKind};
 pub use iso6336::Iso6336;
 pub use results::{Breakdown, CurvePoint, Harmonic, MeshStiffness, PairContact};
-pub use settings::{HertzModel, LoadWidth, MeshSettings, ToothModel, WormModel, setting_word};
+pub use settings::{
+    BodyModel, HertzModel, LoadWidth, MeshSettings, ToothModel, WormModel, setting_word,
+};
 pub use terms::{Components, Span, Term, Terms};
 pub use tooth::{ToothKind, ToothProfile};
