@@ -109,21 +109,7 @@ fn error_amplitude_period_doubling_cascade() {
     let key = "dimensionless.fe";
     let (preset, family, c) = run("study-error-amplitude", key, 0.03, 0.135);
     // The cascade: follow the deepest doubled branch back to the start.
-    let deepest = c.branches.iter().max_by_key(|b| b.period).unwrap();
-    let mut chain = Vec::new();
-    let mut b = deepest;
-    while let (Some(parent), Some(origin)) = (b.parent, b.origin) {
-        chain.push((b.period / 2, origin));
-        b = &c.branches[parent];
-    }
-    chain.reverse();
-    if let Some(pd) = c
-        .special
-        .iter()
-        .find(|s| s.branch == deepest.index && s.kind == SpecialKind::PeriodDoubling)
-    {
-        chain.push((deepest.period, pd.value));
-    }
+    let chain: Vec<(usize, f64)> = main_cascade(&c).iter().map(|q| (q.0, q.1)).collect();
     eprintln!("cascade (period, PD value): {chain:?}");
     assert!(chain.len() >= 4, "cascade too short: {chain:?}");
     let values: Vec<f64> = chain.iter().map(|c| c.1).collect();
@@ -194,6 +180,173 @@ fn error_amplitude_period_doubling_cascade() {
             b.end
         );
     }
+}
+
+/// The PDs of the main cascade: follow the deepest doubled branch back to
+/// the start; `(period before, PD value, branch of that period)`.
+fn main_cascade(c: &Continuation) -> Vec<(usize, f64, usize)> {
+    let deepest = c.branches.iter().max_by_key(|b| b.period).unwrap();
+    let mut chain = Vec::new();
+    let mut b = deepest;
+    while let (Some(parent), Some(origin)) = (b.parent, b.origin) {
+        chain.push((b.period / 2, origin, parent));
+        b = &c.branches[parent];
+    }
+    chain.reverse();
+    if let Some(pd) = c
+        .special
+        .iter()
+        .find(|s| s.branch == deepest.index && s.kind == SpecialKind::PeriodDoubling)
+    {
+        chain.push((deepest.period, pd.value, deepest.index));
+    }
+    chain
+}
+
+/// Period of a brute-force simulation at `key = value` from `y0`: long
+/// enough a transient (200 orbit periods beyond the preset's) and record
+/// (4 repeats of `2·period`) to tell `period` from `2·period`.
+fn brute_period_from(
+    preset: &Preset,
+    key: &str,
+    value: f64,
+    y0: [f64; 2],
+    period: usize,
+) -> Option<usize> {
+    let mut p = preset.clone();
+    p.set_f64(key, value).unwrap();
+    let model = gearscope::physical::Model::from_preset(&p).unwrap();
+    let mut s = SimulationSettings::from_preset(&p);
+    s.initial = Some(y0);
+    s.max_period = 2 * period;
+    s.transient_periods += 200 * period;
+    s.recorded_periods = s.recorded_periods.max(8 * period + 16);
+    let sim = simulate(&model.params, &s, &Control::default()).unwrap();
+    if sim.regime.evidence.period.is_none() {
+        eprintln!(
+            "brute force at {key} = {value} from {y0:?}: {}",
+            sim.regime.reason
+        );
+    }
+    sim.regime.evidence.period
+}
+
+/// Issue 20: the default preset's cascade in f_e is continued by multiple
+/// shooting to period ≥ 64 without a corrector failure inside the range
+/// (single shooting stopped the period-32 branch at 0.1351 with |μ| = 1e4),
+/// and each PD of the main cascade is confirmed by brute force on both
+/// sides: near the branch's orbit, 30 % of the way to the neighbouring PD,
+/// the motion has period p below and 2p above.
+#[test]
+fn default_cascade_reaches_period_64_and_every_pd_is_confirmed_by_brute_force() {
+    let key = "operating.error_amplitude";
+    let (preset, family, c) = run("default", key, 0.02, 0.14);
+    for b in &c.branches {
+        let last = b.points.last().unwrap().value;
+        let on_end = (last - 0.14).abs() < 1e-14 || (last - 0.02).abs() < 1e-14;
+        assert!(
+            (b.end.starts_with("reached ") && on_end)
+                || b.end.starts_with("rejoined the period-")
+                || b.end.starts_with("the branch closed on itself"),
+            "branch {} (period {}) ends at {last}: {}",
+            b.index,
+            b.period,
+            b.end
+        );
+    }
+    let chain = main_cascade(&c);
+    let periods: Vec<usize> = chain.iter().map(|q| q.0).collect();
+    eprintln!("main cascade (period, PD): {chain:?}");
+    assert!(*periods.last().unwrap() >= 64, "{periods:?}");
+    let values: Vec<f64> = chain.iter().map(|q| q.1).collect();
+    let intervals: Vec<f64> = values.windows(2).map(|w| w[1] - w[0]).collect();
+    let ratios: Vec<f64> = intervals.windows(2).map(|w| w[0] / w[1]).collect();
+    eprintln!("interval ratios {ratios:?} (Feigenbaum δ = 4.669)");
+    // After the last grazing inside the cascade the ratios settle to δ.
+    for r in &ratios[ratios.len() - 3..] {
+        assert!((r - 4.669).abs() < 0.05 * 4.669, "{ratios:?}");
+    }
+    let opts = ShootingOptions::default();
+    multiple_shooting_holds_where_single_shooting_stalls(&c, &family, &opts);
+    for (k, &(period, value, branch)) in chain.iter().enumerate() {
+        // Independent Newton solves on either side: det(M + I) changes sign.
+        let sp = c
+            .special
+            .iter()
+            .find(|s| s.kind == SpecialKind::PeriodDoubling && s.value == value)
+            .unwrap();
+        let prev = if k == 0 { 0.02 } else { values[k - 1] };
+        let next = values
+            .get(k + 1)
+            .copied()
+            .unwrap_or(value + (value - prev) / 4.669);
+        let h = 1e-3 * (value - prev).min(next - value);
+        let side = |v: f64| {
+            let o = find_orbit(&family.params(v).unwrap(), sp.y, period, &opts, None).unwrap();
+            flip_test(o.monodromy)
+        };
+        assert!(side(value - h) * side(value + h) < 0.0, "PD {k} at {value}");
+        // Brute force from near the period-p orbit of the branch.
+        let near = |v: f64| {
+            let b = &c.branches[branch];
+            let q = b
+                .points
+                .iter()
+                .min_by(|a, b| (a.value - v).abs().total_cmp(&(b.value - v).abs()))
+                .unwrap();
+            [q.y[0] + 1e-4, q.y[1]]
+        };
+        let (below, above) = (value - 0.3 * (value - prev), value + 0.3 * (next - value));
+        let pb = brute_period_from(&preset, key, below, near(below), period);
+        let pa = brute_period_from(&preset, key, above, near(above), period);
+        eprintln!(
+            "PD {period}→{} at {value}: brute force {pb:?} at {below}, {pa:?} at {above}",
+            2 * period
+        );
+        assert_eq!(pb, Some(period), "below PD {k} ({value})");
+        assert_eq!(pa, Some(2 * period), "above PD {k} ({value})");
+    }
+}
+
+/// The period-32 orbit at the end of the range (|μ| ~ 10⁵): refined by
+/// multiple shooting to the tolerance, its monodromy obeys Liouville's
+/// formula (det M = e^{−2ζc·pT}, from the segments' determinants), every
+/// mesh period of it is one period of an independent integration from the
+/// previous point (the single-shooting residual there, the integration error
+/// of P^32 amplified by |μ|, is printed beside the segments' residual).
+fn multiple_shooting_holds_where_single_shooting_stalls(
+    c: &Continuation,
+    family: &PresetFamily,
+    opts: &ShootingOptions,
+) {
+    let b = c.branches.iter().find(|b| b.period == 32).unwrap();
+    let q = b.points.last().unwrap();
+    let p = family.params(q.value).unwrap();
+    let o = find_orbit(&p, q.y, 32, opts, None).unwrap();
+    let mu = o.floquet.multipliers[0][0].hypot(o.floquet.multipliers[0][1]);
+    eprintln!(
+        "period 32 at {}: |μ| = {mu:.3e}, {} segments, residual {:.1e}",
+        q.value,
+        o.segments.count(),
+        o.residual
+    );
+    assert!(mu > 1e3 && o.segments.count() > 1 && o.residual <= 1e-10);
+    let liouville = (-2.0 * p.zeta * p.c * 32.0 * p.period()).exp();
+    let det = o.floquet.multipliers[0][0] * o.floquet.multipliers[1][0];
+    assert!((det / liouville - 1.0).abs() < 1e-6, "{det} vs {liouville}");
+    let mut y = o.y;
+    for (k, next) in o.points.iter().enumerate() {
+        let one = gearscope::orbit::stroboscopic_map(&p, y, 1, opts, None).unwrap();
+        let gap = (one.y[0] - next[0]).abs().max((one.y[1] - next[1]).abs());
+        assert!(gap < 1e-8, "period {k}: {gap:e}");
+        y = *next;
+    }
+    let whole = gearscope::orbit::stroboscopic_map(&p, o.y, 32, opts, None).unwrap();
+    eprintln!(
+        "residual of P^32(y) − y at the orbit: {:.1e} (multiple shooting: {:.1e})",
+        gearscope::orbit::shooting::residual(o.y, whole.y),
+        o.residual
+    );
 }
 
 #[test]
@@ -276,7 +429,7 @@ fn cli_continue_outputs_and_refuses_bad_arguments() {
         "labels missing"
     );
     for (args, needle) in [
-        (vec!["--period", "40"], "--period = 40"),
+        (vec!["--period", "200"], "--period = 200"),
         (vec!["--start", "1,x"], "--start = 1,x"),
         (vec!["--to", "0.6"], "differ"),
     ] {

@@ -24,7 +24,7 @@ pub struct ContinueArgs {
     /// Value to continue toward (the branch ends where it leaves [from, to]).
     #[arg(long, allow_negative_numbers = true)]
     pub to: f64,
-    /// Period of the starting orbit, mesh periods, in [1, 32].
+    /// Period of the starting orbit, mesh periods, in [1, 128].
     #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub period: i64,
     /// Starting guess `x,v` (default: a transient from the static equilibrium).
@@ -74,9 +74,10 @@ fn settings(args: &ContinueArgs) -> Result<ContinuationSettings, CliError> {
             "--from and --to must be finite numbers and differ",
         ));
     }
-    if !(1..=32).contains(&args.period) {
+    let max = gearscope::orbit::MAX_PERIOD as i64;
+    if !(1..=max).contains(&args.period) {
         return Err(CliError::input(format!(
-            "--period = {} is not allowed: expected an integer in [1, 32]",
+            "--period = {} is not allowed: expected an integer in [1, {max}]",
             args.period
         )));
     }

@@ -32,8 +32,14 @@ pub fn modulus(z: Complex) -> f64 {
 /// cancellation-free form `μ0 = (tr ± √disc)/2` (sign of `tr`), `μ1 = det/μ0`,
 /// so a strongly contracting direction keeps its relative accuracy.
 pub fn eigenvalues(m: [[f64; 2]; 2]) -> [Complex; 2] {
+    eigenvalues_with_det(m, m[0][0] * m[1][1] - m[0][1] * m[1][0])
+}
+
+/// [`eigenvalues`] of `m` with its determinant given (the product of the
+/// segments' determinants under multiple shooting, accurate where the
+/// product's entries are large).
+pub fn eigenvalues_with_det(m: [[f64; 2]; 2], det: f64) -> [Complex; 2] {
     let tr = m[0][0] + m[1][1];
-    let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
     let disc = 0.25 * tr * tr - det;
     if disc >= 0.0 {
         let mu0 = 0.5 * tr + (disc.sqrt()).copysign(tr);
@@ -47,7 +53,15 @@ pub fn eigenvalues(m: [[f64; 2]; 2]) -> [Complex; 2] {
 
 /// Floquet data of the monodromy `m` of an orbit of `period_tau = p·T`.
 pub fn floquet(m: [[f64; 2]; 2], period_tau: f64) -> Floquet {
-    let mu = eigenvalues(m);
+    from_multipliers(eigenvalues(m), period_tau)
+}
+
+/// [`floquet`] with the determinant given (see [`eigenvalues_with_det`]).
+pub fn floquet_with_det(m: [[f64; 2]; 2], det: f64, period_tau: f64) -> Floquet {
+    from_multipliers(eigenvalues_with_det(m, det), period_tau)
+}
+
+fn from_multipliers(mu: [Complex; 2], period_tau: f64) -> Floquet {
     let ex = |z: Complex| modulus(z).ln() / period_tau;
     Floquet {
         multipliers: mu,

@@ -1,9 +1,13 @@
-//! Periodic orbits exactly: shooting on the stroboscopic map, Floquet
-//! multipliers and pseudo-arclength continuation (docs/model-orbits.md).
+//! Periodic orbits exactly: single and multiple shooting on the stroboscopic
+//! map, Floquet multipliers, pseudo-arclength continuation in one parameter
+//! and the curves of its special points in two (docs/model.md §10).
 
 pub mod continuation;
 pub mod family;
 pub mod floquet;
+pub(crate) mod linalg;
+pub mod multishoot;
+pub mod segments;
 pub mod settle;
 pub mod shooting;
 pub mod turning;

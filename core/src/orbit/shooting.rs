@@ -8,7 +8,7 @@
 //!   [`crate::simulate`]'s Poincaré points. A period-`p` orbit is a solution of
 //!   `G(y) = P^p(y) − y = 0`, `1 ≤ p ≤` [`MAX_PERIOD`].
 //! * The Jacobian `∂P^p/∂y` (the monodromy matrix `M`) comes from the tangent
-//!   flow ([`GearTangentOde`]) integrated with the orbit. The vector field is
+//!   flow ([`crate::equation::GearTangentOde`]) integrated with the orbit. The vector field is
 //!   continuous across the contact surfaces `x = ±β_b` (only its Jacobian
 //!   jumps), so the saltation matrix there is the identity and `Φ` needs no
 //!   correction at an event. `Φ` is reset to the identity every period (and
@@ -19,6 +19,10 @@
 //!   halved (at most 10 times). The solver tolerances of the shooting default
 //!   to `rtol = 1e-11`, `atol = 1e-13` so that the map itself is accurate well
 //!   below the Newton tolerance.
+//! * An orbit whose largest multiplier exceeds
+//!   [`super::segments::SEGMENT_GROWTH`] in modulus is solved by multiple
+//!   shooting ([`super::multishoot`]): the integration error of `P^p` grows
+//!   with `|μ₀|`, and single shooting stalls above the tolerance there.
 
 use std::sync::atomic::AtomicBool;
 
@@ -26,16 +30,15 @@ use serde::Serialize;
 
 use crate::analysis::ImpactClass;
 use crate::dimensionless::{DimensionlessParams, ParamError};
-use crate::equation::GearTangentOde;
-use crate::orbit::floquet::{Floquet, floquet};
+use crate::orbit::floquet::{Floquet, eigenvalues, floquet, modulus};
+use crate::orbit::multishoot::{add_stats, newton, trajectory_nodes};
+use crate::orbit::segments::{SEGMENT_GROWTH, Segments, segment_map};
 use crate::simulate::impact;
-use crate::solver::{Dopri5, SampleGrid, SolverError, SolverOptions, SolverStats, StepControl};
+use crate::solver::{SolverError, SolverStats};
 
-/// Largest period `p` (in mesh periods) of an orbit.
-pub const MAX_PERIOD: usize = 32;
-
-/// Samples per mesh period used to find the extreme displacements.
-const SAMPLES_PER_PERIOD: usize = 64;
+/// Largest period `p` (in mesh periods) of an orbit: the longest period the
+/// analysis can report from its default record (512 points, 4 repeats).
+pub const MAX_PERIOD: usize = 128;
 
 /// Solver and Newton settings of the shooting.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -144,16 +147,16 @@ pub struct PeriodicOrbit {
     pub iterations: usize,
     /// Solver work of the whole search.
     pub stats: SolverStats,
+    /// The segments of its multiple shooting (one for single shooting).
+    #[serde(skip)]
+    pub segments: Segments,
+    /// The state at each segment's start (`nodes[0] = y`).
+    #[serde(skip)]
+    pub nodes: Vec<[f64; 2]>,
 }
 
-fn add_stats(a: &mut SolverStats, b: SolverStats) {
-    a.steps += b.steps;
-    a.rejected_steps += b.rejected_steps;
-    a.rhs_evaluations += b.rhs_evaluations;
-    a.events += b.events;
-}
-
-/// Integrate `periods` mesh periods of the map and its tangent from `y0` at τ = 0.
+/// Integrate `periods` mesh periods of the map and its tangent from `y0` at
+/// τ = 0 (one segment of [`segment_map`]).
 pub fn stroboscopic_map(
     p: &DimensionlessParams,
     y0: [f64; 2],
@@ -161,70 +164,14 @@ pub fn stroboscopic_map(
     opts: &ShootingOptions,
     cancel: Option<&AtomicBool>,
 ) -> Result<MapResult, ShootingError> {
-    let period = p.period();
-    let options = SolverOptions {
-        rtol: opts.rtol,
-        atol: opts.atol,
-        ..SolverOptions::default()
-    };
-    let mut s = Dopri5::new(
-        GearTangentOde { p: *p },
-        0.0,
-        GearTangentOde::initial(y0[0], y0[1]),
-        options,
-    )?;
-    // Φ reset often enough that it shrinks by at most e^{−8} per piece.
-    let pieces = ((2.0 * p.zeta * p.c * period / 8.0).ceil() as usize).clamp(1, 1 << 16);
-    let bound = 1e8 * (1.0 + p.backlash + p.fn_.abs() / p.c + p.fe * p.omega * p.omega.max(1.0));
-    let mut m = [[1.0, 0.0], [0.0, 1.0]];
-    let mut crossings = [0u64; 2];
-    let (mut xmin, mut xmax) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut points = Vec::with_capacity(periods);
-    let mut ctl = StepControl {
-        cancel,
-        progress: None,
-    };
-    let dt = period / SAMPLES_PER_PERIOD as f64;
-    for k in 0..periods {
-        let t0 = k as f64 * period;
-        for j in 1..=pieces {
-            let t1 = if j == pieces {
-                (k + 1) as f64 * period
-            } else {
-                t0 + period * j as f64 / pieces as f64
-            };
-            s.advance_to_with_events(
-                t1,
-                Some(SampleGrid {
-                    first: t0 + dt,
-                    step: dt,
-                }),
-                |_, y| {
-                    xmin = xmin.min(y[0]);
-                    xmax = xmax.max(y[0]);
-                },
-                |_, e, _| crossings[e.min(1)] += 1,
-                &mut ctl,
-            )?;
-            let y = *s.y();
-            if y[0].abs() > bound || !y[0].is_finite() {
-                return Err(ShootingError::Unbounded { x: y[0].abs() });
-            }
-            let phi = [[y[2], y[4]], [y[3], y[5]]];
-            m = mat_mul(phi, m);
-            s.set_state(t1, GearTangentOde::initial(y[0], y[1]))?;
-        }
-        let y = s.y();
-        points.push([y[0], y[1]]);
-    }
-    let y = *s.y();
+    let s = segment_map(p, &Segments::single(periods), 0, y0, opts, cancel)?;
     Ok(MapResult {
-        y: [y[0], y[1]],
-        points,
-        monodromy: m,
-        crossings,
-        x_range: [xmin, xmax],
-        stats: s.stats(),
+        y: s.y,
+        points: s.points,
+        monodromy: s.monodromy,
+        crossings: s.crossings,
+        x_range: s.x_range,
+        stats: s.stats,
     })
 }
 
@@ -275,6 +222,10 @@ pub fn find_orbit(
     let mut y = guess;
     let mut map = stroboscopic_map(p, y, period, opts, cancel)?;
     add_stats(&mut stats, map.stats);
+    let growth = modulus(eigenvalues(map.monodromy)[0]);
+    if growth > SEGMENT_GROWTH {
+        return find_orbit_multiple(p, guess, Segments::for_growth(period, growth), opts, cancel);
+    }
     let mut res = residual(y, map.y);
     for it in 0..=opts.max_iterations {
         if res <= opts.tol {
@@ -316,6 +267,24 @@ pub fn find_orbit(
     })
 }
 
+/// [`find_orbit`] by multiple shooting on `segments`, from the nodes along
+/// the trajectory of `guess`.
+pub fn find_orbit_multiple(
+    p: &DimensionlessParams,
+    guess: [f64; 2],
+    segments: Segments,
+    opts: &ShootingOptions,
+    cancel: Option<&AtomicBool>,
+) -> Result<PeriodicOrbit, ShootingError> {
+    let mut stats = SolverStats::default();
+    let nodes = trajectory_nodes(p, &segments, guess, opts, cancel)?;
+    let (shot, iterations) = newton(p, &segments, nodes, opts, cancel, &mut stats)?;
+    let mut orbit = shot.orbit(p);
+    orbit.iterations = iterations;
+    orbit.stats = stats;
+    Ok(orbit)
+}
+
 fn orbit_from(
     p: &DimensionlessParams,
     y: [f64; 2],
@@ -337,6 +306,8 @@ fn orbit_from(
         residual,
         iterations,
         stats,
+        segments: Segments::single(period),
+        nodes: vec![y],
     }
 }
 
@@ -445,8 +416,8 @@ mod tests {
             Err(ShootingError::Period { period: 0 })
         ));
         assert!(matches!(
-            find_orbit(&p, [0.0, 0.0], 33, &o, None),
-            Err(ShootingError::Period { period: 33 })
+            find_orbit(&p, [0.0, 0.0], MAX_PERIOD + 1, &o, None),
+            Err(ShootingError::Period { period: 129 })
         ));
         let o1 = ShootingOptions {
             max_iterations: 0,

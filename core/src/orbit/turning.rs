@@ -19,6 +19,7 @@ use std::sync::atomic::AtomicBool;
 
 use crate::dimensionless::DimensionlessParams;
 use crate::equation::GearOde;
+use crate::orbit::segments::Segments;
 use crate::orbit::shooting::{ShootingError, ShootingOptions};
 use crate::solver::{Dopri5, MAX_EVENTS, OdeSystem, SolverOptions, StepControl};
 
@@ -54,6 +55,19 @@ pub fn turning_points(
     opts: &ShootingOptions,
     cancel: Option<&AtomicBool>,
 ) -> Result<Vec<[f64; 2]>, ShootingError> {
+    segment_turning_points(p, &Segments::single(periods), 0, y0, opts, cancel)
+}
+
+/// The turning points `[τ, x]` of segment `j` of `seg` from its node `y0`
+/// (τ from the orbit's phase-0 point).
+pub fn segment_turning_points(
+    p: &DimensionlessParams,
+    seg: &Segments,
+    j: usize,
+    y0: [f64; 2],
+    opts: &ShootingOptions,
+    cancel: Option<&AtomicBool>,
+) -> Result<Vec<[f64; 2]>, ShootingError> {
     let options = SolverOptions {
         rtol: opts.rtol,
         atol: opts.atol,
@@ -62,15 +76,22 @@ pub fn turning_points(
     let ode = TurningOde {
         ode: GearOde { p: *p },
     };
-    let mut s = Dopri5::new(ode, 0.0, y0, options)?;
+    let period = p.period();
+    let (a, b) = (seg.starts[j], seg.end(j));
+    let mut s = Dopri5::new(ode, seg.time(a, period), y0, options)?;
     let mut ctl = StepControl {
         cancel,
         progress: None,
     };
     let mut out = Vec::new();
-    for k in 1..=periods {
+    let t_end = seg.time(b, period);
+    let mut stops: Vec<f64> = (a.k + 1..=b.k).map(|k| k as f64 * period).collect();
+    if b.i != 0 {
+        stops.push(t_end);
+    }
+    for t in stops {
         s.advance_to_with_events(
-            k as f64 * p.period(),
+            t,
             None,
             |_, _| {},
             |t, e, y| {

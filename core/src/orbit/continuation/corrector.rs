@@ -6,30 +6,83 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::types::BranchPoint;
 use crate::orbit::family::{FamilyError, PresetFamily};
-use crate::orbit::shooting::{PeriodicOrbit, ShootingError, ShootingOptions, stroboscopic_map};
-use crate::orbit::turning::{crossings, turning_points, x_range};
+use crate::orbit::linalg::{cross, dot, norm, null_vector, solve, unit};
+use crate::orbit::multishoot::{Shot, shoot};
+use crate::orbit::segments::Segments;
+use crate::orbit::shooting::{PeriodicOrbit, ShootingError, ShootingOptions};
+use crate::orbit::turning::{crossings, segment_turning_points, x_range};
 
 /// Most Newton iterations of the corrector. Long orbits with large
-/// multipliers (|μ| ~ 10³, period 16 in the chaotic region) stall at a
-/// residual a few times the tolerance (the integration error of P^p
-/// amplified by |μ|): more iterations do not help there, and the branch ends
-/// saying so.
+/// multipliers stall at a residual a few times the tolerance under single
+/// shooting (the integration error of P^p amplified by |μ|); multiple
+/// shooting ([`crate::orbit::segments`]) keeps each segment's amplification
+/// near [`crate::orbit::segments::SEGMENT_GROWTH`].
 pub(super) const CORRECTOR_ITERATIONS: usize = 12;
 
 /// A corrected point on a branch, with the data of the step.
 #[derive(Debug, Clone)]
 pub(super) struct Solved {
-    /// `(x, v, s)`.
+    /// `(x, v, s)`: the orbit's phase-0 point and the scaled parameter.
     pub(super) u: [f64; 3],
     pub(super) point: BranchPoint,
-    /// Unit tangent.
+    /// Unit tangent in `(x, v, s)`.
     pub(super) t: [f64; 3],
     pub(super) iterations: usize,
     pub(super) steps: u64,
+    /// All unknowns and their tangent under multiple shooting.
+    pub(super) ms: Nodes,
 }
 
-/// The orbit data at `u`, `F(u)`, `∂F/∂(x, v, s)` and the solver steps taken.
-pub(super) type Evaluation = (PeriodicOrbit, [f64; 2], [[f64; 3]; 2], u64);
+/// The unknowns of multiple shooting at a branch point: the segments,
+/// `z = (y_0, …, y_{m−1}, s)`, the tangent `tz` (its `(x, v, s)` part is the
+/// point's unit tangent) and each segment's monodromy block. For `m = 1`,
+/// `z = u` and `tz = t`.
+#[derive(Debug, Clone)]
+pub(super) struct Nodes {
+    pub(super) segments: Segments,
+    pub(super) z: Vec<f64>,
+    pub(super) tz: Vec<f64>,
+    pub(super) blocks: Vec<[[f64; 2]; 2]>,
+    /// The orbit's states at every whole mesh period (the last is `y_0`).
+    pub(super) points: Vec<[f64; 2]>,
+}
+
+impl Nodes {
+    /// The unknowns `z` with tangent `tz` of the evaluation `ev` at `z`.
+    pub(super) fn of(ev: &Evaluation, z: Vec<f64>, tz: Vec<f64>) -> Self {
+        Nodes {
+            segments: ev.shot.segments.clone(),
+            z,
+            tz,
+            blocks: ev.shot.maps.iter().map(|m| m.monodromy).collect(),
+            points: ev.orbit.points.clone(),
+        }
+    }
+}
+
+/// The `(x, v, s)` part of the unknowns `z = (y_0, …, s)`.
+pub(super) fn reduced(z: &[f64]) -> [f64; 3] {
+    [z[0], z[1], z[z.len() - 1]]
+}
+
+/// The row of the pseudo-arclength condition for the unit tangent `t` in
+/// `(x, v, s)`, over the `n` unknowns `z`.
+pub(super) fn arc_row(t: [f64; 3], n: usize) -> Vec<f64> {
+    let mut row = vec![0.0; n];
+    row[0] = t[0];
+    row[1] = t[1];
+    row[n - 1] = t[2];
+    row
+}
+
+/// The orbit data at `z`, `F(z)`, `∂F/∂z`, the shot and the solver steps.
+pub(super) struct Evaluation {
+    pub(super) orbit: PeriodicOrbit,
+    pub(super) f: Vec<f64>,
+    pub(super) jac: Vec<Vec<f64>>,
+    pub(super) shot: Shot,
+    pub(super) steps: u64,
+}
 
 /// What the corrector needs: the family, the scaling and the shooting options.
 pub(super) struct Problem<'a> {
@@ -63,56 +116,36 @@ impl From<ShootingError> for StepFailure {
     }
 }
 
-pub(super) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+/// The nodes `y_j` of the unknowns `z`.
+pub(super) fn nodes_of(z: &[f64]) -> Vec<[f64; 2]> {
+    z[..z.len() - 1].chunks(2).map(|c| [c[0], c[1]]).collect()
 }
 
-pub(super) fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
-    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-    dot(d, d).sqrt()
-}
-
-pub(super) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-pub(super) fn unit(a: [f64; 3]) -> [f64; 3] {
-    let n = dot(a, a).sqrt();
-    [a[0] / n, a[1] / n, a[2] / n]
-}
-
-pub(super) fn add(u: [f64; 3], ds: f64, t: [f64; 3]) -> [f64; 3] {
-    [u[0] + ds * t[0], u[1] + ds * t[1], u[2] + ds * t[2]]
-}
-
-/// Solve the 3×3 system `a z = b` (Gaussian elimination, partial pivoting).
-pub(super) fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
-    for c in 0..3 {
-        let piv = (c..3).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
-        if a[piv][c].abs() < 1e-300 {
-            return None;
-        }
-        a.swap(c, piv);
-        b.swap(c, piv);
-        for r in c + 1..3 {
-            let f = a[r][c] / a[c][c];
-            let pivot_row = a[c];
-            for (x, y) in a[r].iter_mut().zip(pivot_row).skip(c) {
-                *x -= f * y;
-            }
-            b[r] -= f * b[c];
-        }
+/// The unit tangent at a converged point: the null vector of `jac` (the
+/// cross product of its rows for single shooting), its `(x, v, s)` part of
+/// unit length, oriented along `t_prev`; `row` borders the system under
+/// multiple shooting. Returns `(t, tz)`.
+pub(super) fn tangent(
+    jac: &[Vec<f64>],
+    row: &[f64],
+    t_prev: [f64; 3],
+) -> Result<([f64; 3], Vec<f64>), StepFailure> {
+    let singular = || StepFailure::Newton("no tangent: singular bordered Jacobian".into());
+    let (mut t, mut tz) = if jac.len() == 2 {
+        let r = |i: usize| [jac[i][0], jac[i][1], jac[i][2]];
+        let t = unit(cross(r(0), r(1)));
+        (t, t.to_vec())
+    } else {
+        let z = null_vector(jac, row).ok_or_else(singular)?;
+        let n = norm(&reduced(&z));
+        let tz: Vec<f64> = z.iter().map(|x| x / n).collect();
+        (reduced(&tz), tz)
+    };
+    if dot(t, t_prev) < 0.0 {
+        t = [-t[0], -t[1], -t[2]];
+        tz.iter_mut().for_each(|x| *x = -*x);
     }
-    let mut z = [0.0; 3];
-    for r in (0..3).rev() {
-        let s: f64 = (r + 1..3).map(|k| a[r][k] * z[k]).sum();
-        z[r] = (b[r] - s) / a[r][r];
-    }
-    z.iter().all(|v| v.is_finite()).then_some(z)
+    Ok((t, tz))
 }
 
 impl Problem<'_> {
@@ -120,53 +153,45 @@ impl Problem<'_> {
         self.from + self.scale * s
     }
 
-    /// `F(u)`, `∂F/∂(x, v, s)` and the orbit data at `u`.
-    pub(super) fn evaluate(&self, u: [f64; 3]) -> Result<Evaluation, StepFailure> {
+    /// `F(z)`, `∂F/∂z` and the orbit data at `z = (y_0, …, y_{m−1}, s)`
+    /// on the segments `seg` (`∂F/∂s` a forward difference in `s`).
+    pub(super) fn evaluate(&self, z: &[f64], seg: &Segments) -> Result<Evaluation, StepFailure> {
         if self.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
             return Err(StepFailure::Cancelled);
         }
-        let lam = self.lambda(u[2]);
-        let p = self.family.params(lam).map_err(StepFailure::Family)?;
-        let y = [u[0], u[1]];
-        let map = stroboscopic_map(&p, y, self.period, &self.opts, self.cancel)?;
+        let s = z[z.len() - 1];
+        let p = self
+            .family
+            .params(self.lambda(s))
+            .map_err(StepFailure::Family)?;
+        let nodes = nodes_of(z);
+        let shot = shoot(&p, seg, &nodes, &self.opts, self.cancel)?;
         let ds = 1e-7;
         let p2 = self
             .family
-            .params(self.lambda(u[2] + ds))
+            .params(self.lambda(s + ds))
             .map_err(StepFailure::Family)?;
-        let map2 = stroboscopic_map(&p2, y, self.period, &self.opts, self.cancel)?;
-        let f = [map.y[0] - y[0], map.y[1] - y[1]];
-        let m = map.monodromy;
-        let fs = [(map2.y[0] - map.y[0]) / ds, (map2.y[1] - map.y[1]) / ds];
-        let jac = [
-            [m[0][0] - 1.0, m[0][1], fs[0]],
-            [m[1][0], m[1][1] - 1.0, fs[1]],
-        ];
-        let steps = map.stats.steps + map2.stats.steps;
-        let floquet = crate::orbit::floquet::floquet(m, self.period as f64 * p.period());
-        let orbit = PeriodicOrbit {
-            period: self.period,
-            y,
-            points: map.points,
-            monodromy: m,
-            floquet,
-            impact: crate::simulate::impact(
-                map.x_range[0],
-                map.x_range[1],
-                p.backlash,
-                map.crossings,
-            ),
-            crossings: map.crossings,
-            x_range: map.x_range,
-            residual: crate::orbit::shooting::residual(y, map.y),
-            iterations: 0,
-            stats: map.stats,
-        };
-        Ok((orbit, f, jac, steps))
+        let shot2 = shoot(&p2, seg, &nodes, &self.opts, self.cancel)?;
+        let f = shot.residuals();
+        let mut jac = shot.node_jacobian(false, 1);
+        for (j, (a, b)) in shot.maps.iter().zip(&shot2.maps).enumerate() {
+            jac[2 * j][2 * seg.count()] = (b.y[0] - a.y[0]) / ds;
+            jac[2 * j + 1][2 * seg.count()] = (b.y[1] - a.y[1]) / ds;
+        }
+        let steps = shot.stats().steps + shot2.stats().steps;
+        let orbit = shot.orbit(&p);
+        Ok(Evaluation {
+            orbit,
+            f,
+            jac,
+            shot,
+            steps,
+        })
     }
 
     /// The branch point of `orbit` at `s`, its contact data from the exact
-    /// turning points ([`super::turning`]), not from the solver's steps.
+    /// turning points ([`crate::orbit::turning`]) of every segment, not from
+    /// the solver's steps.
     pub(super) fn exact_point(
         &self,
         orbit: &PeriodicOrbit,
@@ -174,7 +199,18 @@ impl Problem<'_> {
     ) -> Result<BranchPoint, StepFailure> {
         let lam = self.lambda(s);
         let p = self.family.params(lam).map_err(StepFailure::Family)?;
-        let turning = turning_points(&p, orbit.y, self.period, &self.opts, self.cancel)?;
+        let seg = &orbit.segments;
+        let mut turning = Vec::new();
+        for (j, y) in orbit.nodes.iter().enumerate() {
+            turning.extend(segment_turning_points(
+                &p,
+                seg,
+                j,
+                *y,
+                &self.opts,
+                self.cancel,
+            )?);
+        }
         let mut point = to_point(orbit, lam);
         if let Some(r) = x_range(&turning) {
             point.x_range = r;
@@ -196,45 +232,52 @@ impl Problem<'_> {
         Ok(point)
     }
 
-    /// Newton on `F(u) = 0`, `t·(u − u_pred) = 0`.
+    /// Newton on `F(z) = 0`, `t·(u − u_pred) = 0` (`u` the `(x, v, s)` part
+    /// of `z`) from the predictor `z_pred` on the segments `seg`.
     pub(super) fn correct(
         &self,
-        u_pred: [f64; 3],
+        z_pred: Vec<f64>,
+        seg: &Segments,
         t: [f64; 3],
         t_prev: [f64; 3],
     ) -> Result<Solved, StepFailure> {
-        let mut u = u_pred;
+        let u_pred = reduced(&z_pred);
+        let row = arc_row(t, z_pred.len());
+        let mut z = z_pred;
         let mut steps = 0;
         let mut residual = f64::NAN;
         for it in 0..CORRECTOR_ITERATIONS {
-            let (orbit, f, jac, st) = self.evaluate(u)?;
-            steps += st;
-            residual = orbit.residual;
+            let ev = self.evaluate(&z, seg)?;
+            steps += ev.steps;
+            residual = ev.orbit.residual;
+            let u = reduced(&z);
             let g = dot(t, [u[0] - u_pred[0], u[1] - u_pred[1], u[2] - u_pred[2]]);
-            if orbit.residual <= self.opts.tol && g.abs() <= 1e-10 {
-                let mut tn = unit(cross(jac[0], jac[1]));
-                if dot(tn, t_prev) < 0.0 {
-                    tn = [-tn[0], -tn[1], -tn[2]];
-                }
-                let point = self.exact_point(&orbit, u[2])?;
+            if ev.orbit.residual <= self.opts.tol && g.abs() <= 1e-10 {
+                let (tn, tz) = tangent(&ev.jac, &row, t_prev)?;
+                let point = self.exact_point(&ev.orbit, u[2])?;
+                let ms = Nodes::of(&ev, z, tz);
                 return Ok(Solved {
                     u,
                     point,
                     t: tn,
                     iterations: it,
                     steps,
+                    ms,
                 });
             }
-            let a = [jac[0], jac[1], t];
-            let d = solve3(a, [-f[0], -f[1], -g])
+            let mut a = ev.jac;
+            a.push(row.clone());
+            let mut rhs: Vec<f64> = ev.f.iter().map(|x| -x).collect();
+            rhs.push(-g);
+            let d = solve(a, rhs)
                 .ok_or_else(|| StepFailure::Newton("singular corrector Jacobian".into()))?;
-            let size = d[0].abs().max(d[1].abs()).max(d[2].abs());
+            let size = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             if !size.is_finite() || size > 0.5 {
                 return Err(StepFailure::Newton(format!(
                     "corrector step {size:.3e} too large"
                 )));
             }
-            u = [u[0] + d[0], u[1] + d[1], u[2] + d[2]];
+            z.iter_mut().zip(&d).for_each(|(x, dx)| *x += dx);
         }
         Err(StepFailure::Newton(format!(
             "the corrector did not converge in {CORRECTOR_ITERATIONS} iterations: residual {residual:.1e}, tolerance {:.0e}",

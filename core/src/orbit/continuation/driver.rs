@@ -4,12 +4,15 @@
 
 use std::sync::atomic::AtomicBool;
 
-use super::corrector::{Problem, Solved, StepFailure, cross, dist, dot, unit};
+use super::corrector::{Nodes, Problem, Solved, StepFailure, arc_row, tangent};
 use super::predictor::{Step, step};
-use super::special::{detect, half_period_gap};
+use super::special::detect;
 use super::switching::Seed;
 use super::types::{Branch, Continuation, ContinuationError, ContinuationSettings, SpecialPoint};
 use crate::orbit::family::PresetFamily;
+use crate::orbit::floquet::modulus;
+use crate::orbit::linalg::{dist, dot};
+use crate::orbit::segments::{Bound, Segments, segment_map};
 use crate::orbit::shooting::{MAX_PERIOD, PeriodicOrbit, ShootingOptions, find_orbit};
 
 /// What one branch produced.
@@ -21,8 +24,8 @@ pub(super) struct BranchRun {
     pub(super) cancelled: bool,
     /// The seed's point and tangent (to recognise a closed branch).
     pub(super) first: ([f64; 3], [f64; 3]),
-    /// The branch was switched onto at a PD (it may rejoin its parent).
-    pub(super) doubled: bool,
+    /// The farthest the branch has been from its seed.
+    pub(super) reach: f64,
 }
 
 /// Continue periodic orbits of `family` from `settings.from` toward `settings.to`.
@@ -97,18 +100,65 @@ pub(super) fn first_point(
     s: &ContinuationSettings,
 ) -> Result<Solved, StepFailure> {
     let u0 = [orbit.y[0], orbit.y[1], 0.0];
-    let (o, _, jac, steps) = prob.evaluate(u0)?;
-    let mut t = unit(cross(jac[0], jac[1]));
-    if t[2] * (s.to - s.from) < 0.0 {
-        t = [-t[0], -t[1], -t[2]];
-    }
+    let mut z0: Vec<f64> = orbit.nodes.iter().flatten().copied().collect();
+    z0.push(0.0);
+    let ev = prob.evaluate(&z0, &orbit.segments)?;
+    let toward = [0.0, 0.0, (s.to - s.from).signum()];
+    let (t, tz) = tangent(&ev.jac, &arc_row([0.0, 0.0, 1.0], z0.len()), toward)?;
     Ok(Solved {
         u: u0,
-        point: prob.exact_point(&o, 0.0)?,
+        point: prob.exact_point(&ev.orbit, 0.0)?,
         t,
         iterations: 0,
-        steps,
+        steps: ev.steps,
+        ms: Nodes::of(&ev, z0, tz),
     })
+}
+
+/// `cur` on the segments its largest multiplier calls for, when that is
+/// more than it has (the count only grows along a branch): nodes from its
+/// states at whole mesh periods (integrated on into a period for
+/// sub-period nodes), the tangent from the Jacobian there.
+fn renode(prob: &Problem, cur: &Solved) -> Result<Option<Solved>, StepFailure> {
+    let growth = modulus(cur.point.multipliers[0]);
+    let seg = Segments::for_growth(prob.period, growth);
+    if seg.count() <= cur.ms.segments.count() {
+        return Ok(None);
+    }
+    let p = prob
+        .family
+        .params(cur.point.value)
+        .map_err(StepFailure::Family)?;
+    let pts = &cur.ms.points;
+    let mut z = Vec::with_capacity(2 * seg.count() + 1);
+    for b in &seg.starts {
+        let whole = if b.k == 0 {
+            pts[pts.len() - 1]
+        } else {
+            pts[b.k - 1]
+        };
+        let y = if b.i == 0 {
+            whole
+        } else {
+            let part = Segments {
+                period: prob.period,
+                q: seg.q,
+                starts: vec![Bound { k: b.k, i: 0 }, *b],
+            };
+            segment_map(&p, &part, 0, whole, &prob.opts, prob.cancel)?.y
+        };
+        z.extend(y);
+    }
+    z.push(cur.u[2]);
+    let ev = prob.evaluate(&z, &seg)?;
+    let (t, tz) = tangent(&ev.jac, &arc_row(cur.t, z.len()), cur.t)?;
+    let ms = Nodes::of(&ev, z, tz);
+    Ok(Some(Solved {
+        t,
+        steps: cur.steps + ev.steps,
+        ms,
+        ..cur.clone()
+    }))
 }
 
 /// The orbit at its minimal period: a solution of `P^p(y) = y` that is a
@@ -171,7 +221,7 @@ pub(super) fn check_settings(s: &ContinuationSettings) -> Result<(), Continuatio
         );
     }
     if !(1..=MAX_PERIOD).contains(&s.period) {
-        return bad("period", s.period.to_string(), "an integer in [1, 32]");
+        return bad("period", s.period.to_string(), "an integer in [1, 128]");
     }
     if let Some(y) = s.start
         && !(y[0].is_finite() && y[1].is_finite())
@@ -230,11 +280,23 @@ pub(super) fn run_branch(
         steps: seed.first.steps,
         cancelled: false,
         first: (seed.first.u, seed.first.t),
-        doubled: seed.parent.is_some(),
+        reach: 0.0,
     };
     let mut cur = seed.first;
     let mut ds = s.ds;
     run.branch.end = loop {
+        match renode(&prob, &cur) {
+            Ok(Some(n)) => {
+                run.steps += n.steps - cur.steps;
+                cur = n;
+            }
+            Err(StepFailure::Cancelled) => {
+                run.cancelled = true;
+                break "cancelled".into();
+            }
+            // The point keeps its segments; the step itself will say if they fail.
+            Ok(None) | Err(_) => {}
+        }
         if run.branch.points.len() >= s.max_points {
             break format!(
                 "stopped at {} = {}: {} points computed (the limit max_points)",
@@ -289,13 +351,16 @@ pub(super) fn accept(
         Ok(None) => {}
     }
     let (key, lam) = (prob.family.key(), next.point.value);
-    if run.doubled && half_period_gap(&next.point, prob.period) < 1e-7 {
-        let half = prob.period / 2;
-        return Some(format!("rejoined the period-{half} orbit ({key} = {lam})"));
-    }
     run.branch.points.push(next.point.clone());
+    let gap = dist(next.u, run.first.0);
+    run.reach = run.reach.max(gap);
+    // Closed: back at the seed (within the step, or 1e-4 but at most a tenth
+    // of the way the branch went: the loops of a deep cascade are small),
+    // in the same direction, after having left it.
+    let near = sigma.max(1e-4f64.min(0.1 * run.reach));
     if run.branch.points.len() > 5
-        && dist(next.u, run.first.0) < sigma.max(1e-4)
+        && gap < near
+        && run.reach > 4.0 * near
         && dot(next.t, run.first.1) > 0.0
     {
         return Some(format!(

@@ -1,9 +1,11 @@
 //! One predictor–corrector step along a branch, its step-size halving, and
 //! the last step that lands exactly on an end of the parameter range.
 
-use super::corrector::{Problem, Solved, StepFailure, add, dist, dot};
+use super::corrector::{Problem, Solved, StepFailure, reduced};
+use super::special::half_period_gap;
 use super::types::ContinuationSettings;
 use crate::orbit::floquet::modulus;
+use crate::orbit::linalg::{axpy, dist, dot};
 
 /// The outcome of one predictor–corrector step.
 pub(super) enum Step {
@@ -44,14 +46,15 @@ pub(super) fn halve(
 /// failure. A step that would leave `[from, to]` lands exactly on its end.
 pub(super) fn step(prob: &Problem, s: &ContinuationSettings, cur: &Solved, ds: &mut f64) -> Step {
     let (lo, hi) = (s.from.min(s.to), s.from.max(s.to));
-    let pred = add(cur.u, *ds, cur.t);
+    let z_pred = axpy(&cur.ms.z, *ds, &cur.ms.tz);
+    let pred = reduced(&z_pred);
     let lam_pred = prob.lambda(pred[2]);
     let edge = |lam: f64| if lam > hi { hi } else { lo };
     if lam_pred < lo || lam_pred > hi {
         return land(prob, s, cur, ds, edge(lam_pred));
     }
     let value = cur.point.value;
-    let next = match prob.correct(pred, cur.t, cur.t) {
+    let next = match prob.correct(z_pred, &cur.ms.segments, cur.t, cur.t) {
         Ok(n) => n,
         Err(StepFailure::Cancelled) => return Step::Cancelled,
         Err(StepFailure::Newton(m)) => {
@@ -64,6 +67,16 @@ pub(super) fn step(prob: &Problem, s: &ContinuationSettings, cur: &Solved, ds: &
             return halve(prob, s, ds, value, &why);
         }
     };
+    // A point of half the period is another branch (where a doubled branch
+    // really meets its parent, at a PD of the parent, the fold test of the
+    // doubled orbit vanishes and the special points say so first).
+    if half_period_gap(&next.point, prob.period) < 1e-7 {
+        let why = format!(
+            "the corrector converged onto the period-{} orbit",
+            prob.period / 2
+        );
+        return halve(prob, s, ds, value, &why);
+    }
     // A corrector that wandered far from the predictor, or a tangent that
     // turned sharply, may have jumped to another branch: shorter step.
     if dist(next.u, pred) > 0.5 * *ds + 1e-9 || dot(next.t, cur.t) < 0.9 {
@@ -100,10 +113,13 @@ pub(super) fn land(
             &format!("the branch does not reach {edge}"),
         );
     }
-    let mut pred = add(cur.u, sigma, cur.t);
-    pred[2] = s_edge;
+    let mut z_pred = axpy(&cur.ms.z, sigma, &cur.ms.tz);
+    if let Some(last) = z_pred.last_mut() {
+        *last = s_edge;
+    }
+    let pred = reduced(&z_pred);
     let which = if edge == s.to { "end" } else { "start" };
-    match prob.correct(pred, [0.0, 0.0, 1.0], cur.t) {
+    match prob.correct(z_pred, &cur.ms.segments, [0.0, 0.0, 1.0], cur.t) {
         Ok(n) if dist(n.u, pred) <= 0.5 * sigma.max(*ds) + 1e-9 && dot(n.t, cur.t) >= 0.9 => {
             let reason = format!("reached {key} = {edge}, the {which} of the range [{lo}, {hi}]");
             Step::Last(Box::new(n), sigma, reason)
@@ -121,5 +137,6 @@ pub(super) fn land(
 
 /// Corrected point at step `sigma` from `cur` along its tangent.
 pub(super) fn at_step(prob: &Problem, cur: &Solved, sigma: f64) -> Result<Solved, StepFailure> {
-    prob.correct(add(cur.u, sigma, cur.t), cur.t, cur.t)
+    let z = axpy(&cur.ms.z, sigma, &cur.ms.tz);
+    prob.correct(z, &cur.ms.segments, cur.t, cur.t)
 }
