@@ -1,7 +1,7 @@
 //! Command-line interface: argument parsing (clap) and the batch commands.
 //!
 //! The commands are a stable contract others script against: `simulate`,
-//! `bifurcate`, `continue`, `map`, `merge`, `stiffness`, `fe`, `fe3d`,
+//! `bifurcate`, `continue`, `curves`, `map`, `merge`, `stiffness`, `fe`, `fe3d`,
 //! `presets`, `reproduce` and `tui`. Output goes to stdout (or `--output
 //! FILE`, written atomically) as `table`, `csv` or `json`; `--svg FILE`
 //! writes a figure (all of it in [`output`]).
@@ -9,6 +9,7 @@
 mod bifurcate;
 mod continuation;
 mod continuation_figure;
+mod curves;
 mod fe;
 mod fe3d;
 mod fe3d_fit;
@@ -63,6 +64,8 @@ enum Command {
     Bifurcate(bifurcate::BifurcateArgs),
     /// Continue a periodic orbit in one parameter: folds, period doublings, grazing.
     Continue(continuation::ContinueArgs),
+    /// Curves of folds, period doublings and grazings in two parameters.
+    Curves(curves::CurvesArgs),
     /// A two-parameter regime map (rows of continuations), shardable and resumable.
     Map(map::MapArgs),
     /// Merge the parts of a sharded regime map into the whole map.
@@ -346,6 +349,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Bifurcate(a)) => bifurcate::run(&a),
         Some(Command::Continue(a)) => continuation::run(&a),
+        Some(Command::Curves(a)) => curves::run(&a),
         Some(Command::Stiffness(a)) => stiffness::run(&a),
         Some(Command::Map(a)) => map::run(&a),
         Some(Command::Merge(a)) => merge::run(&a),

@@ -225,6 +225,41 @@ impl PresetFamily {
         }
     }
 
+    /// The family of the same key on the preset with `other` set to
+    /// `value` (a second parameter; the stiffness cache is shared).
+    pub fn rebased(&self, other: &str, value: f64) -> Result<PresetFamily, FamilyError> {
+        let err = |message: String| FamilyError::Value {
+            key: other.to_string(),
+            value,
+            message,
+        };
+        let mut preset = self.preset.clone();
+        preset
+            .set_f64(other, value)
+            .map_err(|e| err(e.to_string()))?;
+        let direct = match self.direct {
+            Some((field, _)) => {
+                let model =
+                    Model::from_preset_cached(&preset, Default::default(), Some(&self.cache))
+                        .map_err(|e| err(e.to_string()))?;
+                Some((field, model.params))
+            }
+            None => None,
+        };
+        Ok(PresetFamily {
+            preset,
+            key: self.key.clone(),
+            spec: self.spec,
+            direct,
+            cache: self.cache.clone(),
+        })
+    }
+
+    /// The preset the family varies.
+    pub fn preset(&self) -> &Preset {
+        &self.preset
+    }
+
     /// The parameters at `value`.
     pub fn params(&self, value: f64) -> Result<DimensionlessParams, FamilyError> {
         self.check_range(value)?;

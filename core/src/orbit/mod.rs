@@ -3,9 +3,11 @@
 //! and the curves of its special points in two (docs/model.md §10).
 
 pub mod continuation;
+pub mod curves;
 pub mod family;
 pub mod floquet;
 pub(crate) mod linalg;
+pub(crate) mod locate;
 pub mod multishoot;
 pub mod segments;
 pub mod settle;

@@ -20,7 +20,7 @@ use std::sync::atomic::AtomicBool;
 use crate::dimensionless::DimensionlessParams;
 use crate::orbit::floquet::{floquet, floquet_with_det};
 use crate::orbit::linalg::solve;
-use crate::orbit::segments::{SegmentMap, Segments, segment_map};
+use crate::orbit::segments::{Bound, SegmentMap, Segments, segment_map};
 use crate::orbit::shooting::{PeriodicOrbit, ShootingError, ShootingOptions, mat_mul, residual};
 use crate::simulate::impact;
 use crate::solver::SolverStats;
@@ -178,6 +178,37 @@ pub fn trajectory_nodes(
     for j in 0..segments.count() - 1 {
         let s = segment_map(p, segments, j, nodes[j], opts, cancel)?;
         nodes.push(s.y);
+    }
+    Ok(nodes)
+}
+
+/// The nodes of `segments` on an orbit whose states at every whole mesh
+/// period are `points` (`points[k − 1]` at `kT`, the last at `pT ≡ 0`): a
+/// node inside a mesh period is integrated on from the period's start.
+pub fn nodes_on(
+    p: &DimensionlessParams,
+    segments: &Segments,
+    points: &[[f64; 2]],
+    opts: &ShootingOptions,
+    cancel: Option<&AtomicBool>,
+) -> Result<Vec<[f64; 2]>, ShootingError> {
+    let mut nodes = Vec::with_capacity(segments.count());
+    for b in &segments.starts {
+        let whole = if b.k == 0 {
+            points[points.len() - 1]
+        } else {
+            points[b.k - 1]
+        };
+        if b.i == 0 {
+            nodes.push(whole);
+            continue;
+        }
+        let part = Segments {
+            period: segments.period,
+            q: segments.q,
+            starts: vec![Bound { k: b.k, i: 0 }, *b],
+        };
+        nodes.push(segment_map(p, &part, 0, whole, opts, cancel)?.y);
     }
     Ok(nodes)
 }

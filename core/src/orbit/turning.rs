@@ -68,6 +68,20 @@ pub fn segment_turning_points(
     opts: &ShootingOptions,
     cancel: Option<&AtomicBool>,
 ) -> Result<Vec<[f64; 2]>, ShootingError> {
+    let e = segment_extrema(p, seg, j, y0, opts, cancel)?;
+    Ok(e.into_iter().map(|[t, x, _]| [t, x]).collect())
+}
+
+/// [`segment_turning_points`] with the kind of each, `[τ, x, k]`: `k = +1`
+/// for a maximum (x″ < 0 there), `−1` for a minimum.
+pub fn segment_extrema(
+    p: &DimensionlessParams,
+    seg: &Segments,
+    j: usize,
+    y0: [f64; 2],
+    opts: &ShootingOptions,
+    cancel: Option<&AtomicBool>,
+) -> Result<Vec<[f64; 3]>, ShootingError> {
     let options = SolverOptions {
         rtol: opts.rtol,
         atol: opts.atol,
@@ -96,7 +110,9 @@ pub fn segment_turning_points(
             |_, _| {},
             |t, e, y| {
                 if e == 2 {
-                    out.push([t, y[0]]);
+                    let mut d = [0.0; 2];
+                    GearOde { p: *p }.rhs(t, y, &mut d);
+                    out.push([t, y[0], if d[1] < 0.0 { 1.0 } else { -1.0 }]);
                 }
             },
             &mut ctl,

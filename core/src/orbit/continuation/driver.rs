@@ -12,7 +12,8 @@ use super::types::{Branch, Continuation, ContinuationError, ContinuationSettings
 use crate::orbit::family::PresetFamily;
 use crate::orbit::floquet::modulus;
 use crate::orbit::linalg::{dist, dot};
-use crate::orbit::segments::{Bound, Segments, segment_map};
+use crate::orbit::multishoot::nodes_on;
+use crate::orbit::segments::Segments;
 use crate::orbit::shooting::{MAX_PERIOD, PeriodicOrbit, ShootingOptions, find_orbit};
 
 /// What one branch produced.
@@ -129,26 +130,8 @@ fn renode(prob: &Problem, cur: &Solved) -> Result<Option<Solved>, StepFailure> {
         .family
         .params(cur.point.value)
         .map_err(StepFailure::Family)?;
-    let pts = &cur.ms.points;
-    let mut z = Vec::with_capacity(2 * seg.count() + 1);
-    for b in &seg.starts {
-        let whole = if b.k == 0 {
-            pts[pts.len() - 1]
-        } else {
-            pts[b.k - 1]
-        };
-        let y = if b.i == 0 {
-            whole
-        } else {
-            let part = Segments {
-                period: prob.period,
-                q: seg.q,
-                starts: vec![Bound { k: b.k, i: 0 }, *b],
-            };
-            segment_map(&p, &part, 0, whole, &prob.opts, prob.cancel)?.y
-        };
-        z.extend(y);
-    }
+    let nodes = nodes_on(&p, &seg, &cur.ms.points, &prob.opts, prob.cancel)?;
+    let mut z: Vec<f64> = nodes.iter().flatten().copied().collect();
     z.push(cur.u[2]);
     let ev = prob.evaluate(&z, &seg)?;
     let (t, tz) = tangent(&ev.jac, &arc_row(cur.t, z.len()), cur.t)?;

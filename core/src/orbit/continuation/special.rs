@@ -8,6 +8,7 @@ use super::predictor::at_step;
 use super::switching::switch_at_pd;
 use super::types::{BranchPoint, ContinuationSettings, SpecialKind, SpecialPoint};
 use crate::orbit::floquet::{flip_test, fold_test, torus_test};
+use crate::orbit::locate::{Bracket, illinois};
 use crate::orbit::shooting::MAX_PERIOD;
 use crate::orbit::turning::{kind, nearest};
 
@@ -107,7 +108,10 @@ pub(super) fn record(
         bracket,
     });
     run.branch.points.push(point);
-    if kind == SpecialKind::PeriodDoubling && s.switch_branches && 2 * prob.period <= MAX_PERIOD {
+    if kind == SpecialKind::PeriodDoubling
+        && s.switch_branches
+        && 2 * prob.period <= MAX_PERIOD.min(s.max_period)
+    {
         if let Some(seed) = switch_at_pd(prob, &sol, run.branch.index) {
             run.seeds.push(seed);
         }
@@ -123,42 +127,28 @@ pub(super) fn locate(
     test: impl Fn(&BranchPoint) -> f64,
     t0: f64,
 ) -> Result<(Solved, f64), StepFailure> {
-    let (mut a, mut fa, mut sa) = (0.0, t0, cur.clone());
-    let mut b = ds;
-    let mut sb = at_step(prob, cur, b)?;
-    let mut fb = test(&sb.point);
-    let mut side = 0i8;
-    for _ in 0..60 {
-        let width = (sb.point.value - sa.point.value).abs();
-        if width <= s.locate_tol * prob.scale && (b - a) <= 1e-7 {
-            break;
-        }
-        let mut c = (a * fb - b * fa) / (fb - fa);
-        if !(c > a && c < b) {
-            c = 0.5 * (a + b);
-        }
-        let sc = at_step(prob, cur, c)?;
-        let fc = test(&sc.point);
-        if fc.signum() == fb.signum() {
-            (b, fb, sb) = (c, fc, sc);
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
-        } else {
-            (a, fa, sa) = (c, fc, sc);
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
-        }
-    }
-    let width = (sb.point.value - sa.point.value).abs();
-    Ok(if fa.abs() < fb.abs() {
-        (sa, width)
-    } else {
-        (sb, width)
-    })
+    let sb = at_step(prob, cur, ds)?;
+    let fb = test(&sb.point);
+    let br = Bracket {
+        a: 0.0,
+        fa: t0,
+        sa: cur.clone(),
+        b: ds,
+        fb,
+        sb,
+    };
+    let width = |br: &Bracket<Solved>| (br.sb.point.value - br.sa.point.value).abs();
+    let br = illinois(
+        br,
+        |c| {
+            let sc = at_step(prob, cur, c)?;
+            let fc = test(&sc.point);
+            Ok::<_, StepFailure>((sc, fc))
+        },
+        |br| width(br) <= s.locate_tol * prob.scale && (br.b - br.a) <= 1e-7,
+    )?;
+    let w = width(&br);
+    Ok((br.best(), w))
 }
 
 /// Locate the grazing between `cur` and `next` (a step `ds`), whose contact

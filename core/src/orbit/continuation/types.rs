@@ -6,7 +6,7 @@ use serde::Serialize;
 use crate::analysis::ImpactClass;
 use crate::orbit::family::FamilyError;
 use crate::orbit::floquet::Complex;
-use crate::orbit::shooting::{ShootingError, ShootingOptions};
+use crate::orbit::shooting::{MAX_PERIOD, ShootingError, ShootingOptions};
 
 /// Continuation settings.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -33,6 +33,10 @@ pub struct ContinuationSettings {
     pub switch_branches: bool,
     /// Most branches in all.
     pub max_branches: usize,
+    /// Longest period a doubled branch is started at (at most
+    /// [`MAX_PERIOD`]; written only when lower).
+    #[serde(skip_serializing_if = "is_max_period")]
+    pub max_period: usize,
     /// Location tolerance of special points, relative to `L`.
     pub locate_tol: f64,
     /// Shooting settings.
@@ -53,10 +57,15 @@ impl Default for ContinuationSettings {
             max_points: 3000,
             switch_branches: true,
             max_branches: 16,
+            max_period: MAX_PERIOD,
             locate_tol: 1e-9,
             shooting: ShootingOptions::default(),
         }
     }
+}
+
+fn is_max_period(p: &usize) -> bool {
+    *p == MAX_PERIOD
 }
 
 /// Kind of a special point.
