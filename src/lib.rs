@@ -10,8 +10,8 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, budget, diagnose, dimensionless, equation, fe, gear, numfmt, orbit,
-    physical, preset, range, regime_map, simulate, solver, stiffness,
+    analysis, basins, bifurcation, budget, diagnose, dimensionless, equation, fe, gear, numfmt,
+    orbit, physical, preset, range, regime_map, simulate, solver, stiffness,
 };
 
 pub mod atomic_write;

@@ -85,6 +85,18 @@ pub fn estimate(params: &DimensionlessParams, settings: &SimulationSettings) -> 
     }
 }
 
+/// Solver steps of one mesh period at `rtol`, beyond any transient (the
+/// rate of [`estimate`]; curves and basins count their work with it).
+pub fn steps_per_period(p: &DimensionlessParams, rtol: f64) -> f64 {
+    let settings = |recorded_periods| SimulationSettings {
+        rtol,
+        transient_periods: 0,
+        recorded_periods,
+        ..Default::default()
+    };
+    estimate(p, &settings(2)).steps - estimate(p, &settings(1)).steps
+}
+
 /// Refuse a run estimated above `budget` steps, with advice on what to change.
 pub fn check(
     params: &DimensionlessParams,

@@ -26,6 +26,7 @@
 //! ```
 
 pub mod analysis;
+pub mod basins;
 pub mod bifurcation;
 pub mod budget;
 pub mod diagnose;

@@ -7,7 +7,8 @@ use std::time::Instant;
 
 use clap::Args;
 use gearscope::orbit::{
-    Continuation, ContinuationError, ContinuationSettings, PresetFamily, continuation,
+    Cascade, Continuation, ContinuationError, ContinuationSettings, PresetFamily, cascade,
+    continuation,
 };
 use serde::Serialize;
 
@@ -43,7 +44,15 @@ pub struct ContinueArgs {
 struct Report<'a> {
     #[serde(flatten)]
     result: &'a Continuation,
+    /// The period-doubling cascade, when it has at least one interval ratio.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cascade: Option<Cascade>,
     seconds: f64,
+}
+
+/// The cascade of `c` when it has three PDs or more (an interval ratio).
+fn cascade_of(c: &Continuation) -> Option<Cascade> {
+    Some(cascade(c)).filter(|k| !k.ratios.is_empty())
 }
 
 fn parse_start(s: &str) -> Result<[f64; 2], CliError> {
@@ -156,6 +165,7 @@ impl Render for ContinueResult<'_> {
             out,
             &Report {
                 result: self.result,
+                cascade: cascade_of(self.result),
                 seconds: self.seconds,
             },
         )
@@ -251,6 +261,9 @@ fn write_table(out: &mut dyn Write, c: &Continuation, seconds: f64) -> std::io::
             super::num(m[1], 5)
         )?;
     }
+    if let Some(k) = cascade_of(c) {
+        write_cascade(out, &k, key)?;
+    }
     let plural =
         |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
     writeln!(
@@ -260,4 +273,32 @@ fn write_table(out: &mut dyn Write, c: &Continuation, seconds: f64) -> std::io::
         plural(c.special.len(), "special point", "special points"),
         c.solver_steps
     )
+}
+
+/// The cascade's PDs with the intervals between them and their ratios.
+fn write_cascade(out: &mut dyn Write, k: &Cascade, key: &str) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "period-doubling cascade (interval ratios tend to Feigenbaum's 4.669):"
+    )?;
+    for (i, s) in k.steps.iter().enumerate() {
+        let interval = i
+            .checked_sub(1)
+            .and_then(|j| k.intervals.get(j))
+            .map_or(String::new(), |d| {
+                format!(", interval {}", super::num(*d, 6))
+            });
+        let ratio = i
+            .checked_sub(2)
+            .and_then(|j| k.ratios.get(j))
+            .map_or(String::new(), |r| format!(", ratio {}", super::num(*r, 5)));
+        writeln!(
+            out,
+            "  {} -> {} at {key} = {}{interval}{ratio}",
+            s.period,
+            2 * s.period,
+            super::num(s.value, 10)
+        )?;
+    }
+    Ok(())
 }

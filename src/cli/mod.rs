@@ -1,11 +1,12 @@
 //! Command-line interface: argument parsing (clap) and the batch commands.
 //!
 //! The commands are a stable contract others script against: `simulate`,
-//! `bifurcate`, `continue`, `curves`, `map`, `merge`, `stiffness`, `fe`, `fe3d`,
+//! `bifurcate`, `continue`, `curves`, `basins`, `map`, `merge`, `stiffness`, `fe`, `fe3d`,
 //! `presets`, `reproduce` and `tui`. Output goes to stdout (or `--output
 //! FILE`, written atomically) as `table`, `csv` or `json`; `--svg FILE`
 //! writes a figure (all of it in [`output`]).
 
+mod basins;
 mod bifurcate;
 mod continuation;
 mod continuation_figure;
@@ -66,6 +67,8 @@ enum Command {
     Continue(continuation::ContinueArgs),
     /// Curves of folds, period doublings and grazings in two parameters.
     Curves(curves::CurvesArgs),
+    /// Basins of attraction on the phase plane, attractors and their basin fractions (also along a parameter).
+    Basins(basins::BasinsArgs),
     /// A two-parameter regime map (rows of continuations), shardable and resumable.
     Map(map::MapArgs),
     /// Merge the parts of a sharded regime map into the whole map.
@@ -350,6 +353,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Bifurcate(a)) => bifurcate::run(&a),
         Some(Command::Continue(a)) => continuation::run(&a),
         Some(Command::Curves(a)) => curves::run(&a),
+        Some(Command::Basins(a)) => basins::run(&a),
         Some(Command::Stiffness(a)) => stiffness::run(&a),
         Some(Command::Map(a)) => map::run(&a),
         Some(Command::Merge(a)) => merge::run(&a),

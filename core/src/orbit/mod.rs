@@ -15,8 +15,8 @@ pub mod shooting;
 pub mod turning;
 
 pub use continuation::{
-    Branch, BranchPoint, Continuation, ContinuationError, ContinuationSettings, SpecialKind,
-    SpecialPoint, continuation,
+    Branch, BranchPoint, Cascade, CascadeStep, Continuation, ContinuationError,
+    ContinuationSettings, SpecialKind, SpecialPoint, cascade, continuation,
 };
 pub use family::{FamilyError, PresetFamily};
 pub use floquet::{Floquet, floquet};

@@ -28,8 +28,10 @@
 //! shooting equations and Newton's method on them, `predictor` one step
 //! along the branch and how it ends at the range, `special` the test
 //! functions and the location of special points, `switching` the start of
-//! the doubled branch at a PD, `driver` the branches in order.
+//! the doubled branch at a PD, `driver` the branches in order, `cascade`
+//! the chain of PDs with its interval ratios.
 
+mod cascade;
 mod corrector;
 mod driver;
 mod predictor;
@@ -37,6 +39,7 @@ mod special;
 mod switching;
 mod types;
 
+pub use cascade::{Cascade, CascadeStep, cascade};
 pub use driver::continuation;
 pub use types::{
     Branch, BranchPoint, Continuation, ContinuationError, ContinuationSettings, SpecialKind,

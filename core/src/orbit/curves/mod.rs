@@ -306,22 +306,10 @@ fn steps_per_period(plane: &Plane, s: [f64; 2]) -> Result<f64, CurveError> {
         flag: "--x",
         source,
     })?;
-    let settings = crate::simulate::SimulationSettings {
-        rtol: ShootingOptions::default().rtol,
-        transient_periods: 0,
-        recorded_periods: 1,
-        ..Default::default()
-    };
-    let one = crate::budget::estimate(&p, &settings).steps;
-    let two = crate::budget::estimate(
+    Ok(crate::budget::steps_per_period(
         &p,
-        &crate::simulate::SimulationSettings {
-            recorded_periods: 2,
-            ..settings
-        },
-    )
-    .steps;
-    Ok(two - one)
+        ShootingOptions::default().rtol,
+    ))
 }
 
 /// Integrations of one orbit per point of a seed branch (corrector
