@@ -182,25 +182,14 @@ fn error_amplitude_period_doubling_cascade() {
     }
 }
 
-/// The PDs of the main cascade: follow the deepest doubled branch back to
-/// the start; `(period before, PD value, branch of that period)`.
+/// The PDs of the main cascade (the core's [`cascade`]): `(period before,
+/// PD value, branch of that period)`.
 fn main_cascade(c: &Continuation) -> Vec<(usize, f64, usize)> {
-    let deepest = c.branches.iter().max_by_key(|b| b.period).unwrap();
-    let mut chain = Vec::new();
-    let mut b = deepest;
-    while let (Some(parent), Some(origin)) = (b.parent, b.origin) {
-        chain.push((b.period / 2, origin, parent));
-        b = &c.branches[parent];
-    }
-    chain.reverse();
-    if let Some(pd) = c
-        .special
+    let k = gearscope::orbit::cascade(c);
+    k.steps
         .iter()
-        .find(|s| s.branch == deepest.index && s.kind == SpecialKind::PeriodDoubling)
-    {
-        chain.push((deepest.period, pd.value, deepest.index));
-    }
-    chain
+        .map(|s| (s.period, s.value, s.branch))
+        .collect()
 }
 
 /// Period of a brute-force simulation at `key = value` from `y0`: long

@@ -84,7 +84,14 @@ fn pd_curve_points_are_the_one_parameter_pds_at_their_y() {
     // Points away from the seed line (y = 1000): a quarter and three quarters along.
     for frac in [0.25, 0.75] {
         let q = &curve.points[(frac * (curve.points.len() - 1) as f64) as usize];
-        let pds = one_parameter(&preset, x, [0.02, 0.14], (y, q.y), SpecialKind::PeriodDoubling, 1);
+        let pds = one_parameter(
+            &preset,
+            x,
+            [0.02, 0.14],
+            (y, q.y),
+            SpecialKind::PeriodDoubling,
+            1,
+        );
         let nearest = pds
             .iter()
             .filter(|(p, _)| *p == 1)
@@ -124,10 +131,19 @@ fn curve_multipliers_are_minus_one_and_obey_liouville() {
                 .unwrap();
             let [m0, m1] = q.multipliers;
             // Real pair, one of them −1 (the defining condition) ...
-            let flip = if (m0[0] + 1.0).abs() < (m1[0] + 1.0).abs() { m0 } else { m1 };
+            let flip = if (m0[0] + 1.0).abs() < (m1[0] + 1.0).abs() {
+                m0
+            } else {
+                m1
+            };
             let other = if flip == m0 { m1 } else { m0 };
             assert!(m0[1] == 0.0 && m1[1] == 0.0, "{:?}", q.multipliers);
-            assert!((flip[0] + 1.0).abs() < 1e-6, "{:?} at {}", q.multipliers, q.x);
+            assert!(
+                (flip[0] + 1.0).abs() < 1e-6,
+                "{:?} at {}",
+                q.multipliers,
+                q.x
+            );
             // ... and the product is det M = e^{−2ζc·pT} (trace identity).
             let d = det(&params, c.period);
             assert!(
@@ -151,7 +167,12 @@ fn jump_hysteresis_folds_meet_in_a_cusp() {
         .iter()
         .filter(|c| c.kind == SpecialKind::Fold && c.period == 1)
         .collect();
-    assert_eq!(folds.len(), 1, "the two folds are one curve: {:?}", set.notes);
+    assert_eq!(
+        folds.len(),
+        1,
+        "the two folds are one curve: {:?}",
+        set.notes
+    );
     let curve = folds[0];
     let cusps: Vec<_> = set
         .codim2
@@ -166,10 +187,28 @@ fn jump_hysteresis_folds_meet_in_a_cusp() {
         .iter()
         .map(|q| q.x)
         .fold(f64::INFINITY, f64::min);
-    assert!(cusp.x <= tip + 1e-9 && tip - cusp.x < 2e-3, "cusp {} tip {tip}", cusp.x);
+    assert!(
+        cusp.x <= tip + 1e-9 && tip - cusp.x < 2e-3,
+        "cusp {} tip {tip}",
+        cusp.x
+    );
     // Across it: two folds in ω above the cusp's f_e, none below.
-    let above = one_parameter(&preset, y, [0.6, 1.0], (x, cusp.x * 1.3), SpecialKind::Fold, 1);
-    let below = one_parameter(&preset, y, [0.6, 1.0], (x, cusp.x * 0.7), SpecialKind::Fold, 1);
+    let above = one_parameter(
+        &preset,
+        y,
+        [0.6, 1.0],
+        (x, cusp.x * 1.3),
+        SpecialKind::Fold,
+        1,
+    );
+    let below = one_parameter(
+        &preset,
+        y,
+        [0.6, 1.0],
+        (x, cusp.x * 0.7),
+        SpecialKind::Fold,
+        1,
+    );
     assert_eq!(above.len(), 2, "{above:?}");
     assert!(below.is_empty(), "{below:?}");
     // Both folds above lie on the curve (its points bracket them in ω at that f_e).
@@ -206,7 +245,9 @@ fn ns_request_is_empty_with_the_determinant() {
     assert!((d - (-2.0 * 0.05 * std::f64::consts::TAU).exp()).abs() < 1e-12);
     let text = format!("{}", gearscope_core::numfmt::sig(d, 4));
     assert!(
-        set.notes.iter().any(|n| n.contains("no Neimark–Sacker") && n.contains(&text)),
+        set.notes
+            .iter()
+            .any(|n| n.contains("no Neimark–Sacker") && n.contains(&text)),
         "det {text}: {:?}",
         set.notes
     );
@@ -218,15 +259,41 @@ fn bad_requests_name_the_flag_and_key() {
     let go = |x: &str, xr: [f64; 2], y: &str, yr: [f64; 2]| {
         curves(&preset, &CurveSpec::new(x, xr, y, yr), &Default::default()).unwrap_err()
     };
-    let e = go("dimensionless.fe", [0.01, 0.02], "dimensionless.fe", [0.6, 1.0]);
+    let e = go(
+        "dimensionless.fe",
+        [0.01, 0.02],
+        "dimensionless.fe",
+        [0.6, 1.0],
+    );
     assert!(matches!(e, CurveError::SameKey { .. }), "{e}");
-    let e = go("dimensionless.fe", [0.01, 0.01], "dimensionless.omega", [0.6, 1.0]);
-    assert!(e.to_string().contains("--x-range") && e.to_string().contains("empty"), "{e}");
+    let e = go(
+        "dimensionless.fe",
+        [0.01, 0.01],
+        "dimensionless.omega",
+        [0.6, 1.0],
+    );
+    assert!(
+        e.to_string().contains("--x-range") && e.to_string().contains("empty"),
+        "{e}"
+    );
     // jump-hysteresis fixes k1 = 0 in its [dimensionless] table.
-    let e = go("stiffness.k1", [0.0, 0.1], "dimensionless.omega", [0.6, 1.0]);
+    let e = go(
+        "stiffness.k1",
+        [0.0, 0.1],
+        "dimensionless.omega",
+        [0.6, 1.0],
+    );
     let text = e.to_string();
-    assert!(text.contains("--x") && text.contains("stiffness.k1"), "{text}");
-    let e = go("dimensionless.omega", [0.6, 1.0], "operating.speed_rpm", [500.0, 900.0]);
+    assert!(
+        text.contains("--x") && text.contains("stiffness.k1"),
+        "{text}"
+    );
+    let e = go(
+        "dimensionless.omega",
+        [0.6, 1.0],
+        "operating.speed_rpm",
+        [500.0, 900.0],
+    );
     assert!(
         matches!(e, CurveError::SameParameter { .. } | CurveError::Key { .. }),
         "{e}"
