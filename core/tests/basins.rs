@@ -6,9 +6,7 @@
 //! and converge under grid refinement, and the attractors continued across
 //! both folds.
 
-use gearscope_core::basins::{
-    AttractorKind, BasinResult, BasinSpec, basins, basins_along, check_budget,
-};
+use gearscope_core::basins::{AttractorKind, BasinResult, BasinSpec, basins, basins_along};
 use gearscope_core::dimensionless::DimensionlessParams;
 use gearscope_core::orbit::{PresetFamily, ShootingOptions, stroboscopic_map};
 use gearscope_core::preset::Preset;
@@ -159,8 +157,9 @@ fn attractors_continue_across_both_folds() {
 #[test]
 fn budget_and_settings_are_refused_by_name() {
     let p = params(0.78);
-    let mut spec = grid(100);
-    let e = check_budget(&p, &spec, 1_000_000, 1)
+    let mut spec = grid(40);
+    spec.max_steps = 100_000;
+    let e = basins(&p, &spec, &Default::default())
         .unwrap_err()
         .to_string();
     assert!(

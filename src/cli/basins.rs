@@ -1,7 +1,7 @@
 //! `gearscope basins`: basins of attraction on the phase plane at mesh
 //! phase 0, the attractors with their basin fractions, and (with
 //! `--param`) the attractors and fractions continued along a parameter
-//! (docs/model.md §11, "Basins of attraction").
+//! (docs/model.md §10, "Basins of attraction").
 
 use std::io::Write;
 use std::time::Instant;
@@ -9,7 +9,6 @@ use std::time::Instant;
 use clap::Args;
 use gearscope::basins::{
     AttractorKind, BasinContinuation, BasinControl, BasinResult, BasinSpec, basins, basins_along,
-    check_budget,
 };
 use gearscope::orbit::PresetFamily;
 use gearscope::plot::{Color, Figure, PALETTE, Panel, Series, Style};
@@ -72,11 +71,10 @@ pub fn run(args: &BasinsArgs) -> Result<(), CliError> {
     spec.max_periods = args.max_periods;
     spec.max_period = args.max_period;
     gearscope::basins::validate(&spec).map_err(CliError::input)?;
-    let budget = preset.solver.max_steps;
+    spec.max_steps = preset.solver.max_steps.max(0) as u64;
     let start = Instant::now();
     let (Some(key), Some(values)) = (&args.param, &args.values) else {
         let params = args.common.model(&preset).map_err(CliError::input)?.params;
-        check_budget(&params, &spec, budget, 1).map_err(CliError::input)?;
         let r = with_progress(spec.count(), |c| basins(&params, &spec, c))?;
         let shown = Shown::One(&r, start.elapsed().as_secs_f64());
         return args
@@ -96,11 +94,6 @@ pub fn run(args: &BasinsArgs) -> Result<(), CliError> {
         family
             .check_range(*v)
             .map_err(|e| CliError::Input(format!("--values: {e}")))?;
-    }
-    // The budget at the parameter value that costs most per mesh period.
-    for v in [values[0], values[values.len() - 1]] {
-        let p = family.params(v).map_err(CliError::input)?;
-        check_budget(&p, &spec, budget, values.len()).map_err(CliError::input)?;
     }
     let total = spec.count() * values.len();
     let r = with_progress(total, |c| basins_along(&family, &values, &spec, c))?;

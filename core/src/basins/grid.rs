@@ -3,7 +3,7 @@
 //! attractors of the first known), outcomes merged in grid order into
 //! deduplicated attractors, and the fractions (conventions in [`super`]).
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -80,6 +80,12 @@ pub struct BasinControl<'a> {
     pub progress: Option<&'a (dyn Fn(BasinProgress) + Sync)>,
 }
 
+/// Why a pass stopped.
+enum Stop {
+    Cancelled,
+    Budget,
+}
+
 /// The basins of `spec` on the equation `p`.
 pub fn basins(
     p: &DimensionlessParams,
@@ -95,6 +101,7 @@ pub fn basins(
     let first: Vec<usize> = (0..n).filter(coarse).collect();
     let rest: Vec<usize> = (0..n).filter(|k| !coarse(k)).collect();
     let done = AtomicUsize::new(0);
+    let used = AtomicU64::new(0);
     let mut labels = vec![UNSETTLED; n];
     let mut attractors: Vec<Attractor> = Vec::new();
     let mut steps = 0;
@@ -106,18 +113,31 @@ pub fn basins(
             known: &known,
             cancel: control.cancel,
         };
-        let outcomes: Result<Vec<(Outcome, u64)>, Cancelled> = pass
+        let outcomes: Result<Vec<(Outcome, u64)>, Stop> = pass
             .par_iter()
             .map(|&k| {
+                if used.load(Ordering::Relaxed) > spec.max_steps {
+                    return Err(Stop::Budget);
+                }
                 let out = c.classify([xs[k % xs.len()], vs[k / xs.len()]]);
                 let d = done.fetch_add(1, Ordering::Relaxed) + 1;
                 if let Some(cb) = control.progress {
                     cb(BasinProgress { done: d, total: n });
                 }
-                out
+                let (o, s) = out.map_err(|_: Cancelled| Stop::Cancelled)?;
+                used.fetch_add(s, Ordering::Relaxed);
+                Ok((o, s))
             })
             .collect();
-        let outcomes = outcomes.map_err(|_| BasinError::Cancelled)?;
+        let outcomes = outcomes.map_err(|e| match e {
+            Stop::Cancelled => BasinError::Cancelled,
+            Stop::Budget => BasinError::Budget {
+                steps: used.load(Ordering::Relaxed),
+                done: done.load(Ordering::Relaxed),
+                cells: n,
+                budget: spec.max_steps,
+            },
+        })?;
         for (&k, (o, s)) in pass.iter().zip(outcomes) {
             steps += s;
             labels[k] = merge(&mut attractors, o);

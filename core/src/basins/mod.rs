@@ -3,7 +3,7 @@
 //! reaches, the attractors (periodic ones exact by shooting, aperiodic
 //! ones by recurrence), the basin fractions with their statistical
 //! uncertainty, and the continuation of attractors and fractions along a
-//! parameter (docs/model.md §11, "Basins of attraction").
+//! parameter (docs/model.md §10, "Basins of attraction").
 //!
 //! # Method (after Attractors.jl, Datseris & Wagemakers 2022)
 //!
@@ -14,6 +14,8 @@
 //!   `recurrence_cell` (then recorded: aperiodic unless it still contracts).
 //!   A trajectory that does none of these within `max_periods` mesh periods
 //!   is *unsettled*; one that leaves every bounded region is *diverged*.
+//!   The whole computation stops with [`BasinError::Budget`] once its solver
+//!   steps exceed `max_steps`.
 //! * [`grid`]: a first pass over every fourth initial condition in each
 //!   direction finds the attractors; the second pass classifies the rest
 //!   with them known. Outcomes are merged in grid order (periodic orbits of
@@ -39,7 +41,6 @@ pub mod types;
 
 use serde::Serialize;
 
-use crate::dimensionless::DimensionlessParams;
 use crate::orbit::shooting::MAX_PERIOD;
 
 pub use along::{BasinContinuation, BasinStep, Tracked, basins_along};
@@ -67,6 +68,10 @@ pub struct BasinSpec {
     pub recurrence_cell: [f64; 2],
     /// Visits of already visited cells in a row for the recurrence criterion.
     pub recurrences: usize,
+    /// Work budget in accepted solver steps (the preset's `solver.max_steps`):
+    /// no initial condition is started once the steps so far exceed it, so
+    /// the work is at most this plus one budget of `max_periods` per thread.
+    pub max_steps: u64,
 }
 
 /// Allowed grid sizes per axis.
@@ -87,6 +92,7 @@ impl BasinSpec {
             max_period: 16,
             recurrence_cell: [h(x0), h(v0)],
             recurrences: 100,
+            max_steps: crate::budget::DEFAULT_MAX_STEPS as u64,
         }
     }
 
@@ -119,21 +125,19 @@ pub enum BasinError {
         /// Allowed values.
         allowed: String,
     },
-    /// The work estimate is above the budget.
+    /// The work went beyond the budget.
     #[error(
-        "these basins would take up to {steps} solver steps ({cells} initial conditions × {max_periods} mesh periods), above the work budget of {budget} steps (solver.max_steps): fewer initial conditions (--x0/--v0) or mesh periods (--max-periods), or raise solver.max_steps to {raise}"
+        "the basins were stopped after {steps} solver steps with {done} of {cells} initial conditions classified: the work budget is {budget} steps (solver.max_steps); use fewer initial conditions (--x0/--v0) or mesh periods each (--max-periods), or raise solver.max_steps"
     )]
     Budget {
-        /// Estimated steps.
-        steps: String,
-        /// Initial conditions.
+        /// Steps taken.
+        steps: u64,
+        /// Initial conditions classified.
+        done: usize,
+        /// All initial conditions.
         cells: usize,
-        /// Mesh periods each.
-        max_periods: usize,
         /// The budget.
-        budget: i64,
-        /// A budget that passes.
-        raise: String,
+        budget: u64,
     },
     /// The parameter family refuses a value.
     #[error(transparent)]
@@ -187,31 +191,4 @@ pub fn validate(spec: &BasinSpec) -> Result<(), BasinError> {
         );
     }
     Ok(())
-}
-
-/// The most solver steps `spec` can take on `p`: every initial condition
-/// for its whole budget (shooting refinements add a few periods each).
-pub fn estimate(p: &DimensionlessParams, spec: &BasinSpec) -> f64 {
-    let rate = crate::budget::steps_per_period(p, crate::solver::SolverOptions::default().rtol);
-    spec.count() as f64 * spec.max_periods as f64 * rate
-}
-
-/// Refuse `spec` on `p` when its estimate is above `budget` steps.
-pub fn check_budget(
-    p: &DimensionlessParams,
-    spec: &BasinSpec,
-    budget: i64,
-    runs: usize,
-) -> Result<(), BasinError> {
-    let steps = estimate(p, spec) * runs as f64;
-    if steps <= budget as f64 {
-        return Ok(());
-    }
-    Err(BasinError::Budget {
-        steps: crate::numfmt::sig(steps, 2),
-        cells: spec.count() * runs,
-        max_periods: spec.max_periods,
-        budget,
-        raise: format!("{}", (steps * 1.1).ceil() as i64),
-    })
 }
