@@ -1,10 +1,10 @@
 //! Command-line interface: argument parsing (clap) and the batch commands.
 //!
 //! The commands are a stable contract others script against: `simulate`,
-//! `bifurcate`, `continue`, `curves`, `basins`, `map`, `merge`, `stiffness`, `fe`, `fe3d`,
-//! `presets`, `reproduce` and `tui`. Output goes to stdout (or `--output
-//! FILE`, written atomically) as `table`, `csv` or `json`; `--svg FILE`
-//! writes a figure (all of it in [`output`]).
+//! `bifurcate`, `continue`, `curves`, `basins`, `map`, `merge`, `stiffness`,
+//! `fe`, `fe3d`, `presets`, `reproduce` and `tui` (docs/cli.md). Output goes
+//! to stdout (or `--output FILE`, written atomically) as `table`, `csv` or
+//! `json`; `--svg FILE` writes a figure (all of it in [`output`]).
 
 mod basins;
 mod bifurcate;
@@ -37,7 +37,7 @@ use gearscope::numfmt::clean;
 use gearscope::physical::{Model, ModelError};
 use gearscope::preset::{Preset, line_of_key};
 
-pub use output::{Format, OutputArgs, Sink};
+pub use output::{OutputArgs, Sink};
 
 /// Mesh stiffness and nonlinear dynamics of a worm + helical gear pair.
 #[derive(Debug, Parser)]

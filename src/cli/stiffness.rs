@@ -7,10 +7,13 @@ use std::io::Write;
 
 use clap::Args;
 use gearscope::physical::{compute_stiffness, hertz_name, mesh_settings};
-use gearscope::stiffness::{MeshStiffness, SectionKind, ToothModel, normal_force_from_gear_torque};
+use gearscope::stiffness::{
+    Components, MeshStiffness, SectionKind, ToothModel, normal_force_from_gear_torque,
+};
 use serde::Serialize;
 
-use super::{CliError, Common, Format, Sink, figures, num};
+use super::output::{self, Csv, Render, field};
+use super::{CliError, Common, figures, num};
 
 #[derive(Debug, Args)]
 pub struct StiffnessArgs {
@@ -82,25 +85,42 @@ pub fn run(args: &StiffnessArgs) -> Result<(), CliError> {
     } else {
         Some(convergence(&pair, &settings, &ms)?)
     };
-    let mut out = Sink::new(args.common.out.output.as_deref());
-    match args.common.out.format {
-        Format::Json => {
-            let r = Report {
-                preset: &preset.name,
-                stiffness: &ms,
-                convergence: conv.as_ref(),
-            };
-            serde_json::to_writer_pretty(&mut out, &r).map_err(CliError::failure)?;
-            writeln!(out)?;
-        }
-        Format::Csv => write_csv(&mut out, &ms)?,
-        Format::Table => write_table(&mut out, &preset.name, &ms, conv.as_ref())?,
+    let result = StiffnessResult {
+        name: &preset.name,
+        ms: &ms,
+        conv: conv.as_ref(),
+    };
+    args.common
+        .out
+        .emit(&result, || figures::stiffness(&ms, &preset.name))
+}
+
+/// The stiffness as the command prints it.
+struct StiffnessResult<'a> {
+    name: &'a str,
+    ms: &'a MeshStiffness,
+    conv: Option<&'a Convergence>,
+}
+
+impl Render for StiffnessResult<'_> {
+    fn table(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        write_table(out, self.name, self.ms, self.conv)
     }
-    if let Some(path) = &args.common.out.svg {
-        super::output::write_atomic(path, figures::stiffness(&ms, &preset.name).as_bytes())?;
+
+    fn csv(&self, out: &mut Csv<'_>) -> Result<(), CliError> {
+        write_csv(out, self.ms)
     }
-    out.finish()?;
-    Ok(())
+
+    fn json(&self, out: &mut dyn Write) -> Result<(), CliError> {
+        output::json(
+            out,
+            &Report {
+                preset: self.name,
+                stiffness: self.ms,
+                convergence: self.conv,
+            },
+        )
+    }
 }
 
 fn pct(v: f64) -> String {
@@ -108,7 +128,7 @@ fn pct(v: f64) -> String {
 }
 
 fn write_table(
-    out: &mut Sink,
+    out: &mut dyn Write,
     name: &str,
     ms: &MeshStiffness,
     conv: Option<&Convergence>,
@@ -137,7 +157,7 @@ fn write_table(
 }
 
 /// The preset, the mesh settings and, for the real tooth, its form.
-fn write_settings(out: &mut Sink, name: &str, ms: &MeshStiffness) -> std::io::Result<()> {
+fn write_settings(out: &mut dyn Write, name: &str, ms: &MeshStiffness) -> std::io::Result<()> {
     let g = &ms.geometry;
     let s = &ms.settings;
     writeln!(out, "preset              {name} ({})", g.kind.as_str())?;
@@ -177,7 +197,7 @@ fn write_settings(out: &mut Sink, name: &str, ms: &MeshStiffness) -> std::io::Re
 }
 
 /// Each member's geometry.
-fn write_members(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
+fn write_members(out: &mut dyn Write, ms: &MeshStiffness) -> std::io::Result<()> {
     let g = &ms.geometry;
     for (label, m) in [("driver", &g.driver), ("driven", &g.driven)] {
         writeln!(
@@ -198,7 +218,7 @@ fn write_members(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
 }
 
 /// Contact ratio, the Fourier fit, the zones and the harmonics.
-fn write_summary(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
+fn write_summary(out: &mut dyn Write, ms: &MeshStiffness) -> std::io::Result<()> {
     let g = &ms.geometry;
     let exact = g.contact_ratio_crossed_exact.map_or(String::new(), |e| {
         format!(" (exact crossed-axes geometry {})", num(e, 5))
@@ -233,27 +253,21 @@ fn write_summary(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
 }
 
 /// The compliance shares and the ISO 6336-1 Method B cross-check.
-fn write_shares_and_iso(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
+fn write_shares_and_iso(out: &mut dyn Write, ms: &MeshStiffness) -> std::io::Result<()> {
     let b = &ms.breakdown;
-    writeln!(out, "compliance shares   hertz {}", pct(b.hertz))?;
-    writeln!(
-        out,
-        "  driver            bending {}  shear {}  axial {}  foundation {}  total {}",
-        pct(b.bending_1),
-        pct(b.shear_1),
-        pct(b.axial_1),
-        pct(b.foundation_1),
-        pct(b.member_1)
-    )?;
-    writeln!(
-        out,
-        "  driven            bending {}  shear {}  axial {}  foundation {}  total {}",
-        pct(b.bending_2),
-        pct(b.shear_2),
-        pct(b.axial_2),
-        pct(b.foundation_2),
-        pct(b.member_2)
-    )?;
+    writeln!(out, "compliance shares   hertz {}", pct(b.shares.hertz))?;
+    for (i, label) in ["driver", "driven"].into_iter().enumerate() {
+        let terms: Vec<String> = b.shares.members[i]
+            .iter()
+            .map(|(t, v)| format!("{} {}", t.name(), pct(v)))
+            .collect();
+        writeln!(
+            out,
+            "  {label:<18}{}  total {}",
+            terms.join("  "),
+            pct(b.member(i))
+        )?;
+    }
     let i = &ms.iso6336;
     writeln!(
         out,
@@ -275,39 +289,28 @@ fn write_shares_and_iso(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<(
 
 /// The curve as CSV: one row per mesh position, every component of up to
 /// two tooth pairs.
-fn write_csv(out: &mut Sink, ms: &MeshStiffness) -> std::io::Result<()> {
-    write!(out, "position,k,pairs")?;
+fn write_csv(out: &mut Csv<'_>, ms: &MeshStiffness) -> Result<(), CliError> {
+    let names: Vec<String> = Components::names().collect();
+    let mut head: Vec<String> = ["position", "k", "pairs"].map(String::from).to_vec();
     for i in 1..=2 {
-        write!(
-            out,
-            ",radius_1_{i},radius_2_{i},hertz_{i},bending_1_{i},shear_1_{i},axial_1_{i},foundation_1_{i},bending_2_{i},shear_2_{i},axial_2_{i},foundation_2_{i},k_{i}"
-        )?;
+        head.extend([format!("radius_1_{i}"), format!("radius_2_{i}")]);
+        head.extend(names.iter().map(|n| format!("{n}_{i}")));
+        head.push(format!("k_{i}"));
     }
-    writeln!(out)?;
+    out.row(&head)?;
     for c in &ms.curve {
-        write!(out, "{},{},{}", c.position, c.k, c.pairs.len())?;
+        let mut row = vec![field(c.position), field(c.k), c.pairs.len().to_string()];
         for i in 0..2 {
             match c.pairs.get(i) {
-                Some(p) => write!(
-                    out,
-                    ",{},{},{},{},{},{},{},{},{},{},{},{}",
-                    p.radius_1,
-                    p.radius_2,
-                    p.hertz,
-                    p.bending_1,
-                    p.shear_1,
-                    p.axial_1,
-                    p.foundation_1,
-                    p.bending_2,
-                    p.shear_2,
-                    p.axial_2,
-                    p.foundation_2,
-                    p.k
-                )?,
-                None => write!(out, ",,,,,,,,,,,,")?,
+                Some(p) => {
+                    row.extend([field(p.radius_1), field(p.radius_2)]);
+                    row.extend(p.components.values().map(field));
+                    row.push(field(p.k));
+                }
+                None => row.extend(std::iter::repeat_n(String::new(), names.len() + 3)),
             }
         }
-        writeln!(out)?;
+        out.row(&row)?;
     }
     Ok(())
 }

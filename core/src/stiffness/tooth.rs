@@ -33,7 +33,7 @@
 //!   The flank/rounding junction is at y_form = y_root + ρ(1 − sin α).
 
 use super::GeometryError;
-use super::geometry::inv;
+use super::involute::inv;
 use super::quadrature::{REL_TOL, WorkBudget, integrate};
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -512,7 +512,7 @@ mod tests {
 
     #[test]
     fn reference_gear_form_radius_and_root_angle() {
-        // /work/shared/reference/fe-spur-m2-z40.json (independent FE input).
+        // The independent reference FE's input (tests/data/fe-spur-m2-z40.json).
         let p = ToothProfile::gear(40.0, &cutter(0.0), "driven").unwrap();
         assert_relative_eq!(p.form_radius_mm, 38.39527955260247, max_relative = 1e-12);
         assert_relative_eq!(
