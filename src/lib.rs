@@ -11,8 +11,8 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, basins, bifurcation, budget, diagnose, dimensionless, equation, gear, numfmt,
-    orbit, physical, preset, range, regime_map, simulate, solver, stiffness,
+    analysis, basins, bifurcation, budget, diagnose, dimensionless, equation, gear, numfmt, orbit,
+    physical, preset, range, regime_map, simulate, solver, stiffness,
 };
 /// The finite-element checks (crate `gearscope-fe`, folder `fe/`).
 pub use gearscope_fe as fe;

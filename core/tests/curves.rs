@@ -243,7 +243,7 @@ fn ns_request_is_empty_with_the_determinant() {
         .into_iter()
         .fold(0.0, f64::max);
     assert!((d - (-2.0 * 0.05 * std::f64::consts::TAU).exp()).abs() < 1e-12);
-    let text = format!("{}", gearscope_core::numfmt::sig(d, 4));
+    let text = gearscope_core::numfmt::sig(d, 4);
     assert!(
         set.notes
             .iter()

@@ -84,7 +84,7 @@ pub fn run(args: &BasinsArgs) -> Result<(), CliError> {
     };
     let family = PresetFamily::new(&preset, key).map_err(CliError::input)?;
     let (a, b, k) = parse_axis("--values", values)?;
-    if !(1..=200).contains(&k) || !(a.is_finite() && b.is_finite()) {
+    if !((1..=200).contains(&k) && a.is_finite() && b.is_finite()) {
         return Err(CliError::Input(format!(
             "--values {values}: expected FROM:TO:K with finite values and K in [1, 200]"
         )));

@@ -50,6 +50,9 @@ pub(crate) struct Classifier<'a> {
 #[derive(Debug)]
 pub(crate) struct Cancelled;
 
+/// The points and recurrence cells recorded once the criterion holds.
+type Record = (Vec<[f64; 2]>, BTreeSet<[i64; 2]>);
+
 /// A trajectory on the section, with what the tests need.
 struct Walk {
     /// Latest point first, at most `max_period + 1`.
@@ -57,7 +60,7 @@ struct Walk {
     visited: HashSet<[i64; 2]>,
     in_a_row: usize,
     /// Recorded points and cells once the recurrence criterion holds.
-    record: Option<(Vec<[f64; 2]>, BTreeSet<[i64; 2]>)>,
+    record: Option<Record>,
     /// (known attractor, iterates near it so far).
     near: Option<(usize, usize)>,
     /// Iterate of the last failed shooting refinement.

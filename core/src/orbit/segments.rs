@@ -334,8 +334,8 @@ mod tests {
             assert_eq!(points.len(), 2);
             for i in 0..2 {
                 assert!((y[i] - single.y[i]).abs() < 1e-9, "{y:?} {:?}", single.y);
-                for k in 0..2 {
-                    assert!((m[i][k] - single.monodromy[i][k]).abs() < 1e-8);
+                for (a, b) in m[i].iter().zip(&single.monodromy[i]) {
+                    assert!((a - b).abs() < 1e-8);
                 }
             }
             let liouville = (-2.0 * p.zeta * p.c * 2.0 * p.period()).exp();
