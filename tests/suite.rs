@@ -18,6 +18,8 @@ mod cli;
 mod fe3d;
 #[path = "fe_cli.rs"]
 mod fe_cli;
+#[path = "global_cli.rs"]
+mod global_cli;
 #[path = "map.rs"]
 mod map;
 #[path = "orbits.rs"]

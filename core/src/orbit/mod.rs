@@ -1,16 +1,22 @@
-//! Periodic orbits exactly: shooting on the stroboscopic map, Floquet
-//! multipliers and pseudo-arclength continuation (docs/model.md §10).
+//! Periodic orbits exactly: single and multiple shooting on the stroboscopic
+//! map, Floquet multipliers, pseudo-arclength continuation in one parameter
+//! and the curves of its special points in two (docs/model.md §10).
 
 pub mod continuation;
+pub mod curves;
 pub mod family;
 pub mod floquet;
+pub(crate) mod linalg;
+pub(crate) mod locate;
+pub mod multishoot;
+pub mod segments;
 pub mod settle;
 pub mod shooting;
 pub mod turning;
 
 pub use continuation::{
-    Branch, BranchPoint, Continuation, ContinuationError, ContinuationSettings, SpecialKind,
-    SpecialPoint, continuation,
+    Branch, BranchPoint, Cascade, CascadeStep, Continuation, ContinuationError,
+    ContinuationSettings, SpecialKind, SpecialPoint, cascade, continuation,
 };
 pub use family::{FamilyError, PresetFamily};
 pub use floquet::{Floquet, floquet};

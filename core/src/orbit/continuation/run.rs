@@ -13,6 +13,6 @@ pub(super) struct BranchRun {
     pub(super) cancelled: bool,
     /// The seed's point and tangent (to recognise a closed branch).
     pub(super) first: ([f64; 3], [f64; 3]),
-    /// The branch was switched onto at a PD (it may rejoin its parent).
-    pub(super) doubled: bool,
+    /// The farthest the branch has been from its seed.
+    pub(super) reach: f64,
 }
