@@ -222,7 +222,7 @@ impl Problem<'_> {
             .into_iter()
             .map(|[t, x]| [t / period_tau, x])
             .collect();
-        point.impact = crate::simulate::impact(
+        point.impact = crate::analysis::impact_with_crossings(
             point.x_range[0],
             point.x_range[1],
             p.backlash,

@@ -9,7 +9,7 @@ use super::predictor::{Step, step};
 use super::run::BranchRun;
 use super::special::detect;
 use super::switching::Seed;
-use super::types::{Branch, Continuation, ContinuationError, ContinuationSettings, SpecialPoint};
+use super::types::{Branch, Continuation, ContinuationError, ContinuationSettings};
 use crate::orbit::family::PresetFamily;
 use crate::orbit::floquet::modulus;
 use crate::orbit::linalg::{dist, dot};
