@@ -9,9 +9,11 @@ pub mod floquet;
 pub(crate) mod linalg;
 pub(crate) mod locate;
 pub mod multishoot;
+pub mod periodic_orbit;
 pub mod segments;
 pub mod settle;
 pub mod shooting;
+pub mod shooting_options;
 pub mod turning;
 
 pub use continuation::{

@@ -28,82 +28,17 @@ use std::sync::atomic::AtomicBool;
 
 use serde::Serialize;
 
-use crate::analysis::ImpactClass;
 use crate::analysis::impact_with_crossings as impact;
-use crate::dimensionless::{DimensionlessParams, ParamError};
-use crate::orbit::floquet::{Floquet, eigenvalues, floquet, modulus};
+use crate::dimensionless::DimensionlessParams;
+use crate::orbit::floquet::{eigenvalues, floquet, modulus};
 use crate::orbit::multishoot::{add_stats, newton, trajectory_nodes};
 use crate::orbit::segments::{SEGMENT_GROWTH, Segments, segment_map};
-use crate::solver::{SolverError, SolverStats};
+use crate::solver::SolverStats;
 
-/// Largest period `p` (in mesh periods) of an orbit: the longest period the
-/// analysis can report from its default record (512 points, 4 repeats).
-pub const MAX_PERIOD: usize = 128;
-
-/// Solver and Newton settings of the shooting.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ShootingOptions {
-    /// Relative tolerance of the solver.
-    pub rtol: f64,
-    /// Absolute tolerance of the solver.
-    pub atol: f64,
-    /// Newton tolerance on the scaled residual.
-    pub tol: f64,
-    /// Most Newton iterations.
-    pub max_iterations: usize,
-}
-
-impl Default for ShootingOptions {
-    fn default() -> Self {
-        ShootingOptions {
-            rtol: 1e-11,
-            atol: 1e-13,
-            tol: 1e-10,
-            max_iterations: 40,
-        }
-    }
-}
-
-/// Why no orbit was found.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ShootingError {
-    /// A parameter is out of range.
-    #[error(transparent)]
-    Param(#[from] ParamError),
-    /// The period is not in `[1, MAX_PERIOD]`.
-    #[error("period {period} is not allowed: expected an integer in [1, {MAX_PERIOD}]")]
-    Period {
-        /// Requested period.
-        period: usize,
-    },
-    /// Newton did not reach the tolerance.
-    #[error(
-        "Newton's method did not converge to a period-{period} orbit: residual {residual:.3e} after {iterations} iterations (no orbit near the start)"
-    )]
-    NoConvergence {
-        /// Period sought.
-        period: usize,
-        /// Iterations taken.
-        iterations: usize,
-        /// Last scaled residual.
-        residual: f64,
-    },
-    /// `M − I` is singular: a fold (μ = 1) or a non-isolated orbit.
-    #[error("the Jacobian M − I is singular (det = {det:.3e}): a multiplier is +1 here")]
-    Singular {
-        /// det(M − I).
-        det: f64,
-    },
-    /// The trajectory left every bounded region.
-    #[error("the trajectory grows without bound (|x| = {x:.3e})")]
-    Unbounded {
-        /// |x| reached.
-        x: f64,
-    },
-    /// The solver stopped.
-    #[error(transparent)]
-    Solver(#[from] SolverError),
-}
+pub use crate::orbit::periodic_orbit::PeriodicOrbit;
+pub use crate::orbit::shooting_options::{
+    MAX_PERIOD, ShootingError, ShootingOptions, mat_mul, residual,
+};
 
 /// `p` periods of the map from `y0`, with the monodromy and what the orbit touches.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -120,39 +55,6 @@ pub struct MapResult {
     pub x_range: [f64; 2],
     /// Solver work.
     pub stats: SolverStats,
-}
-
-/// A periodic orbit with its Floquet data.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PeriodicOrbit {
-    /// Period in mesh periods.
-    pub period: usize,
-    /// The orbit's point at phase 0, `[x, v]`.
-    pub y: [f64; 2],
-    /// All `p` stroboscopic points of the orbit (the last is `y`).
-    pub points: Vec<[f64; 2]>,
-    /// Monodromy matrix `∂P^p/∂y` at `y`, row-major.
-    pub monodromy: [[f64; 2]; 2],
-    /// Multipliers, exponents and stability.
-    pub floquet: Floquet,
-    /// Which flanks the orbit touches.
-    pub impact: ImpactClass,
-    /// Contact crossings per orbit, `[+β_b, −β_b]`.
-    pub crossings: [u64; 2],
-    /// Smallest and largest x on the orbit.
-    pub x_range: [f64; 2],
-    /// Final scaled residual of Newton.
-    pub residual: f64,
-    /// Newton iterations.
-    pub iterations: usize,
-    /// Solver work of the whole search.
-    pub stats: SolverStats,
-    /// The segments of its multiple shooting (one for single shooting).
-    #[serde(skip)]
-    pub segments: Segments,
-    /// The state at each segment's start (`nodes[0] = y`).
-    #[serde(skip)]
-    pub nodes: Vec<[f64; 2]>,
 }
 
 /// Integrate `periods` mesh periods of the map and its tangent from `y0` at
@@ -173,26 +75,6 @@ pub fn stroboscopic_map(
         x_range: s.x_range,
         stats: s.stats,
     })
-}
-
-/// `a · b` for 2×2 row-major matrices.
-pub fn mat_mul(a: [[f64; 2]; 2], b: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
-    [
-        [
-            a[0][0] * b[0][0] + a[0][1] * b[1][0],
-            a[0][0] * b[0][1] + a[0][1] * b[1][1],
-        ],
-        [
-            a[1][0] * b[0][0] + a[1][1] * b[1][0],
-            a[1][0] * b[0][1] + a[1][1] * b[1][1],
-        ],
-    ]
-}
-
-/// Scaled max-norm residual of `P^p(y) − y`.
-pub fn residual(y: [f64; 2], py: [f64; 2]) -> f64 {
-    let r = (py[0] - y[0]).abs().max((py[1] - y[1]).abs());
-    r / y[0].abs().max(y[1].abs()).max(1.0)
 }
 
 /// Solve `(M − I) d = −r` for the Newton step.
@@ -308,17 +190,6 @@ fn orbit_from(
         stats,
         segments: Segments::single(period),
         nodes: vec![y],
-    }
-}
-
-impl PeriodicOrbit {
-    /// The smallest `d` dividing the period with `P^d(y) = y` to `tol`
-    /// (a period-2 solution of `P^4(y) = y` is a period-2 orbit).
-    pub fn minimal_period(&self, tol: f64) -> usize {
-        let p = self.period;
-        (1..=p)
-            .find(|d| p % d == 0 && residual(self.y, self.points[d - 1]) <= tol)
-            .unwrap_or(p)
     }
 }
 

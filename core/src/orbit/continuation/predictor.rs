@@ -2,8 +2,7 @@
 //! the last step that lands exactly on an end of the parameter range.
 
 use super::corrector::{Problem, Solved, StepFailure, reduced};
-use super::special::half_period_gap;
-use super::types::ContinuationSettings;
+use super::types::{BranchPoint, ContinuationSettings};
 use crate::orbit::floquet::modulus;
 use crate::orbit::linalg::{axpy, dist, dot};
 
@@ -139,4 +138,15 @@ pub(super) fn land(
 pub(super) fn at_step(prob: &Problem, cur: &Solved, sigma: f64) -> Result<Solved, StepFailure> {
     let z = axpy(&cur.ms.z, sigma, &cur.ms.tz);
     prob.correct(z, &cur.ms.segments, cur.t, cur.t)
+}
+
+/// `|x(pT/2) − x(0)|` of a point of an even-period branch (∞ for odd periods):
+/// 0 when the orbit is really of half the period.
+pub(super) fn half_period_gap(p: &BranchPoint, period: usize) -> f64 {
+    if period % 2 != 0 {
+        return f64::INFINITY;
+    }
+    p.poincare_x.get(period / 2 - 1).map_or(f64::INFINITY, |x| {
+        (x - p.y[0]).abs() / p.y[0].abs().max(1.0)
+    })
 }

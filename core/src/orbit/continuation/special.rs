@@ -3,7 +3,7 @@
 //! that moved across `±β_b`; a located PD seeds the doubled branch.
 
 use super::corrector::{Problem, Solved, StepFailure};
-use super::predictor::at_step;
+use super::predictor::{at_step, half_period_gap};
 use super::run::BranchRun;
 use super::switching::switch_at_pd;
 use super::types::{BranchPoint, ContinuationSettings, SpecialKind, SpecialPoint};
@@ -67,17 +67,6 @@ pub(super) fn detect(
         }
     }
     Ok(None)
-}
-
-/// `|x(pT/2) − x(0)|` of a point of an even-period branch (∞ for odd periods):
-/// 0 when the orbit is really of half the period.
-pub(super) fn half_period_gap(p: &BranchPoint, period: usize) -> f64 {
-    if period % 2 != 0 {
-        return f64::INFINITY;
-    }
-    p.poincare_x.get(period / 2 - 1).map_or(f64::INFINITY, |x| {
-        (x - p.y[0]).abs() / p.y[0].abs().max(1.0)
-    })
 }
 
 /// Store a located special point on the branch and seed the doubled branch at a PD.
