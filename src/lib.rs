@@ -11,8 +11,8 @@
 //! binary.
 
 pub use gearscope_core::{
-    analysis, bifurcation, catalog, check, diagnose, dimensionless, gear, lesson, model, numfmt,
-    orbit, preset, regime_map, simulate, solver, step_budget, stiffness,
+    analysis, basins, bifurcation, catalog, check, diagnose, dimensionless, gear, lesson, model,
+    numfmt, orbit, preset, regime_map, simulate, solver, step_budget, stiffness,
 };
 /// The finite-element checks (crate `gearscope-fe`, folder `fe/`).
 pub use gearscope_fe as fe;

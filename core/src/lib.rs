@@ -43,6 +43,7 @@
 //! ```
 
 pub mod analysis;
+pub mod basins;
 pub mod bifurcation;
 pub mod catalog;
 pub mod check;

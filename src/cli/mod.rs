@@ -1,15 +1,17 @@
 //! Command-line interface: argument parsing (clap) and the batch commands.
 //!
 //! The commands are a stable contract others script against: `simulate`,
-//! `bifurcate`, `continue`, `map`, `merge`, `stiffness`, `fe`, `fe3d`,
-//! `presets`, `reproduce` and `tui` (docs/cli.md). Output goes to stdout (or
-//! `--output FILE`, written atomically) as `table`, `csv` or `json`; `--svg
-//! FILE` writes a figure (all of it in [`output`]).
+//! `bifurcate`, `continue`, `curves`, `basins`, `map`, `merge`, `stiffness`,
+//! `fe`, `fe3d`, `presets`, `reproduce` and `tui` (docs/cli.md). Output goes
+//! to stdout (or `--output FILE`, written atomically) as `table`, `csv` or
+//! `json`; `--svg FILE` writes a figure (all of it in [`output`]).
 
+mod basins;
 mod bifurcate;
 mod blame;
 mod continuation;
 mod continuation_figure;
+mod curves;
 pub mod export;
 mod fe;
 mod fe3d;
@@ -69,6 +71,10 @@ enum Command {
     Bifurcate(bifurcate::BifurcateArgs),
     /// Continue a periodic orbit in one parameter: folds, period doublings, grazing.
     Continue(continuation::ContinueArgs),
+    /// Curves of folds, period doublings and grazings in two parameters.
+    Curves(curves::CurvesArgs),
+    /// Basins of attraction on the phase plane, attractors and their basin fractions (also along a parameter).
+    Basins(basins::BasinsArgs),
     /// A two-parameter regime map (rows of continuations), shardable and resumable.
     Map(map::MapArgs),
     /// Merge the parts of a sharded regime map into the whole map.
@@ -385,6 +391,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Bifurcate(a)) => bifurcate::run(&a),
         Some(Command::Continue(a)) => continuation::run(&a),
+        Some(Command::Curves(a)) => curves::run(&a),
+        Some(Command::Basins(a)) => basins::run(&a),
         Some(Command::Stiffness(a)) => stiffness::run(&a),
         Some(Command::Map(a)) => map::run(&a),
         Some(Command::Merge(a)) => merge::run(&a),

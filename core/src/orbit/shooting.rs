@@ -8,7 +8,7 @@
 //!   [`crate::simulate`]'s Poincaré points. A period-`p` orbit is a solution of
 //!   `G(y) = P^p(y) − y = 0`, `1 ≤ p ≤` [`MAX_PERIOD`].
 //! * The Jacobian `∂P^p/∂y` (the monodromy matrix `M`) comes from the tangent
-//!   flow ([`GearTangentOde`]) integrated with the orbit. The vector field is
+//!   flow ([`crate::equation::GearTangentOde`]) integrated with the orbit. The vector field is
 //!   continuous across the contact surfaces `x = ±β_b` (only its Jacobian
 //!   jumps), so the saltation matrix there is the identity and `Φ` needs no
 //!   correction at an event. `Φ` is reset to the identity every period (and
@@ -19,87 +19,26 @@
 //!   halved (at most 10 times). The solver tolerances of the shooting default
 //!   to `rtol = 1e-11`, `atol = 1e-13` so that the map itself is accurate well
 //!   below the Newton tolerance.
+//! * An orbit whose largest multiplier exceeds
+//!   [`super::segments::SEGMENT_GROWTH`] in modulus is solved by multiple
+//!   shooting ([`super::multishoot`]): the integration error of `P^p` grows
+//!   with `|μ₀|`, and single shooting stalls above the tolerance there.
 
 use std::sync::atomic::AtomicBool;
 
 use serde::Serialize;
 
-use crate::analysis::{ImpactClass, impact_with_crossings};
-use crate::dimensionless::{DimensionlessParams, ParamError};
-use crate::equation::GearTangentOde;
-use crate::orbit::floquet::{Floquet, floquet};
-use crate::solver::{Dopri5, SampleGrid, SolverError, SolverOptions, SolverStats, StepControl};
+use crate::analysis::impact_with_crossings as impact;
+use crate::dimensionless::DimensionlessParams;
+use crate::orbit::floquet::{eigenvalues, floquet, modulus};
+use crate::orbit::multishoot::{add_stats, newton, trajectory_nodes};
+use crate::orbit::segments::{SEGMENT_GROWTH, Segments, segment_map};
+use crate::solver::SolverStats;
 
-/// Largest period `p` (in mesh periods) of an orbit.
-pub const MAX_PERIOD: usize = 32;
-
-/// Samples per mesh period used to find the extreme displacements.
-const SAMPLES_PER_PERIOD: usize = 64;
-
-/// Solver and Newton settings of the shooting.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ShootingOptions {
-    /// Relative tolerance of the solver.
-    pub rtol: f64,
-    /// Absolute tolerance of the solver.
-    pub atol: f64,
-    /// Newton tolerance on the scaled residual.
-    pub tol: f64,
-    /// Most Newton iterations.
-    pub max_iterations: usize,
-}
-
-impl Default for ShootingOptions {
-    fn default() -> Self {
-        ShootingOptions {
-            rtol: 1e-11,
-            atol: 1e-13,
-            tol: 1e-10,
-            max_iterations: 40,
-        }
-    }
-}
-
-/// Why no orbit was found.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ShootingError {
-    /// A parameter is out of range.
-    #[error(transparent)]
-    Param(#[from] ParamError),
-    /// The period is not in `[1, MAX_PERIOD]`.
-    #[error("period {period} is not allowed: expected an integer in [1, {MAX_PERIOD}]")]
-    Period {
-        /// Requested period.
-        period: usize,
-    },
-    /// Newton did not reach the tolerance.
-    #[error(
-        "Newton's method did not converge to a period-{period} orbit: residual {residual:.3e} after {iterations} iterations (no orbit near the start)"
-    )]
-    NoConvergence {
-        /// Period sought.
-        period: usize,
-        /// Iterations taken.
-        iterations: usize,
-        /// Last scaled residual.
-        residual: f64,
-    },
-    /// `M − I` is singular: a fold (μ = 1) or a non-isolated orbit.
-    #[error("the Jacobian M − I is singular (det = {det:.3e}): a multiplier is +1 here")]
-    Singular {
-        /// det(M − I).
-        det: f64,
-    },
-    /// The trajectory left every bounded region.
-    #[error("the trajectory grows without bound (|x| = {x:.3e})")]
-    Unbounded {
-        /// |x| reached.
-        x: f64,
-    },
-    /// The solver stopped.
-    #[error(transparent)]
-    Solver(#[from] SolverError),
-}
+pub use crate::orbit::periodic_orbit::PeriodicOrbit;
+pub use crate::orbit::shooting_options::{
+    MAX_PERIOD, ShootingError, ShootingOptions, mat_mul, residual,
+};
 
 /// `p` periods of the map from `y0`, with the monodromy and what the orbit touches.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -118,41 +57,8 @@ pub struct MapResult {
     pub stats: SolverStats,
 }
 
-/// A periodic orbit with its Floquet data.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PeriodicOrbit {
-    /// Period in mesh periods.
-    pub period: usize,
-    /// The orbit's point at phase 0, `[x, v]`.
-    pub y: [f64; 2],
-    /// All `p` stroboscopic points of the orbit (the last is `y`).
-    pub points: Vec<[f64; 2]>,
-    /// Monodromy matrix `∂P^p/∂y` at `y`, row-major.
-    pub monodromy: [[f64; 2]; 2],
-    /// Multipliers, exponents and stability.
-    pub floquet: Floquet,
-    /// Which flanks the orbit touches.
-    pub impact: ImpactClass,
-    /// Contact crossings per orbit, `[+β_b, −β_b]`.
-    pub crossings: [u64; 2],
-    /// Smallest and largest x on the orbit.
-    pub x_range: [f64; 2],
-    /// Final scaled residual of Newton.
-    pub residual: f64,
-    /// Newton iterations.
-    pub iterations: usize,
-    /// Solver work of the whole search.
-    pub stats: SolverStats,
-}
-
-fn add_stats(a: &mut SolverStats, b: SolverStats) {
-    a.steps += b.steps;
-    a.rejected_steps += b.rejected_steps;
-    a.rhs_evaluations += b.rhs_evaluations;
-    a.events += b.events;
-}
-
-/// Integrate `periods` mesh periods of the map and its tangent from `y0` at τ = 0.
+/// Integrate `periods` mesh periods of the map and its tangent from `y0` at
+/// τ = 0 (one segment of [`segment_map`]).
 pub fn stroboscopic_map(
     p: &DimensionlessParams,
     y0: [f64; 2],
@@ -160,91 +66,15 @@ pub fn stroboscopic_map(
     opts: &ShootingOptions,
     cancel: Option<&AtomicBool>,
 ) -> Result<MapResult, ShootingError> {
-    let period = p.period();
-    let options = SolverOptions {
-        rtol: opts.rtol,
-        atol: opts.atol,
-        ..SolverOptions::default()
-    };
-    let mut s = Dopri5::new(
-        GearTangentOde { p: *p },
-        0.0,
-        GearTangentOde::initial(y0[0], y0[1]),
-        options,
-    )?;
-    // Φ reset often enough that it shrinks by at most e^{−8} per piece.
-    let pieces = ((2.0 * p.zeta * p.c * period / 8.0).ceil() as usize).clamp(1, 1 << 16);
-    let bound = 1e8 * (1.0 + p.backlash + p.fn_.abs() / p.c + p.fe * p.omega * p.omega.max(1.0));
-    let mut m = [[1.0, 0.0], [0.0, 1.0]];
-    let mut crossings = [0u64; 2];
-    let (mut xmin, mut xmax) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut points = Vec::with_capacity(periods);
-    let mut ctl = StepControl {
-        cancel,
-        progress: None,
-    };
-    let dt = period / SAMPLES_PER_PERIOD as f64;
-    for k in 0..periods {
-        let t0 = k as f64 * period;
-        for j in 1..=pieces {
-            let t1 = if j == pieces {
-                (k + 1) as f64 * period
-            } else {
-                t0 + period * j as f64 / pieces as f64
-            };
-            s.advance_to_with_events(
-                t1,
-                Some(SampleGrid {
-                    first: t0 + dt,
-                    step: dt,
-                }),
-                |_, y| {
-                    xmin = xmin.min(y[0]);
-                    xmax = xmax.max(y[0]);
-                },
-                |_, e, _| crossings[e.min(1)] += 1,
-                &mut ctl,
-            )?;
-            let y = *s.y();
-            if y[0].abs() > bound || !y[0].is_finite() {
-                return Err(ShootingError::Unbounded { x: y[0].abs() });
-            }
-            let phi = [[y[2], y[4]], [y[3], y[5]]];
-            m = mat_mul(phi, m);
-            s.set_state(t1, GearTangentOde::initial(y[0], y[1]))?;
-        }
-        let y = s.y();
-        points.push([y[0], y[1]]);
-    }
-    let y = *s.y();
+    let s = segment_map(p, &Segments::single(periods), 0, y0, opts, cancel)?;
     Ok(MapResult {
-        y: [y[0], y[1]],
-        points,
-        monodromy: m,
-        crossings,
-        x_range: [xmin, xmax],
-        stats: s.stats(),
+        y: s.y,
+        points: s.points,
+        monodromy: s.monodromy,
+        crossings: s.crossings,
+        x_range: s.x_range,
+        stats: s.stats,
     })
-}
-
-/// `a · b` for 2×2 row-major matrices.
-pub fn mat_mul(a: [[f64; 2]; 2], b: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
-    [
-        [
-            a[0][0] * b[0][0] + a[0][1] * b[1][0],
-            a[0][0] * b[0][1] + a[0][1] * b[1][1],
-        ],
-        [
-            a[1][0] * b[0][0] + a[1][1] * b[1][0],
-            a[1][0] * b[0][1] + a[1][1] * b[1][1],
-        ],
-    ]
-}
-
-/// Scaled max-norm residual of `P^p(y) − y`.
-pub fn residual(y: [f64; 2], py: [f64; 2]) -> f64 {
-    let r = (py[0] - y[0]).abs().max((py[1] - y[1]).abs());
-    r / y[0].abs().max(y[1].abs()).max(1.0)
 }
 
 /// Solve `(M − I) d = −r` for the Newton step.
@@ -274,6 +104,10 @@ pub fn find_orbit(
     let mut y = guess;
     let mut map = stroboscopic_map(p, y, period, opts, cancel)?;
     add_stats(&mut stats, map.stats);
+    let growth = modulus(eigenvalues(map.monodromy)[0]);
+    if growth > SEGMENT_GROWTH {
+        return find_orbit_multiple(p, guess, Segments::for_growth(period, growth), opts, cancel);
+    }
     let mut res = residual(y, map.y);
     for it in 0..=opts.max_iterations {
         if res <= opts.tol {
@@ -315,6 +149,24 @@ pub fn find_orbit(
     })
 }
 
+/// [`find_orbit`] by multiple shooting on `segments`, from the nodes along
+/// the trajectory of `guess`.
+pub fn find_orbit_multiple(
+    p: &DimensionlessParams,
+    guess: [f64; 2],
+    segments: Segments,
+    opts: &ShootingOptions,
+    cancel: Option<&AtomicBool>,
+) -> Result<PeriodicOrbit, ShootingError> {
+    let mut stats = SolverStats::default();
+    let nodes = trajectory_nodes(p, &segments, guess, opts, cancel)?;
+    let (shot, iterations) = newton(p, &segments, nodes, opts, cancel, &mut stats)?;
+    let mut orbit = shot.orbit(p);
+    orbit.iterations = iterations;
+    orbit.stats = stats;
+    Ok(orbit)
+}
+
 fn orbit_from(
     p: &DimensionlessParams,
     y: [f64; 2],
@@ -328,7 +180,7 @@ fn orbit_from(
         period,
         y,
         floquet: floquet(map.monodromy, period as f64 * p.period()),
-        impact: impact_with_crossings(map.x_range[0], map.x_range[1], p.backlash, map.crossings),
+        impact: impact(map.x_range[0], map.x_range[1], p.backlash, map.crossings),
         monodromy: map.monodromy,
         points: map.points,
         crossings: map.crossings,
@@ -336,17 +188,8 @@ fn orbit_from(
         residual,
         iterations,
         stats,
-    }
-}
-
-impl PeriodicOrbit {
-    /// The smallest `d` dividing the period with `P^d(y) = y` to `tol`
-    /// (a period-2 solution of `P^4(y) = y` is a period-2 orbit).
-    pub fn minimal_period(&self, tol: f64) -> usize {
-        let p = self.period;
-        (1..=p)
-            .find(|d| p % d == 0 && residual(self.y, self.points[d - 1]) <= tol)
-            .unwrap_or(p)
+        segments: Segments::single(period),
+        nodes: vec![y],
     }
 }
 
@@ -444,8 +287,8 @@ mod tests {
             Err(ShootingError::Period { period: 0 })
         ));
         assert!(matches!(
-            find_orbit(&p, [0.0, 0.0], 33, &o, None),
-            Err(ShootingError::Period { period: 33 })
+            find_orbit(&p, [0.0, 0.0], MAX_PERIOD + 1, &o, None),
+            Err(ShootingError::Period { period: 129 })
         ));
         let o1 = ShootingOptions {
             max_iterations: 0,

@@ -3,11 +3,12 @@
 //! that moved across `±β_b`; a located PD seeds the doubled branch.
 
 use super::corrector::{Problem, Solved, StepFailure};
-use super::predictor::at_step;
+use super::predictor::{at_step, half_period_gap};
 use super::run::BranchRun;
 use super::switching::switch_at_pd;
 use super::types::{BranchPoint, ContinuationSettings, SpecialKind, SpecialPoint};
 use crate::orbit::floquet::{flip_test, fold_test, torus_test};
+use crate::orbit::locate::{Bracket, illinois};
 use crate::orbit::shooting::MAX_PERIOD;
 use crate::orbit::turning::{kind, nearest};
 
@@ -68,17 +69,6 @@ pub(super) fn detect(
     Ok(None)
 }
 
-/// `|x(pT/2) − x(0)|` of a point of an even-period branch (∞ for odd periods):
-/// 0 when the orbit is really of half the period.
-pub(super) fn half_period_gap(p: &BranchPoint, period: usize) -> f64 {
-    if period % 2 != 0 {
-        return f64::INFINITY;
-    }
-    p.poincare_x.get(period / 2 - 1).map_or(f64::INFINITY, |x| {
-        (x - p.y[0]).abs() / p.y[0].abs().max(1.0)
-    })
-}
-
 /// Store a located special point on the branch and seed the doubled branch at a PD.
 pub(super) fn record(
     prob: &Problem,
@@ -107,7 +97,10 @@ pub(super) fn record(
         bracket,
     });
     run.branch.points.push(point);
-    if kind == SpecialKind::PeriodDoubling && s.switch_branches && 2 * prob.period <= MAX_PERIOD {
+    if kind == SpecialKind::PeriodDoubling
+        && s.switch_branches
+        && 2 * prob.period <= MAX_PERIOD.min(s.max_period)
+    {
         if let Some(seed) = switch_at_pd(prob, &sol, run.branch.index) {
             run.seeds.push(seed);
         }
@@ -123,42 +116,28 @@ pub(super) fn locate(
     test: impl Fn(&BranchPoint) -> f64,
     t0: f64,
 ) -> Result<(Solved, f64), StepFailure> {
-    let (mut a, mut fa, mut sa) = (0.0, t0, cur.clone());
-    let mut b = ds;
-    let mut sb = at_step(prob, cur, b)?;
-    let mut fb = test(&sb.point);
-    let mut side = 0i8;
-    for _ in 0..60 {
-        let width = (sb.point.value - sa.point.value).abs();
-        if width <= s.locate_tol * prob.scale && (b - a) <= 1e-7 {
-            break;
-        }
-        let mut c = (a * fb - b * fa) / (fb - fa);
-        if !(c > a && c < b) {
-            c = 0.5 * (a + b);
-        }
-        let sc = at_step(prob, cur, c)?;
-        let fc = test(&sc.point);
-        if fc.signum() == fb.signum() {
-            (b, fb, sb) = (c, fc, sc);
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
-        } else {
-            (a, fa, sa) = (c, fc, sc);
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
-        }
-    }
-    let width = (sb.point.value - sa.point.value).abs();
-    Ok(if fa.abs() < fb.abs() {
-        (sa, width)
-    } else {
-        (sb, width)
-    })
+    let sb = at_step(prob, cur, ds)?;
+    let fb = test(&sb.point);
+    let br = Bracket {
+        a: 0.0,
+        fa: t0,
+        sa: cur.clone(),
+        b: ds,
+        fb,
+        sb,
+    };
+    let width = |br: &Bracket<Solved>| (br.sb.point.value - br.sa.point.value).abs();
+    let br = illinois(
+        br,
+        |c| {
+            let sc = at_step(prob, cur, c)?;
+            let fc = test(&sc.point);
+            Ok::<_, StepFailure>((sc, fc))
+        },
+        |br| width(br) <= s.locate_tol * prob.scale && (br.b - br.a) <= 1e-7,
+    )?;
+    let w = width(&br);
+    Ok((br.best(), w))
 }
 
 /// Locate the grazing between `cur` and `next` (a step `ds`), whose contact
