@@ -24,4 +24,5 @@ pub mod atomic_write;
 pub mod config;
 pub mod input_file;
 pub mod plot;
+pub mod png;
 pub mod reproduce;

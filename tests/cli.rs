@@ -311,6 +311,52 @@ fn output_file_and_svg_are_written() {
     let _ = std::io::stdout().flush();
 }
 
+/// `--png` writes the same figure as `--svg`, rendered: twice the SVG's size,
+/// text drawn (dark pixels in the title strip), mode 0644 under umask 022.
+#[cfg(feature = "png")]
+#[test]
+fn png_is_the_svg_rendered_with_its_text() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("sim.svg");
+    let png = dir.path().join("sim.png");
+    let (svg_s, png_s) = (svg.to_str().unwrap(), png.to_str().unwrap());
+    let cmd = format!(
+        "umask 022; exec '{}' simulate {} --svg '{svg_s}' --png '{png_s}'",
+        env!("CARGO_BIN_EXE_gearscope"),
+        FAST.join(" ")
+    );
+    let o = std::process::Command::new("sh")
+        .args(["-c", &cmd])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let size = |attr: &str| -> u32 {
+        let at = text.find(&format!(" {attr}=\"")).unwrap() + attr.len() + 3;
+        let end = at + text[at..].find('"').unwrap();
+        text[at..end].parse::<f64>().unwrap().ceil() as u32
+    };
+    let bytes = std::fs::read(&png).unwrap();
+    let p = resvg::tiny_skia::Pixmap::decode_png(&bytes).unwrap();
+    assert_eq!(
+        (p.width(), p.height()),
+        (2 * size("width"), 2 * size("height"))
+    );
+    // The figure's title is the only thing in its 30 px strip.
+    let dark = (0..60 * p.width())
+        .map(|i| p.pixels()[i as usize])
+        .filter(|c| c.alpha() > 200 && u32::from(c.red()) + u32::from(c.green()) < 160)
+        .count();
+    assert!(dark > 300, "{dark} dark pixels in the title strip");
+    let mode = std::fs::metadata(&png).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode, 0o644, "a new PNG follows the umask 022");
+    // Two outputs naming one file are refused before anything is computed.
+    let mut args = vec!["simulate", "--svg", svg_s, "--png", svg_s];
+    args.extend(FAST);
+    refused(&args, &["--svg and --png name the same file"]);
+}
+
 #[test]
 fn bad_geometry_gets_a_clear_error() {
     let cases: [(&str, &[&str]); 7] = [

@@ -814,9 +814,8 @@ fn mode(path: &std::path::Path) -> u32 {
 /// A lecture at 80×24: the built-in lesson walked with `n` (each step's
 /// title and the start of its text on screen), the f_e bifurcation zoomed
 /// between two period doublings (period-4 and period-8 resolved on the
-/// zoomed diagram and at the cursor), and the view exported (SVG, CSV,
-/// TOML; PNG is not built yet, issue 18: they exist, parse, and have the mode the application's atomic
-/// write gives a new file).
+/// zoomed diagram and at the cursor), and the view exported as SVG, PNG,
+/// CSV and TOML under umask 022: each exists, parses, and has mode 0644.
 #[test]
 #[ignore = "a real terminal for a minute or more: run by .ci/run with --include-ignored"]
 fn a_lecture_walks_the_lesson_zooms_the_cascade_and_exports_at_80x24() {
@@ -824,7 +823,10 @@ fn a_lecture_walks_the_lesson_zooms_the_cascade_and_exports_at_80x24() {
     let config = tempfile::tempdir().unwrap();
     let export = tempfile::tempdir().unwrap();
     let s = session_sized("lecture", config.path(), 80, 24);
-    let env = format!("GEARSCOPE_EXPORT_DIR='{}'", export.path().display());
+    let env = format!(
+        "umask 022; GEARSCOPE_EXPORT_DIR='{}'",
+        export.path().display()
+    );
     s.launch(&env, "tui --lesson linear-to-chaos");
     let lesson = gearscope::lesson::Lesson::builtin("linear-to-chaos").unwrap();
     let n = lesson.steps.len();
@@ -897,15 +899,34 @@ fn a_lecture_walks_the_lesson_zooms_the_cascade_and_exports_at_80x24() {
     let dir = &dirs[0];
     let name = dir.file_name().unwrap().to_string_lossy().into_owned();
     assert!(name.starts_with("default-20"), "{name}");
-    // The mode a new file gets from the application's atomic write here
-    // (0666 less the umask: 0644 under 022).
-    let probe = export.path().join("probe");
-    gearscope::atomic_write::write_atomic(&probe, b"x").unwrap();
-    let want = mode(&probe);
-    for file in ["bifurcation.svg", "bifurcation.csv", "preset.toml"] {
+    let mut files = vec!["bifurcation.svg", "bifurcation.csv", "preset.toml"];
+    if cfg!(feature = "png") {
+        files.push("bifurcation.png");
+    }
+    for file in files {
         let path = dir.join(file);
-        assert!(path.is_file(), "{file} missing in {}", dir.display());
-        assert_eq!(mode(&path), want, "{file}: mode {:o}", mode(&path));
+        assert!(
+            path.is_file(),
+            "{file} missing in {}\n{screen}",
+            dir.display()
+        );
+        assert_eq!(mode(&path), 0o644, "{file}: mode {:o}", mode(&path));
+    }
+    #[cfg(feature = "png")]
+    {
+        let png = std::fs::read(dir.join("bifurcation.png")).unwrap();
+        let p = resvg::tiny_skia::Pixmap::decode_png(&png).unwrap();
+        let dark = p
+            .pixels()
+            .iter()
+            .filter(|c| c.alpha() > 200 && u32::from(c.red()) + u32::from(c.green()) < 160)
+            .count();
+        assert!(
+            p.width() >= 960 && dark > 1000,
+            "{}×{}, {dark} dark px",
+            p.width(),
+            p.height()
+        );
     }
     let svg = std::fs::read_to_string(dir.join("bifurcation.svg")).unwrap();
     assert!(

@@ -169,6 +169,18 @@ fn mods(m: &[[f64; 2]; 2]) -> [f64; 2] {
     [m[0][0].hypot(m[0][1]), m[1][0].hypot(m[1][1])]
 }
 
+/// The table's stability word: "neutral" when a multiplier's modulus reads
+/// 1 as printed (the point sits at a bifurcation: LP, PD or NS), else
+/// "yes" / "no" from the exact moduli.
+fn stability(stable: bool, moduli: [f64; 2]) -> &'static str {
+    let one = |m: f64| super::num(m, 5).parse::<f64>() == Ok(1.0);
+    match (moduli.into_iter().any(one), stable) {
+        (true, _) => "neutral",
+        (false, true) => "yes",
+        (false, false) => "no",
+    }
+}
+
 fn write_csv(out: &mut Csv<'_>, c: &Continuation) -> Result<(), CliError> {
     out.row([
         "branch", "period", "value", "x", "v", "mu1_re", "mu1_im", "mu2_re", "mu2_im", "stable",
@@ -224,7 +236,7 @@ fn write_table(out: &mut dyn Write, c: &Continuation, seconds: f64) -> std::io::
                 super::num(p.y[1], 7),
                 super::num(m[0], 5),
                 super::num(m[1], 5),
-                if p.stable { "yes" } else { "no" },
+                stability(p.stable, m),
                 p.impact.as_str(),
                 p.label.map_or("", |l| l.label())
             )?;
@@ -263,4 +275,20 @@ fn write_table(out: &mut dyn Write, c: &Continuation, seconds: f64) -> std::io::
         plural(c.special.len(), "special point", "special points"),
         c.solver_steps
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::stability;
+
+    #[test]
+    fn a_multiplier_on_the_unit_circle_as_printed_is_neutral_not_stable() {
+        // The LP of the jump-hysteresis continuation: |μ1| = 1.00000 printed.
+        assert_eq!(stability(true, [0.999_999_7, 0.468_41]), "neutral");
+        assert_eq!(stability(false, [1.000_004, 0.411_72]), "neutral");
+        assert_eq!(stability(true, [0.849_52, 0.551_35]), "yes");
+        assert_eq!(stability(false, [1.4228, 0.328_79]), "no");
+        // Just off the circle at the printed precision.
+        assert_eq!(stability(true, [0.999_99, 0.5]), "yes");
+    }
 }

@@ -268,15 +268,11 @@ pub fn load_preset(spec: &str) -> Result<Preset, CliError> {
     }
 }
 
-/// Refuse an output path that cannot be written, before any computation:
-/// `-` is stdout; an existing path must be a regular file or a character
-/// device (written in place); the directory must exist and be writable.
-/// Refuse an `--output` and an `--svg` that name the same file, or either
-/// naming one of the command's `inputs` (one write would clobber the other,
-/// or the input).
+/// Refuse two of the outputs `outs` (flag, path) that name the same file, or
+/// one naming one of the command's `inputs` (one write would clobber the
+/// other, or the input).
 pub fn check_distinct(
-    output: Option<&std::path::Path>,
-    svg: Option<&std::path::Path>,
+    outs: &[(&str, Option<&std::path::Path>)],
     inputs: &[PathBuf],
 ) -> Result<(), CliError> {
     let same = |a: &std::path::Path, b: &std::path::Path| {
@@ -286,7 +282,6 @@ pub fn check_distinct(
                 (Ok(x), Ok(y)) if x == y
             )
     };
-    let outs = [("--output", output), ("--svg", svg)];
     let outs = outs.iter().filter_map(|(f, p)| {
         // stdout and character devices are written in place, never
         // replaced: naming one twice clobbers nothing.
@@ -300,13 +295,13 @@ pub fn check_distinct(
         .map(|p| (*f, p))
     });
     let outs: Vec<_> = outs.collect();
-    if let [(_, a), (_, b)] = outs[..]
-        && same(a, b)
-    {
-        return Err(CliError::Input(format!(
-            "--output and --svg name the same file {}",
-            clean(&a.display().to_string())
-        )));
+    for (i, (fa, a)) in outs.iter().enumerate() {
+        if let Some((fb, _)) = outs[i + 1..].iter().find(|(_, b)| same(a, b)) {
+            return Err(CliError::Input(format!(
+                "{fa} and {fb} name the same file {}",
+                clean(&a.display().to_string())
+            )));
+        }
     }
     for (flag, o) in &outs {
         if let Some(i) = inputs.iter().find(|i| same(o, i)) {
@@ -319,6 +314,9 @@ pub fn check_distinct(
     Ok(())
 }
 
+/// Refuse an output path that cannot be written, before any computation:
+/// `-` is stdout; an existing path must be a regular file or a character
+/// device (written in place); the directory must exist and be writable.
 pub fn check_output(path: Option<&std::path::Path>, flag: &str) -> Result<(), CliError> {
     use gearscope::atomic_write::{Target, target};
     let Some(path) = path.filter(|p| !output::is_stdout(p)) else {

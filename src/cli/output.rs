@@ -1,5 +1,5 @@
 //! Where and how command output goes, in one place: the `--format`,
-//! `--output` and `--svg` options ([`OutputArgs`]), a command's result as
+//! `--output`, `--svg` and `--png` options ([`OutputArgs`]), a command's result as
 //! table, CSV or JSON ([`Render`]), and the sink — stdout (a closed pipe
 //! ends quietly; `-` names it explicitly) or a file written atomically (see
 //! [`gearscope::atomic_write`]: a unique temporary file, fsync, rename; an
@@ -11,7 +11,7 @@
 //! (`{}`: the shortest text that reads back as the same `f64`), a missing
 //! value as an empty field; JSON is pretty-printed with a final newline.
 //! The result is buffered: the figure is written first, then the output,
-//! so a failing `--svg` leaves stdout empty.
+//! so a failing `--svg` or `--png` leaves stdout empty.
 
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -44,6 +44,9 @@ pub struct OutputArgs {
     /// Also write a figure as SVG.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    /// Also write the figure as PNG (the SVG rendered at 2 px per unit, with the system's fonts).
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
 }
 
 /// A command's result in the three formats.
@@ -62,17 +65,29 @@ impl OutputArgs {
     pub fn check(&self, inputs: &[PathBuf]) -> Result<(), CliError> {
         super::check_output(self.output.as_deref(), "--output")?;
         super::check_output(self.svg.as_deref(), "--svg")?;
-        super::check_distinct(self.output.as_deref(), self.svg.as_deref(), inputs)
+        super::check_output(self.png.as_deref(), "--png")?;
+        if self.png.is_some() && !gearscope::png::AVAILABLE {
+            return Err(CliError::Input(format!(
+                "--png: {}",
+                gearscope::png::PngError::NotBuilt
+            )));
+        }
+        let outs = [
+            ("--output", self.output.as_deref()),
+            ("--svg", self.svg.as_deref()),
+            ("--png", self.png.as_deref()),
+        ];
+        super::check_distinct(&outs, inputs)
     }
 
     /// Write `result` in the chosen format to stdout or `--output`, and the
-    /// figure `svg()` to `--svg` when asked for.
+    /// figure `svg()` to `--svg` and as PNG to `--png` when asked for.
     pub fn emit(&self, result: &dyn Render, svg: impl Fn() -> String) -> Result<(), CliError> {
         self.write(result, Some(&svg))
     }
 
-    /// [`OutputArgs::emit`] for a command that draws no figure (`--svg` is
-    /// accepted and ignored, as it always was).
+    /// [`OutputArgs::emit`] for a command that draws no figure (`--svg` and
+    /// `--png` are accepted and ignored, as `--svg` always was).
     pub fn emit_without_figure(&self, result: &dyn Render) -> Result<(), CliError> {
         self.write(result, None)
     }
@@ -88,8 +103,16 @@ impl OutputArgs {
             }
             Format::Json => result.json(&mut out)?,
         }
-        if let (Some(path), Some(svg)) = (&self.svg, svg) {
-            write_atomic(path, svg().as_bytes())?;
+        if let Some(svg) = svg.filter(|_| self.svg.is_some() || self.png.is_some()) {
+            let text = svg();
+            if let Some(path) = &self.png {
+                let png = gearscope::png::svg_to_png(&text)
+                    .map_err(|e| CliError::Failure(format!("--png: {e}")))?;
+                write_atomic(path, &png)?;
+            }
+            if let Some(path) = &self.svg {
+                write_atomic(path, text.as_bytes())?;
+            }
         }
         out.finish()
     }

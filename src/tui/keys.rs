@@ -229,7 +229,7 @@ pub const KEYS: &[KeyRow] = &[
     },
     KeyRow {
         groups: &[&[(ch('E'), A::Export)]],
-        help: "export the view: SVG, CSV and the preset",
+        help: "export the view: SVG, PNG, CSV and the preset",
     },
     KeyRow {
         groups: &[&[(ch('s'), A::Save)]],
@@ -241,7 +241,7 @@ pub const KEYS: &[KeyRow] = &[
     },
     KeyRow {
         groups: &[&[(ch('n'), A::NextPreset)], &[(ch('p'), A::PrevPreset)]],
-        help: "next / previous built-in preset",
+        help: "next / previous lesson step (with --lesson), else built-in preset",
     },
     KeyRow {
         groups: &[&[(ch('r'), A::Reset)]],

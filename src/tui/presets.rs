@@ -1,39 +1,17 @@
-//! Presets as the explorer sees them: where one comes from (a built-in or a
-//! saved file), and whether two differ only in one key (a sweep, a
-//! continuation or a map stays valid while only its own key moves).
+//! Presets as the explorer sees them: an entry of the open list (where it
+//! comes from, a [`Source`] of the core's catalog, and its description),
+//! and whether two differ only in one key (a sweep, a continuation or a map
+//! stays valid while only its own key moves).
 
-use std::path::PathBuf;
-
+use gearscope::catalog::Source;
 use gearscope::preset::Preset;
-
-/// Where a preset in the open list comes from.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum PresetSource {
-    /// A built-in preset.
-    Builtin(String),
-    /// A saved preset file.
-    File(PathBuf),
-}
-
-impl PresetSource {
-    /// The name shown in lists and the title.
-    pub fn label(&self) -> String {
-        match self {
-            PresetSource::Builtin(n) => n.clone(),
-            PresetSource::File(p) => p
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| p.display().to_string()),
-        }
-    }
-}
 
 /// A preset in the open list: where it comes from and its description (or
 /// why the file cannot be read).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct PresetEntry {
     /// Where it comes from.
-    pub source: PresetSource,
+    pub source: Source,
     /// Its one-line description.
     pub description: String,
 }

@@ -274,24 +274,34 @@ pub fn classify(evidence: &RegimeEvidence, threshold: f64) -> Regime {
     }
 }
 
+/// "every period" for p = 1, "every p periods" otherwise.
+fn every(p: usize) -> String {
+    if p == 1 {
+        "every period".into()
+    } else {
+        format!("every {p} periods")
+    }
+}
+
 /// Rules 1 and 2: a period `p` was detected; `lam` = λ1 (finite or unknown).
 fn with_period(p: usize, lam: Option<f64>, delta: f64) -> (RegimeKind, String) {
+    let every = every(p);
     match lam {
         None => (
             RegimeKind::Periodic,
-            format!("period-{p}: Poincaré points repeat every {p} periods; λ1 not available"),
+            format!("period-{p}: Poincaré points repeat {every}; λ1 not available"),
         ),
         Some(l) if l < 0.0 => (
             RegimeKind::Periodic,
             format!(
-                "period-{p}: Poincaré points repeat every {p} periods; λ1 = {} < 0",
+                "period-{p}: Poincaré points repeat {every}; λ1 = {} < 0",
                 num(l)
             ),
         ),
         Some(l) => (
             RegimeKind::Unresolved,
             format!(
-                "Poincaré points repeat every {p} periods but λ1 = {} ≥ 0 (δ = {})",
+                "Poincaré points repeat {every} but λ1 = {} ≥ 0 (δ = {})",
                 num(l),
                 num(delta)
             ),
@@ -407,7 +417,10 @@ mod tests {
         assert_eq!(r.evidence.lyapunov_sum, Some(-0.245));
         let r = classify(&ev(Some(1), None, None), D);
         assert_eq!(r.kind, RegimeKind::Periodic);
-        assert!(r.reason.contains("λ1 not available"));
+        assert_eq!(
+            r.reason,
+            "period-1: Poincaré points repeat every period; λ1 not available"
+        );
         // NaN λ1 counts as unknown.
         assert_eq!(
             classify(&ev(Some(5), Some(f64::NAN), None), D).kind,

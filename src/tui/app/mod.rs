@@ -31,15 +31,17 @@ use super::dense::{DenseJob, DenseMsg, DenseState};
 use super::dialogs::Dialog;
 use super::export::{ExportJob, ExportMsg, ExportState};
 use super::job::Command;
-use super::lesson::{LessonState, StepLoaded};
+use super::lesson::LessonState;
 use super::map::worker::MapJob;
 use super::map::{MapMsg, MapViews};
 use super::note::Note;
-use super::presets::{PresetEntry, PresetSource};
+use super::presets::PresetEntry;
 use super::simulation::{SimJob, SimMsg, SimState};
 use super::sliders::{self, SliderDef};
 use super::sweep::worker::SweepJob;
 use super::sweep::{SweepMsg, SweepState};
+use gearscope::catalog::Source;
+use gearscope::lesson::LoadedStep;
 
 /// Marker sets for the charts; the default (first) needs no Braille font.
 pub const MARKERS: [(Marker, &str); 4] = [
@@ -68,7 +70,7 @@ pub struct App {
     /// Where the preset came from: its name.
     pub origin: String,
     /// Where the preset came from, when known (a built-in or a file).
-    pub source: Option<PresetSource>,
+    pub source: Option<Source>,
     /// Index of the focused slider.
     pub focus: usize,
     /// Right-hand view.
@@ -147,11 +149,11 @@ pub enum Msg {
     /// The presets that can be opened (answer to [`Effect::ListPresets`]).
     PresetList(Vec<PresetEntry>),
     /// A preset was read (answer to [`Effect::Load`]).
-    Loaded(Box<Result<(Preset, PresetSource), String>>),
+    Loaded(Box<Result<(Preset, Source), String>>),
     /// A preset was written (answer to [`Effect::Save`]).
     Saved(Result<PathBuf, String>),
     /// A lesson step was read (answer to [`Effect::LoadStep`]).
-    StepLoaded(Box<Result<StepLoaded, String>>),
+    StepLoaded(Box<Result<LoadedStep, String>>),
 }
 
 /// What the runtime must do for the model.
@@ -172,7 +174,7 @@ pub enum Effect {
     /// List built-in and saved presets, answer with [`Msg::PresetList`].
     ListPresets,
     /// Read a preset, answer with [`Msg::Loaded`].
-    Load(PresetSource),
+    Load(Source),
     /// Read step `number` of `lesson`, answer with [`Msg::StepLoaded`].
     LoadStep {
         /// The lesson.
@@ -187,7 +189,7 @@ pub enum Effect {
         /// The preset to write.
         preset: Box<Preset>,
         /// Where the preset came from: its layout and comments are kept.
-        template: Option<PresetSource>,
+        template: Option<Source>,
     },
 }
 
@@ -220,7 +222,7 @@ impl App {
         };
         let source = builtin_names()
             .contains(&preset.name.as_str())
-            .then(|| PresetSource::Builtin(preset.name.clone()));
+            .then(|| Source::Builtin(preset.name.clone()));
         App {
             source,
             reset_to: preset.clone(),

@@ -14,8 +14,9 @@ use ratatui::backend::TestBackend;
 use super::{App, Effect, Msg};
 use crate::tui::fixtures::{fixed_response, fixed_sweep, snapshot};
 use crate::tui::job::{Command, JobMsg};
-use crate::tui::presets::{PresetEntry, PresetSource};
+use crate::tui::presets::PresetEntry;
 use crate::tui::runtime::event_loop::{Inbox, LoopOptions, event_loop};
+use gearscope::catalog::Source;
 
 /// Answers to effects first, then the next step of the script once the loop
 /// has drawn everything before it; the end of the script ends the run.
@@ -52,9 +53,9 @@ fn answer(tx: &Sender<Msg>, effect: Effect) {
         }
         Effect::ListPresets => Msg::PresetList(
             [
-                PresetSource::Builtin("default".into()),
-                PresetSource::Builtin("linear-textbook".into()),
-                PresetSource::File(long_name_file().into()),
+                Source::Builtin("default".into()),
+                Source::Builtin("linear-textbook".into()),
+                Source::File(long_name_file().into()),
             ]
             .into_iter()
             .map(|source| PresetEntry {
@@ -75,10 +76,7 @@ fn answer(tx: &Sender<Msg>, effect: Effect) {
         | Effect::Dense(_)
         | Effect::Export(_) => return,
         Effect::LoadStep { lesson, number } => Msg::StepLoaded(Box::new(
-            lesson
-                .load_step(number, None)
-                .map(crate::tui::lesson::StepLoaded::from)
-                .map_err(|e| e.to_string()),
+            lesson.load_step(number, None).map_err(|e| e.to_string()),
         )),
     };
     let _ = tx.send(msg);
@@ -167,7 +165,7 @@ fn open_dialog_takes_the_keys_of_one_burst() {
     assert!(
         effects
             .iter()
-            .any(|e| *e == Effect::Load(PresetSource::File(file.clone().into()))),
+            .any(|e| *e == Effect::Load(Source::File(file.clone().into()))),
         "{effects:?}"
     );
     assert_eq!(app.focus, 0, "the keys did not reach the main screen");

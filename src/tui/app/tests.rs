@@ -15,8 +15,9 @@ use crate::tui::dialogs::{Dialog, edit_buffer};
 use crate::tui::fixtures::fixed_response;
 use crate::tui::job::{Command, JobMsg};
 use crate::tui::note::Level;
-use crate::tui::presets::{PresetEntry, PresetSource};
+use crate::tui::presets::PresetEntry;
 use crate::tui::sweep::{SWEEP_STEPS, next_direction};
+use gearscope::catalog::Source;
 
 fn press(code: KeyCode) -> Msg {
     Msg::Key(KeyEvent::new(code, KeyModifiers::NONE))
@@ -375,10 +376,10 @@ fn open_lists_then_loads_and_a_broken_file_keeps_running() {
         app.update(press(KeyCode::Char('o'))),
         vec![Effect::ListPresets]
     );
-    let file = PresetSource::File("/x/presets/broken.toml".into());
+    let file = Source::File("/x/presets/broken.toml".into());
     app.update(Msg::PresetList(vec![
         PresetEntry {
-            source: PresetSource::Builtin("default".into()),
+            source: Source::Builtin("default".into()),
             description: "nominal".into(),
         },
         PresetEntry {
@@ -489,10 +490,7 @@ fn answer_step(fx: &[Effect]) -> Msg {
         panic!("no step asked for: {fx:?}");
     };
     Msg::StepLoaded(Box::new(
-        lesson
-            .load_step(*number, None)
-            .map(crate::tui::lesson::StepLoaded::from)
-            .map_err(|e| e.to_string()),
+        lesson.load_step(*number, None).map_err(|e| e.to_string()),
     ))
 }
 

@@ -21,12 +21,13 @@ use crate::tui::dialogs::{Dialog, Outcome};
 use crate::tui::export::{ExportJob, ExportView};
 use crate::tui::fmt::fmt_num;
 use crate::tui::keys::{self, Action};
-use crate::tui::lesson::StepLoaded;
 use crate::tui::map::MapKey;
 use crate::tui::note;
-use crate::tui::presets::{PresetEntry, PresetSource};
+use crate::tui::presets::PresetEntry;
 use crate::tui::sliders::{self, table};
 use crate::tui::sweep::{Window, direction_label, next_direction, validate_window};
+use gearscope::catalog::Source;
+use gearscope::lesson::LoadedStep;
 
 impl App {
     /// Apply one message; returns the effects for the runtime.
@@ -69,9 +70,12 @@ impl App {
                     let shown = match (&self.export.error, &self.export.result) {
                         (Some(e), _) => note::error(format!("export failed: {e}")),
                         (None, Some(r)) => note::info(format!(
-                            "exported to {}: {}",
+                            "exported to {}: {}{}",
                             r.dir.display(),
-                            r.files.join(", ")
+                            r.files.join(", "),
+                            r.no_png
+                                .as_ref()
+                                .map_or(String::new(), |e| format!(" (no PNG: {e})"))
                         )),
                         (None, None) => note::info("export cancelled"),
                     };
@@ -163,7 +167,7 @@ impl App {
         self.after_change(false)
     }
 
-    fn load(&mut self, preset: Preset, source: PresetSource) -> Vec<Effect> {
+    fn load(&mut self, preset: Preset, source: Source) -> Vec<Effect> {
         let explore = preset.explore.clone();
         self.reset_to = preset.clone();
         self.preset = preset;
@@ -177,7 +181,7 @@ impl App {
     }
 
     /// A lesson step arrived: its preset, view and text.
-    fn step_loaded(&mut self, result: Result<StepLoaded, String>) -> Vec<Effect> {
+    fn step_loaded(&mut self, result: Result<LoadedStep, String>) -> Vec<Effect> {
         self.dirty = true;
         match result {
             Ok(step) => {
@@ -220,7 +224,7 @@ impl App {
         }
     }
 
-    fn loaded(&mut self, result: Result<(Preset, PresetSource), String>) -> Vec<Effect> {
+    fn loaded(&mut self, result: Result<(Preset, Source), String>) -> Vec<Effect> {
         self.dirty = true;
         match result {
             Ok((preset, source)) => {
@@ -242,8 +246,8 @@ impl App {
         match result {
             Ok(path) => {
                 self.reset_to = self.preset.clone();
-                self.origin = PresetSource::File(path.clone()).label();
-                self.source = Some(PresetSource::File(path.clone()));
+                self.origin = Source::File(path.clone()).label();
+                self.source = Some(Source::File(path.clone()));
                 self.note(note::info(format!("saved {}", path.display())));
             }
             Err(e) => self.note(note::error(format!("save failed: {e}"))),
@@ -693,7 +697,7 @@ impl App {
 
     fn load_builtin(&mut self, name: &str) -> Vec<Effect> {
         match Preset::builtin(name) {
-            Ok(p) => self.load(p, PresetSource::Builtin(name.to_string())),
+            Ok(p) => self.load(p, Source::Builtin(name.to_string())),
             Err(e) => {
                 self.note(note::error(e.to_string()));
                 Vec::new()
@@ -768,9 +772,9 @@ impl App {
     }
 
     /// Act on what the open dialog made of a key (or of its pending keys).
-    fn open_outcome(&mut self, d: OpenDialog, outcome: Outcome<PresetSource>) -> Vec<Effect> {
+    fn open_outcome(&mut self, d: OpenDialog, outcome: Outcome<Source>) -> Vec<Effect> {
         match outcome {
-            Outcome::Submit(PresetSource::Builtin(name)) => self.load_builtin(&name),
+            Outcome::Submit(Source::Builtin(name)) => self.load_builtin(&name),
             Outcome::Submit(source) => {
                 // Keep the list open until the file is read: on error the
                 // user can pick another one.

@@ -14,9 +14,10 @@ use ratatui::widgets::{Clear, Paragraph, Widget, Wrap};
 use unicode_width::UnicodeWidthChar;
 
 use super::{Outcome, edit_buffer, frame};
-use crate::tui::presets::{PresetEntry, PresetSource};
+use crate::tui::presets::PresetEntry;
 use crate::tui::theme;
 use crate::tui::widgets::centered;
+use gearscope::catalog::Source;
 
 /// Longest filter, in characters.
 const MAX_FILTER: usize = 40;
@@ -49,7 +50,7 @@ impl OpenDialog {
         &mut self,
         entries: Vec<PresetEntry>,
         current: &str,
-    ) -> (Outcome<PresetSource>, Vec<KeyEvent>) {
+    ) -> (Outcome<Source>, Vec<KeyEvent>) {
         self.selected = entries
             .iter()
             .position(|e| e.source.label() == current)
@@ -80,7 +81,7 @@ impl OpenDialog {
     }
 
     /// One key.
-    pub fn key(&mut self, key: &KeyEvent) -> Outcome<PresetSource> {
+    pub fn key(&mut self, key: &KeyEvent) -> Outcome<Source> {
         if matches!(key.code, KeyCode::Esc) {
             return Outcome::Cancel;
         }
@@ -190,8 +191,8 @@ impl Widget for &OpenDialog {
                 .take(rows)
                 .map(|(i, e)| {
                     let kind = match e.source {
-                        PresetSource::Builtin(_) => "built-in",
-                        PresetSource::File(_) => "saved",
+                        Source::Builtin(_) => "built-in",
+                        Source::File(_) => "saved",
                     };
                     let style = if i == self.selected {
                         theme::FOCUS.add_modifier(Modifier::REVERSED)
@@ -244,7 +245,7 @@ mod tests {
         let list: Vec<PresetEntry> = ["a", "b", "c", "d"]
             .iter()
             .map(|n| PresetEntry {
-                source: PresetSource::Builtin(n.to_string()),
+                source: Source::Builtin(n.to_string()),
                 description: format!("preset {n}"),
             })
             .collect();
@@ -262,7 +263,7 @@ mod tests {
     fn typing_filters_by_name_or_description() {
         let mut d = OpenDialog::loading();
         let entry = |n: &str, desc: &str| PresetEntry {
-            source: PresetSource::Builtin(n.into()),
+            source: Source::Builtin(n.into()),
             description: desc.into(),
         };
         d.listed(
@@ -280,7 +281,7 @@ mod tests {
         assert_eq!(names, ["chaos"]);
         assert_eq!(
             d.key(&press(KeyCode::Enter)),
-            Outcome::Submit(PresetSource::Builtin("chaos".into()))
+            Outcome::Submit(Source::Builtin("chaos".into()))
         );
         for _ in 0..4 {
             d.key(&press(KeyCode::Backspace));

@@ -1,8 +1,9 @@
 //! Export (`E`): the current view written into a new folder named after the
 //! preset and the time (`<preset>-YYYYMMDD-HHMMSS`, UTC, in
 //! `$GEARSCOPE_EXPORT_DIR` or the working directory): the figure as SVG
-//! (the CLI's own figure code) and PNG, its data as CSV, and the preset as
-//! TOML. The work runs in the background ([`worker`]); the status line says
+//! (the CLI's own figure code) and PNG (`gearscope::png`; skipped, and the
+//! status line says why, in a build without the `png` feature or on a
+//! system without fonts), its data as CSV, and the preset as TOML. The work runs in the background ([`worker`]); the status line says
 //! where the files went.
 //!
 //! What each view writes:
@@ -69,6 +70,9 @@ pub struct ExportReport {
     pub dir: PathBuf,
     /// The files written in it, in order.
     pub files: Vec<String>,
+    /// Why a figure was written without its PNG (this build or system
+    /// cannot render one), if it was.
+    pub no_png: Option<String>,
 }
 
 /// The export's job state.

@@ -64,22 +64,39 @@ fn num(v: f64) -> String {
 /// A file to write: its name in the export folder and its bytes.
 pub type NamedFile = (String, Vec<u8>);
 
-/// The files of `job` as (name, bytes), the full simulation run with
-/// `cache` and cancelled by `cancel`; `Ok(None)` when cancelled.
+/// The files of an export, and why a PNG is missing (if it is).
+#[derive(Debug, Default)]
+pub struct Files {
+    /// (name, bytes), in the order written.
+    pub files: Vec<NamedFile>,
+    /// Why the figure has no PNG: this build or this system cannot render one.
+    pub no_png: Option<String>,
+}
+
+impl Files {
+    /// The figure `text` as `<stem>.svg` and, when it renders, `<stem>.png`.
+    fn figure(&mut self, stem: &str, text: String) {
+        let png = gearscope::png::svg_to_png(&text);
+        self.files.push((format!("{stem}.svg"), text.into_bytes()));
+        match png {
+            Ok(png) => self.files.push((format!("{stem}.png"), png)),
+            Err(e) => self.no_png = Some(e.to_string()),
+        }
+    }
+
+    fn push(&mut self, name: &str, text: String) {
+        self.files.push((name.to_string(), text.into_bytes()));
+    }
+}
+
+/// The files of `job`, the full simulation run with `cache` and cancelled
+/// by `cancel`; `Ok(None)` when cancelled.
 pub fn files(
     job: &ExportJob,
     cache: &StiffnessCache,
     cancel: &AtomicBool,
-) -> Result<Option<Vec<NamedFile>>, String> {
-    let mut out: Vec<NamedFile> = Vec::new();
-    let svg = |out: &mut Vec<NamedFile>, stem: &str, text: String| -> Result<(), String> {
-        let png = crate::tui::export::worker::png(&text)?;
-        out.push((format!("{stem}.svg"), text.into_bytes()));
-        if let Some(png) = png {
-            out.push((format!("{stem}.png"), png));
-        }
-        Ok(())
-    };
+) -> Result<Option<Files>, String> {
+    let mut out = Files::default();
     match &job.view {
         ExportView::Charts { dense } => {
             let guard = Guard {
@@ -101,11 +118,10 @@ pub fn files(
                 Err(e) if e.is_cancelled() => return Ok(None),
                 Err(e) => return Err(e.to_string()),
             };
-            svg(
-                &mut out,
+            out.figure(
                 "simulation",
                 crate::cli::figures::simulation(&sim, &job.name),
-            )?;
+            );
             let period = sim.params.period();
             let t = &sim.trace;
             let trace = csv_text(
@@ -116,7 +132,7 @@ pub fn files(
                     .zip(&t.v)
                     .map(|((a, x), v)| vec![num(a / period), num(*x), num(*v)]),
             )?;
-            out.push(("trace.csv".into(), trace.into_bytes()));
+            out.push("trace.csv", trace);
             let points: Vec<(f64, f64)> = match dense {
                 Some(d) => d.clone(),
                 None => sim.poincare.iter().map(|p| (p[0], p[1])).collect(),
@@ -125,7 +141,7 @@ pub fn files(
                 &["x", "v"],
                 points.iter().map(|(x, v)| vec![num(*x), num(*v)]),
             )?;
-            out.push(("poincare.csv".into(), poincare.into_bytes()));
+            out.push("poincare.csv", poincare);
             let s = &sim.spectrum;
             let spectrum = csv_text(
                 &["f_over_fmesh", "amplitude"],
@@ -134,11 +150,11 @@ pub fn files(
                     .zip(&s.amplitude)
                     .map(|(f, a)| vec![num(*f), num(*a)]),
             )?;
-            out.push(("spectrum.csv".into(), spectrum.into_bytes()));
+            out.push("spectrum.csv", spectrum);
         }
         ExportView::Bifurcation { sweep, value } => {
             let fig = crate::cli::figures::bifurcation(sweep, &job.name, Some(*value));
-            svg(&mut out, "bifurcation", fig)?;
+            out.figure("bifurcation", fig);
             let rows = sweep.points.iter().flat_map(|p| {
                 p.poincare_x.iter().map(move |x| {
                     vec![
@@ -157,7 +173,7 @@ pub fn files(
                 &["direction", "value", "regime", "period", "poincare_x"],
                 rows,
             )?;
-            out.push(("bifurcation.csv".into(), text.into_bytes()));
+            out.push("bifurcation.csv", text);
         }
         ExportView::Map { cells, keys } => {
             let header = [
@@ -183,18 +199,13 @@ pub fn files(
                     num(c.dead_zone_fraction),
                 ]
             });
-            out.push(("map.csv".into(), csv_text(&header, rows)?.into_bytes()));
+            out.push("map.csv", csv_text(&header, rows)?);
         }
     }
     let mut preset = job.preset.clone();
     preset.name = job.name.clone();
-    out.push(("preset.toml".into(), preset.to_toml_string().into_bytes()));
+    out.push("preset.toml", preset.to_toml_string());
     Ok(Some(out))
-}
-
-/// The PNG of an SVG figure, when this build can render one.
-pub fn png(_svg: &str) -> Result<Option<Vec<u8>>, String> {
-    Ok(None)
 }
 
 /// Write `job` into a new folder under `base` named with `secs` (Unix time).
@@ -205,7 +216,7 @@ pub fn export(
     cache: &StiffnessCache,
     cancel: &AtomicBool,
 ) -> Result<Option<ExportReport>, String> {
-    let Some(files) = files(job, cache, cancel)? else {
+    let Some(Files { files, no_png }) = files(job, cache, cancel)? else {
         return Ok(None);
     };
     let dir = new_folder(base, &folder_stem(&job.name), &stamp(secs))?;
@@ -215,7 +226,11 @@ pub fn export(
         write_atomic(&path, &bytes).map_err(|e| format!("{}: {e}", path.display()))?;
         names.push(name);
     }
-    Ok(Some(ExportReport { dir, files: names }))
+    Ok(Some(ExportReport {
+        dir,
+        files: names,
+        no_png,
+    }))
 }
 
 impl Task for ExportJob {

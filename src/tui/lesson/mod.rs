@@ -2,18 +2,14 @@
 //! FILE|NAME`, `n`/`p` step through it) and the info panel ([`panel`]) that
 //! says what the screen shows and what to look for. A step is read by the
 //! runtime (its preset may be a file or a saved preset) and arrives as a
-//! [`StepLoaded`]: the preset with the step's overrides and view, its title
+//! [`gearscope::lesson::LoadedStep`]: the preset with the step's overrides and view, its title
 //! and text.
 
 pub mod panel;
 
 use std::sync::Arc;
 
-use gearscope::catalog::Source;
-use gearscope::lesson::{Lesson, LoadedStep};
-use gearscope::preset::Preset;
-
-use super::presets::PresetSource;
+use gearscope::lesson::Lesson;
 
 /// The lesson being walked and the step shown.
 #[derive(Debug, Clone)]
@@ -60,37 +56,4 @@ impl LessonState {
         };
         (1..=self.count()).contains(&n).then_some(n)
     }
-}
-
-impl From<LoadedStep> for StepLoaded {
-    fn from(s: LoadedStep) -> Self {
-        StepLoaded {
-            number: s.number,
-            count: s.count,
-            title: s.title,
-            text: s.text,
-            preset: s.preset,
-            source: match s.source {
-                Source::Builtin(n) => PresetSource::Builtin(n),
-                Source::File(p) => PresetSource::File(p),
-            },
-        }
-    }
-}
-
-/// A lesson step as the runtime read it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StepLoaded {
-    /// Its number (from 1).
-    pub number: usize,
-    /// The lesson's number of steps.
-    pub count: usize,
-    /// Its title.
-    pub title: String,
-    /// Its text.
-    pub text: String,
-    /// The preset with the step's overrides; its `explore` is the step's view.
-    pub preset: Preset,
-    /// Where the preset came from.
-    pub source: PresetSource,
 }

@@ -19,17 +19,17 @@ pub mod worker;
 use std::path::PathBuf;
 use std::sync::mpsc::Sender;
 
-use gearscope::preset::{Preset, builtin_names};
+use gearscope::preset::Preset;
 
 use super::app::{Effect, Msg};
 use super::continuation::ContJob;
 use super::dense::DenseJob;
 use super::export::ExportJob;
-use super::lesson::StepLoaded;
 use super::map::worker::MapJob;
-use super::presets::{PresetEntry, PresetSource};
+use super::presets::PresetEntry;
 use super::simulation::SimJob;
 use super::sweep::worker::SweepJob;
+use gearscope::catalog::Source;
 use jobs::JobRunner;
 
 /// The saved presets' folder (`gearscope::config`).
@@ -38,33 +38,16 @@ pub fn presets_dir() -> Option<PathBuf> {
 }
 
 /// Built-in presets, then the saved `*.toml` files of `dir` by name, each
-/// with its description (or why a file cannot be read).
+/// with its description (or why a file cannot be opened): the core's
+/// [`gearscope::catalog::presets`].
 pub fn list_presets(dir: Option<&std::path::Path>) -> Vec<PresetEntry> {
-    let describe = |r: Result<Preset, gearscope::preset::PresetError>| match r {
-        Ok(p) => p.description,
-        Err(e) => format!("cannot be read: {e}"),
-    };
-    let mut out: Vec<PresetEntry> = builtin_names()
+    gearscope::catalog::presets(dir)
         .into_iter()
-        .map(|n| PresetEntry {
-            source: PresetSource::Builtin(n.to_string()),
-            description: describe(Preset::builtin(n)),
+        .map(|e| PresetEntry {
+            source: e.source,
+            description: e.description,
         })
-        .collect();
-    if let Some(dir) = dir
-        && let Ok(rd) = std::fs::read_dir(dir)
-    {
-        let mut files: Vec<PathBuf> = rd
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
-            .collect();
-        files.sort();
-        out.extend(files.into_iter().map(|f| PresetEntry {
-            description: describe(Preset::from_file(&f)),
-            source: PresetSource::File(f),
-        }));
-    }
-    out
+        .collect()
 }
 
 /// The real effects: job runners, the presets folder, files.
@@ -108,17 +91,13 @@ impl Runtime {
                 let _ = self.tx.send(Msg::PresetList(list));
             }
             Effect::Load(source) => {
-                let result = match &source {
-                    PresetSource::Builtin(n) => Preset::builtin(n),
-                    PresetSource::File(p) => Preset::from_file(p),
-                };
+                let result = Preset::open(&source);
                 let result = result.map(|p| (p, source)).map_err(|e| e.to_string());
                 let _ = self.tx.send(Msg::Loaded(Box::new(result)));
             }
             Effect::LoadStep { lesson, number } => {
                 let result = lesson
                     .load_step(number, self.presets_dir.as_deref())
-                    .map(StepLoaded::from)
                     .map_err(|e| e.to_string());
                 let _ = self.tx.send(Msg::StepLoaded(Box::new(result)));
             }
@@ -139,7 +118,7 @@ impl Runtime {
         &self,
         name: &str,
         preset: &Preset,
-        template: Option<&PresetSource>,
+        template: Option<&Source>,
     ) -> Result<PathBuf, String> {
         let Some(dir) = &self.presets_dir else {
             return Err(
@@ -150,8 +129,8 @@ impl Runtime {
         let text = std::fs::read_to_string(&path)
             .ok()
             .or_else(|| match template {
-                Some(PresetSource::File(p)) => std::fs::read_to_string(p).ok(),
-                Some(PresetSource::Builtin(n)) => Preset::builtin_text(n).map(str::to_owned),
+                Some(Source::File(p)) => std::fs::read_to_string(p).ok(),
+                Some(Source::Builtin(n)) => Preset::builtin_text(n).map(str::to_owned),
                 None => None,
             });
         save::save_preset(preset, &path, text.as_deref())
@@ -163,32 +142,6 @@ impl Runtime {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn saved_presets_are_listed_after_the_built_ins_with_descriptions() {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::write(dir.path().join("mine.toml"), "version = 1\n").unwrap();
-        std::fs::write(dir.path().join("notes.txt"), "x").unwrap();
-        let list = list_presets(Some(dir.path()));
-        let sources: Vec<&PresetSource> = list.iter().map(|e| &e.source).collect();
-        assert!(sources.contains(&&PresetSource::Builtin("default".into())));
-        assert_eq!(
-            sources.last(),
-            Some(&&PresetSource::File(dir.path().join("mine.toml")))
-        );
-        assert!(
-            list[0].description.starts_with("Source Table 1"),
-            "{:?}",
-            list[0]
-        );
-        assert!(
-            list.last()
-                .unwrap()
-                .description
-                .starts_with("cannot be read")
-        );
-        assert_eq!(list.len(), builtin_names().len() + 1);
-    }
 
     #[test]
     fn saving_over_a_file_keeps_its_comments_and_order() {
