@@ -241,7 +241,7 @@ pub const KEYS: &[KeyRow] = &[
     },
     KeyRow {
         groups: &[&[(ch('n'), A::NextPreset)], &[(ch('p'), A::PrevPreset)]],
-        help: "next / previous lesson step (with --lesson), else built-in preset",
+        help: "next / previous lesson step, else built-in preset",
     },
     KeyRow {
         groups: &[&[(ch('r'), A::Reset)]],
