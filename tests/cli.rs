@@ -354,7 +354,7 @@ fn png_is_the_svg_rendered_with_its_text() {
     // Two outputs naming one file are refused before anything is computed.
     let mut args = vec!["simulate", "--svg", svg_s, "--png", svg_s];
     args.extend(FAST);
-    refused(&args, &["--svg and --png name the same file"]);
+    refused(&gearscope(&args), &["--svg and --png name the same file"]);
 }
 
 #[test]

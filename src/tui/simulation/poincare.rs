@@ -63,7 +63,19 @@ impl Widget for PoincarePanel<'_> {
         let points: &[(f64, f64)] = self.dense.unwrap_or(&r.poincare);
         let symbol = theme::kind_symbol(r.regime.kind);
         let filling = if self.filling { "…" } else { "" };
-        let block = panel(format!(" [{symbol}] {what} {}{filling} pts ", points.len()));
+        // The longest title that fits (at 80 columns the panel is 22 wide).
+        let n = points.len();
+        let titles = [
+            format!(" [{symbol}] {what} {n}{filling} pts "),
+            format!(" [{symbol}] Poincaré {n}{filling} pts "),
+            format!(" [{symbol}] {n}{filling} pts "),
+        ];
+        let room = usize::from(area.width.saturating_sub(2));
+        let title = titles
+            .iter()
+            .find(|t| unicode_width::UnicodeWidthStr::width(t.as_str()) <= room)
+            .unwrap_or(&titles[2]);
+        let block = panel(title.clone());
         if !fits(area) {
             return block.render(area, buf);
         }
