@@ -474,11 +474,20 @@ mod tests {
         for s in sliders() {
             let (lo, hi) = s.explore;
             assert!(lo < hi, "{}", s.key);
+            if s.key == "operating.torque_nm" {
+                assert!(lo > 0.0, "torque's explore range starts above 0: {lo}");
+            }
             for v in [lo, hi] {
                 let mut p = Preset::default();
                 p.set_f64(s.key, v)
                     .unwrap_or_else(|e| panic!("{} = {v}: {e}", s.key));
                 assert_eq!(p.get_f64(s.key), Some(v));
+                // The whole preset stays valid and builds its model, as a
+                // sweep or a map over the range needs (torque once began at 0).
+                p.validate()
+                    .unwrap_or_else(|e| panic!("{} = {v}: {e}", s.key));
+                crate::model::Model::from_preset(&p)
+                    .unwrap_or_else(|e| panic!("{} = {v}: the model: {e}", s.key));
             }
             assert!(matches!(s.fine, Add(d) | Mul(d) if d > 0.0));
             assert!(matches!(s.coarse, Add(d) | Mul(d) if d > 0.0));
