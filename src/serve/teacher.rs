@@ -22,7 +22,6 @@ use ratatui::widgets::{Block, Paragraph, Row, Table, Widget};
 use super::Shared;
 use super::explorer::{self, Seat};
 use crate::tui::app::Msg;
-use crate::tui::lesson::StepLoaded;
 use crate::tui::theme;
 
 /// How often the list is redrawn.
@@ -119,7 +118,6 @@ pub fn push_step(shared: &Shared, number: usize) -> Result<usize, String> {
     let step = lesson
         .load_step(number, gearscope::config::presets_dir().as_deref())
         .map_err(|e| e.to_string())?;
-    let step = StepLoaded::from(step);
     let students: Vec<Seat> = shared
         .entries()
         .into_iter()
