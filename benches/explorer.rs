@@ -3,7 +3,9 @@
 //! background (the time to 5 000 points, and the points reached in 5 s,
 //! printed once), and how long a key press takes to redraw (update + draw of
 //! the 80×24 screen) while the section is filling on another thread and
-//! its density is on screen. The explorer lives in the binary, so its
+//! its density is on screen, and the same while a basins grid is computed
+//! on both cores with the basins view (`B`) on screen (goal ≤ 16 ms). The
+//! explorer lives in the binary, so its
 //! module tree is compiled into this bench as it is.
 #![allow(dead_code, unused_imports, unused_macros)]
 
@@ -23,9 +25,10 @@ use gearscope::preset::Preset;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 
-use tui::app::{App, Msg};
+use tui::app::{App, Effect, Msg};
 use tui::dense::worker::fill;
 use tui::dense::{DENSE_TARGET, DenseJob, DenseMsg};
+use tui::job::Command;
 use tui::job::JobMsg;
 use tui::simulation::worker::compute_response;
 
@@ -159,5 +162,73 @@ fn key_redraw(c: &mut Criterion) {
     let _ = worker.join();
 }
 
-criterion_group!(benches, dense_fill, key_redraw);
+/// Key press → redraw with the basins view of jump-hysteresis inside its
+/// hysteresis band on screen (two attractors), while the same grid is
+/// computed again and again on the rayon pool (both cores), as the
+/// explorer's basins worker does after a change of the point.
+fn key_redraw_basins(c: &mut Criterion) {
+    let mut p = Preset::builtin("jump-hysteresis").expect("built-in");
+    p.set_f64("dimensionless.omega", 0.78).expect("in range");
+    let r = response(&p);
+    let mut app = App::new(p.clone());
+    drop(app.start());
+    app.update(Msg::Sim(JobMsg::done(1, Ok(Box::new(r)), 1)));
+    let fx = app.update(Msg::Key(KeyEvent::new(
+        KeyCode::Char('B'),
+        KeyModifiers::SHIFT,
+    )));
+    let Some((gen_, job)) = fx.into_iter().find_map(|e| match e {
+        Effect::Basins(Command::Start { gen_, job }) => Some((gen_, job)),
+        _ => None,
+    }) else {
+        panic!("B starts a basins grid");
+    };
+    let params = gearscope::physical::Model::from_preset(&p)
+        .expect("a model")
+        .params;
+    let grid =
+        || gearscope::basins::basins(&params, &job.spec, &Default::default()).expect("basins");
+    let t0 = Instant::now();
+    let result = grid();
+    eprintln!(
+        "basins view grid {}x{}: {} attractors in {:.2} s",
+        job.spec.x0.2,
+        job.spec.v0.2,
+        result.attractors.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    app.update(Msg::Basins(JobMsg::done(gen_, Ok(Box::new(result)), 1)));
+    let stop = std::sync::Arc::new(AtomicBool::new(false));
+    let worker = {
+        let (stop, spec) = (stop.clone(), job.spec.clone());
+        std::thread::spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
+                let control = gearscope::basins::BasinControl {
+                    cancel: Some(&stop),
+                    progress: None,
+                };
+                let _ = black_box(gearscope::basins::basins(&params, &spec, &control));
+            }
+        })
+    };
+    let mut term = Terminal::new(TestBackend::new(80, 24)).expect("a test terminal");
+    let keys = [KeyCode::Char('v'), KeyCode::Char('m')];
+    let mut i = 0;
+    c.bench_function(
+        "key press to redraw, 80x24, basins view while a grid runs",
+        |b| {
+            b.iter(|| {
+                i += 1;
+                let fx = app.update(Msg::Key(KeyEvent::new(keys[i % 2], KeyModifiers::NONE)));
+                black_box(fx);
+                term.draw(|f| f.render_widget(&app, f.area()))
+                    .expect("draws");
+            })
+        },
+    );
+    stop.store(true, Ordering::Relaxed);
+    let _ = worker.join();
+}
+
+criterion_group!(benches, dense_fill, key_redraw, key_redraw_basins);
 criterion_main!(benches);

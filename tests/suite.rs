@@ -22,6 +22,8 @@ mod fe_cli;
 mod global_cli;
 #[path = "map.rs"]
 mod map;
+#[path = "map_curves.rs"]
+mod map_curves;
 #[path = "orbits.rs"]
 mod orbits;
 #[path = "reliability_19.rs"]

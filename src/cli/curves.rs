@@ -233,6 +233,17 @@ impl Render for CurvesResult<'_> {
 }
 
 fn write_table(out: &mut dyn Write, c: &CurveSet, seconds: f64) -> std::io::Result<()> {
+    write_curves(out, c, Some(seconds))
+}
+
+/// The curves as `map --curves` lists them after its map (no wall time).
+pub fn write_curve_lines(out: &mut dyn Write, c: &CurveSet) -> std::io::Result<()> {
+    write_curves(out, c, None)
+}
+
+/// Each curve with its ends, the codimension-two points, the notes and a
+/// summary (with the wall time when given).
+fn write_curves(out: &mut dyn Write, c: &CurveSet, seconds: Option<f64>) -> std::io::Result<()> {
     let (xk, yk) = (&c.spec.x, &c.spec.y);
     for (i, cv) in c.curves.iter().enumerate() {
         let n = cv.points.len();
@@ -282,9 +293,10 @@ fn write_table(out: &mut dyn Write, c: &CurveSet, seconds: f64) -> std::io::Resu
     for n in &c.notes {
         writeln!(out, "note: {n}")?;
     }
+    let time = seconds.map_or(String::new(), |t| format!(", {t:.2} s"));
     writeln!(
         out,
-        "{} curves, {} codimension-two points, {} seeds ({} on curves already found), {} solver steps, {seconds:.2} s",
+        "{} curves, {} codimension-two points, {} seeds ({} on curves already found), {} solver steps{time}",
         c.curves.len(),
         c.codim2.len(),
         c.seeds[0],

@@ -47,6 +47,15 @@ pub struct MapArgs {
     /// checkpoint FILE.partial) and compute only the missing ones.
     #[arg(long)]
     pub resume: bool,
+    /// Also compute the curves of bifurcations of the periodic orbits over
+    /// the map's rectangle (as `gearscope curves --kinds KINDS`; without
+    /// KINDS lp,pd,grazing) and draw them over the cells (`--svg`; the JSON
+    /// gets `bifurcation_curves`, the table lists them).
+    #[arg(long, value_name = "KINDS", num_args = 0..=1, default_missing_value = "lp,pd,grazing")]
+    pub curves: Option<String>,
+    /// Longest period of the orbits whose curves `--curves` follows.
+    #[arg(long, value_name = "N", default_value_t = 8)]
+    pub curves_max_period: usize,
     #[command(flatten)]
     pub common: Common,
 }
@@ -183,6 +192,44 @@ fn check_budget(
     )))
 }
 
+/// The curves of `--curves`: `gearscope curves`'s defaults on the map's
+/// keys and rectangle, checked (keys, ranges, work budget) before the map
+/// starts.
+fn curve_spec(
+    args: &MapArgs,
+    preset: &gearscope::preset::Preset,
+    spec: &MapSpec,
+) -> Result<Option<gearscope::orbit::curves::CurveSpec>, CliError> {
+    let Some(kinds) = &args.curves else {
+        return Ok(None);
+    };
+    let mut c = gearscope::orbit::curves::CurveSpec::new(
+        &spec.x.key,
+        [spec.x.from, spec.x.to],
+        &spec.y.key,
+        [spec.y.from, spec.y.to],
+    );
+    c.kinds = super::curves::parse_kinds(kinds)
+        .map_err(|e| CliError::Input(e.to_string().replace("--kinds", "--curves")))?;
+    c.max_period = args.curves_max_period;
+    let refused = |e: gearscope::orbit::curves::CurveError| {
+        let m = e.to_string().replace("--max-period", "--curves-max-period");
+        CliError::Input(format!("--curves: {m}"))
+    };
+    let plane = gearscope::orbit::curves::validate(preset, &c).map_err(refused)?;
+    let steps = gearscope::orbit::curves::estimate(&plane, &c).map_err(refused)?;
+    let budget = preset.solver.max_steps;
+    if steps > budget as f64 {
+        return Err(CliError::Input(format!(
+            "--curves: these curves would take about {} solver steps, above the work budget of {budget} steps (solver.max_steps): lower --curves-max-period ({}), ask for fewer kinds, or raise solver.max_steps to {}",
+            gearscope::numfmt::sig(steps, 2),
+            c.max_period,
+            gearscope::numfmt::sig(steps * 1.2, 2)
+        )));
+    }
+    Ok(Some(c))
+}
+
 /// The checkpoint file of an output file: `FILE.partial`.
 pub fn checkpoint_path(output: &Path) -> PathBuf {
     let mut s = output.as_os_str().to_owned();
@@ -267,6 +314,11 @@ fn check_modes(args: &MapArgs, shard: Option<Shard>) -> Result<(), CliError> {
             "{what}: use --format json --output FILE"
         )));
     }
+    if shard.is_some() && args.curves.is_some() {
+        return Err(CliError::input(
+            "--curves spans the whole map's rectangle: compute the map without --shard, or run `gearscope curves` on it",
+        ));
+    }
     if shard.is_some() && args.common.out.svg.is_some() {
         return Err(CliError::input(
             "--svg draws a whole map: use it with `gearscope merge`, not with a shard",
@@ -316,6 +368,7 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     let (mut kept, todo) = plan(args, &spec, shard, &header)?;
     let per_row = spec.x.n * spec.direction.multiplicity();
     check_budget(&args.common, &preset, &spec, todo.len() * per_row)?;
+    let curve_spec = curve_spec(args, &preset, &spec)?;
     // A JSON output file gets a checkpoint: FILE.partial, one row per line.
     let ck_path = args
         .common
@@ -355,7 +408,16 @@ pub fn run(args: &MapArgs) -> Result<(), CliError> {
     let cells = rows.iter().map(|r| r.cells.len()).sum::<usize>();
     kept.extend(rows);
     let doc = MapDocument::from_rows(header, shard, kept);
-    super::map_output::write(&doc, &args.common.out)?;
+    let curves = match &curve_spec {
+        Some(c) => Some(
+            super::curves::with_progress("map --curves", |control| {
+                gearscope::orbit::curves::curves(&preset, c, control)
+            })
+            .map_err(CliError::failure)?,
+        ),
+        None => None,
+    };
+    super::map_output::write_with_curves(&doc, curves.as_ref(), &args.common.out)?;
     if let Some(p) = &ck_path {
         let _ = std::fs::remove_file(p);
     }

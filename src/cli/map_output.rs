@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use std::io::Write;
 
 use gearscope::analysis::RegimeKind;
+use gearscope::orbit::curves::CurveSet;
 use gearscope::regime_map::part::MapDocument;
 use gearscope::regime_map::{Branch, Cell};
 
@@ -17,15 +18,32 @@ const GRID_MAX: usize = 160;
 
 /// Write `doc` as `out` asks: the output in its format, the heat map as `--svg`.
 pub fn write(doc: &MapDocument, out: &OutputArgs) -> Result<(), CliError> {
-    out.emit(&MapResult(doc), || super::map_svg::heat_map(doc))
+    write_with_curves(doc, None, out)
 }
 
-/// A map as the commands print it.
-struct MapResult<'a>(&'a MapDocument);
+/// [`write`] with the bifurcation curves of `map --curves` drawn over the
+/// cells (SVG), listed after the map (table) and in the JSON as
+/// `bifurcation_curves` (the CSV keeps one line per cell).
+pub fn write_with_curves(
+    doc: &MapDocument,
+    curves: Option<&CurveSet>,
+    out: &OutputArgs,
+) -> Result<(), CliError> {
+    out.emit(&MapResult(doc, curves), || {
+        super::map_svg::heat_map(doc, curves)
+    })
+}
+
+/// A map as the commands print it, with its curves when asked for.
+struct MapResult<'a>(&'a MapDocument, Option<&'a CurveSet>);
 
 impl Render for MapResult<'_> {
     fn table(&self, out: &mut dyn Write) -> std::io::Result<()> {
-        write_table(out, self.0)
+        write_table(out, self.0)?;
+        match self.1 {
+            Some(c) => super::curves::write_curve_lines(out, c),
+            None => Ok(()),
+        }
     }
 
     fn csv(&self, out: &mut Csv<'_>) -> Result<(), CliError> {
@@ -33,7 +51,18 @@ impl Render for MapResult<'_> {
     }
 
     fn json(&self, out: &mut dyn Write) -> Result<(), CliError> {
-        out.write_all(self.0.to_json().as_bytes())?;
+        let json = self.0.to_json();
+        match self.1 {
+            // The curves go first, on the header's line, so that the cells
+            // keep their lines (row checksums name them) and `--resume`
+            // and `merge` read the file as a map.
+            Some(c) => {
+                let curves = serde_json::to_string(c)
+                    .map_err(|e| CliError::Failure(format!("curves as JSON: {e}")))?;
+                write!(out, "{{\"bifurcation_curves\":{curves},{}", &json[1..])?;
+            }
+            None => out.write_all(json.as_bytes())?,
+        }
         Ok(())
     }
 }

@@ -14,6 +14,8 @@ use std::collections::BTreeMap;
 use std::fmt::Write;
 
 use gearscope::analysis::RegimeKind;
+use gearscope::orbit::SpecialKind;
+use gearscope::orbit::curves::CurveSet;
 use gearscope::plot::{Color, PALETTE, escape_xml, nice_ticks};
 use gearscope::regime_map::part::MapDocument;
 use gearscope::regime_map::{Axis, Branch, Cell};
@@ -63,8 +65,9 @@ fn label(key: &str, unit: &str) -> String {
     }
 }
 
-/// The whole figure.
-pub fn heat_map(doc: &MapDocument) -> String {
+/// The whole figure, with the bifurcation curves of `map --curves` over the
+/// cells when given.
+pub fn heat_map(doc: &MapDocument, curves: Option<&CurveSet>) -> String {
     let h = &doc.header;
     let branches: Vec<Branch> = match h.map.direction {
         Branch::Both => vec![Branch::Up, Branch::Down],
@@ -94,8 +97,14 @@ pub fn heat_map(doc: &MapDocument) -> String {
     }
     for (i, &b) in branches.iter().enumerate() {
         panel(&mut s, doc, b, panel_w * i as f64, branches.len() > 1);
+        if let Some(c) = curves {
+            overlay(&mut s, doc, c, panel_w * i as f64);
+        }
     }
-    legend(&mut s, &counts, panel_w * branches.len() as f64 + 10.0);
+    let y = legend(&mut s, &counts, panel_w * branches.len() as f64 + 10.0);
+    if let Some(c) = curves {
+        curve_legend(&mut s, c, panel_w * branches.len() as f64 + 10.0, y);
+    }
     s.push_str("</svg>\n");
     s
 }
@@ -230,8 +239,9 @@ fn tick(v: f64) -> String {
     if s == "-0" { "0".into() } else { s.into() }
 }
 
-/// The legend: classes present, with cell counts, and the preset marker.
-fn legend(s: &mut String, counts: &BTreeMap<u8, (&str, Color, usize)>, left: f64) {
+/// The legend: classes present, with cell counts, and the preset marker;
+/// returns the baseline of its last line.
+fn legend(s: &mut String, counts: &BTreeMap<u8, (&str, Color, usize)>, left: f64) -> f64 {
     let mut y = MARGIN.1 + 6.0;
     for (name, color, n) in counts.values() {
         let _ = writeln!(
@@ -253,4 +263,100 @@ fn legend(s: &mut String, counts: &BTreeMap<u8, (&str, Color, usize)>, left: f64
         left + 20.0,
         y
     );
+    y
+}
+
+/// Stroke and dash pattern of a curve kind over the cells.
+fn curve_style(kind: SpecialKind) -> (&'static str, &'static str) {
+    match kind {
+        SpecialKind::Fold => ("#000000", ""),
+        SpecialKind::PeriodDoubling => ("#000000", " stroke-dasharray=\"7 4\""),
+        _ => ("#444444", " stroke-dasharray=\"2 3\""),
+    }
+}
+
+/// Short legend name of a curve kind.
+fn curve_name(kind: SpecialKind) -> &'static str {
+    match kind {
+        SpecialKind::Fold => "fold (LP)",
+        SpecialKind::PeriodDoubling => "period doubling (PD)",
+        SpecialKind::Grazing => "grazing",
+        SpecialKind::NeimarkSacker => "Neimark–Sacker",
+    }
+}
+
+/// The curves of one panel (x, y in the keys' values as the cells), each a
+/// polyline through its converged points, and the codimension-two points
+/// as diamonds.
+fn overlay(s: &mut String, doc: &MapDocument, c: &CurveSet, left: f64) {
+    let h = &doc.header;
+    let (x0, x1) = extent(&h.map.x);
+    let (y0, y1) = extent(&h.map.y);
+    let (ox, oy) = (left + MARGIN.0, MARGIN.1);
+    let px = |x: f64| ox + (x - x0) / (x1 - x0) * PLOT_W;
+    let py = |y: f64| oy + PLOT_H - (y - y0) / (y1 - y0) * PLOT_H;
+    for cv in &c.curves {
+        let (stroke, dash) = curve_style(cv.kind);
+        let mut pts = String::new();
+        for p in cv
+            .points
+            .iter()
+            .filter(|p| p.x.is_finite() && p.y.is_finite())
+        {
+            let _ = write!(
+                pts,
+                "{}{:.1},{:.1}",
+                if pts.is_empty() { "" } else { " " },
+                px(p.x),
+                py(p.y)
+            );
+        }
+        let _ = writeln!(
+            s,
+            "<polyline fill=\"none\" stroke=\"{stroke}\" stroke-width=\"2\"{dash} points=\"{pts}\"><title>{}</title></polyline>",
+            escape_xml(&format!("{} of period {}", curve_name(cv.kind), cv.period))
+        );
+    }
+    for q in &c.codim2 {
+        let (cx, cy) = (px(q.x), py(q.y));
+        let _ = writeln!(
+            s,
+            "<path d=\"M{cx:.1} {:.1}l5 5l-5 5l-5 -5z\" fill=\"white\" stroke=\"black\" stroke-width=\"1.5\"><title>{}</title></path>",
+            cy - 5.0,
+            escape_xml(q.kind.label())
+        );
+    }
+}
+
+/// Legend lines for the curve kinds drawn and the codimension-two points,
+/// below the class legend (whose last baseline is `y`).
+fn curve_legend(s: &mut String, c: &CurveSet, left: f64, mut y: f64) {
+    let mut kinds: Vec<SpecialKind> = Vec::new();
+    for cv in &c.curves {
+        if !kinds.contains(&cv.kind) {
+            kinds.push(cv.kind);
+        }
+    }
+    for k in kinds {
+        y += 20.0;
+        let (stroke, dash) = curve_style(k);
+        let _ = writeln!(
+            s,
+            "<path d=\"M{left:.1} {:.1}h14\" stroke=\"{stroke}\" stroke-width=\"2\"{dash}/><text x=\"{:.1}\" y=\"{y:.1}\">{}</text>",
+            y - 4.0,
+            left + 20.0,
+            escape_xml(curve_name(k))
+        );
+    }
+    if !c.codim2.is_empty() {
+        y += 20.0;
+        let _ = writeln!(
+            s,
+            "<path d=\"M{:.1} {:.1}l5 5l-5 5l-5 -5z\" fill=\"white\" stroke=\"black\" stroke-width=\"1.5\"/><text x=\"{:.1}\" y=\"{y:.1}\">codimension two ({})</text>",
+            left + 7.0,
+            y - 9.0,
+            left + 20.0,
+            c.codim2.len()
+        );
+    }
 }

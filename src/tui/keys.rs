@@ -28,6 +28,8 @@ pub enum Action {
     Continue,
     /// Open the regime map of the focused parameter × the next.
     Map,
+    /// Open or close the basins of attraction over the phase plane.
+    Basins,
     /// Toggle the phase plane under the Poincaré points.
     PhasePlane,
     /// Cycle the chart markers.
@@ -208,8 +210,8 @@ pub const KEYS: &[KeyRow] = &[
         help: "continue the current orbit in the swept parameter",
     },
     KeyRow {
-        groups: &[&[(ch('M'), A::Map)]],
-        help: "regime map of the focused parameter × the next",
+        groups: &[&[(ch('M'), A::Map)], &[(ch('B'), A::Basins)]],
+        help: "regime map (focused × next) / basins of attraction",
     },
     KeyRow {
         groups: &[&[(ch('z'), A::Zoom)], &[(ch('Z'), A::Unzoom)]],

@@ -11,7 +11,7 @@
 //!   panels (`impl Widget`) and its worker ([`job::Task`]):
 //!   [`simulation`] (the live response: charts, regime panel, physics
 //!   line), [`sweep`] (the bifurcation view), [`continuation`] (its overlay),
-//!   [`map`] (the regime map), plus [`sliders`] (the parameters) and
+//!   [`map`] (the regime map), [`basins`] (basins of attraction), plus [`sliders`] (the parameters) and
 //!   [`dialogs`]. Every background feature keeps its job in one type,
 //!   [`job::Job`] (generation, running, progress, error, elapsed; latest
 //!   wins). The features form a DAG and none of them refers to the shell
@@ -33,6 +33,7 @@
 //! `GEARSCOPE_NO_MOUSE` (non-empty) leaves the mouse to the terminal.
 
 pub mod app;
+pub mod basins;
 pub mod continuation;
 pub mod dense;
 pub mod dialogs;

@@ -70,6 +70,16 @@ pub const MAP_POINT: Color = Color::Gray;
 /// A map cell not computed yet (the terminal's background).
 pub const MAP_EMPTY: Color = Color::Reset;
 
+/// The basins view's attractors A, B, C, … (cycled); each also has its
+/// letter in the legend and at its points.
+pub const BASINS: [Color; 6] = [SKY_BLUE, ORANGE, BLUISH_GREEN, PURPLE, YELLOW, BLUE];
+/// A basin cell whose trajectory did not settle within its budget.
+pub const BASIN_UNSETTLED: Color = Color::Gray;
+/// A basin cell whose trajectory diverged.
+pub const BASIN_DIVERGED: Color = Color::DarkGray;
+/// An attractor's letter at its points (on the attractor's colour).
+pub const BASIN_MARK: Style = Style::new().fg(Color::Black).add_modifier(Modifier::BOLD);
+
 /// The Okabe–Ito colours in their order (black left out: it is the
 /// background) and the ANSI colour each is drawn with.
 pub const OKABE_ITO: [(&str, Color); 7] = [

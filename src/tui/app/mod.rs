@@ -26,6 +26,7 @@ use crossterm::event::KeyEvent;
 use gearscope::preset::{Preset, builtin_names};
 use ratatui::symbols::Marker;
 
+use super::basins::{BasinsJob, BasinsMsg, BasinsState};
 use super::continuation::{ContJob, ContMsg, ContState};
 use super::dense::{DenseJob, DenseMsg, DenseState};
 use super::dialogs::Dialog;
@@ -96,6 +97,8 @@ pub struct App {
     pub sweep: SweepState,
     /// The map view (`M`, src/tui/map).
     pub map: MapViews,
+    /// The basins view (`B`, src/tui/basins).
+    pub basins: BasinsState,
     /// A drag in progress (src/tui/app/mouse.rs).
     pub mouse: mouse::MouseState,
     /// The continuation overlay of the bifurcation view (`c`, src/tui/continuation).
@@ -138,6 +141,8 @@ pub enum Msg {
     Sweep(SweepMsg),
     /// A row or the end of a map job.
     Map(MapMsg),
+    /// Progress or the end of a basins grid.
+    Basins(BasinsMsg),
     /// Progress, a part or the end of a continuation job.
     Cont(ContMsg),
     /// A chunk or the end of a dense section.
@@ -163,6 +168,8 @@ pub enum Effect {
     Sweep(Command<SweepJob>),
     /// Start or cancel a map job (latest wins).
     Map(Command<MapJob>),
+    /// Start or cancel a basins grid (latest wins).
+    Basins(Command<BasinsJob>),
     /// Start or cancel a continuation (latest wins).
     Cont(Command<ContJob>),
     /// Start or cancel the filling of a dense section (latest wins).
@@ -202,6 +209,7 @@ impl Effect {
             Effect::Cont(_) => Some(3),
             Effect::Dense(_) => Some(4),
             Effect::Export(_) => Some(5),
+            Effect::Basins(_) => Some(6),
             Effect::ListPresets
             | Effect::Load(_)
             | Effect::LoadStep { .. }
@@ -239,6 +247,7 @@ impl App {
             sim: SimState::default(),
             sweep: SweepState::default(),
             map: MapViews::default(),
+            basins: BasinsState::default(),
             mouse: mouse::MouseState::default(),
             cont: ContState::default(),
             dense: DenseState::default(),

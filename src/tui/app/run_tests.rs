@@ -73,7 +73,8 @@ fn answer(tx: &Sender<Msg>, effect: Effect) {
         | Effect::Map(_)
         | Effect::Cont(_)
         | Effect::Dense(_)
-        | Effect::Export(_) => return,
+        | Effect::Export(_)
+        | Effect::Basins(_) => return,
         Effect::LoadStep { lesson, number } => Msg::StepLoaded(Box::new(
             lesson
                 .load_step(number, None)

@@ -124,6 +124,7 @@ impl Widget for &App {
                 preset: &self.preset,
             }
             .render(right, buf),
+            (None, _) if self.basins.open => Widget::render(&self.basins, right, buf),
             (None, View::Charts) => {
                 let [top, bottom] =
                     Layout::vertical([Constraint::Percentage(40), Constraint::Fill(1)])

@@ -87,6 +87,10 @@ impl App {
                 self.dirty |= self.map.update(m);
                 Vec::new()
             }
+            Msg::Basins(m) => {
+                self.dirty |= self.basins.update(m);
+                Vec::new()
+            }
             Msg::Cont(m) => {
                 let (changed, shown) = self.cont.update(m);
                 if let Some(n) = shown {
@@ -108,6 +112,8 @@ impl App {
         if preset_changed {
             out.extend(self.dense.drop_section().map(Effect::Dense));
             out.push(self.resimulate());
+            let grid = self.basin_grid();
+            out.extend(self.basins.refresh(&self.preset, grid).map(Effect::Basins));
         }
         if self.view == View::Bifurcation
             && !self.sweep.is_current(self.focused().key, &self.preset)
@@ -251,6 +257,34 @@ impl App {
         Vec::new()
     }
 
+    /// `B`: open the basins view on the current point (its grid over the
+    /// current response's phase plane), or close it, cancelling its grid.
+    fn toggle_basins(&mut self) -> Vec<Effect> {
+        let cmd = if self.basins.open {
+            self.basins.close()
+        } else {
+            let grid = self.basin_grid();
+            self.basins.open(&self.preset, grid)
+        };
+        cmd.map(Effect::Basins).into_iter().collect()
+    }
+
+    /// The basins grid of the current point: the phase plane's extent of
+    /// its response (a window around the origin before there is one).
+    fn basin_grid(&self) -> gearscope::basins::BasinSpec {
+        let extent = |f: fn(&(f64, f64)) -> f64| {
+            self.sim.result.as_ref().map_or([f64::NAN; 2], |r| {
+                r.phase
+                    .iter()
+                    .map(f)
+                    .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], v| {
+                        [lo.min(v), hi.max(v)]
+                    })
+            })
+        };
+        crate::tui::basins::grid(extent(|p| p.0), extent(|p| p.1))
+    }
+
     /// Back from the bifurcation view to the charts, cancelling a running
     /// sweep and continuation.
     fn close_bifurcation(&mut self) -> Vec<Effect> {
@@ -357,11 +391,18 @@ impl App {
                 self.info = false;
                 Vec::new()
             }
+            Action::Back if self.basins.open => self
+                .basins
+                .close()
+                .map(Effect::Basins)
+                .into_iter()
+                .collect(),
             Action::Back if self.view == View::Bifurcation => self.close_bifurcation(),
             Action::Back | Action::Quit | Action::ForceQuit => {
                 self.quit = true;
                 Vec::new()
             }
+            Action::Basins => self.toggle_basins(),
             Action::Map => self
                 .map
                 .open(self.focus, &self.preset)

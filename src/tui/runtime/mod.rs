@@ -22,6 +22,7 @@ use std::sync::mpsc::Sender;
 use gearscope::preset::{Preset, builtin_names};
 
 use super::app::{Effect, Msg};
+use super::basins::BasinsJob;
 use super::continuation::ContJob;
 use super::dense::DenseJob;
 use super::export::ExportJob;
@@ -73,6 +74,7 @@ pub struct Runtime {
     sim: JobRunner<SimJob>,
     sweep: JobRunner<SweepJob>,
     map: JobRunner<MapJob>,
+    basins: JobRunner<BasinsJob>,
     cont: JobRunner<ContJob>,
     dense: JobRunner<DenseJob>,
     export: JobRunner<ExportJob>,
@@ -86,6 +88,7 @@ impl Runtime {
             sim: JobRunner::spawn(tx.clone(), Msg::Sim),
             sweep: JobRunner::spawn(tx.clone(), Msg::Sweep),
             map: JobRunner::spawn(tx.clone(), Msg::Map),
+            basins: JobRunner::spawn(tx.clone(), Msg::Basins),
             cont: JobRunner::spawn(tx.clone(), Msg::Cont),
             dense: JobRunner::spawn(tx.clone(), Msg::Dense),
             export: JobRunner::spawn(tx.clone(), Msg::Export),
@@ -100,6 +103,7 @@ impl Runtime {
             Effect::Sim(c) => self.sim.perform(c),
             Effect::Sweep(c) => self.sweep.perform(c),
             Effect::Map(c) => self.map.perform(c),
+            Effect::Basins(c) => self.basins.perform(c),
             Effect::Cont(c) => self.cont.perform(c),
             Effect::Dense(c) => self.dense.perform(c),
             Effect::Export(c) => self.export.perform(c),
