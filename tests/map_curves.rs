@@ -16,10 +16,14 @@ fn crossings(points: &[Value], level: f64) -> Vec<f64> {
         .iter()
         .map(|p| (p["x"].as_f64().unwrap(), p["y"].as_f64().unwrap()))
         .collect();
-    xy.windows(2)
-        .filter(|w| (w[0].1 - level) * (w[1].1 - level) < 0.0 || w[1].1 == level)
-        .map(|w| w[0].0 + (level - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0))
-        .collect()
+    // Points on the level (a curve's seed row is one) and strict sign
+    // changes between neighbours.
+    let on = xy.iter().filter(|p| p.1 == level).map(|p| p.0);
+    let between = xy
+        .windows(2)
+        .filter(|w| (w[0].1 - level) * (w[1].1 - level) < 0.0)
+        .map(|w| w[0].0 + (level - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0));
+    on.chain(between).collect()
 }
 
 /// Curves of `kind` (and period) in a `map --curves` document.

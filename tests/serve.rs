@@ -215,6 +215,8 @@ impl Term {
         let t = Term { name };
         let out = Command::new("tmux")
             .args([
+                "-L",
+                &t.name,
                 "new-session",
                 "-d",
                 "-s",
@@ -231,8 +233,14 @@ impl Term {
         t
     }
 
+    /// `tmux` on this terminal's own server (`-L`), so that parallel tests
+    /// never share (and never take down) one server.
     fn tmux(&self, args: &[&str]) -> String {
-        let out = Command::new("tmux").args(args).output().expect("run tmux");
+        let out = Command::new("tmux")
+            .args(["-L", &self.name])
+            .args(args)
+            .output()
+            .expect("run tmux");
         String::from_utf8_lossy(&out.stdout).into_owned()
     }
 
@@ -284,7 +292,7 @@ impl Term {
 impl Drop for Term {
     fn drop(&mut self) {
         let _ = Command::new("tmux")
-            .args(["kill-session", "-t", &self.name])
+            .args(["-L", &self.name, "kill-server"])
             .output();
     }
 }
@@ -487,7 +495,11 @@ fn the_lecturer_lists_the_sessions_and_sends_a_lesson_step_to_everyone() {
     });
     // ...and the student may leave it again.
     student.keys(&["n"]);
-    student.wait("the student's own step 4", 20, |s| s.contains("step 4 of"));
+    // The status line's "step 4 of 12" may already be replaced by the step's
+    // own job ("continuation done"); the lesson panel's title keeps "(4/12)".
+    student.wait("the student's own step 4", 20, |s| {
+        s.contains("step 4 of") || s.contains("(4/12)")
+    });
 }
 
 /// A loopback port nobody listens on now.

@@ -36,8 +36,15 @@ struct Session {
 }
 
 impl Session {
+    /// `tmux` on this session's own server (`-L`): parallel tests never
+    /// share a server, so one test's last session ending cannot take down
+    /// the server another test is starting a session on.
     fn tmux(&self, args: &[&str]) -> String {
-        let out = Command::new("tmux").args(args).output().expect("run tmux");
+        let out = Command::new("tmux")
+            .args(["-L", &self.name])
+            .args(args)
+            .output()
+            .expect("run tmux");
         String::from_utf8_lossy(&out.stdout).into_owned()
     }
 
@@ -74,7 +81,7 @@ impl Session {
 impl Drop for Session {
     fn drop(&mut self) {
         let _ = Command::new("tmux")
-            .args(["kill-session", "-t", &self.name])
+            .args(["-L", &self.name, "kill-server"])
             .output();
     }
 }
@@ -319,6 +326,8 @@ fn session_sized(tag: &str, config: &std::path::Path, w: usize, h: usize) -> Ses
     let shell = shell_command(config);
     let out = Command::new("tmux")
         .args([
+            "-L",
+            &s.name,
             "new-session",
             "-d",
             "-s",
@@ -676,7 +685,7 @@ fn a_10000_key_burst_ends_on_the_final_result_with_bounded_memory_and_no_cpu() {
     keys.extend(std::iter::repeat_n("l", 24));
     assert_eq!(keys.len(), 10_000);
     for chunk in keys.chunks(500) {
-        let mut args = vec!["send-keys", "-t", &s.name];
+        let mut args = vec!["-L", &s.name, "send-keys", "-t", &s.name];
         args.extend(chunk);
         let out = Command::new("tmux").args(&args).output().unwrap();
         assert!(
