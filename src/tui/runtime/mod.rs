@@ -85,6 +85,7 @@ impl Runtime {
 
     /// Exports go into `dir` (a served session's own folder) instead of
     /// `$GEARSCOPE_EXPORT_DIR` or the working directory.
+    #[cfg(feature = "serve")]
     pub fn with_export_dir(mut self, dir: PathBuf) -> Self {
         self.export_dir = Some(dir);
         self
