@@ -12,7 +12,6 @@ mod blame;
 mod continuation;
 mod continuation_figure;
 mod curves;
-pub mod export;
 mod fe;
 mod fe3d;
 mod fe3d_fit;
