@@ -149,20 +149,30 @@ fn key_redraw(c: &mut Criterion) {
             }
         })
     };
+    time_key_presses(
+        c,
+        "key press to redraw, 80x24, dense section on screen",
+        &mut app,
+    );
+    busy.store(true, Ordering::Relaxed);
+    let _ = worker.join();
+}
+
+/// The benchmark `name`: one key press (`v` and `m` in turn) through
+/// `app.update`, then the whole 80×24 screen drawn.
+fn time_key_presses(c: &mut Criterion, name: &str, app: &mut App) {
     let mut term = Terminal::new(TestBackend::new(80, 24)).expect("a test terminal");
     let keys = [KeyCode::Char('v'), KeyCode::Char('m')];
     let mut i = 0;
-    c.bench_function("key press to redraw, 80x24, dense section on screen", |b| {
+    c.bench_function(name, |b| {
         b.iter(|| {
             i += 1;
             let fx = app.update(Msg::Key(KeyEvent::new(keys[i % 2], KeyModifiers::NONE)));
             black_box(fx);
-            term.draw(|f| f.render_widget(&app, f.area()))
+            term.draw(|f| f.render_widget(&*app, f.area()))
                 .expect("draws");
         })
     });
-    busy.store(true, Ordering::Relaxed);
-    let _ = worker.join();
 }
 
 /// Key press → redraw with the basins view of jump-hysteresis inside its
@@ -214,20 +224,10 @@ fn key_redraw_basins(c: &mut Criterion) {
             }
         })
     };
-    let mut term = Terminal::new(TestBackend::new(80, 24)).expect("a test terminal");
-    let keys = [KeyCode::Char('v'), KeyCode::Char('m')];
-    let mut i = 0;
-    c.bench_function(
+    time_key_presses(
+        c,
         "key press to redraw, 80x24, basins view while a grid runs",
-        |b| {
-            b.iter(|| {
-                i += 1;
-                let fx = app.update(Msg::Key(KeyEvent::new(keys[i % 2], KeyModifiers::NONE)));
-                black_box(fx);
-                term.draw(|f| f.render_widget(&app, f.area()))
-                    .expect("draws");
-            })
-        },
+        &mut app,
     );
     stop.store(true, Ordering::Relaxed);
     let _ = worker.join();
