@@ -41,6 +41,30 @@ pub(crate) fn norm(a: &[f64]) -> f64 {
 
 /// Solve the square system `a z = b` by Gaussian elimination with partial
 /// pivoting; `None` when a pivot vanishes or the solution is not finite.
+/// One Newton step of a bordered system: the `n × (n + 1)` Jacobian `jac`
+/// of the residuals `f`, with the row `border` and its residual `g` below,
+/// solved for the correction `d` of `[jac; border] d = −[f; g]`. Refused
+/// (with the reason) when the system is singular — `what` names it in the
+/// message — or when the step is not finite or larger than 0.5 in any
+/// component (a step that long has left the branch).
+pub(crate) fn bordered_newton_step(
+    mut jac: Vec<Vec<f64>>,
+    border: &[f64],
+    f: &[f64],
+    g: f64,
+    what: &str,
+) -> Result<Vec<f64>, String> {
+    jac.push(border.to_vec());
+    let mut rhs: Vec<f64> = f.iter().map(|x| -x).collect();
+    rhs.push(-g);
+    let d = solve(jac, rhs).ok_or_else(|| format!("singular {what} Jacobian"))?;
+    let size = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if !size.is_finite() || size > 0.5 {
+        return Err(format!("corrector step {size:.3e} too large"));
+    }
+    Ok(d)
+}
+
 pub(crate) fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
     let n = b.len();
     if a.len() != n || a.iter().any(|r| r.len() != n) {

@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::types::BranchPoint;
 use crate::orbit::family::{FamilyError, PresetFamily};
-use crate::orbit::linalg::{cross, dot, norm, null_vector, solve, unit};
+use crate::orbit::linalg::{bordered_newton_step, cross, dot, norm, null_vector, unit};
 use crate::orbit::multishoot::{Shot, shoot};
 use crate::orbit::segments::Segments;
 use crate::orbit::shooting::{PeriodicOrbit, ShootingError, ShootingOptions};
@@ -265,18 +265,8 @@ impl Problem<'_> {
                     ms,
                 });
             }
-            let mut a = ev.jac;
-            a.push(row.clone());
-            let mut rhs: Vec<f64> = ev.f.iter().map(|x| -x).collect();
-            rhs.push(-g);
-            let d = solve(a, rhs)
-                .ok_or_else(|| StepFailure::Newton("singular corrector Jacobian".into()))?;
-            let size = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            if !size.is_finite() || size > 0.5 {
-                return Err(StepFailure::Newton(format!(
-                    "corrector step {size:.3e} too large"
-                )));
-            }
+            let d = bordered_newton_step(ev.jac, &row, &ev.f, g, "corrector")
+                .map_err(StepFailure::Newton)?;
             z.iter_mut().zip(&d).for_each(|(x, dx)| *x += dx);
         }
         Err(StepFailure::Newton(format!(

@@ -11,7 +11,7 @@
 //! is interpolated.
 
 use crate::orbit::floquet::{Complex, modulus};
-use crate::orbit::linalg::{axpy, null_vector, solve};
+use crate::orbit::linalg::{axpy, bordered_newton_step, null_vector, solve};
 use crate::orbit::multishoot::nodes_on;
 use crate::orbit::segments::Segments;
 use crate::orbit::shooting::PeriodicOrbit;
@@ -134,18 +134,8 @@ impl Extended<'_> {
                 let (tn, tz) = tangent(&ev, &row, t_prev)?;
                 return self.state(ev, z, tz, tn, it, steps);
             }
-            let mut a = ev.jac;
-            a.push(row.clone());
-            let mut rhs: Vec<f64> = ev.f.iter().map(|x| -x).collect();
-            rhs.push(-arc);
-            let d = solve(a, rhs)
-                .ok_or_else(|| StepFailure::Newton("singular extended Jacobian".into()))?;
-            let size = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            if !size.is_finite() || size > 0.5 {
-                return Err(StepFailure::Newton(format!(
-                    "corrector step {size:.3e} too large"
-                )));
-            }
+            let d = bordered_newton_step(ev.jac, &row, &ev.f, arc, "extended")
+                .map_err(StepFailure::Newton)?;
             z.iter_mut().zip(&d).for_each(|(x, dx)| *x += dx);
         }
         Err(StepFailure::Newton(format!(
