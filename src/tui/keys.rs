@@ -30,6 +30,8 @@ pub enum Action {
     Map,
     /// Open or close the basins of attraction over the phase plane.
     Basins,
+    /// Draw the bifurcation curves over the map (or stop drawing them).
+    Curves,
     /// Toggle the phase plane under the Poincaré points.
     PhasePlane,
     /// Cycle the chart markers.
@@ -210,8 +212,12 @@ pub const KEYS: &[KeyRow] = &[
         help: "continue the current orbit in the swept parameter",
     },
     KeyRow {
-        groups: &[&[(ch('M'), A::Map)], &[(ch('B'), A::Basins)]],
-        help: "regime map (focused × next) / basins of attraction",
+        groups: &[
+            &[(ch('M'), A::Map)],
+            &[(ch('B'), A::Basins)],
+            &[(ch('C'), A::Curves)],
+        ],
+        help: "regime map (focused × next) / basins / map curves",
     },
     KeyRow {
         groups: &[&[(ch('z'), A::Zoom)], &[(ch('Z'), A::Unzoom)]],

@@ -70,6 +70,25 @@ pub const MAP_POINT: Color = Color::Gray;
 /// A map cell not computed yet (the terminal's background).
 pub const MAP_EMPTY: Color = Color::Reset;
 
+/// The map's curves of folds (LP, `×`), period doublings (PD, `•`) and
+/// grazings (GR, `+`): a glyph and a colour each, on black so that they
+/// read over every cell colour (the codimension-two points are drawn in
+/// [`SPECIAL_MARK`]).
+pub const CURVE_LP: Style = Style::new()
+    .fg(Color::LightRed)
+    .bg(Color::Black)
+    .add_modifier(Modifier::BOLD);
+/// See [`CURVE_LP`].
+pub const CURVE_PD: Style = Style::new()
+    .fg(Color::LightMagenta)
+    .bg(Color::Black)
+    .add_modifier(Modifier::BOLD);
+/// See [`CURVE_LP`].
+pub const CURVE_GR: Style = Style::new()
+    .fg(Color::LightGreen)
+    .bg(Color::Black)
+    .add_modifier(Modifier::BOLD);
+
 /// The basins view's attractors A, B, C, … (cycled); each also has its
 /// letter in the legend and at its points.
 pub const BASINS: [Color; 6] = [SKY_BLUE, ORANGE, BLUISH_GREEN, PURPLE, YELLOW, BLUE];

@@ -55,6 +55,7 @@ impl App {
             }
             Some(ExploreView::Map) => out.extend(self.open_map(e, window)),
         }
+        out.extend(self.map.sync_curves().map(Effect::Curves));
         out.extend(self.after_change(false));
         out
     }

@@ -33,6 +33,7 @@ use super::dialogs::Dialog;
 use super::export::{ExportJob, ExportMsg, ExportState};
 use super::job::Command;
 use super::lesson::LessonState;
+use super::map::curves::{CurvesJob, CurvesMsg};
 use super::map::worker::MapJob;
 use super::map::{MapMsg, MapViews};
 use super::note::Note;
@@ -146,6 +147,8 @@ pub enum Msg {
     Sweep(SweepMsg),
     /// A row or the end of a map job.
     Map(MapMsg),
+    /// Progress or the end of the map's curves.
+    Curves(CurvesMsg),
     /// Progress or the end of a basins grid.
     Basins(BasinsMsg),
     /// Progress, a part or the end of a continuation job.
@@ -173,6 +176,8 @@ pub enum Effect {
     Sweep(Command<SweepJob>),
     /// Start or cancel a map job (latest wins).
     Map(Command<MapJob>),
+    /// Start or cancel the map's curves (latest wins).
+    Curves(Command<CurvesJob>),
     /// Start or cancel a basins grid (latest wins).
     Basins(Command<BasinsJob>),
     /// Start or cancel a continuation (latest wins).
@@ -215,6 +220,7 @@ impl Effect {
             Effect::Dense(_) => Some(4),
             Effect::Export(_) => Some(5),
             Effect::Basins(_) => Some(6),
+            Effect::Curves(_) => Some(7),
             Effect::ListPresets
             | Effect::Load(_)
             | Effect::LoadStep { .. }

@@ -102,7 +102,7 @@ pub fn hit(app: &App, area: Rect, x: u16, y: u16) -> Option<Target> {
         return None;
     }
     if let Some(m) = &app.map.open {
-        let parts = MapAreas::new(s.right)?;
+        let parts = MapAreas::new(s.right, app.map.curves.on)?;
         let (ix, upper, lower) = Grid::new(parts.grid, m.spec.x.n, m.spec.y.n)?.at(x, y)?;
         return Some(Target::MapCell { ix, upper, lower });
     }
@@ -473,7 +473,7 @@ mod tests {
     fn a_click_on_a_map_cell_loads_it_and_a_second_click_the_lower_half() {
         for size in SIZES {
             let mut app = app_with_map();
-            let parts = MapAreas::new(screen(area(size)).unwrap().right).unwrap();
+            let parts = MapAreas::new(screen(area(size)).unwrap().right, false).unwrap();
             let m = app.map.open.as_ref().unwrap();
             let g = Grid::new(parts.grid, m.spec.x.n, m.spec.y.n).unwrap();
             let (xs, ys) = (m.spec.x.values(), m.spec.y.values());

@@ -72,6 +72,7 @@ fn answer(tx: &Sender<Msg>, effect: Effect) {
         Effect::Sim(Command::Cancel)
         | Effect::Sweep(Command::Cancel)
         | Effect::Map(_)
+        | Effect::Curves(_)
         | Effect::Cont(_)
         | Effect::Dense(_)
         | Effect::Export(_)

@@ -121,6 +121,7 @@ impl Widget for &App {
         match (&self.map.open, self.view) {
             (Some(map), _) => MapPanel {
                 map,
+                curves: &self.map.curves,
                 preset: &self.preset,
             }
             .render(right, buf),

@@ -35,7 +35,10 @@ impl App {
         match msg {
             Msg::Key(key) => {
                 self.dirty = true;
-                self.key(key)
+                let mut out = self.key(key);
+                // Whatever the key did to the map, its curves follow.
+                out.extend(self.map.sync_curves().map(Effect::Curves));
+                out
             }
             Msg::Resize | Msg::Suspend(_) => {
                 self.dirty = true;
@@ -89,6 +92,10 @@ impl App {
             }
             Msg::Map(m) => {
                 self.dirty |= self.map.update(m);
+                Vec::new()
+            }
+            Msg::Curves(m) => {
+                self.curves_update(m);
                 Vec::new()
             }
             Msg::Basins(m) => {
@@ -261,6 +268,24 @@ impl App {
         Vec::new()
     }
 
+    /// A message of the map's curves job: a failure is also said in the
+    /// status line, whole (the overlay's line may cut it).
+    fn curves_update(&mut self, m: crate::tui::map::curves::CurvesMsg) {
+        if self.map.curves.update(m) {
+            self.dirty = true;
+            if let Some(e) = self
+                .map
+                .curves
+                .job
+                .error
+                .clone()
+                .filter(|_| !self.map.curves.job.running)
+            {
+                self.note(note::error(format!("map curves: {e}")));
+            }
+        }
+    }
+
     /// `B`: open the basins view on the current point (its grid over the
     /// current response's phase plane), or close it, cancelling its grid.
     fn toggle_basins(&mut self) -> Vec<Effect> {
@@ -321,7 +346,12 @@ impl App {
         if self.map.open.is_some() {
             // The keys the map view shares with the main screen's table.
             if let Some(
-                a @ (Action::Zoom | Action::Unzoom | Action::Range | Action::Info | Action::Export),
+                a @ (Action::Zoom
+                | Action::Unzoom
+                | Action::Range
+                | Action::Info
+                | Action::Export
+                | Action::Curves),
             ) = keys::action_for(&key)
             {
                 return self.act(a);
@@ -407,6 +437,16 @@ impl App {
                 Vec::new()
             }
             Action::Basins => self.toggle_basins(),
+            Action::Curves => {
+                if self.map.open.is_some() {
+                    self.map.toggle_curves();
+                } else {
+                    self.note(note::info(
+                        "C draws the bifurcation curves over the map: open it with M",
+                    ));
+                }
+                Vec::new()
+            }
             Action::Map => self
                 .map
                 .open(self.focus, &self.preset)

@@ -15,7 +15,11 @@
 //! (at the same number of cells), `Z` goes back (a stack), and the window
 //! can be typed (`R`: `x_from x_to y_from y_to [nx ny]`, each end checked
 //! against its key's range; at most [`MAX_CELLS`] cells along an axis).
+//! `C` draws the bifurcation curves of the window over the cells
+//! ([`curves`], drawn by [`overlay`]).
 
+pub mod curves;
+pub mod overlay;
 pub mod panel;
 pub mod worker;
 
@@ -72,6 +76,9 @@ pub struct MapViews {
     pub gen_: u64,
     /// The windows zoomed out of (`Z` returns to the last).
     pub zooms: Vec<MapSpec>,
+    /// The bifurcation curves over the open window (`C`), kept apart from
+    /// the cells.
+    pub curves: curves::CurvesState,
 }
 
 /// What a key did in the map view.
@@ -387,6 +394,17 @@ impl MapViews {
         }
     }
 
+    /// `C`: turn the curves overlay on or off (then [`MapViews::sync_curves`]).
+    pub fn toggle_curves(&mut self) {
+        self.curves.on = !self.curves.on;
+    }
+
+    /// The curves job the open window needs: start its curves, or cancel
+    /// a job no longer wanted (see [`curves::CurvesState::sync`]).
+    pub fn sync_curves(&mut self) -> Option<Command<curves::CurvesJob>> {
+        self.curves.sync(self.open.as_ref())
+    }
+
     /// Apply a worker message to the open map; returns whether anything changed.
     pub fn update(&mut self, msg: MapMsg) -> bool {
         self.open.as_mut().is_some_and(|m| m.update(msg))
@@ -439,7 +457,7 @@ pub(crate) mod tests {
     use gearscope::analysis::{ImpactClass, RegimeKind};
     use gearscope::regime_map::RowStats;
 
-    fn press(code: KeyCode) -> Msg {
+    pub fn press(code: KeyCode) -> Msg {
         Msg::Key(KeyEvent::new(code, KeyModifiers::NONE))
     }
 

@@ -6,7 +6,9 @@
 //!
 //! Layout: y grows upwards; each cell is `sx` characters wide and `hy` half
 //! rows tall, the largest integers that fit. Cells not computed yet stay
-//! blank.
+//! blank. With the curves overlay on (`C`), a second head line holds its
+//! progress or legend and the curves are drawn over the cells
+//! ([`super::overlay`]).
 
 use gearscope::analysis::RegimeKind;
 use gearscope::regime_map::Cell;
@@ -18,7 +20,8 @@ use ratatui::widgets::{LineGauge, Widget};
 
 use gearscope::preset::Preset;
 
-use super::{MapState, nearest};
+use super::curves::CurvesState;
+use super::{MapState, nearest, overlay};
 use crate::tui::fmt::fmt_num;
 use crate::tui::sliders::table;
 use crate::tui::theme;
@@ -28,6 +31,8 @@ use crate::tui::widgets::{fit_items, note, panel};
 pub struct MapPanel<'a> {
     /// The map shown.
     pub map: &'a MapState,
+    /// The curves overlay.
+    pub curves: &'a CurvesState,
     /// The current preset (its point is marked).
     pub preset: &'a Preset,
 }
@@ -277,8 +282,8 @@ impl Grid {
     }
 }
 
-/// The grid with its axis labels.
-fn grid(preset: &Preset, m: &MapState, area: Rect, buf: &mut Buffer) {
+/// The grid with its axis labels, and the curves over it.
+fn grid(preset: &Preset, m: &MapState, curves: &CurvesState, area: Rect, buf: &mut Buffer) {
     let Some(g) = Grid::new(area, m.spec.x.n, m.spec.y.n) else {
         note(area, buf, "enlarge the terminal", theme::DIM);
         return;
@@ -295,6 +300,9 @@ fn grid(preset: &Preset, m: &MapState, area: Rect, buf: &mut Buffer) {
                 cell.set_char('▀').set_fg(top).set_bg(bottom);
             }
         }
+    }
+    if let Some(set) = curves.for_map(m) {
+        overlay::draw(set, m, &g, &[m.cursor, point], buf);
     }
     let (nx, ny) = (g.nx, g.ny);
     let ys = m.spec.y.values();
@@ -318,6 +326,8 @@ fn grid(preset: &Preset, m: &MapState, area: Rect, buf: &mut Buffer) {
 pub struct MapAreas {
     /// Progress or legend.
     pub head: Rect,
+    /// The curves overlay's line (when it is on).
+    pub curves: Option<Rect>,
     /// The grid with its axis labels ([`Grid::new`] places the cells).
     pub grid: Rect,
     /// The cursor cell's evidence.
@@ -325,20 +335,24 @@ pub struct MapAreas {
 }
 
 impl MapAreas {
-    /// The parts of the panel `area`.
-    pub fn new(area: Rect) -> Option<MapAreas> {
+    /// The parts of the panel `area`, with a line for the curves overlay
+    /// when `curves`.
+    pub fn new(area: Rect, curves: bool) -> Option<MapAreas> {
         let inner = panel(String::new()).inner(area);
-        if inner.height < 3 + EVIDENCE_LINES {
+        let extra = u16::from(curves);
+        if inner.height < 3 + extra + EVIDENCE_LINES {
             return None;
         }
-        let [head, grid, evidence] = Layout::vertical([
+        let [head, lines, grid, evidence] = Layout::vertical([
             Constraint::Length(1),
+            Constraint::Length(extra),
             Constraint::Fill(1),
             Constraint::Length(EVIDENCE_LINES),
         ])
         .areas(inner);
         Some(MapAreas {
             head,
+            curves: curves.then_some(lines),
             grid,
             evidence,
         })
@@ -371,15 +385,24 @@ impl Widget for MapPanel<'_> {
         .into_iter()
         .find(|t| t.chars().count() <= width)
         .unwrap_or_default();
-        let block = panel(title).title_bottom(
-            Line::styled(" ←→↑↓ cell · Enter load · x y axes · Esc ", theme::DIM).right_aligned(),
-        );
+        let hint = [
+            " ←→↑↓ cell · Enter load · x y axes · C curves · Esc ",
+            " Enter load · x y axes · C curves · Esc ",
+            " C curves · Esc ",
+        ]
+        .into_iter()
+        .find(|t| t.chars().count() <= width)
+        .unwrap_or_default();
+        let block = panel(title).title_bottom(Line::styled(hint, theme::DIM).right_aligned());
         block.render(area, buf);
-        let Some(parts) = MapAreas::new(area) else {
+        let Some(parts) = MapAreas::new(area, self.curves.on) else {
             return;
         };
         head(m, parts.head, buf);
-        grid(self.preset, m, parts.grid, buf);
+        if let Some(line) = parts.curves {
+            overlay::status(self.curves, m, line, buf);
+        }
+        grid(self.preset, m, self.curves, parts.grid, buf);
         render_evidence(self.preset, m, parts.evidence, buf);
     }
 }
@@ -456,7 +479,7 @@ mod tests {
             let right = crate::tui::app::screen::screen(t.backend().buffer().area)
                 .unwrap()
                 .right;
-            let parts = super::MapAreas::new(right).unwrap();
+            let parts = super::MapAreas::new(right, false).unwrap();
             let g = super::Grid::new(parts.grid, MAP_NX, MAP_NY).unwrap();
             let buf = t.backend().buffer();
             // The 16 named colours (and the terminal's default) only, both halves.

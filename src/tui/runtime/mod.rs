@@ -27,6 +27,7 @@ use super::continuation::ContJob;
 use super::dense::DenseJob;
 use super::export::ExportJob;
 use super::job::Command;
+use super::map::curves::CurvesJob;
 use super::map::worker::MapJob;
 use super::presets::PresetEntry;
 use super::simulation::SimJob;
@@ -58,6 +59,7 @@ pub struct Runtime {
     sim: JobRunner<SimJob>,
     sweep: JobRunner<SweepJob>,
     map: JobRunner<MapJob>,
+    curves: JobRunner<CurvesJob>,
     basins: JobRunner<BasinsJob>,
     cont: JobRunner<ContJob>,
     dense: JobRunner<DenseJob>,
@@ -73,6 +75,7 @@ impl Runtime {
             sim: JobRunner::spawn(tx.clone(), Msg::Sim),
             sweep: JobRunner::spawn(tx.clone(), Msg::Sweep),
             map: JobRunner::spawn(tx.clone(), Msg::Map),
+            curves: JobRunner::spawn(tx.clone(), Msg::Curves),
             basins: JobRunner::spawn(tx.clone(), Msg::Basins),
             cont: JobRunner::spawn(tx.clone(), Msg::Cont),
             dense: JobRunner::spawn(tx.clone(), Msg::Dense),
@@ -97,6 +100,7 @@ impl Runtime {
             Effect::Sim(c) => self.sim.perform(c),
             Effect::Sweep(c) => self.sweep.perform(c),
             Effect::Map(c) => self.map.perform(c),
+            Effect::Curves(c) => self.curves.perform(c),
             Effect::Basins(c) => self.basins.perform(c),
             Effect::Cont(c) => self.cont.perform(c),
             Effect::Dense(c) => self.dense.perform(c),
