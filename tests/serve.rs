@@ -3,7 +3,8 @@
 //! an authorized key draws the explorer at 80×24, a slider moves, the
 //! screen follows a resize, a disconnect frees the session within 2 s; a
 //! wrong key, a command, a port forward and sftp are refused; the host key
-//! survives a restart. And hostile clients: garbage before and after the
+//! survives a restart; a slider's result is drawn while another session
+//! computes a 100 × 100 map on the shared pool. And hostile clients: garbage before and after the
 //! handshake, a 1 MB paste, 200 connection attempts per second for 5 s, a
 //! client that never reads, window changes to 1×1 and 10000×10000.
 //!
@@ -203,82 +204,21 @@ impl Drop for Server {
     }
 }
 
-/// A tmux session running one command: the student's terminal.
-struct Term {
-    name: String,
-}
+/// The student's terminal: a tmux session (on its own server) running one
+/// command.
+type Term = common::tmux::Tmux;
 
 impl Term {
-    fn open(name: &str, w: u16, h: u16, command: &str) -> Term {
+    /// A `w`×`h` terminal named after `name` running `command`.
+    fn start(name: &str, w: usize, h: usize, command: &str) -> Term {
         common::require_program("tmux", &["-V"], "install it (apt-get install tmux)");
         let name = format!("gs-serve-{name}-{}", std::process::id());
-        let t = Term { name };
-        let out = Command::new("tmux")
-            .args([
-                "-L",
-                &t.name,
-                "new-session",
-                "-d",
-                "-s",
-                &t.name,
-                "-x",
-                &w.to_string(),
-                "-y",
-                &h.to_string(),
-            ])
-            .arg(format!("TERM=xterm-256color {command}; sleep 30"))
-            .output()
-            .expect("run tmux");
-        assert!(out.status.success(), "{out:?}");
-        t
-    }
-
-    /// `tmux` on this terminal's own server (`-L`), so that parallel tests
-    /// never share (and never take down) one server.
-    fn tmux(&self, args: &[&str]) -> String {
-        let out = Command::new("tmux")
-            .args(["-L", &self.name])
-            .args(args)
-            .output()
-            .expect("run tmux");
-        String::from_utf8_lossy(&out.stdout).into_owned()
-    }
-
-    fn keys(&self, keys: &[&str]) {
-        for k in keys {
-            self.tmux(&["send-keys", "-t", &self.name, k]);
-        }
-    }
-
-    fn screen(&self) -> String {
-        self.tmux(&["capture-pane", "-p", "-t", &self.name])
-    }
-
-    fn resize(&self, w: u16, h: u16) {
-        self.tmux(&[
-            "resize-window",
-            "-t",
-            &self.name,
-            "-x",
-            &w.to_string(),
-            "-y",
-            &h.to_string(),
-        ]);
-    }
-
-    fn wait(&self, what: &str, secs: u64, ok: impl Fn(&str) -> bool) -> String {
-        let deadline = Instant::now() + Duration::from_secs(secs);
-        loop {
-            let s = self.screen();
-            if ok(&s) {
-                return s;
-            }
-            assert!(
-                Instant::now() < deadline,
-                "timed out waiting for {what}; screen:\n{s}"
-            );
-            std::thread::sleep(Duration::from_millis(30));
-        }
+        Term::open(
+            name,
+            w,
+            h,
+            &format!("TERM=xterm-256color {command}; sleep 30"),
+        )
     }
 
     /// Wait for the explorer's first screen (the parameters panel).
@@ -286,14 +226,6 @@ impl Term {
         self.wait("the explorer", 30, |s| {
             s.contains("parameters") && s.contains("backlash")
         })
-    }
-}
-
-impl Drop for Term {
-    fn drop(&mut self) {
-        let _ = Command::new("tmux")
-            .args(["-L", &self.name, "kill-server"])
-            .output();
     }
 }
 
@@ -325,7 +257,7 @@ fn an_authorized_key_gets_the_explorer_slider_resize_and_a_freed_session() {
     let lab = Lab::new();
     let server = lab.serve(&[]);
     let base = server.status("Threads:");
-    let term = Term::open("main", 80, 24, &lab.ssh_line(&server, "alice", "alice"));
+    let term = Term::start("main", 80, 24, &lab.ssh_line(&server, "alice", "alice"));
     let first = term.wait_explorer();
     assert!(
         first.lines().any(|l| l.chars().count() == 80),
@@ -465,9 +397,9 @@ fn the_host_key_is_kept_with_mode_0600_across_restarts() {
 fn the_lecturer_lists_the_sessions_and_sends_a_lesson_step_to_everyone() {
     let lab = Lab::new();
     let server = lab.serve(&["--lesson", "linear-to-chaos"]);
-    let student = Term::open("student", 100, 30, &lab.ssh_line(&server, "alice", "alice"));
+    let student = Term::start("student", 100, 30, &lab.ssh_line(&server, "alice", "alice"));
     student.wait("the lesson's first step", 30, |s| s.contains("step 1 of"));
-    let teacher = Term::open(
+    let teacher = Term::start(
         "teacher",
         100,
         30,
@@ -500,6 +432,60 @@ fn the_lecturer_lists_the_sessions_and_sends_a_lesson_step_to_everyone() {
     student.wait("the student's own step 4", 20, |s| {
         s.contains("step 4 of") || s.contains("(4/12)")
     });
+}
+
+/// The map's progress on `screen` ("mapping  12%"), if it is running.
+fn mapping(screen: &str) -> Option<f64> {
+    let rest = screen.split("mapping").nth(1)?;
+    rest.trim_start().split('%').next()?.trim().parse().ok()
+}
+
+#[test]
+#[ignore = "needs ssh and tmux (apt-get install openssh-client tmux); .ci/run runs it"]
+fn a_slider_redraws_its_result_while_another_session_maps_100_by_100() {
+    let lab = Lab::new();
+    let server = lab.serve(&[]);
+    // One student opens a map and types its window at 100 × 100 cells.
+    let mapper = Term::start("mapper", 100, 30, &lab.ssh_line(&server, "alice", "mapper"));
+    mapper.wait_explorer();
+    mapper.keys(&["M"]);
+    mapper.wait("the map", 20, |s| s.contains("mapping"));
+    mapper.keys(&["R"]);
+    mapper.wait("the window dialog", 10, |s| s.contains("32 20"));
+    mapper.keys(&["BSpace", "BSpace", "BSpace", "BSpace", "BSpace"]);
+    mapper.type_text("100 100");
+    mapper.keys(&["Enter"]);
+    mapper.keys(&["R"]);
+    mapper.wait("the dialog showing 100 × 100", 10, |s| {
+        s.contains(" 100 100")
+    });
+    mapper.keys(&["Escape"]);
+    mapper.wait("the 100 × 100 map running", 20, |s| {
+        mapping(s).is_some() && !s.contains(" 100 100")
+    });
+    // Another moves a slider three times: each time the new result is drawn
+    // (the status line back to "done in"), while the map still runs.
+    let student = Term::start(
+        "student",
+        100,
+        30,
+        &lab.ssh_line(&server, "alice", "student"),
+    );
+    student.wait("the first result", 60, |s| s.contains("done in"));
+    for step in 1..=3 {
+        let before = line_with(&student.screen(), "backlash").to_string();
+        student.keys(&["Right"]);
+        let after = student.wait("the slider's new result", 60, |s| {
+            let l = line_with(s, "backlash");
+            !l.is_empty() && l != before && s.contains("done in") && !s.contains("computing")
+        });
+        let want = format!("0.5{step} mm");
+        assert!(line_with(&after, "backlash").contains(&want), "{after}");
+    }
+    let map = mapper.screen();
+    let progress = mapping(&map).unwrap_or_else(|| panic!("the map stopped:\n{map}"));
+    assert!(progress < 100.0, "{map}");
+    eprintln!("three slider results while the 100 × 100 map was at {progress}%");
 }
 
 /// A loopback port nobody listens on now.

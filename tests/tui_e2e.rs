@@ -31,60 +31,8 @@ const H: usize = 30;
 /// Column where the chart area starts at 100 columns (the left panel is 38 wide).
 const CHARTS_X: usize = 38;
 
-struct Session {
-    name: String,
-}
-
-impl Session {
-    /// `tmux` on this session's own server (`-L`): parallel tests never
-    /// share a server, so one test's last session ending cannot take down
-    /// the server another test is starting a session on.
-    fn tmux(&self, args: &[&str]) -> String {
-        let out = Command::new("tmux")
-            .args(["-L", &self.name])
-            .args(args)
-            .output()
-            .expect("run tmux");
-        String::from_utf8_lossy(&out.stdout).into_owned()
-    }
-
-    fn keys(&self, keys: &[&str]) {
-        for k in keys {
-            self.tmux(&["send-keys", "-t", &self.name, k]);
-        }
-    }
-
-    fn type_text(&self, text: &str) {
-        self.tmux(&["send-keys", "-t", &self.name, "-l", text]);
-    }
-
-    fn screen(&self) -> String {
-        self.tmux(&["capture-pane", "-p", "-t", &self.name])
-    }
-
-    /// Poll the screen until `ok` holds, or fail after `secs` with the screen.
-    fn wait(&self, what: &str, secs: u64, ok: impl Fn(&str) -> bool) -> String {
-        let deadline = Instant::now() + Duration::from_secs(secs);
-        loop {
-            let s = self.screen();
-            if ok(&s) {
-                return s;
-            }
-            if Instant::now() > deadline {
-                panic!("timed out waiting for {what}; screen:\n{s}");
-            }
-            std::thread::sleep(Duration::from_millis(50));
-        }
-    }
-}
-
-impl Drop for Session {
-    fn drop(&mut self) {
-        let _ = Command::new("tmux")
-            .args(["-L", &self.name, "kill-server"])
-            .output();
-    }
-}
+/// The test's terminal: a tmux session on its own server (tests/common).
+type Session = common::tmux::Tmux;
 
 /// The characters of `screen` in columns `x0..x1` of rows `y0..y1`.
 fn region(screen: &str, x0: usize, x1: usize, y0: usize, y1: usize) -> String {
@@ -319,33 +267,9 @@ fn session(tag: &str, config: &std::path::Path) -> Session {
 
 /// A new detached `w`×`h` session running the test shell in `config`.
 fn session_sized(tag: &str, config: &std::path::Path, w: usize, h: usize) -> Session {
-    let s = Session {
-        name: format!("gearscope-e2e-{tag}-{}", std::process::id()),
-    };
-    let (w, h) = (w.to_string(), h.to_string());
-    let shell = shell_command(config);
-    let out = Command::new("tmux")
-        .args([
-            "-L",
-            &s.name,
-            "new-session",
-            "-d",
-            "-s",
-            &s.name,
-            "-x",
-            &w,
-            "-y",
-            &h,
-            &shell,
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "tmux new-session: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    s.tmux(&["resize-window", "-t", &s.name, "-x", &w, "-y", &h]);
+    let name = format!("gearscope-e2e-{tag}-{}", std::process::id());
+    let s = Session::open(name, w, h, &shell_command(config));
+    s.resize(w, h);
     s.type_text("echo READY-$((6*7))");
     s.keys(&["Enter"]);
     s.wait("the shell", 30, |t| t.contains("READY-42"));
@@ -391,12 +315,6 @@ impl Session {
     fn mouse_sgr(&self, button: u8, x: usize, y: usize, end: char) {
         let seq = format!("\x1b[<{button};{};{}{end}", x + 1, y + 1);
         self.type_text(&seq);
-    }
-
-    fn format(&self, f: &str) -> String {
-        self.tmux(&["display", "-p", "-t", &self.name, f])
-            .trim()
-            .to_string()
     }
 
     /// The explorer's process id: the pane shell's child.

@@ -28,6 +28,7 @@ use ratatui::layout::{Position, Size};
 use crate::tui::app::{App, Msg};
 use crate::tui::runtime::Runtime;
 use crate::tui::runtime::event_loop::{Inbox, LoopOptions, event_loop};
+use crate::tui::runtime::pool::PoolHandle;
 
 /// The widest screen drawn (wider windows are drawn in their left part).
 pub const MAX_COLS: u16 = 400;
@@ -275,6 +276,8 @@ pub struct Start {
     pub cols: u32,
     /// The client's window.
     pub rows: u32,
+    /// Its door to the server's shared compute pool.
+    pub pool: PoolHandle,
 }
 
 /// Start an explorer drawing into `out`.
@@ -333,7 +336,7 @@ fn run(
         return;
     };
     let dir: PathBuf = start.presets.path().to_path_buf();
-    let mut runtime = Runtime::new(tx, Some(dir.clone())).with_export_dir(dir);
+    let mut runtime = Runtime::pooled(tx, Some(dir.clone()), start.pool).with_export_dir(dir);
     let status = seat.status.clone();
     let options = LoopOptions {
         observe: Some(Box::new(move |app: &App| {

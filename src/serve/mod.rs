@@ -39,6 +39,7 @@ use tokio::io::AsyncWriteExt;
 use tokio::net::TcpStream;
 
 use crate::tui::app::App;
+use crate::tui::runtime::pool::Pool;
 use auth::{Access, Failures, Policy};
 use explorer::Seat;
 
@@ -159,6 +160,8 @@ pub struct Shared {
     pub idle_timeout: Duration,
     /// Open connections (logging in or not).
     pub connections: AtomicUsize,
+    /// The compute pool of every session's jobs (one thread per core).
+    pub pool: Pool,
     seats: Mutex<Seats>,
     preset: Preset,
     lesson: Option<Lesson>,
@@ -303,6 +306,7 @@ fn shared(args: &ServeArgs) -> anyhow::Result<Shared> {
         max_sessions: args.max_sessions,
         idle_timeout,
         connections: AtomicUsize::new(0),
+        pool: Pool::per_core().context("the compute pool")?,
         seats: Mutex::default(),
         preset,
         lesson,

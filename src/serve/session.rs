@@ -127,6 +127,7 @@ impl Conn {
                     presets,
                     cols,
                     rows,
+                    pool: self.shared.pool.session(),
                 };
                 explorer::spawn(start, out_tx)
             })

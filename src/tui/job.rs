@@ -20,6 +20,8 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use gearscope::physical::StiffnessCache;
 
+use super::runtime::pool::PoolHandle;
+
 /// The state of one feature's background job, with its newest result.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Job<R> {
@@ -179,6 +181,19 @@ impl<R> Job<R> {
     }
 }
 
+/// Where a served explorer's runtime runs a [`Task`] (on the shared compute
+/// pool, `runtime::pool`); the local explorer runs every task on its worker.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Placement {
+    /// The whole job is one interactive unit of the pool (taken first).
+    Interactive,
+    /// The whole job is one bulk unit of the pool (shared fairly).
+    Bulk,
+    /// The job runs on its worker and hands its own units (that pause
+    /// between steps) to the pool through [`JobCtx::pool`].
+    Spread,
+}
+
 /// What a running [`Task`] gets from the runtime.
 pub struct JobCtx<'a, U> {
     /// Raised when a newer job is submitted or the job is cancelled.
@@ -188,6 +203,9 @@ pub struct JobCtx<'a, U> {
     pub cache: &'a StiffnessCache,
     /// Post an update to the UI.
     pub post: &'a (dyn Fn(U) + Sync),
+    /// The shared compute pool of a served explorer, given to a
+    /// [`Placement::Spread`] task (`None` in the local explorer).
+    pub pool: Option<&'a PoolHandle>,
 }
 
 /// The work of one kind of job (runs on its own worker thread).
@@ -199,6 +217,8 @@ pub trait Task: Send + 'static {
     /// The worker thread's name (`gearscope-…`: its panics are reported as
     /// the job's error, not by the terminal's panic hook).
     const THREAD: &'static str;
+    /// Where a served explorer runs it.
+    const PLACEMENT: Placement = Placement::Bulk;
     /// Do the job: `Ok(None)` when cancelled.
     fn run(&self, ctx: &JobCtx<'_, Self::Update>) -> Result<Option<Self::Output>, String>;
 }

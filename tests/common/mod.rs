@@ -9,6 +9,8 @@
 // Each test binary (tests/suite.rs, tui_e2e, slurm, fuzz) uses a part of this module.
 #![allow(dead_code)]
 
+pub mod tmux;
+
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

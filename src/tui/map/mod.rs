@@ -32,8 +32,10 @@ pub const MAP_NX: usize = 32;
 /// Cells along y (two per character row: half-blocks).
 pub const MAP_NY: usize = 20;
 
-/// Most cells along an axis of a typed map.
-pub const MAX_CELLS: usize = 64;
+/// Most cells along an axis of a typed map: a 100 × 100 map is 10 000
+/// cells of a few dozen bytes each, its rows computed one at a time per core
+/// (and cancellable between cells).
+pub const MAX_CELLS: usize = 100;
 
 /// What the map worker posts: each finished row, then the end.
 pub type MapMsg = JobMsg<Box<Row>, ()>;
@@ -569,6 +571,38 @@ pub(crate) mod tests {
         // x moves to the next slider that is not y: backlash → (fe is y) → speed.
         assert_eq!(spec.x.key, table()[2].key);
         assert_eq!(spec.y.key, table()[1].key);
+    }
+
+    #[test]
+    fn a_typed_window_takes_up_to_100_cells_an_axis_and_names_the_limit() {
+        let mut app = app_with_map();
+        let preset = app.preset.clone();
+        let now = app.map.open.as_ref().unwrap().spec.clone();
+        let ends = [now.x.from, now.x.to, now.y.from, now.y.to];
+        let mut nums = ends.to_vec();
+        nums.extend([100.0, 100.0]);
+        let cmds = app.map.set_window(&nums, &preset).unwrap();
+        let spec = &app.map.open.as_ref().unwrap().spec;
+        assert_eq!((spec.x.n, spec.y.n), (100, 100));
+        assert!(
+            matches!(cmds.last(), Some(Command::Start { .. })),
+            "{cmds:?}"
+        );
+        for (nx, ny, what, n) in [
+            (101.0, 50.0, "x", "101"),
+            (50.0, 1.0, "y", "1"),
+            (2.5, 9.0, "x", "2.5"),
+        ] {
+            let mut nums = ends.to_vec();
+            nums.extend([nx, ny]);
+            let e = app.map.set_window(&nums, &preset).unwrap_err();
+            assert_eq!(
+                e,
+                format!(
+                    "{n} cells along {what} is not allowed: expected a whole number from 2 to 100"
+                )
+            );
+        }
     }
 
     #[test]

@@ -1,15 +1,23 @@
 //! The map view's background job: the rows of a regime map computed on the
 //! rayon pool (both cores), each finished row posted to the UI as it comes,
-//! cancellable through the runtime's latest-wins worker.
+//! cancellable through the runtime's latest-wins worker. In a served
+//! explorer each row is one unit of the shared compute pool instead, pausing
+//! between its cells for the sessions' slider work (`runtime::pool`).
 //!
 //! Each cell uses the shortened recording of the bifurcation view
 //! ([`TRANSIENT`], [`RECORDED`] periods at most), so a 32 × 20 map of the
 //! default preset takes tens of seconds, not minutes.
 
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, mpsc};
+
+use gearscope::physical::StiffnessCache;
 use gearscope::preset::Preset;
 use gearscope::regime_map::{MapControl, MapSpec, Row, compute_rows};
 
-use crate::tui::job::{JobCtx, Task};
+use crate::tui::job::{JobCtx, Placement, Task};
+use crate::tui::runtime::pool::{Lane, PoolHandle, WATCH};
 
 /// Longest transient of one cell, mesh periods.
 pub const TRANSIENT: i64 = 200;
@@ -31,11 +39,15 @@ impl Task for MapJob {
     type Update = Box<Row>;
     type Output = ();
     const THREAD: &'static str = "gearscope-map";
+    const PLACEMENT: Placement = Placement::Spread;
 
     fn run(&self, ctx: &JobCtx<'_, Box<Row>>) -> Result<Option<()>, String> {
         let mut preset = self.preset.clone();
         preset.solver.transient_periods = preset.solver.transient_periods.min(TRANSIENT);
         preset.solver.recorded_periods = preset.solver.recorded_periods.min(RECORDED);
+        if let Some(pool) = ctx.pool {
+            return self.run_pooled(preset, pool, ctx);
+        }
         let on_row = |r: &Row| (ctx.post)(Box::new(r.clone()));
         let control = MapControl {
             cancel: Some(ctx.cancel),
@@ -48,5 +60,76 @@ impl Task for MapJob {
             Err(e) if e.is_cancelled() => Ok(None), // a newer job or the view closed
             Err(e) => Err(e.to_string()),
         }
+    }
+}
+
+/// A row computed on the pool: `None` when cancelled.
+type RowResult = Result<Option<Row>, String>;
+
+impl MapJob {
+    /// Every row one bulk unit of `pool` (pausing between cells), posted in
+    /// completion order; the worker waits, watching its cancel flag.
+    fn run_pooled(
+        &self,
+        preset: Preset,
+        pool: &PoolHandle,
+        ctx: &JobCtx<'_, Box<Row>>,
+    ) -> Result<Option<()>, String> {
+        let cancel = Arc::new(AtomicBool::new(false));
+        let cache = Arc::new(StiffnessCache::new());
+        let job = Arc::new((preset, self.spec.clone()));
+        let (tx, rx) = mpsc::channel::<RowResult>();
+        let mut units = Vec::with_capacity(self.rows.len());
+        for &iy in &self.rows {
+            let (cancel, cache, job, tx) = (cancel.clone(), cache.clone(), job.clone(), tx.clone());
+            let helper = pool.clone();
+            units.push(pool.submit(Lane::Bulk { pauses: true }, move || {
+                let help = || helper.help();
+                let control = MapControl {
+                    cancel: Some(&cancel),
+                    on_cell: Some(&help),
+                    on_row: None,
+                    stiffness: Some(&cache),
+                };
+                let out = catch_unwind(AssertUnwindSafe(|| {
+                    compute_rows(&job.0, &job.1, &[iy], &control)
+                }));
+                let _ = tx.send(match out {
+                    Ok(Ok(mut rows)) => Ok(rows.pop()),
+                    Ok(Err(e)) if e.is_cancelled() => Ok(None),
+                    Ok(Err(e)) => Err(e.to_string()),
+                    Err(_) => Err("internal error (panic) in a map row".into()),
+                });
+            }));
+        }
+        drop(tx);
+        // Stop: the rows running see the flag, the queued ones leave the queue.
+        let stop = |r| {
+            cancel.store(true, Ordering::Relaxed);
+            for &id in &units {
+                pool.withdraw(id);
+            }
+            r
+        };
+        for _ in &self.rows {
+            let row = loop {
+                if ctx.cancel.load(Ordering::Relaxed) {
+                    return stop(Ok(None));
+                }
+                match rx.recv_timeout(WATCH) {
+                    Ok(r) => break r,
+                    Err(mpsc::RecvTimeoutError::Timeout) => continue,
+                    Err(mpsc::RecvTimeoutError::Disconnected) => {
+                        return stop(Err("internal error: a map row was lost".into()));
+                    }
+                }
+            };
+            match row {
+                Ok(Some(row)) => (ctx.post)(Box::new(row)),
+                Ok(None) => return stop(Ok(None)),
+                Err(e) => return stop(Err(e)),
+            }
+        }
+        Ok(Some(()))
     }
 }

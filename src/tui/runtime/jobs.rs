@@ -1,17 +1,22 @@
 //! One runner for every kind of background job: a latest-wins [`Worker`]
 //! thread that runs a [`Task`] with its own stiffness cache, times it, turns
 //! a panic into the job's error, and posts the task's updates and its end to
-//! the UI's inbox, wrapped in the feature's [`Msg`] variant.
+//! the UI's inbox, wrapped in the feature's [`Msg`] variant. In a served
+//! explorer the task computes on the shared pool ([`super::pool`]) as its
+//! [`Placement`] says, the worker waiting for it (so latest-wins holds).
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 use std::sync::mpsc::Sender;
 use std::time::Instant;
 
 use gearscope::physical::StiffnessCache;
 
+use super::pool::{Lane, Outcome, PoolHandle};
 use super::worker::Worker;
 use crate::tui::app::Msg;
-use crate::tui::job::{Command, JobCtx, JobMsg, Task};
+use crate::tui::job::{Command, JobCtx, JobMsg, Placement, Task};
 
 /// A panic's payload as the job's error.
 fn panic_text(p: Box<dyn std::any::Any + Send>) -> String {
@@ -28,22 +33,58 @@ pub struct JobRunner<T: Task> {
     worker: Worker<Box<T>>,
 }
 
+/// Run `job` as generation `gen_`, its updates posted to `tx` as `wrap(…)`;
+/// a panic is the job's error.
+fn attempt<T: Task>(
+    job: &T,
+    gen_: u64,
+    ctx: (&AtomicBool, &StiffnessCache, Option<&PoolHandle>),
+    tx: &Sender<Msg>,
+    wrap: fn(JobMsg<T::Update, T::Output>) -> Msg,
+) -> Result<Option<T::Output>, String> {
+    let post = |u: T::Update| {
+        let _ = tx.send(wrap(JobMsg::update(gen_, u)));
+    };
+    let (cancel, cache, pool) = ctx;
+    let ctx = JobCtx {
+        cancel,
+        cache,
+        post: &post,
+        pool,
+    };
+    catch_unwind(AssertUnwindSafe(|| job.run(&ctx))).unwrap_or_else(|p| Err(panic_text(p)))
+}
+
 impl<T: Task> JobRunner<T> {
-    /// Start the worker thread; its messages go to `tx` as `wrap(msg)`.
-    pub fn spawn(tx: Sender<Msg>, wrap: fn(JobMsg<T::Update, T::Output>) -> Msg) -> Self {
-        let cache = StiffnessCache::new();
+    /// Start the worker thread; its messages go to `tx` as `wrap(msg)`. It
+    /// computes on the shared `pool` when given (as the task's [`Placement`]
+    /// says), else on its own thread.
+    pub fn spawn(
+        tx: Sender<Msg>,
+        wrap: fn(JobMsg<T::Update, T::Output>) -> Msg,
+        pool: Option<PoolHandle>,
+    ) -> Self {
+        let cache = Arc::new(StiffnessCache::new());
         let worker = Worker::spawn(T::THREAD, move |gen_, job: Box<T>, cancel| {
             let start = Instant::now();
-            let post = |u: T::Update| {
-                let _ = tx.send(wrap(JobMsg::update(gen_, u)));
+            let lane = match T::PLACEMENT {
+                Placement::Interactive => Some(Lane::Interactive),
+                Placement::Bulk => Some(Lane::Bulk { pauses: false }),
+                Placement::Spread => None,
             };
-            let ctx = JobCtx {
-                cancel,
-                cache: &cache,
-                post: &post,
+            let out = match (&pool, lane) {
+                (Some(pool), Some(lane)) => {
+                    let (cache, tx) = (cache.clone(), tx.clone());
+                    let flag = cancel.clone();
+                    let unit = move || attempt(&*job, gen_, (&flag, &cache, None), &tx, wrap);
+                    match pool.run(lane, cancel, unit) {
+                        Outcome::Done(out) => out,
+                        Outcome::Withdrawn => Ok(None),
+                        Outcome::Panicked => Err("internal error (panic) in the pool".into()),
+                    }
+                }
+                (pool, _) => attempt(&*job, gen_, (cancel, &cache, pool.as_ref()), &tx, wrap),
             };
-            let out = catch_unwind(AssertUnwindSafe(|| job.run(&ctx)))
-                .unwrap_or_else(|p| Err(panic_text(p)));
             let result = match out {
                 Ok(Some(r)) => Ok(r),
                 Ok(None) => return, // cancelled: a newer job is on its way
@@ -74,9 +115,16 @@ mod tests {
     use crate::tui::job::JobEvent;
 
     #[test]
-    fn latest_wins_and_cancel_through_the_runner() {
+    fn latest_wins_and_cancel_through_the_runner_locally_and_on_the_pool() {
+        let pool = crate::tui::runtime::pool::Pool::new(2).unwrap();
+        for on in [None, Some(pool.session())] {
+            latest_wins_and_cancel(on);
+        }
+    }
+
+    fn latest_wins_and_cancel(pool: Option<PoolHandle>) {
         let (tx, rx) = mpsc::channel();
-        let runner = JobRunner::spawn(tx, Msg::Cont);
+        let runner = JobRunner::spawn(tx, Msg::Cont, pool);
         let job = linear_job();
         let start = |gen_| Command::Start {
             gen_,
@@ -124,9 +172,16 @@ mod tests {
     }
 
     #[test]
-    fn a_panic_is_the_jobs_error() {
+    fn a_panic_is_the_jobs_error_locally_and_on_the_pool() {
+        let pool = crate::tui::runtime::pool::Pool::new(1).unwrap();
+        for on in [None, Some(pool.session())] {
+            panic_becomes_the_error(on);
+        }
+    }
+
+    fn panic_becomes_the_error(pool: Option<PoolHandle>) {
         let (tx, rx) = mpsc::channel();
-        let runner = JobRunner::spawn(tx, |m: JobMsg<f64, ()>| {
+        let wrap = |m: JobMsg<f64, ()>| {
             Msg::Map(JobMsg {
                 gen_: m.gen_,
                 event: match m.event {
@@ -134,7 +189,8 @@ mod tests {
                     JobEvent::Done { result, elapsed_ms } => JobEvent::Done { result, elapsed_ms },
                 },
             })
-        });
+        };
+        let runner = JobRunner::spawn(tx, wrap, pool);
         runner.perform(Command::Start {
             gen_: 9,
             job: Box::new(Boom),

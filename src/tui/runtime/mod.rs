@@ -7,10 +7,14 @@
 //!
 //! Nothing here is global: a runtime is made per explorer (its inbox, its
 //! workers, its presets folder), so several explorers can run in one process.
+//! Served explorers compute on one shared, fairly scheduled pool ([`pool`]);
+//! the local explorer's workers compute on their own threads and rayon's pool.
 
 pub mod event_loop;
 pub mod input;
 pub mod jobs;
+#[cfg_attr(not(feature = "serve"), allow(dead_code))]
+pub mod pool;
 pub mod save;
 pub mod signals;
 pub mod terminal;
@@ -33,6 +37,7 @@ use super::simulation::SimJob;
 use super::sweep::worker::SweepJob;
 use gearscope::catalog::Source;
 use jobs::JobRunner;
+use pool::PoolHandle;
 
 /// The saved presets' folder (`gearscope::config`).
 pub fn presets_dir() -> Option<PathBuf> {
@@ -69,14 +74,26 @@ pub struct Runtime {
 impl Runtime {
     /// Job runners that answer into `tx`; saved presets live in `presets_dir`.
     pub fn new(tx: Sender<Msg>, presets_dir: Option<PathBuf>) -> Self {
+        Self::build(tx, presets_dir, None)
+    }
+
+    /// A served explorer's runtime: its jobs compute on the shared pool
+    /// (`pool`), each kind still latest-wins on its own worker.
+    #[cfg(feature = "serve")]
+    pub fn pooled(tx: Sender<Msg>, presets_dir: Option<PathBuf>, pool: PoolHandle) -> Self {
+        Self::build(tx, presets_dir, Some(pool))
+    }
+
+    fn build(tx: Sender<Msg>, presets_dir: Option<PathBuf>, pool: Option<PoolHandle>) -> Self {
+        let p = || pool.clone();
         Runtime {
-            sim: JobRunner::spawn(tx.clone(), Msg::Sim),
-            sweep: JobRunner::spawn(tx.clone(), Msg::Sweep),
-            map: JobRunner::spawn(tx.clone(), Msg::Map),
-            basins: JobRunner::spawn(tx.clone(), Msg::Basins),
-            cont: JobRunner::spawn(tx.clone(), Msg::Cont),
-            dense: JobRunner::spawn(tx.clone(), Msg::Dense),
-            export: JobRunner::spawn(tx.clone(), Msg::Export),
+            sim: JobRunner::spawn(tx.clone(), Msg::Sim, p()),
+            sweep: JobRunner::spawn(tx.clone(), Msg::Sweep, p()),
+            map: JobRunner::spawn(tx.clone(), Msg::Map, p()),
+            basins: JobRunner::spawn(tx.clone(), Msg::Basins, p()),
+            cont: JobRunner::spawn(tx.clone(), Msg::Cont, p()),
+            dense: JobRunner::spawn(tx.clone(), Msg::Dense, p()),
+            export: JobRunner::spawn(tx.clone(), Msg::Export, p()),
             tx,
             presets_dir,
             export_dir: None,

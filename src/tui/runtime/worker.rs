@@ -32,7 +32,7 @@ impl<J: Send + 'static> Worker<J> {
     /// Start the thread; `run(gen, job, cancel)` does one job.
     pub fn spawn<F>(name: &str, mut run: F) -> Self
     where
-        F: FnMut(u64, J, &AtomicBool) + Send + 'static,
+        F: FnMut(u64, J, &Arc<AtomicBool>) + Send + 'static,
     {
         let shared = Arc::new(Shared {
             state: Mutex::new(State {

@@ -12,7 +12,7 @@ use gearscope::stiffness::quadrature::Guard;
 
 use super::SimJob;
 use super::view_model::{Physics, Response};
-use crate::tui::job::{JobCtx, Task, throttled};
+use crate::tui::job::{JobCtx, Placement, Task, throttled};
 
 /// Simulate `preset`; `Ok(None)` when cancelled. The stiffness comes from
 /// (and goes to) the worker's `cache`; `cancel` stops the stiffness stage
@@ -54,6 +54,7 @@ impl Task for SimJob {
     type Update = f64;
     type Output = Box<Response>;
     const THREAD: &'static str = "gearscope-sim";
+    const PLACEMENT: Placement = Placement::Interactive;
 
     fn run(&self, ctx: &JobCtx<'_, f64>) -> Result<Option<Box<Response>>, String> {
         let progress = throttled(ctx.post);
