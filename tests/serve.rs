@@ -460,8 +460,9 @@ fn a_slider_redraws_its_result_while_another_session_maps_100_by_100() {
         s.contains(" 100 100")
     });
     mapper.keys(&["Escape"]);
-    mapper.wait("the 100 × 100 map running", 20, |s| {
-        mapping(s).is_some() && !s.contains(" 100 100")
+    // Its first row done: the map's rows hold the pool's threads.
+    mapper.wait("the 100 × 100 map's first row", 120, |s| {
+        mapping(s).is_some_and(|p| p >= 1.0) && !s.contains(" 100 100")
     });
     // Another moves a slider three times: each time the new result is drawn
     // (the status line back to "done in"), while the map still runs.

@@ -133,3 +133,73 @@ impl MapJob {
         Ok(Some(()))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::sync::mpsc;
+    use std::time::Duration;
+
+    use gearscope::regime_map::{Axis, Branch, MapSpec, Row};
+
+    use super::*;
+    use crate::tui::app::Msg;
+    use crate::tui::job::{Command, JobEvent};
+    use crate::tui::runtime::jobs::JobRunner;
+    use crate::tui::runtime::pool::Pool;
+
+    /// The rows of a 3 × 4 map job, run by a runner with or without a pool.
+    fn rows_of(pool: Option<PoolHandle>) -> Vec<Row> {
+        let mut preset = Preset::default();
+        preset.solver.transient_periods = 30;
+        preset.solver.recorded_periods = 16;
+        let axis = |key: &str, from, to, n| Axis {
+            key: key.into(),
+            from,
+            to,
+            n,
+        };
+        let spec = MapSpec {
+            x: axis("operating.speed_rpm", 800.0, 1200.0, 3),
+            y: axis("operating.backlash_mm", 0.3, 0.6, 4),
+            direction: Branch::Both,
+        };
+        let job = MapJob {
+            preset,
+            spec,
+            rows: vec![2, 0, 3, 1],
+        };
+        let (tx, rx) = mpsc::channel();
+        let runner = JobRunner::spawn(tx, Msg::Map, pool);
+        runner.perform(Command::Start {
+            gen_: 1,
+            job: Box::new(job),
+        });
+        let mut rows = Vec::new();
+        loop {
+            match rx
+                .recv_timeout(Duration::from_secs(300))
+                .expect("the map ends")
+            {
+                Msg::Map(m) => match m.event {
+                    JobEvent::Update(row) => rows.push(*row),
+                    JobEvent::Done { result, .. } => {
+                        result.unwrap();
+                        break;
+                    }
+                },
+                other => panic!("{other:?}"),
+            }
+        }
+        rows.sort_by_key(|r| r.stats.iy);
+        rows
+    }
+
+    #[test]
+    fn a_map_on_the_shared_pool_is_the_local_explorers_map() {
+        let local = rows_of(None);
+        let pool = Pool::new(2).unwrap();
+        let pooled = rows_of(Some(pool.session()));
+        assert_eq!(local.len(), 4);
+        assert_eq!(pooled, local);
+    }
+}
