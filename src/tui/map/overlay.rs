@@ -425,6 +425,7 @@ mod tests {
                 cancel: &cancel,
                 cache: &cache,
                 post: &post,
+                pool: None,
             })
         };
         let mut p = Preset::default();
