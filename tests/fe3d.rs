@@ -2,6 +2,8 @@
 //! `--fit-width` over the cached 3-D FE tables (`tests/data/fe3d/`), the
 //! command's JSON, and its refusals naming the flag or key. The library's
 //! 3-D check against the cached tables is tested in `fe/tests/fe3d.rs`.
+//! The refits need the cargo feature `fit` (`.ci/run` builds it); without it
+//! they are ignored, and a test here checks that the refit is refused by name.
 
 /// The `gearscope` binary with `args`.
 fn run(args: &[&str]) -> std::process::Output {
@@ -41,6 +43,10 @@ fn fit_table(extra: &[&str]) -> (String, String) {
 /// `load_width::TORSION_FIT`, and every one of the seven original hold-out
 /// gears is within 6.5 % of the 3-D FE (measured −5.5 … +6.0 %).
 #[test]
+#[cfg_attr(
+    not(feature = "fit"),
+    ignore = "needs the cargo feature `fit` (--features fit)"
+)]
 fn fit_width_under_the_torsion_body_reproduces_its_table() {
     let (table, out) = fit_table(&["--body-model", "torsion"]);
     assert!(table.starts_with("pub const TORSION_FIT"), "{table}");
@@ -62,6 +68,10 @@ fn fit_width_under_the_torsion_body_reproduces_its_table() {
 /// The coefficient table in load_width.rs is the output of `gearscope fe3d
 /// --fit-width` over the cached tables, and a bad directory is named.
 #[test]
+#[cfg_attr(
+    not(feature = "fit"),
+    ignore = "needs the cargo feature `fit` (--features fit)"
+)]
 fn fit_width_reproduces_the_source_table() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe3d");
     let (table, out) = fit_table(&[]);
@@ -105,6 +115,20 @@ fn fit_width_reproduces_the_source_table() {
     );
     let o = run(&["fe3d", "--fit-width", "--input", dir, "--h", "5"]);
     assert!(!o.status.success(), "--h with --fit-width accepted");
+}
+
+/// Without the feature `fit`, `--fit-width` (a refit) is refused with the
+/// feature's name, not run or crashed.
+#[cfg(not(feature = "fit"))]
+#[test]
+fn fit_width_without_the_feature_names_it() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe3d");
+    let o = run(&["fe3d", "--fit-width", "--input", dir]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("--features fit"),
+        "{err}"
+    );
 }
 
 /// The 3-D FE grid `stiffness` takes its band from (`stiffness::trust::GRID`)

@@ -9,10 +9,17 @@
 //! root-clamped), so that neither part's width can make up for the other's. Solver: Levenberg–Marquardt
 //! (`levenberg-marquardt`, nalgebra) on the seven coefficients, with a
 //! central-difference Jacobian (step 1e-6 relative). Inputs in mm and µm/N.
+//!
+//! The solver ([`fit`]) is behind the cargo feature `fit` (it alone needs
+//! nalgebra and `levenberg-marquardt`): refitting the table is a maintainer's
+//! step, so the default build leaves those crates out; [`WidthPoint`] is
+//! always there (the CLI reads and checks the tables with it).
 
 use gearscope_core::stiffness::BodyModel;
 use gearscope_core::stiffness::load_width::{WidthLaw, WidthSample};
+#[cfg(feature = "fit")]
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+#[cfg(feature = "fit")]
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 
 /// One fitted point: the gear contact and its FE compliances, µm/N.
@@ -54,12 +61,14 @@ pub struct WidthFit {
     pub evaluations: usize,
 }
 
+#[cfg(feature = "fit")]
 struct Problem<'a> {
     points: &'a [WidthPoint],
     body: BodyModel,
     x: DVector<f64>,
 }
 
+#[cfg(feature = "fit")]
 impl Problem<'_> {
     fn residuals_at(&self, x: &DVector<f64>) -> DVector<f64> {
         let law = law_of(x);
@@ -79,10 +88,12 @@ impl Problem<'_> {
     }
 }
 
+#[cfg(feature = "fit")]
 fn law_of(x: &DVector<f64>) -> WidthLaw {
     WidthLaw::from_array(std::array::from_fn(|i| x[i]))
 }
 
+#[cfg(feature = "fit")]
 impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
     type ResidualStorage = Owned<f64, Dyn>;
     type JacobianStorage = Owned<f64, Dyn, Dyn>;
@@ -120,6 +131,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
     }
 }
 
+#[cfg(feature = "fit")]
 /// Fit the seven coefficients to `points` under the body model `body`,
 /// starting from `start`. None when the solver fails (a non-finite residual
 /// or no convergence).
@@ -144,7 +156,7 @@ pub fn fit(points: &[WidthPoint], start: &WidthLaw, body: BodyModel) -> Option<W
     })
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "fit"))]
 mod tests {
     use super::*;
     use gearscope_core::stiffness::load_width::{FITTED, WidthInputs};

@@ -12,11 +12,13 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use gearscope::fe::width_fit::{self, WidthPoint};
+use gearscope::fe::width_fit::WidthPoint;
 use gearscope::physical::mesh_settings;
 use gearscope::preset::Preset;
 use gearscope::stiffness::BodyModel;
-use gearscope::stiffness::load_width::{FITTED, TORSION_FIT, WidthLaw};
+#[cfg(feature = "fit")]
+use gearscope::stiffness::load_width::TORSION_FIT;
+use gearscope::stiffness::load_width::{FITTED, WidthLaw};
 use gearscope::stiffness::trust::GridPoint;
 use gearscope::stiffness::{gear_width_sample, geometry, normal_force_from_gear_torque};
 
@@ -166,6 +168,7 @@ fn variants(dir: &Path, body: BodyModel) -> Result<Vec<Variant>, String> {
 }
 
 /// The Rust source of the table `name` for `law`, three significant digits.
+#[cfg(feature = "fit")]
 fn rust_source(name: &str, law: &WidthLaw) -> String {
     let mut s = format!("pub const {name}: WidthLaw = WidthLaw {{\n");
     for (n, v) in WidthLaw::NAMES.iter().zip(law.to_array()) {
@@ -233,6 +236,23 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
         out.finish()?;
         return Ok(());
     }
+    refit(args, dir)
+}
+
+/// The refit without the solver: name the feature that brings it.
+#[cfg(not(feature = "fit"))]
+fn refit(_: &Fe3dArgs, _: &Path) -> Result<(), CliError> {
+    Err(CliError::Input(
+        "--fit-width (without --trust-table) refits the width's table with Levenberg–Marquardt, \
+         which this build leaves out: build with `--features fit` (cargo build --release --features fit)"
+            .into(),
+    ))
+}
+
+/// Fit the width law to the fitted variants of `dir` and print its table and
+/// each variant's range of PEM/FE − 1.
+#[cfg(feature = "fit")]
+fn refit(args: &Fe3dArgs, dir: &Path) -> Result<(), CliError> {
     let body = super::stiffness::body_model(args.body_model.as_deref());
     let all = variants(dir, body)
         .map_err(|e| CliError::Input(format!("--input {}: {e}", dir.display())))?;
@@ -245,7 +265,7 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
         BodyModel::Fitted => ("FITTED", FITTED),
         BodyModel::Torsion => ("TORSION_FIT", TORSION_FIT),
     };
-    let fit = width_fit::fit(&points, &in_use, body)
+    let fit = gearscope::fe::width_fit::fit(&points, &in_use, body)
         .ok_or_else(|| CliError::Input("the width fit did not converge".into()))?;
     let mut out = Sink::new(args.common.out.output.as_deref());
     write!(out, "{}", rust_source(name, &fit.law))?;
