@@ -14,6 +14,7 @@ pub mod segments;
 pub mod settle;
 pub mod shooting;
 pub mod shooting_options;
+pub(crate) mod step_failure;
 pub mod turning;
 
 pub use continuation::{

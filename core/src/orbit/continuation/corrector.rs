@@ -5,11 +5,12 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::types::BranchPoint;
-use crate::orbit::family::{FamilyError, PresetFamily};
+use crate::orbit::family::PresetFamily;
 use crate::orbit::linalg::{bordered_newton_step, cross, dot, norm, null_vector, unit};
 use crate::orbit::multishoot::{Shot, shoot};
 use crate::orbit::segments::Segments;
-use crate::orbit::shooting::{PeriodicOrbit, ShootingError, ShootingOptions};
+use crate::orbit::shooting::{PeriodicOrbit, ShootingOptions};
+pub(super) use crate::orbit::step_failure::StepFailure;
 use crate::orbit::turning::{crossings, segment_turning_points, x_range};
 
 /// Most Newton iterations of the corrector. Long orbits with large
@@ -92,28 +93,6 @@ pub(super) struct Problem<'a> {
     pub(super) period: usize,
     pub(super) opts: ShootingOptions,
     pub(super) cancel: Option<&'a AtomicBool>,
-}
-
-/// Why a corrector failed.
-#[derive(Debug)]
-pub(super) enum StepFailure {
-    /// Newton did not converge (try a shorter step).
-    Newton(String),
-    /// The family refused λ.
-    Family(FamilyError),
-    /// Cancelled.
-    Cancelled,
-}
-
-impl From<ShootingError> for StepFailure {
-    fn from(e: ShootingError) -> Self {
-        match e {
-            ShootingError::Solver(crate::solver::SolverError::Cancelled { .. }) => {
-                StepFailure::Cancelled
-            }
-            e => StepFailure::Newton(e.to_string()),
-        }
-    }
 }
 
 /// The nodes `y_j` of the unknowns `z`.

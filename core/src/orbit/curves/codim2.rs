@@ -27,9 +27,9 @@ use crate::orbit::linalg::axpy;
 use crate::orbit::locate::{Bracket, illinois};
 use crate::orbit::multishoot::shoot;
 
-use super::StepFailure;
 use super::extended::{Extended, nodes_of, params_of};
 use super::trace::State;
+use crate::orbit::step_failure::StepFailure;
 
 /// Kind of a codimension-two point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -40,11 +40,11 @@ use serde::Serialize;
 use crate::orbit::continuation::SpecialKind;
 use crate::orbit::floquet::Complex;
 use crate::orbit::shooting::{MAX_PERIOD, ShootingOptions};
+use crate::orbit::step_failure::StepFailure;
 use crate::preset::Preset;
 
 pub use codim2::Codim2Kind;
 pub use plane::Plane;
-pub(crate) use types::StepFailure;
 pub use types::{CurveError, CurveSpec};
 
 use extended::Extended;

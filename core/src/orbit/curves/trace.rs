@@ -17,8 +17,8 @@ use crate::orbit::segments::Segments;
 use crate::orbit::shooting::PeriodicOrbit;
 use crate::orbit::turning::{crossings, segment_extrema};
 
-use super::StepFailure;
 use super::extended::{Defining, Evaluation, Extended, nodes_of, oriented, params_of};
+use crate::orbit::step_failure::StepFailure;
 
 /// Most Newton iterations of the corrector.
 const ITERATIONS: usize = 12;

@@ -9,7 +9,6 @@ use serde::Serialize;
 
 use crate::orbit::continuation::SpecialKind;
 use crate::orbit::family::FamilyError;
-use crate::orbit::shooting::ShootingError;
 
 /// What to compute.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -113,23 +112,4 @@ pub enum CurveError {
     /// Cancelled.
     #[error("cancelled")]
     Cancelled,
-}
-
-/// Why one step of the work failed.
-#[derive(Debug)]
-pub(crate) enum StepFailure {
-    Newton(String),
-    Family(FamilyError),
-    Cancelled,
-}
-
-impl From<ShootingError> for StepFailure {
-    fn from(e: ShootingError) -> Self {
-        match e {
-            ShootingError::Solver(crate::solver::SolverError::Cancelled { .. }) => {
-                StepFailure::Cancelled
-            }
-            e => StepFailure::Newton(e.to_string()),
-        }
-    }
 }
