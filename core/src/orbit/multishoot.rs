@@ -23,6 +23,7 @@ use crate::orbit::floquet::{floquet, floquet_with_det};
 use crate::orbit::linalg::solve;
 use crate::orbit::segments::{Bound, SegmentMap, Segments, segment_map};
 use crate::orbit::shooting::{PeriodicOrbit, ShootingError, ShootingOptions, mat_mul, residual};
+use crate::orbit::shooting_options::damped_newton;
 use crate::solver::SolverStats;
 
 /// The segments of one orbit integrated from their nodes.
@@ -224,51 +225,33 @@ pub fn newton(
     cancel: Option<&AtomicBool>,
     stats: &mut SolverStats,
 ) -> Result<(Shot, usize), ShootingError> {
-    let mut shot = shoot(p, segments, &nodes, opts, cancel)?;
+    let shot = shoot(p, segments, &nodes, opts, cancel)?;
     add_stats(stats, shot.stats());
-    let mut res = shot.residual();
-    for it in 0..=opts.max_iterations {
-        if res <= opts.tol {
-            return Ok((shot, it));
-        }
-        if it == opts.max_iterations {
-            break;
-        }
-        let rhs: Vec<f64> = shot.residuals().iter().map(|r| -r).collect();
-        let d = solve(shot.node_jacobian(false, 0), rhs).ok_or(ShootingError::Singular {
-            det: crate::orbit::floquet::fold_test(shot.monodromy()),
-        })?;
-        let mut lambda = 1.0;
-        loop {
+    let res = shot.residual();
+    let (shot, _, it) = damped_newton(
+        (shot, res),
+        segments.period,
+        opts,
+        |shot| {
+            let rhs: Vec<f64> = shot.residuals().iter().map(|r| -r).collect();
+            solve(shot.node_jacobian(false, 0), rhs).ok_or(ShootingError::Singular {
+                det: crate::orbit::floquet::fold_test(shot.monodromy()),
+            })
+        },
+        |shot, d, lambda| {
             let trial_nodes: Vec<[f64; 2]> = shot
                 .nodes
                 .iter()
                 .enumerate()
                 .map(|(j, y)| [y[0] + lambda * d[2 * j], y[1] + lambda * d[2 * j + 1]])
                 .collect();
-            let trial = match shoot(p, segments, &trial_nodes, opts, cancel) {
-                Ok(t) => t,
-                Err(ShootingError::Unbounded { .. }) if lambda > 1e-3 => {
-                    lambda *= 0.5;
-                    continue;
-                }
-                Err(e) => return Err(e),
-            };
+            let trial = shoot(p, segments, &trial_nodes, opts, cancel)?;
             add_stats(stats, trial.stats());
             let rt = trial.residual();
-            if rt < res || lambda < 1e-3 {
-                shot = trial;
-                res = rt;
-                break;
-            }
-            lambda *= 0.5;
-        }
-    }
-    Err(ShootingError::NoConvergence {
-        period: segments.period,
-        iterations: opts.max_iterations,
-        residual: res,
-    })
+            Ok((trial, rt))
+        },
+    )?;
+    Ok((shot, it))
 }
 
 #[cfg(test)]

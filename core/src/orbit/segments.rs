@@ -25,7 +25,7 @@ use std::sync::atomic::AtomicBool;
 use crate::dimensionless::DimensionlessParams;
 use crate::equation::GearTangentOde;
 use crate::orbit::shooting::{ShootingError, ShootingOptions, mat_mul};
-use crate::solver::{Dopri5, SampleGrid, SolverOptions, SolverStats, StepControl};
+use crate::solver::{Dopri5, SampleGrid, SolverStats, StepControl};
 
 /// Largest stretch of one segment before it is split (see the module docs).
 pub const SEGMENT_GROWTH: f64 = 10.0;
@@ -202,11 +202,7 @@ pub fn segment_map(
 ) -> Result<SegmentMap, ShootingError> {
     let period = p.period();
     let (a, b) = (seg.starts[j], seg.end(j));
-    let options = SolverOptions {
-        rtol: opts.rtol,
-        atol: opts.atol,
-        ..SolverOptions::default()
-    };
+    let options = opts.solver();
     let t_start = seg.time(a, period);
     let mut s = Dopri5::new(
         GearTangentOde { p: *p },

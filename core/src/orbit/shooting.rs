@@ -33,6 +33,7 @@ use crate::dimensionless::DimensionlessParams;
 use crate::orbit::floquet::{eigenvalues, floquet, modulus};
 use crate::orbit::multishoot::{add_stats, newton, trajectory_nodes};
 use crate::orbit::segments::{SEGMENT_GROWTH, Segments, segment_map};
+use crate::orbit::shooting_options::damped_newton;
 use crate::solver::SolverStats;
 
 pub use crate::orbit::periodic_orbit::PeriodicOrbit;
@@ -101,52 +102,28 @@ pub fn find_orbit(
         return Err(ShootingError::Period { period });
     }
     let mut stats = SolverStats::default();
-    let mut y = guess;
-    let mut map = stroboscopic_map(p, y, period, opts, cancel)?;
+    let y = guess;
+    let map = stroboscopic_map(p, y, period, opts, cancel)?;
     add_stats(&mut stats, map.stats);
     let growth = modulus(eigenvalues(map.monodromy)[0]);
     if growth > SEGMENT_GROWTH {
         return find_orbit_multiple(p, guess, Segments::for_growth(period, growth), opts, cancel);
     }
-    let mut res = residual(y, map.y);
-    for it in 0..=opts.max_iterations {
-        if res <= opts.tol {
-            return Ok(orbit_from(p, y, map, res, it, stats));
-        }
-        if it == opts.max_iterations {
-            break;
-        }
-        let r = [map.y[0] - y[0], map.y[1] - y[1]];
-        let d = newton_step(map.monodromy, r)?;
-        // Damped step: halve until the residual decreases.
-        let mut lambda = 1.0;
-        loop {
+    let res = residual(y, map.y);
+    let ((y, map), res, it) = damped_newton(
+        ((y, map), res),
+        period,
+        opts,
+        |(y, map)| newton_step(map.monodromy, [map.y[0] - y[0], map.y[1] - y[1]]),
+        |(y, _), d, lambda| {
             let yt = [y[0] + lambda * d[0], y[1] + lambda * d[1]];
-            let trial = stroboscopic_map(p, yt, period, opts, cancel);
-            let trial = match trial {
-                Ok(t) => t,
-                Err(ShootingError::Unbounded { .. }) if lambda > 1e-3 => {
-                    lambda *= 0.5;
-                    continue;
-                }
-                Err(e) => return Err(e),
-            };
+            let trial = stroboscopic_map(p, yt, period, opts, cancel)?;
             add_stats(&mut stats, trial.stats);
             let rt = residual(yt, trial.y);
-            if rt < res || lambda < 1e-3 {
-                y = yt;
-                map = trial;
-                res = rt;
-                break;
-            }
-            lambda *= 0.5;
-        }
-    }
-    Err(ShootingError::NoConvergence {
-        period,
-        iterations: opts.max_iterations,
-        residual: res,
-    })
+            Ok(((yt, trial), rt))
+        },
+    )?;
+    Ok(orbit_from(p, y, map, res, it, stats))
 }
 
 /// [`find_orbit`] by multiple shooting on `segments`, from the nodes along

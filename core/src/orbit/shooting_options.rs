@@ -9,7 +9,7 @@
 use serde::Serialize;
 
 use crate::dimensionless::ParamError;
-use crate::solver::SolverError;
+use crate::solver::{SolverError, SolverOptions};
 
 /// Largest period `p` (in mesh periods) of an orbit: the longest period the
 /// analysis can report from its default record (512 points, 4 repeats).
@@ -35,6 +35,18 @@ impl Default for ShootingOptions {
             atol: 1e-13,
             tol: 1e-10,
             max_iterations: 40,
+        }
+    }
+}
+
+impl ShootingOptions {
+    /// The solver's settings for the shooting's integrations: these
+    /// tolerances, the rest the solver's defaults.
+    pub fn solver(&self) -> SolverOptions {
+        SolverOptions {
+            rtol: self.rtol,
+            atol: self.atol,
+            ..SolverOptions::default()
         }
     }
 }
@@ -98,4 +110,49 @@ pub fn mat_mul(a: [[f64; 2]; 2], b: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
 pub fn residual(y: [f64; 2], py: [f64; 2]) -> f64 {
     let r = (py[0] - y[0]).abs().max((py[1] - y[1]).abs());
     r / y[0].abs().max(y[1].abs()).max(1.0)
+}
+
+/// Newton's method damped by halving, shared by single and multiple shooting:
+/// from `start` (a state and its scaled residual), while the residual is over
+/// `opts.tol` and at most `opts.max_iterations` times, take the `direction`
+/// of the state and try `trial(state, direction, λ)` for λ = 1, ½, ¼, … until
+/// its residual is smaller (or λ < 10⁻³); an unbounded trial halves λ too
+/// while λ > 10⁻³. Returns the converged state, its residual and the
+/// iterations taken, or [`ShootingError::NoConvergence`] for `period`.
+pub(crate) fn damped_newton<S, D>(
+    start: (S, f64),
+    period: usize,
+    opts: &ShootingOptions,
+    mut direction: impl FnMut(&S) -> Result<D, ShootingError>,
+    mut trial: impl FnMut(&S, &D, f64) -> Result<(S, f64), ShootingError>,
+) -> Result<(S, f64, usize), ShootingError> {
+    let (mut state, mut res) = start;
+    for it in 0..=opts.max_iterations {
+        if res <= opts.tol {
+            return Ok((state, res, it));
+        }
+        if it == opts.max_iterations {
+            break;
+        }
+        let d = direction(&state)?;
+        let mut lambda = 1.0;
+        loop {
+            match trial(&state, &d, lambda) {
+                Ok((next, rt)) if rt < res || lambda < 1e-3 => {
+                    state = next;
+                    res = rt;
+                    break;
+                }
+                Ok(_) => {}
+                Err(ShootingError::Unbounded { .. }) if lambda > 1e-3 => {}
+                Err(e) => return Err(e),
+            }
+            lambda *= 0.5;
+        }
+    }
+    Err(ShootingError::NoConvergence {
+        period,
+        iterations: opts.max_iterations,
+        residual: res,
+    })
 }

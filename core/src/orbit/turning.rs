@@ -21,7 +21,7 @@ use crate::dimensionless::DimensionlessParams;
 use crate::equation::GearOde;
 use crate::orbit::segments::Segments;
 use crate::orbit::shooting::{ShootingError, ShootingOptions};
-use crate::solver::{Dopri5, MAX_EVENTS, OdeSystem, SolverOptions, StepControl};
+use crate::solver::{Dopri5, MAX_EVENTS, OdeSystem, StepControl};
 
 /// The gear equation with a third switching function `g2 = v`.
 struct TurningOde {
@@ -82,11 +82,7 @@ pub fn segment_extrema(
     opts: &ShootingOptions,
     cancel: Option<&AtomicBool>,
 ) -> Result<Vec<[f64; 3]>, ShootingError> {
-    let options = SolverOptions {
-        rtol: opts.rtol,
-        atol: opts.atol,
-        ..SolverOptions::default()
-    };
+    let options = opts.solver();
     let ode = TurningOde {
         ode: GearOde { p: *p },
     };
