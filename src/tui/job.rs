@@ -18,7 +18,9 @@
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use gearscope::physical::StiffnessCache;
+use gearscope::physical::{Model, StiffnessCache};
+use gearscope::preset::Preset;
+use gearscope::stiffness::quadrature::Guard;
 
 /// The state of one feature's background job, with its newest result.
 #[derive(Debug, Clone, PartialEq)]
@@ -253,5 +255,24 @@ mod tests {
             p(i as f64 / 1000.0);
         }
         assert_eq!(seen.lock().unwrap().len(), 51);
+    }
+}
+
+/// The model of `preset` in a worker: the stiffness from (and into) the
+/// worker's `cache`, `cancel` stopping its integrals; `Ok(None)` when
+/// cancelled, the model's refusal as text otherwise.
+pub fn cached_model(
+    preset: &Preset,
+    cache: &StiffnessCache,
+    cancel: &AtomicBool,
+) -> Result<Option<Model>, String> {
+    let guard = Guard {
+        cancel: Some(cancel),
+        ..Guard::default()
+    };
+    match Model::from_preset_cached(preset, guard, Some(cache)) {
+        Ok(m) => Ok(Some(m)),
+        Err(e) if e.is_cancelled() => Ok(None),
+        Err(e) => Err(e.to_string()),
     }
 }

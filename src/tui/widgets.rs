@@ -125,6 +125,19 @@ pub fn render_chart(
     area: Rect,
     buf: &mut Buffer,
 ) {
+    let y_labels = labels(yb, area.height * 3);
+    render_chart_with_y_labels(sets, block, xb, (yb, y_labels), area, buf);
+}
+
+/// [`render_chart`] with the y axis's own labels (e.g. decades of a log axis).
+pub fn render_chart_with_y_labels<'a>(
+    sets: Vec<Dataset<'a>>,
+    block: Block<'a>,
+    xb: [f64; 2],
+    (yb, y_labels): ([f64; 2], Vec<Line<'a>>),
+    area: Rect,
+    buf: &mut Buffer,
+) {
     Chart::new(sets)
         .block(block)
         .x_axis(
@@ -136,7 +149,7 @@ pub fn render_chart(
         .y_axis(
             Axis::default()
                 .bounds(yb)
-                .labels(labels(yb, area.height * 3))
+                .labels(y_labels)
                 .style(theme::DIM),
         )
         .render(area, buf);

@@ -271,12 +271,25 @@ pub(crate) mod tests {
         );
     }
 
-    #[test]
-    fn bifurcation_view_80x24() {
+    /// The fixed app on the bifurcation view with the sweep focused: the
+    /// fixed upward sweep, or (`both`) the sweep both ways, 1.234 s.
+    fn bifurcation_app(both: bool) -> App {
         let mut app = fixed_app();
         app.focus = 1;
         app.view = View::Bifurcation;
-        app.sweep.job.result = Some(fixed_sweep());
+        if both {
+            app.sweep.direction = Direction::Both;
+            app.sweep.job.result = Some(fixed_sweep_both());
+            app.sweep.job.elapsed_ms = Some(1234);
+        } else {
+            app.sweep.job.result = Some(fixed_sweep());
+        }
+        app
+    }
+
+    #[test]
+    fn bifurcation_view_80x24() {
+        let app = bifurcation_app(false);
         snapshot!(
             "ui__tests",
             "bifurcation_view_80x24",
@@ -286,12 +299,7 @@ pub(crate) mod tests {
 
     #[test]
     fn bifurcation_both_ways_100x30() {
-        let mut app = fixed_app();
-        app.focus = 1;
-        app.view = View::Bifurcation;
-        app.sweep.direction = Direction::Both;
-        app.sweep.job.result = Some(fixed_sweep_both());
-        app.sweep.job.elapsed_ms = Some(1234);
+        let app = bifurcation_app(true);
         snapshot!(
             "ui__tests",
             "bifurcation_both_ways_100x30",
@@ -301,12 +309,7 @@ pub(crate) mod tests {
 
     #[test]
     fn both_ways_marks_the_down_branch_at_both_sizes() {
-        let mut app = fixed_app();
-        app.focus = 1;
-        app.view = View::Bifurcation;
-        app.sweep.direction = Direction::Both;
-        app.sweep.job.result = Some(fixed_sweep_both());
-        app.sweep.job.elapsed_ms = Some(1234);
+        let app = bifurcation_app(true);
         for (w, h) in [(100, 30), (80, 24)] {
             let t = render(&app, w, h);
             let s = text(&t);

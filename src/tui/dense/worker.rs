@@ -8,12 +8,11 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use gearscope::budget;
-use gearscope::physical::{Model, StiffnessCache};
+use gearscope::physical::StiffnessCache;
 use gearscope::simulate::{Control, SimulationSettings, simulate};
-use gearscope::stiffness::quadrature::Guard;
 
 use super::{CHUNK_PERIODS, DenseJob};
-use crate::tui::job::{JobCtx, Task};
+use crate::tui::job::{JobCtx, Task, cached_model};
 
 /// Fill `job`'s section, posting each chunk's points; `Ok(false)` when
 /// cancelled.
@@ -23,14 +22,8 @@ pub fn fill(
     cancel: &AtomicBool,
     post: &(dyn Fn(Vec<(f64, f64)>) + Sync),
 ) -> Result<bool, String> {
-    let guard = Guard {
-        cancel: Some(cancel),
-        ..Guard::default()
-    };
-    let model = match Model::from_preset_cached(&job.preset, guard, Some(cache)) {
-        Ok(m) => m,
-        Err(e) if e.is_cancelled() => return Ok(false),
-        Err(e) => return Err(e.to_string()),
+    let Some(model) = cached_model(&job.preset, cache, cancel)? else {
+        return Ok(false);
     };
     let mut settings = SimulationSettings::from_preset(&job.preset);
     settings.early_stop = false;

@@ -7,12 +7,11 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
 use gearscope::atomic_write::write_atomic;
-use gearscope::physical::{Model, StiffnessCache};
+use gearscope::physical::StiffnessCache;
 use gearscope::simulate::{Control, SimulationSettings, simulate};
-use gearscope::stiffness::quadrature::Guard;
 
 use super::{ExportJob, ExportReport, ExportView, folder_stem, stamp};
-use crate::tui::job::{JobCtx, Task};
+use crate::tui::job::{JobCtx, Task, cached_model};
 
 /// The folder exports go into: `$GEARSCOPE_EXPORT_DIR`, else the working
 /// directory.
@@ -99,14 +98,8 @@ pub fn files(
     let mut out = Files::default();
     match &job.view {
         ExportView::Charts { dense } => {
-            let guard = Guard {
-                cancel: Some(cancel),
-                ..Guard::default()
-            };
-            let model = match Model::from_preset_cached(&job.preset, guard, Some(cache)) {
-                Ok(m) => m,
-                Err(e) if e.is_cancelled() => return Ok(None),
-                Err(e) => return Err(e.to_string()),
+            let Some(model) = cached_model(&job.preset, cache, cancel)? else {
+                return Ok(None);
             };
             let settings = SimulationSettings::from_preset(&job.preset);
             let control = Control {

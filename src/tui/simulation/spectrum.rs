@@ -6,11 +6,11 @@ use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::symbols::Marker;
 use ratatui::text::Line;
-use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Widget};
+use ratatui::widgets::{Dataset, GraphType, Widget};
 
 use super::view_model::Response;
 use crate::tui::theme;
-use crate::tui::widgets::{fits, labels, panel};
+use crate::tui::widgets::{fits, panel, render_chart_with_y_labels};
 
 /// Highest frequency shown, in multiples of the mesh frequency.
 pub const SPECTRUM_MAX: f64 = 4.0;
@@ -51,22 +51,12 @@ impl Widget for SpectrumPanel<'_> {
             .iter()
             .map(|e| Line::from(format!("1e{e:.0}")))
             .collect::<Vec<_>>();
-        let xb = [0.0, fmax];
-        Chart::new(vec![
-            Dataset::default()
-                .graph_type(GraphType::Line)
-                .marker(self.marker)
-                .style(Style::new().fg(theme::SPECTRUM))
-                .data(&stems),
-        ])
-        .block(block)
-        .x_axis(
-            Axis::default()
-                .bounds(xb)
-                .labels(labels(xb, area.width))
-                .style(theme::DIM),
-        )
-        .y_axis(Axis::default().bounds(yb).labels(ylabels).style(theme::DIM))
-        .render(area, buf);
+        let data = Dataset::default()
+            .graph_type(GraphType::Line)
+            .marker(self.marker)
+            .style(Style::new().fg(theme::SPECTRUM))
+            .data(&stems);
+        let x_bounds = [0.0, fmax];
+        render_chart_with_y_labels(vec![data], block, x_bounds, (yb, ylabels), area, buf);
     }
 }

@@ -5,14 +5,13 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use gearscope::budget;
-use gearscope::physical::{Model, StiffnessCache};
+use gearscope::physical::StiffnessCache;
 use gearscope::preset::Preset;
 use gearscope::simulate::{Control, SimulationSettings, simulate};
-use gearscope::stiffness::quadrature::Guard;
 
 use super::SimJob;
 use super::view_model::{Physics, Response};
-use crate::tui::job::{JobCtx, Task, throttled};
+use crate::tui::job::{JobCtx, Task, cached_model, throttled};
 
 /// Simulate `preset`; `Ok(None)` when cancelled. The stiffness comes from
 /// (and goes to) the worker's `cache`; `cancel` stops the stiffness stage
@@ -24,14 +23,8 @@ pub fn compute_response(
     cancel: &AtomicBool,
     progress: &(dyn Fn(f64) + Sync),
 ) -> Result<Option<Response>, String> {
-    let guard = Guard {
-        cancel: Some(cancel),
-        ..Guard::default()
-    };
-    let model = match Model::from_preset_cached(preset, guard, Some(cache)) {
-        Ok(m) => m,
-        Err(e) if e.is_cancelled() => return Ok(None),
-        Err(e) => return Err(e.to_string()),
+    let Some(model) = cached_model(preset, cache, cancel)? else {
+        return Ok(None);
     };
     if cancel.load(Ordering::Relaxed) {
         return Ok(None);
