@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use gearscope::diagnose::explain;
-use gearscope::physical::Model;
+use gearscope::physical::{Model, ModelError};
 use gearscope::preset::{KeyKind, Origin, Preset, builtin_names, keys};
 use gearscope::simulate::{Control, SimulationSettings, simulate};
 
@@ -209,14 +209,8 @@ fn check_accepted(p: &Preset, with_model: bool, set: &[String]) -> Result<(), St
     if !with_model {
         return Ok(());
     }
-    let mut coarse = p.clone();
-    coarse.mesh.positions = coarse.mesh.positions.min(16);
-    coarse.mesh.slices = coarse.mesh.slices.min(4);
-    match Model::from_preset(&coarse) {
+    match coarse_model(p)? {
         Ok(m) => {
-            m.params
-                .validate()
-                .map_err(|e| format!("model out of range: {e}"))?;
             let d = &m.derived;
             for (name, v) in [("km", d.km_n_per_m), ("me", d.equivalent_mass_kg)] {
                 if !v.is_finite() && m.params.omega.is_finite() && m.stiffness.is_some() {
@@ -225,7 +219,26 @@ fn check_accepted(p: &Preset, with_model: bool, set: &[String]) -> Result<(), St
             }
             Ok(())
         }
-        Err(e) => check_message(&explain(&coarse, &e, set)),
+        Err((coarse, e)) => check_message(&explain(&coarse, &e, set)),
+    }
+}
+
+/// The model of a coarse copy of `p` (at most 16 positions and 4 slices, so
+/// that a case builds it in milliseconds): `Ok(model)` with its parameters in
+/// range, or the coarse preset and why it has no model; an `Err` when the
+/// parameters of the model are out of range.
+fn coarse_model(p: &Preset) -> Result<Result<Model, (Preset, ModelError)>, String> {
+    let mut coarse = p.clone();
+    coarse.mesh.positions = coarse.mesh.positions.min(16);
+    coarse.mesh.slices = coarse.mesh.slices.min(4);
+    match Model::from_preset(&coarse) {
+        Ok(m) => {
+            m.params
+                .validate()
+                .map_err(|e| format!("model out of range: {e}"))?;
+            Ok(Ok(m))
+        }
+        Err(e) => Ok(Err((coarse, e))),
     }
 }
 
@@ -302,6 +315,31 @@ impl Tally {
         if let Err(e) = r {
             self.failures.push((input, e));
         }
+    }
+
+    /// Print `report` and write it to `target/FILE` (`.ci/run` prints and
+    /// totals it), then fail with the first failure's reason and input; with
+    /// `save_failures` (preset inputs), the first 50 failing inputs also go to
+    /// `target/fuzz-failures/` (to be added to `tests/fuzz-corpus/`).
+    fn finish(&self, report: &str, file: &str, save_failures: bool) {
+        println!("{report}");
+        let target = Path::new(env!("CARGO_MANIFEST_DIR")).join("target");
+        let _ = std::fs::write(target.join(file), format!("{report}\n"));
+        let Some((input, why)) = self.failures.first() else {
+            return;
+        };
+        if save_failures {
+            let dir = target.join("fuzz-failures");
+            let _ = std::fs::create_dir_all(&dir);
+            for (i, (input, why)) in self.failures.iter().enumerate().take(50) {
+                let _ = std::fs::write(dir.join(format!("{i}.toml")), input);
+                let _ = std::fs::write(dir.join(format!("{i}.why")), why);
+            }
+        }
+        panic!(
+            "{report}\nfirst failure: {why}\ninput:\n{}",
+            input.chars().take(3000).collect::<String>()
+        );
     }
 }
 
@@ -413,26 +451,11 @@ fn fuzz_presets_sets_and_runs() {
         seconds,
         tally.slowest.as_secs_f64()
     );
-    println!("{report}");
     if scale() >= 1.0 {
         assert!(parse_cases - corpus_cases >= 100_000, "{report}");
         assert!(finished >= 1_000, "{report}");
     }
-    let target = Path::new(env!("CARGO_MANIFEST_DIR")).join("target");
-    let _ = std::fs::write(target.join("fuzz-report.txt"), format!("{report}\n"));
-    if !tally.failures.is_empty() {
-        let dir = target.join("fuzz-failures");
-        let _ = std::fs::create_dir_all(&dir);
-        for (i, (input, why)) in tally.failures.iter().enumerate().take(50) {
-            let _ = std::fs::write(dir.join(format!("{i}.toml")), input);
-            let _ = std::fs::write(dir.join(format!("{i}.why")), why);
-        }
-        let (input, why) = &tally.failures[0];
-        panic!(
-            "{report}\nfirst failure: {why}\ninput:\n{}",
-            input.chars().take(3000).collect::<String>()
-        );
-    }
+    tally.finish(&report, "fuzz-report.txt", true);
 }
 
 /// Mutated map documents and checkpoints (issue 19).
@@ -591,20 +614,14 @@ fn magnitude_case(
     if !model {
         return Ok(());
     }
-    let mut coarse = p.clone();
-    coarse.mesh.positions = coarse.mesh.positions.min(16);
-    coarse.mesh.slices = coarse.mesh.slices.min(4);
-    match Model::from_preset(&coarse) {
-        Ok(m) => {
-            m.params
-                .validate()
-                .map_err(|e| format!("model out of range: {e}"))?;
+    match coarse_model(&p)? {
+        Ok(_) => {
             if full {
                 full_run(&p)?;
             }
             Ok(())
         }
-        Err(e) => {
+        Err((coarse, e)) => {
             let msg = explain(&coarse, &e, &[key.to_string()]);
             check_message(&msg)?;
             if msg.contains(key) {
@@ -791,13 +808,5 @@ fn fuzz_maps_files_and_magnitudes() {
         start.elapsed().as_secs_f64(),
         tally.slowest.as_secs_f64()
     );
-    println!("{report}");
-    let target = Path::new(env!("CARGO_MANIFEST_DIR")).join("target");
-    let _ = std::fs::write(target.join("fuzz-report-19.txt"), format!("{report}\n"));
-    if let Some((input, why)) = tally.failures.first() {
-        panic!(
-            "{report}\nfirst failure: {why}\ninput:\n{}",
-            input.chars().take(3000).collect::<String>()
-        );
-    }
+    tally.finish(&report, "fuzz-report-19.txt", false);
 }

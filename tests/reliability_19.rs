@@ -9,24 +9,15 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
+use crate::common;
+use common::{command, gearscope, ok, read, refused, stderr};
 use gearscope::regime_map::part::{
     MapDocument, checkpoint_header_line, checkpoint_row_line, read_checkpoint,
 };
 
-fn bin() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_gearscope"));
-    c.env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("SLURM_ARRAY_TASK_COUNT");
-    c
-}
-
-fn gearscope(args: &[&str]) -> Output {
-    bin().args(args).output().expect("run gearscope")
-}
-
 /// Run with a deadline: a hang fails the test instead of blocking it.
 fn within(args: &[&str], secs: u64) -> Output {
-    let mut child = bin()
+    let mut child = command()
         .args(args)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
@@ -42,29 +33,6 @@ fn within(args: &[&str], secs: u64) -> Output {
         std::thread::sleep(Duration::from_millis(20));
     }
     child.wait_with_output().unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// Exit 2, one line, every needle present.
-fn assert_refused(o: &Output, needles: &[&str]) -> String {
-    let err = stderr(o);
-    assert_eq!(o.status.code(), Some(2), "exit code; stderr: {err}");
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    assert!(
-        !err.trim_end().chars().any(char::is_control),
-        "no control characters: {err:?}"
-    );
-    for n in needles {
-        assert!(err.contains(n), "{err:?} should contain {n:?}");
-    }
-    err
-}
-
-fn ok(o: &Output) {
-    assert_eq!(o.status.code(), Some(0), "stderr: {}", stderr(o));
 }
 
 /// A small, fast map (4 × 3 cells) written to `out` as JSON, plus `extra`.
@@ -88,10 +56,6 @@ fn map(out: &Path, extra: &[&str]) -> Output {
 
 fn partial(p: &Path) -> PathBuf {
     PathBuf::from(format!("{}.partial", p.display()))
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 /// The checkpoint of `whole` (a finished map) holding its rows `rows`, each
@@ -141,7 +105,7 @@ fn item_1_and_4_resume_and_merge_dedupe_repeats_and_refuse_edited_rows() {
     std::fs::write(partial(&out), text.replace(line, &edited)).unwrap();
     let before = read(&out);
     let o = map(&out, &["--resume"]);
-    assert_refused(&o, &["r.json.partial:3", "row 1 fails its checksum"]);
+    refused(&o, &["r.json.partial:3", "row 1 fails its checksum"]);
     assert_eq!(read(&out), before, "the old output is intact");
     // A repeated row with other content (both lines pass their checksum
     // only if forged; here the second copy is edited): refused.
@@ -163,7 +127,7 @@ fn item_1_and_4_resume_and_merge_dedupe_repeats_and_refuse_edited_rows() {
         .unwrap()
         + 1;
     assert!(first <= line_no);
-    assert_refused(
+    refused(
         &o,
         &[&format!("bad.json:{first}"), "row 2 fails its checksum"],
     );
@@ -193,15 +157,15 @@ fn item_2_and_3_special_files_are_refused_without_hanging() {
     let made = Command::new("mkfifo").arg(partial(&out)).status().unwrap();
     assert!(made.success());
     let o = map(&out, &["--resume"]);
-    assert_refused(&o, &["r.json.partial", "a FIFO", "not a regular file"]);
+    refused(&o, &["r.json.partial", "a FIFO", "not a regular file"]);
     let whole = dir.path().join("whole.json");
     std::fs::write(&whole, "{}").unwrap();
     let start = Instant::now();
     let o = within(&["merge", "/dev/zero", whole.to_str().unwrap()], 60);
-    assert_refused(&o, &["/dev/zero", "a character device"]);
+    refused(&o, &["/dev/zero", "a character device"]);
     assert!(start.elapsed() < Duration::from_secs(30));
     let o = within(&["merge", dir.path().to_str().unwrap()], 60);
-    assert_refused(&o, &["a directory"]);
+    refused(&o, &["a directory"]);
 }
 
 fn mode(p: &Path) -> u32 {
@@ -265,7 +229,7 @@ fn item_8_and_11_work_budgets_refuse_up_front_naming_the_key_set() {
         ],
         120,
     );
-    assert_refused(
+    refused(
         &o,
         &[
             "stiffness.km_n_per_m = 1e13 (the preset has",
@@ -273,7 +237,7 @@ fn item_8_and_11_work_budgets_refuse_up_front_naming_the_key_set() {
         ],
     );
     let o = within(&["simulate", "--set", "stiffness.km_n_per_m=1e13"], 120);
-    assert_refused(&o, &["stiffness.km_n_per_m = 1e13", "solver.max_steps"]);
+    refused(&o, &["stiffness.km_n_per_m = 1e13", "solver.max_steps"]);
     let o = within(
         &[
             "map",
@@ -288,7 +252,7 @@ fn item_8_and_11_work_budgets_refuse_up_front_naming_the_key_set() {
         ],
         120,
     );
-    assert_refused(
+    refused(
         &o,
         &[
             "100000000 cells",
@@ -318,7 +282,7 @@ fn item_9_the_memory_of_the_records_is_bounded_up_front() {
         ],
         60,
     );
-    assert_refused(
+    refused(
         &o,
         &[
             "GB of samples",
@@ -342,13 +306,13 @@ fn item_12_messages_and_stdout_as_a_file() {
         "--ds-max",
         "1e-9",
     ]);
-    let err = assert_refused(&o, &["--ds-max = 1e-9", "(1e-7, 0.5]"]);
+    let err = refused(&o, &["--ds-max = 1e-9", "(1e-7, 0.5]"]);
     assert!(!err.contains("0.000000001"), "{err}");
     // --output /dev/stdout with stdout a regular file: written there.
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("out.json");
     let f = std::fs::File::create(&file).unwrap();
-    let status = bin()
+    let status = command()
         .args([
             "simulate",
             "--set",
@@ -389,13 +353,13 @@ fn item_10_tiny_values_are_refused_naming_the_key() {
             let mut args = cmd.clone();
             args.extend(["--set", &set]);
             let o = within(&args, 60);
-            assert_refused(&o, &["dimensionless.c", "[1e-4, 2]"]);
+            refused(&o, &["dimensionless.c", "[1e-4, 2]"]);
         }
     }
     for v in ["1e-10", "1e-320"] {
         let set = format!("driven.bore_radius_mm={v}");
         let o = within(&["fe", "--set", &set], 60);
-        assert_refused(&o, &["driven.bore_radius_mm", "[0.001, 10000]"]);
+        refused(&o, &["driven.bore_radius_mm", "[0.001, 10000]"]);
     }
 }
 
@@ -404,10 +368,10 @@ fn item_12_strict_literals_and_empty_values() {
     for v in [" 5", "5\n", "+5", "5 "] {
         let set = format!("operating.speed_rpm={v}");
         let o = gearscope(&["simulate", "--set", &set]);
-        assert_refused(&o, &["operating.speed_rpm", "is not allowed"]);
+        refused(&o, &["operating.speed_rpm", "is not allowed"]);
     }
     let o = gearscope(&["simulate", "--set", "name="]);
-    let err = assert_refused(&o, &["name = (empty)", "non-empty string"]);
+    let err = refused(&o, &["name = (empty)", "non-empty string"]);
     assert!(!err.contains("control characters"), "{err}");
 }
 
@@ -438,7 +402,7 @@ fn item_11_a_preset_file_refusal_names_the_key_it_sets_and_its_line() {
         "",
     );
     let o = within(&["simulate", "--preset", &spur], 120);
-    let err = assert_refused(
+    let err = refused(
         &o,
         &[
             &format!("{spur}:{line}: tooth_form.addendum_coefficient = 0.5"),
@@ -481,7 +445,7 @@ fn item_11_a_preset_file_refusal_names_the_key_it_sets_and_its_line() {
         ],
     ] {
         let o = within(&args, 120);
-        assert_refused(
+        refused(
             &o,
             &[
                 &format!(
@@ -495,7 +459,7 @@ fn item_11_a_preset_file_refusal_names_the_key_it_sets_and_its_line() {
     let bad = dir.path().join("bad.toml");
     std::fs::write(&bad, b"version = 1\nname = \"x\xff\"\n").unwrap();
     let o = gearscope(&["simulate", "--preset", bad.to_str().unwrap()]);
-    assert_refused(&o, &[&format!("{}:2: invalid UTF-8", bad.display())]);
+    refused(&o, &[&format!("{}:2: invalid UTF-8", bad.display())]);
 }
 
 #[test]
@@ -507,7 +471,7 @@ fn item_9_fe3d_estimates_its_memory_and_refuses_up_front() {
     );
     // About 42 GB for 1.3 M dofs (the default check: 1.8 GB estimated, 2.0 GB
     // measured peak), over the default 8 GiB.
-    let err = assert_refused(
+    let err = refused(
         &o,
         &[
             "the 3-D finite elements would need about",
@@ -524,5 +488,5 @@ fn item_9_fe3d_estimates_its_memory_and_refuses_up_front() {
         start.elapsed()
     );
     let o = gearscope(&["fe3d", "--max-memory", "0"]);
-    assert_refused(&o, &["--max-memory 0 is out of range"]);
+    refused(&o, &["--max-memory 0 is out of range"]);
 }

@@ -309,7 +309,7 @@ pub(crate) mod tests {
 
     #[test]
     fn both_ways_marks_the_down_branch_at_both_sizes() {
-        let app = bifurcation_app(true);
+        let mut app = bifurcation_app(true);
         for (w, h) in [(100, 30), (80, 24)] {
             let t = render(&app, w, h);
             let s = text(&t);
