@@ -38,8 +38,8 @@ use crate::orbit::segments::{SegmentMap, Segments};
 use crate::orbit::shooting::{PeriodicOrbit, ShootingOptions};
 use crate::orbit::turning::segment_extrema;
 
-use super::StepFailure;
 use super::plane::Plane;
+use crate::orbit::step_failure::StepFailure;
 
 /// Forward-difference step in a scaled parameter.
 const DS: f64 = 1e-7;

@@ -19,7 +19,8 @@ use crate::orbit::turning::segment_extrema;
 use super::extended::{Defining, Extended, Graze};
 use super::plane::Plane;
 use super::trace::State;
-use super::{CurveError, CurveSpec, StepFailure};
+use super::{CurveError, CurveSpec};
+use crate::orbit::step_failure::StepFailure;
 
 /// A located special point of a one-parameter continuation.
 #[derive(Debug, Clone)]
