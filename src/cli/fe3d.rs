@@ -60,6 +60,12 @@ pub struct Fe3dArgs {
     /// under the default body), from which `stiffness` takes its band.
     #[arg(long, requires = "fit_width", conflicts_with = "body_model")]
     pub trust_table: bool,
+    /// With --fit-width: print instead one CSV row per cached FE point (the
+    /// gear's place on the grid, its height, and the FE's and the PEM's
+    /// tooth and body compliances under the body model and its table in
+    /// use), to tabulate where the error is.
+    #[arg(long, requires = "fit_width", conflicts_with = "trust_table")]
+    pub parts_table: bool,
     /// Body model of the PEM's effective width (and of `--fit-width`):
     /// `fitted` (the default) or `torsion` (docs/model.md §11).
     #[arg(long, value_parser = super::stiffness::BODY_MODELS)]

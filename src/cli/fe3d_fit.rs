@@ -221,10 +221,75 @@ fn trust_table(dir: &Path) -> Result<String, String> {
     Ok(s)
 }
 
+/// One CSV row per point of every variant of `dir` under `body` and its
+/// table in use: the gear's place, h/H, and the FE's and the PEM's (tooth,
+/// body) compliances, µm/N.
+fn parts_table(dir: &Path, body: BodyModel) -> Result<String, String> {
+    let law = law_named(body).1;
+    let mut s = String::from(
+        "name,fitted,teeth,helix_deg,face_modules,rim_modules,poisson,h_over_depth,\
+         fe_tooth_um_per_n,fe_body_um_per_n,pem_tooth_um_per_n,pem_body_um_per_n,\
+         torsion_share,web_per_foundation,whole_depth_mm,height_mm,ellipse_width_mm,\
+         normal_module_mm,face_width_mm,axial_position_mm,tan_base_helix,tooth_length_mm,\
+         bore_radius_mm,root_radius_mm,tooth_um_mm_per_n,foundation_um_mm_per_n\n",
+    );
+    for v in variants(dir, body)? {
+        let p = &v.at;
+        for w in &v.points {
+            let (t, b) = w.sample.parts_under(&law, body);
+            let (ft, fb) = w.fe_parts_um_per_n;
+            let x = &w.sample.inputs;
+            s.push_str(&format!(
+                "{},{},{},{},{},{},{},{},{ft},{fb},{t},{b},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                v.name,
+                v.fitted,
+                p.teeth,
+                p.helix_deg,
+                p.face_modules,
+                p.rim_modules,
+                p.poisson,
+                x.height_above_root / x.whole_depth,
+                w.sample.torsion_share,
+                w.sample.web_per_foundation,
+                x.whole_depth,
+                x.height_above_root,
+                x.ellipse_width,
+                x.normal_module,
+                x.face_width,
+                x.axial_position,
+                x.tan_base_helix,
+                x.tooth_length,
+                x.bore_radius,
+                x.root_radius,
+                w.sample.tooth_um_mm,
+                w.sample.foundation_um_mm
+            ));
+        }
+    }
+    Ok(s)
+}
+
+/// The width table `body` uses, and its name in the source.
+fn law_named(body: BodyModel) -> (&'static str, WidthLaw) {
+    match body {
+        BodyModel::Fitted => ("FITTED", FITTED),
+        BodyModel::Torsion => ("TORSION_FIT", TORSION_FIT),
+    }
+}
+
 pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
     let dir = args.input.as_deref().ok_or_else(|| {
         CliError::Input("--fit-width needs --input <directory of 3-D FE tables>".into())
     })?;
+    if args.parts_table {
+        let body = super::stiffness::body_model(args.body_model.as_deref());
+        let table = parts_table(dir, body)
+            .map_err(|e| CliError::Input(format!("--input {}: {e}", dir.display())))?;
+        let mut out = Sink::new(args.common.out.output.as_deref());
+        write!(out, "{table}")?;
+        out.finish()?;
+        return Ok(());
+    }
     if args.trust_table {
         let table = trust_table(dir)
             .map_err(|e| CliError::Input(format!("--input {}: {e}", dir.display())))?;
@@ -241,10 +306,7 @@ pub fn run(args: &Fe3dArgs) -> Result<(), CliError> {
         .filter(|v| v.fitted)
         .flat_map(|v| v.points.iter().copied())
         .collect();
-    let (name, in_use) = match body {
-        BodyModel::Fitted => ("FITTED", FITTED),
-        BodyModel::Torsion => ("TORSION_FIT", TORSION_FIT),
-    };
+    let (name, in_use) = law_named(body);
     let fit = width_fit::fit(&points, &in_use, body)
         .ok_or_else(|| CliError::Input("the width fit did not converge".into()))?;
     let mut out = Sink::new(args.common.out.output.as_deref());
