@@ -138,6 +138,66 @@ fn trust_table_is_the_cached_grid() {
     assert!(table.contains("gear(\"fit-b2\", false,"), "{table}");
 }
 
+/// `--parts-table` writes one row per cached 3-D FE point, and the PEM's
+/// tooth + body over the FE's tooth + body of each gear spans the same
+/// range of PEM/FE − 1 as `--fit-width` reports for the table in use (an
+/// independent sum: the parts' columns against the fit's whole compliance),
+/// under either body model.
+#[test]
+fn parts_table_has_every_point_and_the_fit_s_ranges() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fe3d");
+    let points: usize = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+        .map(|p| std::fs::read_to_string(p).unwrap().lines().count() - 1)
+        .sum();
+    for body in ["fitted", "torsion"] {
+        let o = run(&[
+            "fe3d",
+            "--fit-width",
+            "--parts-table",
+            "--body-model",
+            body,
+            "--input",
+            dir,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let table = String::from_utf8_lossy(&o.stdout).into_owned();
+        let mut lines = table.lines();
+        let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = |k: &str| head.iter().position(|h| *h == k).unwrap();
+        let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+        assert_eq!(rows.len(), points, "{body}");
+        let (_, fit) = fit_table(&["--body-model", body]);
+        let num = |r: &[&str], k: &str| r[col(k)].parse::<f64>().unwrap();
+        for line in fit.lines().filter(|l| l.contains(" points: ")) {
+            let name = line.split_whitespace().nth(1).unwrap();
+            let errors: Vec<f64> = rows
+                .iter()
+                .filter(|r| r[0] == name)
+                .map(|r| {
+                    let pem = num(r, "pem_tooth_um_per_n") + num(r, "pem_body_um_per_n");
+                    let fe = num(r, "fe_tooth_um_per_n") + num(r, "fe_body_um_per_n");
+                    100.0 * (pem / fe - 1.0)
+                })
+                .collect();
+            assert!(!errors.is_empty(), "{name}");
+            let in_use = line.split("in use: ").nth(1).unwrap();
+            let pct: Vec<f64> = in_use
+                .split_whitespace()
+                .filter_map(|w| w.parse::<f64>().ok())
+                .collect();
+            let lo = errors.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = errors.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            assert!(
+                (lo - pct[0]).abs() < 0.011 && (hi - pct[1]).abs() < 0.011,
+                "{line}: {lo} {hi}"
+            );
+        }
+    }
+}
+
 /// A face narrower than the path's axial travel is refused before meshing,
 /// naming the key.
 #[test]
