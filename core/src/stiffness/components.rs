@@ -322,27 +322,46 @@ pub fn annulus_torsion(p: &ToothProfile, r: f64, nu: f64, h_f: f64) -> f64 {
         / (rf * rf)
 }
 
-/// The thin rim's layer constant κ of [`rim_factor`]: fitted to one 3-D FE
-/// gear (60 teeth, m_n 0.3 mm, a rim of 2 m_n on a rigid bore:
-/// `tests/data/fe3d/rim-z60-s2.csv`); the rim of 4 m_n is the check.
-pub const RIM_LAYER: f64 = 0.95;
+/// The thin rim's layer prefactor κ₀ of [`rim_factor`], κ = κ₀ (1 − ν)²/(1 − 2ν):
+/// set on one 3-D FE gear (60 teeth, m_n 0.3 mm, PEEK, a rim of 2 m_n on a
+/// rigid bore: `tests/data/fe3d/rim-z60-s2.csv`, the body's PEM/FE − 1
+/// averaging zero over its heights; κ = 0.945 at ν = 0.4, the earlier
+/// ν-free constant 0.95); the other thin rims of the grid are the check.
+pub const RIM_LAYER: f64 = 0.525;
 
-/// The factor on the body's compliance of a rim thinner than the fit's box
-/// (h_f = r_f/r_bore < [`FIT_HF`].0) on a rigid bore: the rim as an elastic
-/// layer of thickness s = r_f (1 − 1/h_f) under the root chord S_f = 2 r_f θ_f,
-/// whose stiffness adds to the thick body's (a layer on a rigid base is a
-/// Winkler spring ∝ 1/s in parallel with the half-plane's footing),
-///   C(s) ∝ s/(s + κ S_f),   factor = C(s)/C(s at h_f = 1.5),
-/// so 1 at the box edge, 0 for a rim of no thickness, monotone and smooth in
-/// between. 1 for a solid shaft (`None`) and inside the box.
-pub fn rim_factor(h_f: Option<f64>, theta_f: f64) -> f64 {
+/// The factor on the body's local (non-torsion) compliance of a rim thinner
+/// than the fit's box (h_f = r_f/r_bore < [`FIT_HF`].0) on a rigid bore: the
+/// rim as an elastic layer of thickness s = r_f (1 − 1/h_f) under the root
+/// chord S_f = 2 r_f θ_f, whose stiffness adds to the thick body's (a layer
+/// bonded to a rigid base is a spring M S_f/s, M = E(1 − ν)/((1 + ν)(1 − 2ν))
+/// the constrained (oedometric) modulus, in parallel with the plane-strain
+/// footing ∝ E/(1 − ν²)), so
+///   C(s) ∝ s/(s + κ S_f),  κ = κ₀ M(1 − ν²)/E = κ₀ (1 − ν)²/(1 − 2ν),
+///   factor = C(s)/C(s at h_f = 1.5):
+/// 1 at the box edge, 0 for a rim of no thickness, monotone and smooth in
+/// between; the nearly incompressible layer (ν → ½) is the stiffer. 1 for a
+/// solid shaft (`None`) and inside the box. ν is taken ≤ 0.49.
+pub fn rim_factor(h_f: Option<f64>, theta_f: f64, nu: f64) -> f64 {
     let Some(h) = h_f else { return 1.0 };
     if h >= FIT_HF.0 {
         return 1.0;
     }
+    let nu = nu.clamp(0.0, 0.49);
+    let kappa = RIM_LAYER * (1.0 - nu).powi(2) / (1.0 - 2.0 * nu);
     let x = |h: f64| (1.0 - 1.0 / h.max(1.0)) / (2.0 * theta_f.max(1e-6));
-    let c = |x: f64| x / (x + RIM_LAYER);
+    let c = |x: f64| x / (x + kappa);
     c(x(h)) / c(x(FIT_HF.0))
+}
+
+/// The factor on [`annulus_torsion`] (evaluated at the box edge h_f = 1.5)
+/// that gives it at the real rim of a thinner body: (h_f² − 1)/(1.5² − 1),
+/// the closed form holding for any annulus (1 inside the box and for a
+/// solid shaft, 0 for a rim of no thickness).
+pub fn rim_torsion_factor(h_f: Option<f64>) -> f64 {
+    match h_f {
+        Some(h) if h < FIT_HF.0 => (h * h - 1.0).max(0.0) / (FIT_HF.0 * FIT_HF.0 - 1.0),
+        _ => 1.0,
+    }
 }
 
 /// Coefficients of the real tooth's FE-fitted foundation and root correction
@@ -730,23 +749,48 @@ mod tests {
     }
 
     /// The rim factor: 1 at and beyond the box edge and for a solid shaft, 0
-    /// for a rim of no thickness, increasing in between.
+    /// for a rim of no thickness, increasing in between; a rim of the more
+    /// nearly incompressible material is the stiffer, and for a thin rim
+    /// (s ≪ κ S_f) it is linear in s, with the slope (x₁.₅ + κ)/(κ x₁.₅).
+    /// The torsion's factor: (h_f² − 1)/1.25 below the box, 1 inside.
     #[test]
     fn rim_factor_is_monotone_between_no_rim_and_the_box_edge() {
-        assert_eq!(rim_factor(None, 0.05), 1.0);
-        assert_eq!(rim_factor(Some(2.0), 0.05), 1.0);
+        assert_eq!(rim_factor(None, 0.05, 0.4), 1.0);
+        assert_eq!(rim_factor(Some(2.0), 0.05, 0.4), 1.0);
         assert_relative_eq!(
-            rim_factor(Some(FIT_HF.0 - 1e-12), 0.05),
+            rim_factor(Some(FIT_HF.0 - 1e-12), 0.05, 0.4),
             1.0,
             max_relative = 1e-9
         );
-        assert_eq!(rim_factor(Some(1.0), 0.05), 0.0);
+        assert_eq!(rim_factor(Some(1.0), 0.05, 0.4), 0.0);
         let mut last = 0.0;
         for i in 1..=50 {
-            let f = rim_factor(Some(1.0 + 0.01 * i as f64), 0.05);
+            let f = rim_factor(Some(1.0 + 0.01 * i as f64), 0.05, 0.4);
             assert!(f > last && f <= 1.0, "{i}: {f}");
+            let steel = rim_factor(Some(1.0 + 0.01 * i as f64), 0.05, 0.27);
+            assert!(steel > f || (i == 50 && steel == f), "{i}: {steel} {f}");
             last = f;
         }
+        // Thin: f → x (x₁.₅ + κ)/(κ x₁.₅), x = (1 − 1/h_f)/(2θ_f), κ = κ₀(1 − ν)²/(1 − 2ν).
+        let (h, theta) = (1.0 + 1e-9, 0.05);
+        let x = |h: f64| (1.0 - 1.0 / h) / (2.0 * theta);
+        for nu in [0.27, 0.4] {
+            let kappa = RIM_LAYER * (1.0 - nu) * (1.0 - nu) / (1.0 - 2.0 * nu);
+            let want = x(h) * (x(FIT_HF.0) + kappa) / (kappa * x(FIT_HF.0));
+            assert_relative_eq!(rim_factor(Some(h), theta, nu), want, max_relative = 1e-6);
+        }
+        assert_eq!(rim_torsion_factor(None), 1.0);
+        assert_eq!(rim_torsion_factor(Some(3.0)), 1.0);
+        assert_relative_eq!(
+            rim_torsion_factor(Some(1.2)),
+            0.44 / 1.25,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            rim_torsion_factor(Some(FIT_HF.0 - 1e-12)),
+            1.0,
+            max_relative = 1e-9
+        );
     }
 
     #[test]

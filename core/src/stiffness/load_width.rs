@@ -73,8 +73,8 @@ pub const TORSION_FIT: WidthLaw = WidthLaw {
     root_rate: 3.25,
     decay_modules: 4.11,
     saturation_modules: 3.76,
-    root_shift: 1.34,
-    bore_rate: 0.02,
+    root_shift: 1.35,
+    bore_rate: 0.0203,
 };
 
 /// One member at one contact (module docs for the symbols).

@@ -42,10 +42,14 @@ impl MemberContact {
             ToothModel::Fillet => {
                 let mut m = fillet(work, sec, rho, y_rack, nu);
                 if body == BodyModel::Torsion {
-                    // A rim thinner than the fit's box (c::rim_factor).
-                    let f = c::rim_factor(sec.h_f_raw, sec.theta_f_fillet_rad);
-                    m.compliance[super::terms::Term::Foundation] *= f;
-                    m.torsion *= f;
+                    // A rim thinner than the fit's box: its local part as a
+                    // layer on the rigid bore (c::rim_factor), its torsion at
+                    // the real rim (c::rim_torsion_factor).
+                    let layer = c::rim_factor(sec.h_f_raw, sec.theta_f_fillet_rad, nu);
+                    let torsion = m.torsion * c::rim_torsion_factor(sec.h_f_raw);
+                    let f = &mut m.compliance[super::terms::Term::Foundation];
+                    *f = (*f - m.torsion).max(0.0) * layer + torsion;
+                    m.torsion = torsion;
                 }
                 m
             }
