@@ -2,37 +2,22 @@
 """Where the mechanics body's error is: read the per-point table of
 `gearscope fe3d --fit-width --parts-table --body-model torsion --input
 tests/data/fe3d` (stdin or the first argument) and print, per cached 3-D FE
-gear, PEM/FE - 1 of the tooth, of the body and of the sum (tip and root
-points, lowest and highest), the FE's tooth width in whole depths at the
-points (the PEM's tooth compliance per unit width over the FE's tooth
-compliance), and what two terms of the thin rim (r_f/r_bore < 1.5) would
-make of the body and the sum if the rim's body were
-  (1) the annulus's torsion at the real r_f/r_bore (the closed form holds for
-      any rim; the model evaluates it at 1.5 and scales it by the layer
-      factor), and
-  (2) the layer factor's constant proportional to the constrained
-      (oedometric) layer's modulus over the plane-strain footing's,
-      M (1 - nu^2)/E = (1 - nu)^2/(1 - 2 nu), its prefactor set, like the
-      present kappa = 0.95, on the one gear rim-z60-s2.
-Pure arithmetic on the table (the torsion body's widths are recomputed from
-load_width::TORSION_FIT's coefficients, checked against the table's own
-body column); the root chord of the layer factor is taken as 2.3 m_n (the
-result moves by < 0.5 % between 2.0 and 2.6 m_n). docs/model.md §11 quotes
-its output. Needs numpy and scipy.
+gear, PEM/FE - 1 of the tooth and of the body (tip and root points), of the
+sum (lowest and highest), and the FE's tooth width in whole depths at the
+tip and the root (the PEM's tooth compliance per unit width over the
+root-clamped FE's). The torsion body's widths are recomputed from
+load_width::TORSION_FIT's coefficients and checked against the table's own
+body column, so a formula to try can be put in `body` and compared.
+docs/model.md §11 ("Where the error is") quotes its output.
 """
 import csv
 import math
 import sys
 
-import numpy as np
-from scipy.optimize import brentq
-
 # load_width::TORSION_FIT
 TF = dict(per_depth=1.14, per_ellipse=0.464, root_rate=3.25, decay_modules=4.11,
-          saturation_modules=3.76, root_shift=1.34, bore_rate=0.02)
-HF_EDGE = 1.5  # components::FIT_HF.0
-KAPPA = 0.95  # components::RIM_LAYER
-ROOT_CHORD_MODULES = 2.3
+          saturation_modules=3.76, root_shift=1.35, bore_rate=0.0203)
+
 
 
 def string_width(ell, b, z):
@@ -71,32 +56,10 @@ def torsion_width(r):
     return min(string_width(ell, b, z) * length / b, length)
 
 
-def h_f(r):
-    return r['root_radius_mm'] / r['bore_radius_mm'] if r['bore_radius_mm'] > 0 else math.inf
-
-
-def rim_factor(r, kappa):
-    hf = h_f(r)
-    if hf >= HF_EDGE:
-        return 1.0
-    theta = ROOT_CHORD_MODULES * r['normal_module_mm'] / (2 * r['root_radius_mm'])
-    x = lambda h: (1 - 1 / max(h, 1)) / (2 * theta)
-    c = lambda x: x / (x + kappa)
-    return c(x(hf)) / c(x(HF_EDGE))
-
-
-def body(r, k0=None):
-    """The torsion body's compliance, µm/N: as in the program (k0 None), or
-    with terms (1) and (2) and the layer prefactor k0."""
+def body(r):
+    """The torsion body's compliance, µm/N, from the table's parts."""
     f, t = r['foundation_um_mm_per_n'], r['torsion_share']
-    web = r['web_per_foundation'] * f
-    if k0 is None or h_f(r) >= HF_EDGE:
-        return f * (t / torsion_width(r) + (1 - t) / foundation_width(r)) + web
-    raw = f / rim_factor(r, KAPPA)
-    nu = r['poisson']
-    layer = rim_factor(r, k0 * (1 - nu) ** 2 / (1 - 2 * nu))
-    torsion = (h_f(r) ** 2 - 1) / (HF_EDGE ** 2 - 1)
-    return raw * ((1 - t) * layer / foundation_width(r) + t * torsion / torsion_width(r)) + web
+    return f * (t / torsion_width(r) + (1 - t) / foundation_width(r)) + r['web_per_foundation'] * f
 
 
 def main():
@@ -109,12 +72,8 @@ def main():
     worst = max(abs(body(r) / r['pem_body_um_per_n'] - 1) for r in rows)
     assert worst < 1e-9, f"the table is not the torsion body's ({worst})"
     names = list(dict.fromkeys(r['name'] for r in rows))
-    s2 = [r for r in rows if r['name'] == 'rim-z60-s2']
-    k0 = brentq(lambda k: np.mean([body(r, k) / r['fe_body_um_per_n'] - 1 for r in s2]), 0.05, 5)
-    print(f"# layer prefactor k0 = {k0:.3f} (kappa {k0 * 1.8:.3f} at nu 0.4, "
-          f"{k0 * 0.731 ** 2 / 0.462:.3f} at nu 0.269)")
     print("# name, fitted, teeth, helix, face/m_n, rim/m_n, nu | tooth tip root | body tip root | "
-          "sum lo hi | FE tooth width / H tip root | with (1)+(2): body tip root, sum lo hi")
+          "sum lo hi | FE tooth width / H tip root")
     pct = lambda x: f"{100 * x:+6.1f}"
     for n in names:
         rs = [r for r in rows if r['name'] == n]
@@ -124,12 +83,9 @@ def main():
         fe = [r['fe_tooth_um_per_n'] + r['fe_body_um_per_n'] for r in rs]
         tot = [(r['pem_tooth_um_per_n'] + r['pem_body_um_per_n']) / f - 1 for r, f in zip(rs, fe)]
         width = [r['tooth_um_mm_per_n'] / r['fe_tooth_um_per_n'] / r['whole_depth_mm'] for r in rs]
-        new_b = [body(r, k0) / r['fe_body_um_per_n'] - 1 for r in rs]
-        new_t = [(r['pem_tooth_um_per_n'] + body(r, k0)) / f - 1 for r, f in zip(rs, fe)]
         print(f"{n:28s} {r0['fitted'][0]} {r0['teeth']:4.0f} {r0['helix_deg']:3.0f} {r0['face_modules']:5.1f} "
               f"{r0['rim_modules']:5.1f} {r0['poisson']:.2f} |{pct(tooth[0])}{pct(tooth[-1])} |"
-              f"{pct(bod[0])}{pct(bod[-1])} |{pct(min(tot))}{pct(max(tot))} | {width[0]:.2f} {width[-1]:.2f} |"
-              f"{pct(new_b[0])}{pct(new_b[-1])} |{pct(min(new_t))}{pct(max(new_t))}")
+              f"{pct(bod[0])}{pct(bod[-1])} |{pct(min(tot))}{pct(max(tot))} | {width[0]:.2f} {width[-1]:.2f}")
 
 
 if __name__ == '__main__':

@@ -39,7 +39,7 @@ fn fit_table(extra: &[&str]) -> (String, String) {
 /// `--body-model torsion` fits the same law with the body from mechanics,
 /// by parts (tooth and body each against its own FE part): its output is
 /// `load_width::TORSION_FIT`, and every one of the seven original hold-out
-/// gears is within 6.5 % of the 3-D FE (measured −5.5 … +6.0 %).
+/// gears is within 6.5 % of the 3-D FE (measured −5.4 … +6.2 %).
 #[test]
 fn fit_width_under_the_torsion_body_reproduces_its_table() {
     let (table, out) = fit_table(&["--body-model", "torsion"]);
