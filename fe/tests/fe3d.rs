@@ -141,8 +141,9 @@ fn effective_width_over_the_fit_and_holdout_variants() {
 /// `tests/data/fe3d/rim-z60-s2.csv` and `rim-z60-s4.csv`): the default body
 /// is far too compliant there (its foundation is evaluated at the fit's edge
 /// r_f/r_bore = 1.5; measured +11 … +56 % and +5 … +32 %); the `torsion`
-/// body, with the rim's layer factor, is within 15 % (measured −0.8 … +13.9 %
-/// and +0.2 … +13.2 %).
+/// body, with the rim's layer factor (κ from the constrained modulus) and its
+/// torsion at the real rim, is within 11 % (measured −2.4 … +6.5 % and
+/// −0.6 … +9.5 %; 15 % and +13.9 % before those two terms).
 #[test]
 fn thin_rims_under_the_default_and_the_torsion_body() {
     let dir = format!("{}/../tests/data/fe3d", env!("CARGO_MANIFEST_DIR"));
@@ -153,7 +154,7 @@ fn thin_rims_under_the_default_and_the_torsion_body() {
         assert!(worst(&fitted) > default_worst, "{name} default: {fitted:?}");
         let torsion = gaps(&pem_with_body(&preset, None, BodyModel::Torsion), &rows);
         println!("{name}: default {fitted:.3?}, torsion {torsion:.3?}");
-        assert!(worst(&torsion) < 0.15, "{name} torsion: {torsion:?}");
+        assert!(worst(&torsion) < 0.11, "{name} torsion: {torsion:?}");
     }
 }
 
@@ -162,9 +163,10 @@ fn thin_rims_under_the_default_and_the_torsion_body() {
 /// 20 m_n, PEEK and steel). The web's bending is what the default lacks on
 /// a narrow face of a large gear: the 100-tooth gear with a 5 m_n face and
 /// a 20 m_n bore is −43 … −22 % under the default and within 7.5 % under the
-/// mechanics body (measured −6.5 … −2.8 %). On every grid gear the
-/// mechanics body is within 50 % (the thin rims with helices of 25–30°:
-/// +45 %, +48 %) and the default within 165 %; both are printed.
+/// mechanics body (measured −6.4 … −2.7 %). On every grid gear the
+/// mechanics body is within 45 % (the thin rims with helices of 25–30°:
+/// +40 %, +35 %; +45 %, +48 % before the thin-rim terms of session 8) and
+/// the default within 165 %; both are printed.
 #[test]
 fn the_wider_grid_under_both_body_models() {
     let (dir, names) = tables(&["grid-"]);
@@ -176,7 +178,7 @@ fn the_wider_grid_under_both_body_models() {
         let torsion = gaps(&pem_with_body(&preset, None, BodyModel::Torsion), &rows);
         println!("{name}: default {fitted:.3?}, torsion {torsion:.3?}");
         assert!(worst(&fitted) < 1.65, "{name} default: {fitted:?}");
-        assert!(worst(&torsion) < 0.5, "{name} torsion: {torsion:?}");
+        assert!(worst(&torsion) < 0.45, "{name} torsion: {torsion:?}");
         if name == "grid-z100-bore20" {
             assert!(worst(&fitted) > 0.4 && worst(&torsion) < 0.075, "{name}");
         }
