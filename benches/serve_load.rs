@@ -3,7 +3,7 @@
 //! prints every figure with PASS/FAIL against the issue's goals:
 //!
 //! ```sh
-//! cargo build --release --features serve && cargo bench --features serve --bench serve_load
+//! cargo build --release --features serve && cargo bench --profile release --features serve --bench serve_load
 //! ```
 //!
 //! 1. `SERVE_LOAD_SESSIONS` (30) scripted SSH sessions (russh's client,
