@@ -26,9 +26,9 @@ use ratatui::buffer::Cell;
 use ratatui::layout::{Position, Size};
 
 use crate::tui::app::{App, Msg};
+use crate::tui::pool::PoolHandle;
 use crate::tui::runtime::Runtime;
 use crate::tui::runtime::event_loop::{Inbox, LoopOptions, event_loop};
-use crate::tui::runtime::pool::PoolHandle;
 
 /// The widest screen drawn (wider windows are drawn in their left part).
 pub const MAX_COLS: u16 = 400;

@@ -39,7 +39,7 @@ use tokio::io::AsyncWriteExt;
 use tokio::net::TcpStream;
 
 use crate::tui::app::App;
-use crate::tui::runtime::pool::Pool;
+use crate::tui::pool::Pool;
 use auth::{Access, Failures, Policy};
 use explorer::Seat;
 

@@ -20,7 +20,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use gearscope::physical::StiffnessCache;
 
-use super::runtime::pool::PoolHandle;
+use super::pool::PoolHandle;
 
 /// The state of one feature's background job, with its newest result.
 #[derive(Debug, Clone, PartialEq)]
@@ -182,7 +182,7 @@ impl<R> Job<R> {
 }
 
 /// Where a served explorer's runtime runs a [`Task`] (on the shared compute
-/// pool, `runtime::pool`); the local explorer runs every task on its worker.
+/// pool, `tui::pool`); the local explorer runs every task on its worker.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Placement {
     /// The whole job is one interactive unit of the pool (taken first).

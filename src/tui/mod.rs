@@ -45,6 +45,8 @@ pub mod keys;
 pub mod lesson;
 pub mod map;
 pub mod note;
+#[cfg_attr(not(feature = "serve"), allow(dead_code))]
+pub mod pool;
 pub mod presets;
 pub mod runtime;
 pub mod simulation;

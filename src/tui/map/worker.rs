@@ -2,7 +2,7 @@
 //! rayon pool (both cores), each finished row posted to the UI as it comes,
 //! cancellable through the runtime's latest-wins worker. In a served
 //! explorer each row is one unit of the shared compute pool instead, pausing
-//! between its cells for the sessions' slider work (`runtime::pool`).
+//! between its cells for the sessions' slider work (`tui::pool`).
 //!
 //! Each cell uses the shortened recording of the bifurcation view
 //! ([`TRANSIENT`], [`RECORDED`] periods at most), so a 32 × 20 map of the
@@ -17,7 +17,7 @@ use gearscope::preset::Preset;
 use gearscope::regime_map::{MapControl, MapSpec, Row, compute_rows};
 
 use crate::tui::job::{JobCtx, Placement, Task};
-use crate::tui::runtime::pool::{Lane, PoolHandle, WATCH};
+use crate::tui::pool::{Lane, PoolHandle, WATCH};
 
 /// Longest transient of one cell, mesh periods.
 pub const TRANSIENT: i64 = 200;
@@ -144,8 +144,8 @@ mod tests {
     use super::*;
     use crate::tui::app::Msg;
     use crate::tui::job::{Command, JobEvent};
+    use crate::tui::pool::Pool;
     use crate::tui::runtime::jobs::JobRunner;
-    use crate::tui::runtime::pool::Pool;
 
     /// The rows of a 3 × 4 map job, run by a runner with or without a pool.
     fn rows_of(pool: Option<PoolHandle>) -> Vec<Row> {

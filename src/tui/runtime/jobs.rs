@@ -2,7 +2,7 @@
 //! thread that runs a [`Task`] with its own stiffness cache, times it, turns
 //! a panic into the job's error, and posts the task's updates and its end to
 //! the UI's inbox, wrapped in the feature's [`Msg`] variant. In a served
-//! explorer the task computes on the shared pool ([`super::pool`]) as its
+//! explorer the task computes on the shared pool ([`crate::tui::pool`]) as its
 //! [`Placement`] says, the worker waiting for it (so latest-wins holds).
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -13,10 +13,10 @@ use std::time::Instant;
 
 use gearscope::physical::StiffnessCache;
 
-use super::pool::{Lane, Outcome, PoolHandle};
 use super::worker::Worker;
 use crate::tui::app::Msg;
 use crate::tui::job::{Command, JobCtx, JobMsg, Placement, Task};
+use crate::tui::pool::{Lane, Outcome, PoolHandle};
 
 /// A panic's payload as the job's error.
 fn panic_text(p: Box<dyn std::any::Any + Send>) -> String {
@@ -116,7 +116,7 @@ mod tests {
 
     #[test]
     fn latest_wins_and_cancel_through_the_runner_locally_and_on_the_pool() {
-        let pool = crate::tui::runtime::pool::Pool::new(2).unwrap();
+        let pool = crate::tui::pool::Pool::new(2).unwrap();
         for on in [None, Some(pool.session())] {
             latest_wins_and_cancel(on);
         }
@@ -173,7 +173,7 @@ mod tests {
 
     #[test]
     fn a_panic_is_the_jobs_error_locally_and_on_the_pool() {
-        let pool = crate::tui::runtime::pool::Pool::new(1).unwrap();
+        let pool = crate::tui::pool::Pool::new(1).unwrap();
         for on in [None, Some(pool.session())] {
             panic_becomes_the_error(on);
         }

@@ -7,14 +7,12 @@
 //!
 //! Nothing here is global: a runtime is made per explorer (its inbox, its
 //! workers, its presets folder), so several explorers can run in one process.
-//! Served explorers compute on one shared, fairly scheduled pool ([`pool`]);
+//! Served explorers compute on one shared, fairly scheduled pool ([`super::pool`]);
 //! the local explorer's workers compute on their own threads and rayon's pool.
 
 pub mod event_loop;
 pub mod input;
 pub mod jobs;
-#[cfg_attr(not(feature = "serve"), allow(dead_code))]
-pub mod pool;
 pub mod save;
 pub mod signals;
 pub mod terminal;
@@ -32,12 +30,12 @@ use super::dense::DenseJob;
 use super::export::ExportJob;
 use super::job::Command;
 use super::map::worker::MapJob;
+use super::pool::PoolHandle;
 use super::presets::PresetEntry;
 use super::simulation::SimJob;
 use super::sweep::worker::SweepJob;
 use gearscope::catalog::Source;
 use jobs::JobRunner;
-use pool::PoolHandle;
 
 /// The saved presets' folder (`gearscope::config`).
 pub fn presets_dir() -> Option<PathBuf> {

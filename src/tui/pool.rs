@@ -244,10 +244,18 @@ impl Pool {
             .thread_name(|i| format!("gearscope-pool-{i}"))
             .build()
             .map_err(std::io::Error::other)?;
+        // Every thread enters its loop before any unit comes: a thread still
+        // idle in rayon could otherwise steal a loop while it waits inside a
+        // unit's parallel join, and that unit would never end.
+        let started = Arc::new(std::sync::Barrier::new(threads + 1));
         for _ in 0..threads {
-            let inner = inner.clone();
-            pool.spawn(move || inner.serve());
+            let (inner, started) = (inner.clone(), started.clone());
+            pool.spawn(move || {
+                started.wait();
+                inner.serve()
+            });
         }
+        started.wait();
         Ok(Pool {
             inner,
             _threads: pool,
