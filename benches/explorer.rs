@@ -3,9 +3,10 @@
 //! background (the time to 5 000 points, and the points reached in 5 s,
 //! printed once), and how long a key press takes to redraw (update + draw of
 //! the 80×24 screen) while the section is filling on another thread and
-//! its density is on screen, and the same while a basins grid is computed
-//! on both cores with the basins view (`B`) on screen (goal ≤ 16 ms). The
-//! explorer lives in the binary, so its
+//! its density is on screen, the same while a basins grid is computed
+//! on both cores with the basins view (`B`) on screen, and while the map's
+//! bifurcation curves (`C`) are computed with the map and its curves on
+//! screen (goal ≤ 16 ms each). The explorer lives in the binary, so its
 //! module tree is compiled into this bench as it is.
 #![allow(dead_code, unused_imports, unused_macros)]
 
@@ -33,6 +34,7 @@ use tui::dense::worker::fill;
 use tui::dense::{DENSE_TARGET, DenseJob, DenseMsg};
 use tui::job::Command;
 use tui::job::JobMsg;
+use tui::job::{JobCtx, Task};
 use tui::simulation::worker::compute_response;
 
 /// The source's pair at 1900 rpm, f_e 0.04: chaotic (the lesson's step 9).
@@ -161,8 +163,13 @@ fn key_redraw(c: &mut Criterion) {
 /// The benchmark `name`: one key press (`v` and `m` in turn) through
 /// `app.update`, then the whole 80×24 screen drawn.
 fn time_key_presses(c: &mut Criterion, name: &str, app: &mut App) {
+    time_keys(c, name, app, [KeyCode::Char('v'), KeyCode::Char('m')]);
+}
+
+/// The benchmark `name`: one of `keys` (in turn) through `app.update`,
+/// then the whole 80×24 screen drawn.
+fn time_keys(c: &mut Criterion, name: &str, app: &mut App, keys: [KeyCode; 2]) {
     let mut term = Terminal::new(TestBackend::new(80, 24)).expect("a test terminal");
-    let keys = [KeyCode::Char('v'), KeyCode::Char('m')];
     let mut i = 0;
     c.bench_function(name, |b| {
         b.iter(|| {
@@ -233,5 +240,89 @@ fn key_redraw_basins(c: &mut Criterion) {
     let _ = worker.join();
 }
 
-criterion_group!(benches, dense_fill, key_redraw, key_redraw_basins);
+/// Run `task` as the explorer's runtime would, collecting what it posts.
+fn run_task<T: Task>(task: &T, cancel: &AtomicBool) -> (Vec<T::Update>, Option<T::Output>) {
+    let posted = std::sync::Mutex::new(Vec::new());
+    let post = |u: T::Update| posted.lock().unwrap().push(u);
+    let cache = StiffnessCache::new();
+    let ctx = JobCtx {
+        cancel,
+        cache: &cache,
+        post: &post,
+    };
+    let out = task.run(&ctx).expect("the job runs");
+    (posted.into_inner().unwrap(), out)
+}
+
+/// Key press → redraw with the default preset's map (backlash × f_e) and
+/// its bifurcation curves on screen, while the same curves job (the
+/// explorer's `CurvesJob`, seeds on the rayon pool) runs again and again on
+/// another thread. The cursor moves (← and → in turn): the grid, the
+/// curves over it and the evidence are drawn each time.
+fn key_redraw_curves(c: &mut Criterion) {
+    let mut app = App::new(Preset::default());
+    drop(app.start());
+    let key = |app: &mut App, code| app.update(Msg::Key(KeyEvent::new(code, KeyModifiers::SHIFT)));
+    let fx = key(&mut app, KeyCode::Char('M'));
+    let Some(Effect::Map(Command::Start { gen_, job })) = fx.into_iter().next() else {
+        panic!("M starts a map");
+    };
+    let never = AtomicBool::new(false);
+    let t0 = Instant::now();
+    let (rows, _) = run_task(&*job, &never);
+    let map_s = t0.elapsed().as_secs_f64();
+    for row in rows {
+        app.update(Msg::Map(JobMsg::update(gen_, row)));
+    }
+    app.update(Msg::Map(JobMsg::done(gen_, Ok(()), 1)));
+    let fx = key(&mut app, KeyCode::Char('C'));
+    let Some(Effect::Curves(Command::Start { gen_, job })) = fx.into_iter().next() else {
+        panic!("C starts the map's curves");
+    };
+    let t0 = Instant::now();
+    let (_, set) = run_task(&*job, &never);
+    let set = set.expect("not cancelled");
+    eprintln!(
+        "map view 32x20 in {map_s:.1} s; its curves: {} curves, {} codimension-two points in {:.1} s",
+        set.curves.len(),
+        set.codim2.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    assert!(!set.curves.is_empty(), "the bench draws curves");
+    app.update(Msg::Curves(JobMsg::done(gen_, Ok(set), 1)));
+    let stop = std::sync::Arc::new(AtomicBool::new(false));
+    let worker = {
+        let (stop, job) = (stop.clone(), job.clone());
+        std::thread::spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
+                let cache = StiffnessCache::new();
+                let post = |p: gearscope::orbit::curves::Progress| {
+                    black_box(p);
+                };
+                let ctx = JobCtx {
+                    cancel: &stop,
+                    cache: &cache,
+                    post: &post,
+                };
+                let _ = black_box(job.run(&ctx));
+            }
+        })
+    };
+    time_keys(
+        c,
+        "key press to redraw, 80x24, map curves while a curves job runs",
+        &mut app,
+        [KeyCode::Left, KeyCode::Right],
+    );
+    stop.store(true, Ordering::Relaxed);
+    let _ = worker.join();
+}
+
+criterion_group!(
+    benches,
+    dense_fill,
+    key_redraw,
+    key_redraw_basins,
+    key_redraw_curves
+);
 criterion_main!(benches);
