@@ -34,18 +34,22 @@ fn color(label: i32) -> Color {
     }
 }
 
-/// `A period-1 62% ± 1.2`, `B aperiodic 38% ± 1.2`.
-fn legend_item(a: &Attractor) -> String {
-    let what = match (a.kind, a.period) {
-        (AttractorKind::Periodic, Some(p)) => format!("period-{p}"),
-        _ => "aperiodic".to_string(),
+/// `A period-1 62% ± 1.2%`, `B aperiodic 38% ± 1.2%`; when `short`,
+/// `A p1 62%±1.2%`, `B aper 38%±1.2%` (so that every attractor fits at 80
+/// columns).
+fn legend_item(a: &Attractor, short: bool) -> String {
+    let what = match (a.kind, a.period, short) {
+        (AttractorKind::Periodic, Some(p), false) => format!("period-{p}"),
+        (AttractorKind::Periodic, Some(p), true) => format!("p{p}"),
+        (_, _, false) => "aperiodic".to_string(),
+        (_, _, true) => "aper".to_string(),
     };
-    format!(
-        "{} {what} {:.0}% ± {:.1}",
-        letter(a.id),
-        100.0 * a.fraction,
-        100.0 * a.uncertainty
-    )
+    let (f, u) = (100.0 * a.fraction, 100.0 * a.uncertainty);
+    if short {
+        format!("{} {what} {f:.0}%±{u:.1}%", letter(a.id))
+    } else {
+        format!("{} {what} {f:.0}% ± {u:.1}%", letter(a.id))
+    }
 }
 
 /// The head line: progress while running, the error, else the legend.
@@ -73,10 +77,20 @@ fn head(b: &BasinsState, r: Option<&BasinResult>, area: Rect, buf: &mut Buffer) 
             Span::styled(text, style),
         ]
     };
+    // Every attractor named: the long form when all of them fit.
+    let long: usize = r
+        .attractors
+        .iter()
+        .map(|a| 2 + legend_item(a, false).chars().count())
+        .sum();
+    let short = long > area.width as usize;
     let mut items: Vec<(u8, Vec<Span<'static>>)> = r
         .attractors
         .iter()
-        .map(|a| (0, swatch(color(a.id as i32), legend_item(a), Style::new())))
+        .map(|a| {
+            let text = legend_item(a, short);
+            (0, swatch(color(a.id as i32), text, Style::new()))
+        })
         .collect();
     for (label, share) in [(UNSETTLED, r.unsettled), (DIVERGED, r.diverged)] {
         if share.count > 0 {
@@ -231,7 +245,8 @@ mod tests {
             })
             .collect::<Vec<_>>()
             .join("\n");
-        assert!(text.contains("A period-1 50% ± 25.0"), "{text}");
+        assert!(text.contains("A period-1 50% ± 25.0%"), "{text}");
+        assert!(text.contains("B period-1 50% ± 25.0%"), "{text}");
         assert!(text.contains("unsettled 25%"), "{text}");
         // The grid's inside: rows 2..=9, columns 1..=70. Lower left cell
         // (v0 = −1, x0 = 0) is attractor A's, upper left unsettled (v0 = 1).
@@ -242,5 +257,26 @@ mod tests {
         let right = &buf[(69, 5)];
         assert_eq!((right.fg, right.bg), (theme::BASINS[1], theme::BASINS[1]));
         assert!(text.contains('A') && text.contains('B'));
+    }
+
+    /// At the width of the basins panel at 80 × 24 (42 columns inside)
+    /// every attractor is named with its fraction (the short form).
+    #[test]
+    fn every_attractor_is_named_at_80_columns() {
+        let mut b = BasinsState {
+            open: true,
+            ..Default::default()
+        };
+        let mut r = result();
+        r.attractors[0].fraction = 0.21;
+        r.attractors[1].fraction = 0.79;
+        b.job.result = Some(Box::new(r));
+        b.job.elapsed_ms = Some(1300);
+        let area = Rect::new(0, 0, 44, 12);
+        let mut buf = Buffer::empty(area);
+        (&b).render(area, &mut buf);
+        let head: String = (0..area.width).map(|x| buf[(x, 1)].symbol()).collect();
+        assert!(head.contains("A p1 21%±25.0%"), "{head}");
+        assert!(head.contains("B p1 79%±25.0%"), "{head}");
     }
 }
