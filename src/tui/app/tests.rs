@@ -549,3 +549,44 @@ fn a_lesson_walks_its_steps_with_their_views_and_texts() {
     app.update(answer_step(&fx));
     assert_eq!(app.lesson.as_ref().unwrap().number, n - 1);
 }
+
+/// The basins' window after a change of the point is the new response's
+/// extent, as when `B` is opened on that point afresh (review F8).
+#[test]
+fn the_basins_window_follows_the_new_response_after_a_change_of_the_point() {
+    let basins_start = |fx: Vec<Effect>| {
+        fx.into_iter().find_map(|e| match e {
+            Effect::Basins(Command::Start { job, .. }) => Some(job.spec),
+            _ => None,
+        })
+    };
+    let mut app = crate::tui::fixtures::fixed_app();
+    let opened = basins_start(app.update(Msg::Key(KeyEvent::new(
+        KeyCode::Char('B'),
+        KeyModifiers::SHIFT,
+    ))))
+    .expect("B starts a grid");
+    let fx = app.update(press(KeyCode::Char('l')));
+    let gen_ = fx
+        .iter()
+        .find_map(|e| match e {
+            Effect::Sim(Command::Start { gen_, .. }) => Some(*gen_),
+            _ => None,
+        })
+        .expect("a new point is simulated");
+    let mut r = fixed_response();
+    r.phase.iter_mut().for_each(|p| *p = (2.0 * p.0, 3.0 * p.1));
+    let after = basins_start(app.update(Msg::Sim(JobMsg::done(gen_, Ok(Box::new(r)), 1))))
+        .expect("the new response restarts the grid on its extent");
+    assert_ne!((after.x0, after.v0), (opened.x0, opened.v0));
+    app.update(Msg::Key(KeyEvent::new(
+        KeyCode::Char('B'),
+        KeyModifiers::SHIFT,
+    )));
+    let again = basins_start(app.update(Msg::Key(KeyEvent::new(
+        KeyCode::Char('B'),
+        KeyModifiers::SHIFT,
+    ))))
+    .expect("reopened");
+    assert_eq!((again.x0, again.v0), (after.x0, after.v0));
+}

@@ -61,6 +61,13 @@ impl App {
                     self.pending_continue = false;
                     out.extend(self.toggle_continuation());
                 }
+                // The basins' window is the new response's extent: once it
+                // is in, the grid follows it (same point, same window,
+                // however the point was reached).
+                if self.basins.open && !self.sim.running && self.sim.result.is_some() {
+                    let grid = self.basin_grid();
+                    out.extend(self.basins.refresh(&self.preset, grid).map(Effect::Basins));
+                }
                 out
             }
             Msg::Dense(m) => {
