@@ -51,6 +51,50 @@ fn largest_jump(points: &[gearscope::bifurcation::SweepPoint], dir: Direction) -
 }
 
 #[test]
+fn a_start_inside_the_bounds_follows_the_fold_back_past_it() {
+    // From the middle of the bistable band (770 rpm) toward 1000 rpm: the
+    // branch folds back at 828.5 rpm; with [from, to] alone it ends when it
+    // comes back to 770, with the wider bounds it goes on through the
+    // second fold (708.0 rpm) to the end.
+    let p = Preset::builtin("jump-hysteresis").unwrap();
+    let family = PresetFamily::new(&p, "operating.speed_rpm").unwrap();
+    let s = ContinuationSettings {
+        from: 770.0,
+        to: 1000.0,
+        ..ContinuationSettings::default()
+    };
+    let narrow = continuation(&family, &s, None).unwrap();
+    let folds = special(&narrow, SpecialKind::Fold);
+    assert_eq!(folds.len(), 1, "{:?}", narrow.special);
+    assert!(narrow.branches[0].end.contains("the start of the range"));
+    let wide = ContinuationSettings {
+        bounds: Some([600.0, 1000.0]),
+        ..s.clone()
+    };
+    let c = continuation(&family, &wide, None).unwrap();
+    let mut folds = special(&c, SpecialKind::Fold);
+    folds.sort_by(f64::total_cmp);
+    assert_eq!(folds.len(), 2, "{:?}", c.special);
+    // the CLI's 600 → 1000 run finds them at 708.0267 and 828.4583 rpm
+    assert!((folds[0] - 708.0267).abs() < 1e-3, "{folds:?}");
+    assert!((folds[1] - 828.4583).abs() < 1e-3, "{folds:?}");
+    let end = &c.branches[0].end;
+    assert!(
+        end.contains("= 1000") && end.contains("[600, 1000]"),
+        "{end}"
+    );
+    // bounds must be finite
+    let bad = ContinuationSettings {
+        bounds: Some([f64::NAN, 1000.0]),
+        ..s
+    };
+    match continuation(&family, &bad, None) {
+        Err(ContinuationError::Setting { field, .. }) => assert_eq!(field, "bounds"),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
 fn jump_hysteresis_folds_bound_the_brute_force_jumps() {
     let (preset, _, c) = run("jump-hysteresis", "dimensionless.omega", 0.5, 1.5);
     let mut folds = special(&c, SpecialKind::Fold);

@@ -549,3 +549,75 @@ fn a_lesson_walks_its_steps_with_their_views_and_texts() {
     app.update(answer_step(&fx));
     assert_eq!(app.lesson.as_ref().unwrap().number, n - 1);
 }
+
+/// Lesson step `number` of linear-to-chaos loaded and its simulation really
+/// computed: the app and the effects that followed.
+fn lesson_step_simulated(number: usize) -> (App, Vec<Effect>) {
+    let lesson = gearscope::lesson::Lesson::builtin("linear-to-chaos").unwrap();
+    let mut app = App::with_lesson(lesson.clone());
+    app.start();
+    let step = lesson.load_step(number, None).map_err(|e| e.to_string());
+    let fx = app.update(Msg::StepLoaded(Box::new(step)));
+    let Some((gen_, job)) = fx.iter().find_map(|e| match e {
+        Effect::Sim(Command::Start { gen_, job }) => Some((*gen_, job)),
+        _ => None,
+    }) else {
+        panic!("step {number} starts no simulation: {fx:?}");
+    };
+    let cancel = std::sync::atomic::AtomicBool::new(false);
+    let cache = gearscope::physical::StiffnessCache::new();
+    let r = crate::tui::simulation::worker::compute_response(&job.preset, &cache, &cancel, &|_| {})
+        .unwrap()
+        .unwrap();
+    let fx = app.update(Msg::Sim(JobMsg::done(gen_, Ok(Box::new(r)), 1)));
+    (app, fx)
+}
+
+#[test]
+fn the_jump_step_continuation_shows_both_folds() {
+    use crate::tui::continuation::ContUpdate;
+    use gearscope::orbit::SpecialKind;
+    // Step 4's text: "the branch folds back at 828.5 rpm and forward at
+    // 708.0 rpm (LP), unstable (dotted) in between".
+    let (_, fx) = lesson_step_simulated(4);
+    let job = fx
+        .iter()
+        .find_map(|e| match e {
+            Effect::Cont(Command::Start { job, .. }) => Some(job),
+            _ => None,
+        })
+        .expect("the continuation step starts a continuation");
+    assert_eq!((job.lo, job.hi), (600.0, 1000.0));
+    let (updates, result) = crate::tui::continuation::worker::tests::run_collecting(job);
+    assert_eq!(result, Ok(Some(())));
+    let mut last = [None, None];
+    for u in &updates {
+        if let ContUpdate::Part { side, view } = u {
+            last[*side] = Some(view);
+        }
+    }
+    let folds: Vec<f64> = last
+        .iter()
+        .flatten()
+        .flat_map(|v| v.special.iter())
+        .filter(|s| s.kind == SpecialKind::Fold)
+        .map(|s| s.value)
+        .collect();
+    for want in [828.458, 708.027] {
+        assert!(
+            folds.iter().any(|v| (v - want).abs() < 0.05),
+            "no LP at {want} rpm among {folds:?}"
+        );
+    }
+    // between the folds the middle branch is unstable (dotted)
+    let unstable = last
+        .iter()
+        .flatten()
+        .flat_map(|v| v.runs.iter())
+        .filter(|r| !r.stable)
+        .flat_map(|r| r.points.iter().map(|p| p.0));
+    let (lo, hi) = unstable.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    assert!(lo < 708.5 && hi > 828.0, "unstable from {lo} to {hi} rpm");
+}

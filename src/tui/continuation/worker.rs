@@ -47,6 +47,9 @@ fn run_stage(job: &ContJob, to: f64, switch: bool, cancel: &AtomicBool) -> Outco
     let settings = ContinuationSettings {
         from: job.value,
         to,
+        // the whole view: a branch that folds back past the start goes on
+        // to the view's other end (both folds of a hysteresis loop)
+        bounds: Some([job.lo, job.hi]).filter(|b| b.iter().all(|e| e.is_finite())),
         period: job.period,
         start: Some(job.start),
         switch_branches: switch,

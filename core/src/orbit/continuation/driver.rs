@@ -191,6 +191,11 @@ pub(super) fn check_settings(s: &ContinuationSettings) -> Result<(), Continuatio
             "a finite value other than from",
         );
     }
+    if let Some(b) = s.bounds
+        && !(b[0].is_finite() && b[1].is_finite())
+    {
+        return bad("bounds", format!("{b:?}"), "two finite parameter values");
+    }
     if !(1..=MAX_PERIOD).contains(&s.period) {
         return bad("period", s.period.to_string(), "an integer in [1, 128]");
     }

@@ -20,7 +20,9 @@
 //! * A PD of a period-`p` branch with `2p ≤` [`MAX_PERIOD`] starts a branch of
 //!   period `2p` (when `switch_branches`): predictor `u* + ds₀ (e, 0)` with
 //!   `e` the eigenvector of μ = −1, corrected on `P^{2p}`.
-//! * A branch ends when λ leaves `[min(from, to), max(from, to)]`, after
+//! * A branch ends when λ leaves `[min(from, to), max(from, to)]` (or the
+//!   wider `bounds`, so that a start inside a range follows a fold back past
+//!   `from` to the other end), after
 //!   `max_points`, when the corrector fails at the smallest step, or when the
 //!   family refuses a value; the reason is recorded and the points so far kept.
 //!

@@ -42,9 +42,10 @@ pub(super) fn halve(
 }
 
 /// One predictor–corrector step of size `ds` from `cur`; halves `ds` on
-/// failure. A step that would leave `[from, to]` lands exactly on its end.
+/// failure. A step that would leave the range ([`ContinuationSettings::range`])
+/// lands exactly on its end.
 pub(super) fn step(prob: &Problem, s: &ContinuationSettings, cur: &Solved, ds: &mut f64) -> Step {
-    let (lo, hi) = (s.from.min(s.to), s.from.max(s.to));
+    let (lo, hi) = s.range();
     let z_pred = axpy(&cur.ms.z, *ds, &cur.ms.tz);
     let pred = reduced(&z_pred);
     let lam_pred = prob.lambda(pred[2]);
@@ -98,7 +99,7 @@ pub(super) fn land(
     ds: &mut f64,
     edge: f64,
 ) -> Step {
-    let (lo, hi) = (s.from.min(s.to), s.from.max(s.to));
+    let (lo, hi) = s.range();
     let key = prob.family.key();
     let value = cur.point.value;
     let s_edge = (edge - prob.from) / prob.scale;
@@ -117,7 +118,7 @@ pub(super) fn land(
         *last = s_edge;
     }
     let pred = reduced(&z_pred);
-    let which = if edge == s.to { "end" } else { "start" };
+    let which = if edge == s.from { "start" } else { "end" };
     match prob.correct(z_pred, &cur.ms.segments, [0.0, 0.0, 1.0], cur.t) {
         Ok(n) if dist(n.u, pred) <= 0.5 * sigma.max(*ds) + 1e-9 && dot(n.t, cur.t) >= 0.9 => {
             let reason = format!("reached {key} = {edge}, the {which} of the range [{lo}, {hi}]");

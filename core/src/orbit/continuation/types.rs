@@ -15,6 +15,11 @@ pub struct ContinuationSettings {
     pub from: f64,
     /// Parameter value to continue toward.
     pub to: f64,
+    /// The interval the branches may run in, when wider than `[from, to]`
+    /// (it is widened to contain both): a start inside it follows a branch that
+    /// folds back past `from` to the far end. `None`: `[from, to]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bounds: Option<[f64; 2]>,
     /// Period of the starting orbit, mesh periods.
     pub period: usize,
     /// Starting guess `[x, v]`; `None` runs a transient from the static equilibrium.
@@ -48,6 +53,7 @@ impl Default for ContinuationSettings {
         ContinuationSettings {
             from: 0.0,
             to: 1.0,
+            bounds: None,
             period: 1,
             start: None,
             transient_periods: 300,
@@ -60,6 +66,18 @@ impl Default for ContinuationSettings {
             max_period: MAX_PERIOD,
             locate_tol: 1e-9,
             shooting: ShootingOptions::default(),
+        }
+    }
+}
+
+impl ContinuationSettings {
+    /// The interval `[lo, hi]` the branches run in: `bounds` when set,
+    /// otherwise `[min(from, to), max(from, to)]`.
+    pub fn range(&self) -> (f64, f64) {
+        let (lo, hi) = (self.from.min(self.to), self.from.max(self.to));
+        match self.bounds {
+            Some([a, b]) => (lo.min(a.min(b)), hi.max(a.max(b))),
+            None => (lo, hi),
         }
     }
 }
