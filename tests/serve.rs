@@ -815,3 +815,69 @@ fn window_changes_to_one_by_one_and_ten_thousand_square() {
         );
     });
 }
+
+/// The session folders live in this lab's own temporary directory.
+fn session_folders(tmp: &std::path::Path) -> Vec<PathBuf> {
+    std::fs::read_dir(tmp)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("gearscope-serve-")
+        })
+        .collect()
+}
+
+#[test]
+#[ignore = "needs ssh (apt-get install openssh-client); .ci/run runs it"]
+fn a_session_folder_is_owner_only_and_a_stopped_server_removes_it() {
+    use std::os::unix::fs::PermissionsExt;
+    let lab = Lab::new();
+    let tmp = lab.path("tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
+    for signal in ["TERM", "INT"] {
+        let mut cmd = common::command();
+        cmd.arg("serve")
+            .args(["--listen", "127.0.0.1:0", "--authorized-keys"])
+            .arg(lab.path("authorized_keys"))
+            .env("GEARSCOPE_CONFIG_DIR", lab.path("config"))
+            .env("TMPDIR", &tmp)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped());
+        let mut server = Server::start(cmd);
+        let rt = rt();
+        let mut session = rt.block_on(open_scripted(&lab, &server, "alice", 80, 24));
+        rt.block_on(session.read_until(30.0, |b| contains(b, "parameters")));
+        let live = session_folders(&tmp);
+        assert_eq!(live.len(), 1, "{live:?}");
+        let mode = std::fs::metadata(&live[0]).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o700, "{}", live[0].display());
+        let killed = Command::new("kill")
+            .arg(format!("-{signal}"))
+            .arg(server.child.id().to_string())
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let t0 = Instant::now();
+        let status = loop {
+            if let Some(s) = server.child.try_wait().unwrap() {
+                break s;
+            }
+            assert!(
+                t0.elapsed() < Duration::from_secs(10),
+                "the server did not stop"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        assert!(status.success(), "{status:?}");
+        server.wait_log(5.0, &["stopping on", "1 sessions closed"]);
+        assert!(
+            session_folders(&tmp).is_empty(),
+            "{:?}",
+            session_folders(&tmp)
+        );
+    }
+}

@@ -271,7 +271,7 @@ pub struct Start {
     /// The model (a preset, or a lesson's first step).
     pub app: App,
     /// The session's own presets folder (removed when it ends).
-    pub presets: tempfile::TempDir,
+    pub presets: super::SessionFolder,
     /// The client's window.
     pub cols: u32,
     /// The client's window.

@@ -20,6 +20,7 @@
 
 pub mod auth;
 pub mod explorer;
+pub mod folder;
 pub mod hostkey;
 pub mod input;
 pub mod session;
@@ -42,6 +43,7 @@ use crate::tui::app::App;
 use crate::tui::pool::Pool;
 use auth::{Access, Failures, Policy};
 use explorer::Seat;
+use folder::{Folders, SessionFolder};
 
 /// How long a connection may take to log in.
 pub const LOGIN_GRACE: Duration = Duration::from_secs(20);
@@ -163,6 +165,8 @@ pub struct Shared {
     /// The compute pool of every session's jobs (one thread per core).
     pub pool: Pool,
     seats: Mutex<Seats>,
+    /// The live sessions' folders (removed when the server stops).
+    pub folders: Folders,
     preset: Preset,
     lesson: Option<Lesson>,
     offered: Option<PathBuf>,
@@ -225,10 +229,8 @@ impl Shared {
 
     /// A session's own presets folder, holding copies of the server's
     /// saved presets (offered read-only: a session writes only its copies).
-    pub fn session_folder(&self) -> std::io::Result<tempfile::TempDir> {
-        let dir = tempfile::Builder::new()
-            .prefix("gearscope-serve-")
-            .tempdir()?;
+    pub fn session_folder(&self) -> std::io::Result<SessionFolder> {
+        let dir = self.folders.make()?;
         let Some(from) = &self.offered else {
             return Ok(dir);
         };
@@ -308,6 +310,7 @@ fn shared(args: &ServeArgs) -> anyhow::Result<Shared> {
         connections: AtomicUsize::new(0),
         pool: Pool::per_core().context("the compute pool")?,
         seats: Mutex::default(),
+        folders: Folders::default(),
         preset,
         lesson,
         offered: gearscope::config::presets_dir(),
@@ -330,7 +333,8 @@ fn ssh_config(shared: &Shared, key: russh::keys::PrivateKey) -> russh::server::C
     }
 }
 
-/// Run the server until it is killed.
+/// Run the server until SIGTERM, SIGINT or SIGHUP (then remove the live
+/// sessions' folders, say so, and return).
 pub fn run(args: &ServeArgs) -> anyhow::Result<()> {
     let shared = Arc::new(shared(args)?);
     let key_path = match &args.host_key {
@@ -353,13 +357,38 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<()> {
             .with_context(|| format!("--listen {}", args.listen))?;
         let addr = listener.local_addr()?;
         announce(&shared, addr, &key_path, &fingerprint.to_string());
+        let stop = stop_signal();
+        tokio::pin!(stop);
         loop {
-            match listener.accept().await {
-                Ok((stream, peer)) => admit(&shared, &config, stream, peer),
-                // Out of file descriptors and the like: wait, keep serving.
-                Err(_) => tokio::time::sleep(Duration::from_millis(100)).await,
+            tokio::select! {
+                accepted = listener.accept() => match accepted {
+                    Ok((stream, peer)) => admit(&shared, &config, stream, peer),
+                    // Out of file descriptors and the like: wait, keep serving.
+                    Err(_) => tokio::time::sleep(Duration::from_millis(100)).await,
+                },
+                signal = &mut stop => {
+                    let n = shared.folders.remove_all();
+                    eprintln!(
+                        "gearscope serve: stopping on {}: {n} sessions closed, their folders removed",
+                        signal?
+                    );
+                    return Ok(());
+                }
             }
         }
+    })
+}
+
+/// The first of SIGTERM, SIGINT and SIGHUP: its name.
+async fn stop_signal() -> std::io::Result<&'static str> {
+    use tokio::signal::unix::{SignalKind, signal};
+    let mut term = signal(SignalKind::terminate())?;
+    let mut int = signal(SignalKind::interrupt())?;
+    let mut hup = signal(SignalKind::hangup())?;
+    Ok(tokio::select! {
+        _ = term.recv() => "SIGTERM",
+        _ = int.recv() => "SIGINT",
+        _ = hup.recv() => "SIGHUP",
     })
 }
 
