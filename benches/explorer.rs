@@ -249,6 +249,7 @@ fn run_task<T: Task>(task: &T, cancel: &AtomicBool) -> (Vec<T::Update>, Option<T
         cancel,
         cache: &cache,
         post: &post,
+        pool: None,
     };
     let out = task.run(&ctx).expect("the job runs");
     (posted.into_inner().unwrap(), out)
@@ -303,6 +304,7 @@ fn key_redraw_curves(c: &mut Criterion) {
                     cancel: &stop,
                     cache: &cache,
                     post: &post,
+                    pool: None,
                 };
                 let _ = black_box(job.run(&ctx));
             }

@@ -236,6 +236,25 @@ pub fn throttled<'a>(post: &'a (dyn Fn(f64) + Sync)) -> impl Fn(f64) + Sync + 'a
     }
 }
 
+/// The model of `preset` in a worker: the stiffness from (and into) the
+/// worker's `cache`, `cancel` stopping its integrals; `Ok(None)` when
+/// cancelled, the model's refusal as text otherwise.
+pub fn cached_model(
+    preset: &Preset,
+    cache: &StiffnessCache,
+    cancel: &AtomicBool,
+) -> Result<Option<Model>, String> {
+    let guard = Guard {
+        cancel: Some(cancel),
+        ..Guard::default()
+    };
+    match Model::from_preset_cached(preset, guard, Some(cache)) {
+        Ok(m) => Ok(Some(m)),
+        Err(e) if e.is_cancelled() => Ok(None),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -275,24 +294,5 @@ mod tests {
             p(i as f64 / 1000.0);
         }
         assert_eq!(seen.lock().unwrap().len(), 51);
-    }
-}
-
-/// The model of `preset` in a worker: the stiffness from (and into) the
-/// worker's `cache`, `cancel` stopping its integrals; `Ok(None)` when
-/// cancelled, the model's refusal as text otherwise.
-pub fn cached_model(
-    preset: &Preset,
-    cache: &StiffnessCache,
-    cancel: &AtomicBool,
-) -> Result<Option<Model>, String> {
-    let guard = Guard {
-        cancel: Some(cancel),
-        ..Guard::default()
-    };
-    match Model::from_preset_cached(preset, guard, Some(cache)) {
-        Ok(m) => Ok(Some(m)),
-        Err(e) if e.is_cancelled() => Ok(None),
-        Err(e) => Err(e.to_string()),
     }
 }
