@@ -57,6 +57,7 @@ impl Lab {
         std::fs::copy(lab.path("alice.pub"), lab.path("authorized_keys")).unwrap();
         std::fs::copy(lab.path("teacher.pub"), lab.path("teacher_keys")).unwrap();
         std::fs::create_dir_all(lab.path("config")).unwrap();
+        std::fs::create_dir_all(lab.path("tmp")).unwrap();
         lab
     }
 
@@ -75,6 +76,8 @@ impl Lab {
             .arg(self.path("teacher_keys"))
             .args(extra)
             .env("GEARSCOPE_CONFIG_DIR", self.path("config"))
+            // session folders inside the lab (a killed server leaves them there)
+            .env("TMPDIR", self.path("tmp"))
             .stdin(Stdio::null())
             .stdout(Stdio::null())
             .stderr(Stdio::piped());
@@ -836,7 +839,6 @@ fn a_session_folder_is_owner_only_and_a_stopped_server_removes_it() {
     use std::os::unix::fs::PermissionsExt;
     let lab = Lab::new();
     let tmp = lab.path("tmp");
-    std::fs::create_dir_all(&tmp).unwrap();
     for signal in ["TERM", "INT"] {
         let mut cmd = common::command();
         cmd.arg("serve")
